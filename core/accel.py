@@ -1,0 +1,94 @@
+"""Ray casting r(x, w): batched, threaded closest-hit and occlusion on embreex.
+
+Geometry is stored camera-relative in float32 (embreex accepts nothing else),
+which keeps precision where the image is. embreex fixes tnear at 0, so spawned
+rays are offset off their surface with ``offset_origin``: an integer-ULP step
+along the geometric normal (Waechter & Binder 2019), robust at any distance
+from the origin, unlike a fixed epsilon.
+"""
+import os
+import time
+from concurrent.futures import ThreadPoolExecutor
+
+import numpy as np
+from embreex import rtcore_scene
+from embreex.mesh_construction import TriangleMesh
+
+_INT_SCALE = 256.0
+_FLOAT_SCALE = 1.0 / 65536.0
+_ORIGIN = 1.0 / 32.0
+_CHUNK = 1 << 15
+_FAR = np.float32(1e30)
+
+
+def offset_origin(p, ng):
+    """Move float32 points p off their surface along (unit) ng, by a few ULPs."""
+    p = np.ascontiguousarray(p, np.float32)
+    ng = np.asarray(ng, np.float32)
+    of_i = (_INT_SCALE * ng).astype(np.int32)
+    pi = p.view(np.int32)
+    stepped = (pi + np.where(p < 0, -of_i, of_i)).view(np.float32)
+    near_origin = np.abs(p) < _ORIGIN
+    return np.where(near_origin, p + np.float32(_FLOAT_SCALE) * ng, stepped).astype(np.float32)
+
+
+class Accelerator:
+    """Wraps one embreex scene over a triangle soup of shape (F, 3, 3)."""
+
+    def __init__(self, corners, threads=0):
+        self.threads = threads if threads > 0 else (os.cpu_count() or 1)
+        self.triangle_count = len(corners)
+        self._scene = None
+        if len(corners):
+            self._scene = rtcore_scene.EmbreeScene()
+            self._mesh = TriangleMesh(self._scene, np.ascontiguousarray(corners, np.float32))
+        self._pool = ThreadPoolExecutor(self.threads) if self.threads > 1 else None
+        self.rays_cast = 0
+        self.seconds = 0.0
+
+    def close(self):
+        if self._pool is not None:
+            self._pool.shutdown(wait=False)
+            self._pool = None
+
+    def _run(self, origins, directions, tmax, query):
+        n = len(origins)
+        o = np.ascontiguousarray(origins, np.float32)
+        d = np.ascontiguousarray(directions, np.float32)
+        t = np.ascontiguousarray(np.minimum(tmax, _FAR), np.float32)
+        start = time.perf_counter()
+
+        def one(s):
+            sl = slice(s, min(s + _CHUNK, n))
+            dists = t[sl].copy()
+            if query == "OCCLUDED":
+                return self._scene.run(o[sl], d[sl], dists=dists, query="OCCLUDED")
+            r = self._scene.run(o[sl], d[sl], dists=dists, output=1)
+            return r["primID"], r["tfar"], r["u"], r["v"]
+
+        starts = range(0, n, _CHUNK)
+        if self._pool is not None and n > _CHUNK:
+            parts = list(self._pool.map(one, starts))
+        else:
+            parts = [one(s) for s in starts]
+        self.seconds += time.perf_counter() - start
+        self.rays_cast += n
+        return parts
+
+    def intersect(self, origins, directions, tmax):
+        """Closest hits: (prim index or -1, t, barycentric u, v)."""
+        n = len(origins)
+        if self._scene is None or n == 0:
+            return (np.full(n, -1, np.int32), np.asarray(tmax, np.float32).copy(),
+                    np.zeros(n, np.float32), np.zeros(n, np.float32))
+        parts = self._run(origins, directions, tmax, "INTERSECT")
+        prim, t, u, v = (np.concatenate(x) for x in zip(*parts))
+        return prim, t, u, v
+
+    def occluded(self, origins, directions, tmax):
+        """True where something lies on the segment [0, tmax)."""
+        n = len(origins)
+        if self._scene is None or n == 0:
+            return np.zeros(n, bool)
+        parts = self._run(origins, directions, tmax, "OCCLUDED")
+        return np.concatenate(parts) >= 0

@@ -1,0 +1,137 @@
+"""The film: filter importance sampling, per-pixel accumulation, EXR output.
+
+Pixel (x, y) covers [x, x+1) x [y, y+1) with y = 0 the bottom row, Blender's
+order. Each sample is drawn from the pixel filter and lands whole in its pixel
+(filter importance sampling), so a pixel is a plain mean and its variance is
+estimated from the sum of squares. Sums are float64, so two films with
+different seeds merge exactly.
+"""
+import numpy as np
+
+_BH = (0.35875, 0.48829, 0.14128, 0.01168)
+
+
+def blackman_harris(x, width):
+    """Cycles' Blackman-Harris window: support [-width, width] for filter width ``width``."""
+    v = 2.0 * np.pi * (x / (2.0 * width) + 0.5)
+    return _BH[0] - _BH[1] * np.cos(v) + _BH[2] * np.cos(2 * v) - _BH[3] * np.cos(3 * v)
+
+
+class PixelFilter:
+    """Separable Blackman-Harris; ``width`` 0 gives a box over the pixel."""
+
+    def __init__(self, width=1.5, table_size=4096):
+        self.width = float(width)
+        if self.width > 0:
+            x = np.linspace(-self.width, self.width, table_size)
+            pdf = np.maximum(blackman_harris(x, self.width), 0.0)
+            cdf = np.concatenate([[0.0], np.cumsum(0.5 * (pdf[1:] + pdf[:-1]) * np.diff(x))])
+            self._x, self._cdf = x, cdf / cdf[-1]
+
+    def sample(self, u):
+        """Offsets from the pixel centre, shape (N, 2)."""
+        if self.width <= 0:
+            return u - 0.5
+        return np.interp(u, self._cdf, self._x)
+
+
+class Film:
+    AOVS = {"depth": 1, "normal": 3, "albedo": 3}
+
+    def __init__(self, width, height):
+        self.width, self.height = int(width), int(height)
+        n = self.width * self.height
+        self.sum = np.zeros((n, 3))
+        self.sum_sq = np.zeros((n, 3))
+        self.count = np.zeros(n)
+        self.aov_sum = {k: np.zeros((n, c)) for k, c in self.AOVS.items()}
+        self.aov_count = np.zeros(n)
+
+    @property
+    def pixel_count(self):
+        return self.width * self.height
+
+    def add(self, pixel, radiance):
+        n = self.pixel_count
+        self.count += np.bincount(pixel, minlength=n)
+        for c in range(3):
+            self.sum[:, c] += np.bincount(pixel, weights=radiance[:, c], minlength=n)
+            self.sum_sq[:, c] += np.bincount(pixel, weights=radiance[:, c] ** 2, minlength=n)
+
+    def add_aovs(self, pixel, values):
+        n = self.pixel_count
+        self.aov_count += np.bincount(pixel, minlength=n)
+        for k, v in values.items():
+            v = v.reshape(len(pixel), -1)
+            for c in range(v.shape[1]):
+                self.aov_sum[k][:, c] += np.bincount(pixel, weights=v[:, c], minlength=n)
+
+    def merge(self, other):
+        """Add another film's samples (e.g. rendered with another seed)."""
+        if (other.width, other.height) != (self.width, self.height):
+            raise ValueError("films of different sizes cannot be merged")
+        self.sum += other.sum
+        self.sum_sq += other.sum_sq
+        self.count += other.count
+        for k in self.aov_sum:
+            self.aov_sum[k] += other.aov_sum[k]
+        self.aov_count += other.aov_count
+        return self
+
+    def _image(self, flat):
+        return flat.reshape(self.height, self.width, -1)
+
+    def mean(self):
+        """(H, W, 3) radiance, bottom row first."""
+        with np.errstate(invalid="ignore", divide="ignore"):
+            m = self.sum / np.maximum(self.count, 1)[:, None]
+        return self._image(m)
+
+    def variance_of_mean(self):
+        """Per-pixel variance of the mean estimate, (H, W, 3)."""
+        n = np.maximum(self.count, 2)[:, None]
+        mean = self.sum / n
+        var = np.maximum(self.sum_sq / n - mean ** 2, 0.0) * n / (n - 1)
+        return self._image(var / n)
+
+    def aov(self, name):
+        a = self.aov_sum[name] / np.maximum(self.aov_count, 1)[:, None]
+        if name == "normal":
+            length = np.linalg.norm(a, axis=1, keepdims=True)
+            a = np.where(length > 0, a / np.where(length > 0, length, 1.0), 0.0)
+        return self._image(a)
+
+    @property
+    def samples_per_pixel(self):
+        return float(self.count.mean()) if self.pixel_count else 0.0
+
+    def write_exr(self, path):
+        """Multi-layer EXR: RGB, variance, depth, normal and albedo (top row first)."""
+        import OpenEXR
+
+        def top_first(img):
+            return np.ascontiguousarray(img[::-1].astype(np.float32))
+
+        rgb = top_first(self.mean())
+        channels = {"RGB": rgb,
+                    "variance.RGB": top_first(self.variance_of_mean()),
+                    "depth.Z": top_first(self.aov("depth"))[..., 0],
+                    "normal.XYZ": top_first(self.aov("normal")),
+                    "albedo.RGB": top_first(self.aov("albedo"))}
+        header = {"compression": OpenEXR.ZIP_COMPRESSION, "type": OpenEXR.scanlineimage}
+        with OpenEXR.File(header, channels) as f:
+            f.write(str(path))
+
+
+def read_exr_rgb(path):
+    """The RGB image of an EXR written by Film or by Blender, bottom row first, (H, W, 3)."""
+    import OpenEXR
+    with OpenEXR.File(str(path)) as f:
+        ch = f.channels()
+        for key in ("RGB", "RGBA", "ViewLayer.Combined.RGBA", "Combined.RGBA"):
+            if key in ch:
+                return np.asarray(ch[key].pixels, np.float64)[::-1, :, :3].copy()
+        singles = [ch[k].pixels for k in ("R", "G", "B") if k in ch]
+        if len(singles) == 3:
+            return np.stack(singles, -1).astype(np.float64)[::-1].copy()
+        raise KeyError(f"{path}: no RGB channels among {sorted(ch)}")

@@ -1,0 +1,3 @@
+from .path import PathTracer
+
+__all__ = ["PathTracer"]

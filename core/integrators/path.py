@@ -1,0 +1,233 @@
+"""A wavefront path tracer for L = Le + T L.
+
+All paths of a wave advance one bounce at a time as structure-of-arrays
+batches; dead paths are compacted away after every bounce. At each vertex:
+
+  1. emission found by the ray (surfaces, lights crossed, world), weighted by
+     MIS against next-event estimation at the previous vertex;
+  2. next-event estimation: a light sample in the area form with a shadow ray;
+  3. a BSDF sample in the angular form continues the path; Russian roulette.
+
+Cycles' convention: max_bounces = N does NEE at vertices 0..N and only
+collects emission at vertex N+1, so the terms up to rho^(N+1) are kept.
+"""
+import numpy as np
+
+from .. import warp
+from ..accel import offset_origin
+from ..film import PixelFilter
+from ..lights import LightSet
+from ..materials import MaterialTable
+from ..rng import Sampler
+
+DIM_FILTER, DIM_LENS, DIM_BOUNCE0 = 0, 1, 2
+_SHADOW_SHORTEN = 1.0 - 1e-4
+_FAR = 1e30
+
+
+def _dot(a, b):
+    return np.einsum("ij,ij->i", a, b)
+
+
+def _power_heuristic(a, b):
+    a2, b2 = a * a, b * b
+    with np.errstate(invalid="ignore", divide="ignore"):
+        return np.where(a2 + b2 > 0, a2 / (a2 + b2), 0.0)
+
+
+class _Frame:
+    """Orthonormal shading frames around normals n."""
+
+    def __init__(self, n):
+        self.n = n
+        self.t, self.b = warp.orthonormal_basis(n)
+
+    def to_local(self, v):
+        return np.stack([_dot(v, self.t), _dot(v, self.b), _dot(v, self.n)], -1)
+
+    def to_world(self, v):
+        return v[:, :1] * self.t + v[:, 1:2] * self.b + v[:, 2:3] * self.n
+
+
+class PathTracer:
+    def __init__(self, scene, settings, accel, origin_shift):
+        self.scene = scene
+        self.settings = settings
+        self.accel = accel
+        self.shift = origin_shift
+        self.corners = (scene.corners - origin_shift).astype(np.float32)
+        self.ng = scene.geometric_normals
+        self.normals = scene.normals
+        self.materials = MaterialTable(scene.materials)
+        self.lights = LightSet(scene, origin_shift, self.materials)
+        self.filter = PixelFilter(settings.filter_width)
+        self.sampler = Sampler(settings.seed, settings.sampler)
+        mode = settings.light_sampling
+        self.use_nee = mode != "BSDF" and self.lights.count > 0
+        self.use_bsdf_emission = mode != "LIGHTS"
+        self.features = (["geometry"] if scene.triangle_count else []) + self.materials.features + self.lights.features
+        if scene.camera.aperture_radius > 0:
+            self.features.append("dof")
+
+    # -- helpers ----------------------------------------------------------------------
+    def _emission_weight(self, prev_pdf, prev_delta, light_pdf):
+        """MIS weight of emission reached by BSDF sampling."""
+        if not self.use_nee:
+            return np.ones_like(prev_pdf)
+        if not self.use_bsdf_emission:
+            return prev_delta.astype(np.float64)
+        return np.where(prev_delta, 1.0, _power_heuristic(prev_pdf, light_pdf))
+
+    def _clamp(self, c, scatterings):
+        limit = self.settings.clamp_direct if scatterings <= 1 else self.settings.clamp_indirect
+        if limit <= 0:
+            return c
+        peak = c.max(axis=1)
+        return c * np.where(peak > limit, limit / np.where(peak > 0, peak, 1.0), 1.0)[:, None]
+
+    def _surface(self, prim, u, v, d):
+        """Hit point (float32), geometric and shading normals facing the incoming ray."""
+        c = self.corners[prim]
+        w = (1.0 - u - v)
+        p = (w[:, None] * c[:, 0] + u[:, None] * c[:, 1] + v[:, None] * c[:, 2]).astype(np.float32)
+        ng = self.ng[prim]
+        if self.normals is not None:
+            nc = self.normals[prim]
+            ns = w[:, None] * nc[:, 0] + u[:, None] * nc[:, 1] + v[:, None] * nc[:, 2]
+            ns /= np.maximum(np.linalg.norm(ns, axis=1, keepdims=True), 1e-30)
+        else:
+            ns = ng
+        back = _dot(ng, d) > 0
+        flip = np.where(back, -1.0, 1.0)[:, None]
+        ng = ng * flip
+        ns = ns * flip
+        # A shading normal that hides the viewer is unusable; fall back to the face normal.
+        ns = np.where((_dot(ns, -d) <= 0)[:, None], ng, ns)
+        return p, ng, ns
+
+    # -- one wave ---------------------------------------------------------------------
+    def trace(self, pixel_xy, pixel_key, sample, width, height, film_index, film):
+        st = self.settings
+        cam = self.scene.camera
+        n = len(sample)
+        smp = self.sampler
+        offs = self.filter.sample(smp.get2d(DIM_FILTER, pixel_key, sample))
+        xy = pixel_xy + 0.5 + offs
+        lens = smp.get2d(DIM_LENS, pixel_key, sample) if cam.aperture_radius > 0 else None
+        o, d, t0, t1 = cam.generate_rays(xy, width, height, lens, origin_shift=self.shift)
+        o = (o + d * t0[:, None]).astype(np.float32)
+        tmax = t1 - t0
+
+        radiance = np.zeros((n, 3))
+        path = np.arange(n)
+        beta = np.ones((n, 3))
+        prev_pdf = np.zeros(n)
+        prev_delta = np.ones(n, bool)
+        key, smpl = pixel_key, sample
+
+        for bounce in range(st.max_bounces + 2):
+            if len(path) == 0:
+                break
+            prim, t, bu, bv = self.accel.intersect(o, d, tmax)
+            t = t.astype(np.float64)
+            hit = prim >= 0
+            collect = self.use_bsdf_emission or bool(prev_delta.any())
+
+            # 1. Emission reached by this ray.
+            if bounce > 0 and collect:
+                if self.lights.has_analytic_area:
+                    t_surf = np.where(hit, t, np.inf)
+                    for rad, pdf in self.lights.analytic_hits(o.astype(np.float64), d, t_surf):
+                        w = self._emission_weight(prev_pdf, prev_delta, pdf)
+                        self._add(radiance, path, beta * rad * w[:, None], bounce)
+            esc = np.flatnonzero(~hit)
+            if len(esc) and collect:
+                if bounce == 0:
+                    self._add(radiance, path[esc], beta[esc] * self.lights.world, 0)
+                else:
+                    for rad, pdf in self.lights.escaped(d[esc]):
+                        w = self._emission_weight(prev_pdf[esc], prev_delta[esc], pdf)
+                        self._add(radiance, path[esc], beta[esc] * rad * w[:, None], bounce)
+
+            h = np.flatnonzero(hit)
+            prim_h = prim[h]
+            d_h = d[h].astype(np.float64)
+            p, ng, ns = self._surface(prim_h, bu[h], bv[h], d_h)
+            mid = self.scene.material_ids[prim_h]
+            if self.materials.has_emission and len(h) and collect:
+                le = self.materials.emission[mid]
+                if bounce == 0:
+                    w = np.ones(len(h))
+                else:
+                    w = self._emission_weight(prev_pdf[h], prev_delta[h],
+                                              self.lights.triangle_pdf(prim_h, t[h], d_h, ng))
+                self._add(radiance, path[h], beta[h] * le * w[:, None], bounce)
+
+            if bounce == 0:
+                self._write_aovs(film, film_index, hit, h, p, ns, mid, d, t)
+            if bounce > st.max_bounces or len(h) == 0:
+                break
+
+            # Continue only from surface hits.
+            path, beta = path[h], beta[h]
+            key, smpl = key[h], smpl[h]
+            wo = -d_h
+            frame = _Frame(ns)
+            bsdf = self.materials.bsdf(mid)
+            wo_l = frame.to_local(wo)
+            p64 = p.astype(np.float64)
+            ng32 = ng.astype(np.float32)
+            dim = DIM_BOUNCE0 + 3 * bounce
+            misc = smp.get2d(dim + 2, key, smpl)
+
+            # 2. Next-event estimation (area form).
+            if self.use_nee:
+                ls = self.lights.sample(p64, misc[:, 0], smp.get2d(dim, key, smpl))
+                f, pdf_b = bsdf.eval(wo_l, frame.to_local(ls.wi))
+                ok = (ls.pdf > 0) & (_dot(ls.wi, ng) > 0)
+                with np.errstate(divide="ignore", invalid="ignore"):
+                    w = (np.where(ls.delta, 1.0, _power_heuristic(ls.pdf, pdf_b)) if self.use_bsdf_emission
+                         else np.ones(len(ls.pdf)))
+                    c = beta * f * ls.radiance * (w / np.where(ok, ls.pdf, 1.0))[:, None]
+                ok &= c.max(axis=1) > 0
+                s = np.flatnonzero(ok)
+                if len(s):
+                    dist = np.where(np.isfinite(ls.dist[s]), ls.dist[s] * _SHADOW_SHORTEN, _FAR)
+                    blocked = self.accel.occluded(offset_origin(p[s], ng32[s]), ls.wi[s].astype(np.float32), dist)
+                    vis = s[~blocked]
+                    self._add(radiance, path[vis], c[vis], bounce + 1)
+
+            # 3. BSDF sampling (angular form), Russian roulette, compaction.
+            wi_l, weight, pdf, delta = bsdf.sample(wo_l, smp.get2d(dim + 1, key, smpl))
+            wi = frame.to_world(wi_l)
+            beta = beta * weight
+            alive = (pdf > 0) & (_dot(wi, ng) > 0) & (beta.max(axis=1) > 0)
+            if bounce + 1 >= st.rr_min_bounces:
+                q = np.minimum(beta.max(axis=1), 1.0)
+                alive &= misc[:, 1] < q
+                beta = beta / np.where(alive, q, 1.0)[:, None]
+            k = np.flatnonzero(alive)
+            path, beta, key, smpl = path[k], beta[k], key[k], smpl[k]
+            o = offset_origin(p[k], ng32[k])
+            d = wi[k]
+            d /= np.linalg.norm(d, axis=1, keepdims=True)
+            tmax = np.full(len(k), _FAR)
+            prev_pdf, prev_delta = pdf[k], delta[k]
+
+        film.add(film_index, radiance)
+
+    def _add(self, radiance, path, contribution, scatterings):
+        contribution = self._clamp(np.nan_to_num(contribution, nan=0.0, posinf=0.0, neginf=0.0), scatterings)
+        radiance[path] += contribution      # live paths are distinct, so no np.add.at
+
+    def _write_aovs(self, film, film_index, hit, h, p, ns, mid, d, t):
+        n = len(hit)
+        depth = np.full(n, 1e10)
+        normal = np.zeros((n, 3))
+        albedo = np.zeros((n, 3))
+        fwd = self.scene.camera.forward
+        depth[h] = (p.astype(np.float64) @ fwd)
+        normal[h] = ns
+        albedo[h] = self.materials.albedo(mid)
+        albedo[~hit] = np.clip(self.lights.world, 0, 1)
+        film.add_aovs(film_index, {"depth": depth, "normal": normal, "albedo": albedo})

@@ -1,0 +1,99 @@
+"""The renderer: a scene, settings and a film window, rendered progressively in waves."""
+import time
+
+import numpy as np
+
+from .accel import Accelerator
+from .film import Film
+from .integrators import PathTracer
+from .settings import RenderSettings
+
+
+class Renderer:
+    """Renders ``scene`` at ``width`` x ``height``; ``window`` = (x0, y0, w, h) crops the film.
+
+    ``add_samples(k)`` adds k samples to every pixel of the window; it can be
+    called repeatedly (progressive rendering) and stops early, between waves,
+    when ``should_stop()`` returns True.
+    """
+
+    def __init__(self, scene, settings=None, width=64, height=64, window=None):
+        self.scene = scene
+        self.settings = settings or RenderSettings()
+        self.width, self.height = int(width), int(height)
+        x0, y0, w, h = window if window is not None else (0, 0, self.width, self.height)
+        self.window = (int(x0), int(y0), int(w), int(h))
+        self.film = Film(w, h)
+        self.next_sample = 0
+        self._revision = None
+        self.accel = None
+        self.seconds = 0.0
+        self.build_seconds = 0.0
+        self._build()
+
+    def _build(self):
+        start = time.perf_counter()
+        if self.accel is not None:
+            self.accel.close()
+        shift = self.scene.camera.position
+        self.accel = Accelerator(self.scene.corners - shift, self.settings.threads)
+        self.integrator = PathTracer(self.scene, self.settings, self.accel, shift)
+        self._revision = self.scene.geometry_revision
+        self.build_seconds += time.perf_counter() - start
+
+    @property
+    def features(self):
+        return self.integrator.features
+
+    def add_samples(self, count, should_stop=None):
+        """Add ``count`` samples per pixel; returns False if stopped early."""
+        if self.scene.geometry_revision != self._revision:
+            self._build()
+        x0, y0, w, h = self.window
+        n_pix = w * h
+        total = n_pix * count
+        wave = max(self.settings.wave_size, 1)
+        start = time.perf_counter()
+        finished = True
+        for first in range(0, total, wave):
+            ids = np.arange(first, min(first + wave, total), dtype=np.int64)
+            local = ids // count
+            sample = (self.next_sample + ids % count).astype(np.uint32)
+            lx, ly = local % w, local // w
+            px, py = lx + x0, ly + y0
+            key = (py * self.width + px).astype(np.uint32)
+            xy = np.stack([px, py], -1).astype(np.float64)
+            self.integrator.trace(xy, key, sample, self.width, self.height, local, self.film)
+            if should_stop is not None and first + wave < total and should_stop():
+                finished = False
+                break
+        self.seconds += time.perf_counter() - start
+        self.next_sample += count
+        return finished
+
+    def render(self, samples=None, should_stop=None):
+        self.add_samples(samples or self.settings.samples, should_stop)
+        return self.film
+
+    @property
+    def stats(self):
+        rays = self.accel.rays_cast
+        return {"samples_per_pixel": self.film.samples_per_pixel,
+                "rays": rays,
+                "seconds": self.seconds,
+                "build_seconds": self.build_seconds,
+                "embree_seconds": self.accel.seconds,
+                "mrays_per_second": rays / self.seconds / 1e6 if self.seconds > 0 else 0.0,
+                "features": list(self.features)}
+
+    def close(self):
+        self.accel.close()
+
+
+def render(scene, settings=None, width=64, height=64):
+    """Render a scene in one call and return its film."""
+    r = Renderer(scene, settings, width, height)
+    try:
+        return r.render()
+    finally:
+        r.close()

@@ -1,0 +1,197 @@
+"""The core scene: flat arrays of triangles, a material table, lights, world, camera.
+
+Coordinates are Blender's: metres, right-handed, +Z up. Colours are linear
+Rec.709. Radiometric quantities follow Cycles' reading of Blender's units
+(see lights.py).
+"""
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from .camera import Camera
+from .materials import Material, DEFAULT_MATERIAL
+
+
+@dataclass
+class PointLight:
+    """A point (radius 0) or a Lambertian sphere light of total power ``power`` W."""
+    position: tuple
+    power: tuple                  # RGB watts (colour x energy)
+    radius: float = 0.0
+    name: str = "Point"
+
+
+@dataclass
+class SunLight:
+    """A distant light; ``direction`` is the direction light travels in."""
+    direction: tuple
+    irradiance: tuple             # RGB W/m^2 (colour x strength)
+    angle: float = 0.0            # full apparent diameter, radians
+    name: str = "Sun"
+
+
+@dataclass
+class AreaLight:
+    """A one-sided rectangle emitting along the local -Z axis of ``matrix``."""
+    matrix: np.ndarray            # 4x4 light-to-world
+    size_x: float
+    size_y: float
+    power: tuple                  # RGB watts
+    name: str = "Area"
+
+
+@dataclass
+class ValidationReport:
+    nonfinite_vertices: int = 0
+    degenerate_triangles: int = 0
+    bad_indices: int = 0
+    bad_material_ids: int = 0
+    bad_normals: int = 0
+    bad_lights: int = 0
+    messages: list = field(default_factory=list)
+
+    @property
+    def dropped_triangles(self):
+        return self.nonfinite_vertices + self.degenerate_triangles + self.bad_indices
+
+    def __str__(self):
+        return "; ".join(self.messages) if self.messages else "scene valid"
+
+
+def _finite_rows(a):
+    return np.isfinite(a).reshape(len(a), -1).all(axis=1)
+
+
+class Scene:
+    """Triangles (with optional per-corner normals and UVs), materials, lights, world, camera.
+
+    Invalid input is repaired or dropped on construction, never raised; what was
+    done is in ``self.report``.
+    """
+
+    def __init__(self, vertices=None, triangles=None, material_ids=None, materials=None,
+                 normals=None, uvs=None, lights=(), world=(0.0, 0.0, 0.0), camera=None,
+                 object_names=None, object_ids=None):
+        self.report = ValidationReport()
+        self.materials = list(materials) if materials else [DEFAULT_MATERIAL]
+        verts = np.zeros((0, 3)) if vertices is None else np.asarray(vertices, dtype=np.float64).reshape(-1, 3)
+        tris = np.zeros((0, 3), np.int64) if triangles is None else np.asarray(triangles, dtype=np.int64).reshape(-1, 3)
+        n_tri = len(tris)
+        mids = np.zeros(n_tri, np.int64) if material_ids is None else np.asarray(material_ids, np.int64).reshape(-1)
+        if len(mids) != n_tri:
+            raise ValueError(f"material_ids has {len(mids)} entries for {n_tri} triangles")
+        self._set_geometry(verts, tris, mids, normals, uvs, object_ids)
+        self.object_names = list(object_names) if object_names else []
+        self.lights = self._validate_lights(lights)
+        self.world = np.asarray(world, np.float64).reshape(3)
+        if not np.all(np.isfinite(self.world)) or np.any(self.world < 0):
+            self.report.messages.append("world colour is not finite and non-negative; using black")
+            self.world = np.zeros(3)
+        self.camera = camera if camera is not None else Camera()
+        self.geometry_revision = 0
+
+    # -- geometry -----------------------------------------------------------------
+    def _set_geometry(self, verts, tris, mids, normals, uvs, object_ids):
+        r = self.report
+        keep = np.ones(len(tris), bool)
+        in_range = (tris >= 0).all(1) & (tris < len(verts)).all(1)
+        r.bad_indices = int((~in_range).sum())
+        keep &= in_range
+        safe = np.where(in_range[:, None], tris, 0)
+        corners = verts[safe] if len(verts) else np.zeros((len(tris), 3, 3))
+        finite = _finite_rows(corners)
+        r.nonfinite_vertices = int((keep & ~finite).sum())
+        keep &= finite
+        with np.errstate(invalid="ignore", over="ignore"):
+            e1 = corners[:, 1] - corners[:, 0]
+            e2 = corners[:, 2] - corners[:, 0]
+            cross = np.cross(e1, e2)
+            area2 = np.linalg.norm(cross, axis=1)
+            scale2 = np.maximum((e1 * e1).sum(1), (e2 * e2).sum(1))
+        nondegenerate = np.isfinite(area2) & (area2 > 1e-12 * scale2) & (area2 > 0)
+        r.degenerate_triangles = int((keep & ~nondegenerate).sum())
+        keep &= nondegenerate
+        for count, what in ((r.bad_indices, "with out-of-range vertex indices"),
+                            (r.nonfinite_vertices, "with NaN/Inf vertices"),
+                            (r.degenerate_triangles, "with zero area")):
+            if count:
+                r.messages.append(f"dropped {count} triangle(s) {what}")
+
+        self.corners = corners[keep]                       # (F, 3, 3) float64
+        self.triangles = tris[keep]
+        self.vertices = verts
+        ng = cross[keep] / area2[keep, None]
+        self.geometric_normals = ng
+        self.areas = 0.5 * area2[keep]
+        bad_mid = (mids[keep] < 0) | (mids[keep] >= len(self.materials))
+        r.bad_material_ids = int(bad_mid.sum())
+        if r.bad_material_ids:
+            r.messages.append(f"{r.bad_material_ids} triangle(s) had an invalid material index; using the default material")
+            self.materials.append(DEFAULT_MATERIAL)
+        self.material_ids = np.where(bad_mid, len(self.materials) - 1, mids[keep]).astype(np.int32)
+        self.object_ids = (np.zeros(len(self.corners), np.int32) if object_ids is None
+                           else np.asarray(object_ids, np.int32).reshape(-1)[keep])
+
+        self.normals = None
+        if normals is not None:
+            n = np.asarray(normals, np.float64).reshape(len(tris), 3, 3)[keep]
+            length = np.linalg.norm(n, axis=2, keepdims=True)
+            ok = np.isfinite(length) & (length > 1e-12)
+            r.bad_normals = int((~ok).sum())
+            if r.bad_normals:
+                r.messages.append(f"{r.bad_normals} shading normal(s) were invalid; using the face normal")
+            with np.errstate(invalid="ignore", divide="ignore"):
+                n = np.where(ok, n / np.where(ok, length, 1.0), ng[:, None, :])
+            self.normals = n
+        self.uvs = None
+        if uvs is not None:
+            uv = np.asarray(uvs, np.float64).reshape(len(tris), 3, 2)[keep]
+            self.uvs = np.where(np.isfinite(uv), uv, 0.0)
+
+    def set_geometry(self, vertices, triangles, material_ids=None, normals=None, uvs=None):
+        """Replace the triangles; renderers rebuild their accelerator on the next render."""
+        tris = np.asarray(triangles, np.int64).reshape(-1, 3)
+        mids = np.zeros(len(tris), np.int64) if material_ids is None else np.asarray(material_ids, np.int64)
+        self.report = ValidationReport()
+        self._set_geometry(np.asarray(vertices, np.float64).reshape(-1, 3), tris, mids, normals, uvs, None)
+        self.geometry_revision += 1
+
+    # -- lights -------------------------------------------------------------------
+    def _validate_lights(self, lights):
+        good = []
+        for light in lights:
+            problem = _light_problem(light)
+            if problem:
+                self.report.bad_lights += 1
+                self.report.messages.append(f"light '{light.name}' ignored: {problem}")
+            else:
+                good.append(light)
+        return good
+
+    @property
+    def triangle_count(self):
+        return len(self.corners)
+
+    @property
+    def emissive_triangles(self):
+        emission = np.array([m.emission for m in self.materials]).reshape(-1, 3)
+        return np.flatnonzero(emission[self.material_ids].max(axis=1) > 0)
+
+
+def _light_problem(light):
+    power = np.asarray(getattr(light, "power", getattr(light, "irradiance", 0.0)), np.float64)
+    if not np.all(np.isfinite(power)) or np.any(power < 0):
+        return "its power is not finite and non-negative"
+    if np.all(power == 0):
+        return "its power is zero"
+    if isinstance(light, AreaLight):
+        if not (light.size_x > 0 and light.size_y > 0) or not np.all(np.isfinite(light.matrix)):
+            return "it has zero size or an invalid transform"
+    elif isinstance(light, PointLight):
+        if not np.all(np.isfinite(light.position)) or not np.isfinite(light.radius) or light.radius < 0:
+            return "its position or radius is invalid"
+    elif isinstance(light, SunLight):
+        d = np.asarray(light.direction, np.float64)
+        if not np.all(np.isfinite(d)) or np.linalg.norm(d) == 0 or not (0 <= light.angle < np.pi):
+            return "its direction or angle is invalid"
+    return None
