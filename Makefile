@@ -1,0 +1,32 @@
+# Every target bootstraps .venv (Python 3.13 + pinned packages) first.
+PY := .venv/bin/python
+PYTEST_ARGS ?=
+
+.PHONY: venv demo test test-full references bench bench-quick package clean
+
+venv:
+	@bash tools/bootstrap.sh
+
+demo: venv
+	$(PY) tools/ovtigre_cli.py demo --out out/demo
+
+test: venv
+	$(PY) -m pytest -q tests $(PYTEST_ARGS)
+
+test-full: venv
+	OVTIGRE_FULL_TESTS=1 $(PY) -m pytest -q tests $(PYTEST_ARGS)
+
+references: venv
+	$(PY) tools/make_references.py
+
+bench: venv
+	$(PY) bench/bench_core.py
+
+bench-quick: venv
+	$(PY) bench/bench_core.py --quick
+
+package: venv
+	$(PY) tools/package.py
+
+clean:
+	rm -rf out build dist .pytest_cache

@@ -1,0 +1,156 @@
+"""The OVTIGRE RenderEngine: sync, progressive render, passes, progress, cancel."""
+import time
+import traceback
+
+import bpy
+import numpy as np
+
+from .properties import core_settings
+from .sync import SyncError, SyncLog, sync_scene
+
+_UPDATE_SECONDS = 1.0        # image refresh interval
+_WAVE_SECONDS = 0.25         # target duration of one wave, so test_break is seen often
+
+
+def _passes(scene, view_layer):
+    """(name, channels, chanid, type) of every pass the engine writes."""
+    out = [("Combined", 4, "RGBA", "COLOR")]
+    if view_layer.use_pass_z:
+        out.append(("Depth", 1, "Z", "VALUE"))
+    if view_layer.use_pass_normal:
+        out.append(("Normal", 3, "XYZ", "VECTOR"))
+    if scene.ovtigre.denoising_passes:
+        out.append(("Denoising Normal", 3, "XYZ", "VECTOR"))
+        out.append(("Denoising Albedo", 3, "RGB", "COLOR"))
+    return out
+
+
+def _render_window(scene, width, height):
+    """(x0, y0, w, h) of the border region in pixels, bottom-left origin."""
+    r = scene.render
+    if not r.use_border:
+        return 0, 0, width, height
+    x0 = int(round(r.border_min_x * width))
+    x1 = int(round(r.border_max_x * width))
+    y0 = int(round(r.border_min_y * height))
+    y1 = int(round(r.border_max_y * height))
+    return x0, y0, max(x1 - x0, 1), max(y1 - y0, 1)
+
+
+class OvtigreRenderEngine(bpy.types.RenderEngine):
+    bl_idname = "OVTIGRE"
+    bl_label = "Ovtigre"
+    bl_use_preview = False
+    bl_use_postprocess = True
+
+    def update_render_passes(self, scene=None, renderlayer=None):
+        for name, channels, chanid, kind in _passes(scene, renderlayer):
+            self.register_pass(scene, renderlayer, name, channels, chanid, kind)
+
+    def render(self, depsgraph):
+        try:
+            self._render(depsgraph)
+        except SyncError as e:
+            self.report({"ERROR"}, f"Ovtigre: {e}")
+            print(f"Ovtigre: error: {e}")
+        except Exception as e:  # never a traceback into Blender's UI
+            traceback.print_exc()
+            self.report({"ERROR"}, f"Ovtigre: render failed: {type(e).__name__}: {e}")
+
+    # ---------------------------------------------------------------------------------
+    def _render(self, depsgraph):
+        from ..core import Renderer
+
+        scene = depsgraph.scene
+        props = scene.ovtigre
+        view_layer = depsgraph.view_layer
+        r = scene.render
+        width = int(r.resolution_x * r.resolution_percentage / 100)
+        height = int(r.resolution_y * r.resolution_percentage / 100)
+        t_start = time.perf_counter()
+        self.update_stats("Ovtigre", "Synchronizing scene")
+        core_scene, log = sync_scene(depsgraph, width, height, SyncLog())
+        for w in log.warnings:
+            self.report({"WARNING"}, f"Ovtigre: {w}")
+            print(f"Ovtigre: warning: {w}")
+        self.sync_warnings = list(log.warnings)
+        t_sync = time.perf_counter() - t_start
+
+        window = _render_window(scene, width, height)
+        x0, y0, w, h = window
+        settings = core_settings(props)
+        renderer = Renderer(core_scene, settings, width, height, window)
+        features = ", ".join(renderer.features) or "empty scene"
+        passes = _passes(scene, view_layer)
+        result = self.begin_result(x0, y0, w, h)
+        limit = props.time_limit
+        total = props.samples
+        done = 0
+        t_render = time.perf_counter()
+        last_update = t_render
+        batch = 1
+        cancelled = False
+
+        def should_stop():
+            nonlocal cancelled
+            if self.test_break():
+                cancelled = True
+            return cancelled or (limit > 0 and time.perf_counter() - t_render >= limit)
+
+        try:
+            while done < total and not should_stop():
+                t0 = time.perf_counter()
+                finished = renderer.add_samples(min(batch, total - done), should_stop)
+                dt = time.perf_counter() - t0
+                if finished:
+                    done += min(batch, total - done)
+                # Waves sized so one takes about _WAVE_SECONDS: test_break stays responsive.
+                paths_per_s = (w * h * batch) / max(dt, 1e-6)
+                settings.wave_size = int(np.clip(paths_per_s * _WAVE_SECONDS, 4096, 1 << 19))
+                elapsed = time.perf_counter() - t_render
+                spp = renderer.film.samples_per_pixel
+                remaining = elapsed / max(spp, 1e-9) * (total - spp)
+                self.update_progress(min(spp / total, 1.0))
+                self.update_stats("Ovtigre", f"Sample {int(spp)}/{total} | {renderer.stats['mrays_per_second']:.2f} "
+                                  f"Mrays/s | Time {elapsed:.1f}s | Remaining {remaining:.1f}s | {features}")
+                if time.perf_counter() - last_update >= _UPDATE_SECONDS and done < total:
+                    self._write(result, renderer.film, passes)
+                    self.update_result(result)
+                    last_update = time.perf_counter()
+                if finished and dt < 0.5 * _UPDATE_SECONDS:
+                    batch *= 2
+        finally:
+            renderer.close()
+            self._write(result, renderer.film, passes)
+            self.end_result(result)
+        elapsed = time.perf_counter() - t_render
+        self.last_stats = dict(renderer.stats, sync_seconds=t_sync, render_seconds=elapsed, cancelled=cancelled)
+        state = "cancelled" if cancelled else "done"
+        self.update_stats("Ovtigre", f"{state}: {renderer.film.samples_per_pixel:.0f} spp in {elapsed:.1f}s "
+                          f"(sync {t_sync:.2f}s) | {features}")
+
+    @staticmethod
+    def _write(result, film, passes):
+        layer = result.layers[0]
+        mean = film.mean().reshape(-1, 3)
+        values = {"Combined": np.concatenate([mean, np.ones((len(mean), 1))], 1)}
+        names = {p[0] for p in passes}
+        if "Depth" in names:
+            values["Depth"] = film.aov("depth").reshape(-1, 1)
+        if "Normal" in names or "Denoising Normal" in names:
+            values["Normal"] = values["Denoising Normal"] = film.aov("normal").reshape(-1, 3)
+        if "Denoising Albedo" in names:
+            values["Denoising Albedo"] = film.aov("albedo").reshape(-1, 3)
+        for name in names:
+            p = layer.passes.find_by_name(name, "")
+            if p is not None:
+                p.rect.foreach_set(np.ascontiguousarray(values[name], np.float32).ravel()) \
+                    if hasattr(p.rect, "foreach_set") else setattr(p, "rect", values[name].astype(np.float32))
+
+
+def register():
+    bpy.utils.register_class(OvtigreRenderEngine)
+
+
+def unregister():
+    bpy.utils.unregister_class(OvtigreRenderEngine)

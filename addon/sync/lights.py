@@ -1,0 +1,48 @@
+"""Blender lights -> core lights, in Blender's units as Cycles reads them (DESIGN.md 3)."""
+import math
+
+import numpy as np
+
+from ...core import AreaLight, PointLight, SunLight
+
+
+def _strength(light):
+    """colour x energy x 2^exposure (5.x)."""
+    scale = 2.0 ** getattr(light, "exposure", 0.0)
+    return np.array(light.color[:3], np.float64) * light.energy * scale
+
+
+def sync_light(obj, matrix_world, log):
+    light = obj.data
+    m = np.array(matrix_world, np.float64)
+    power = _strength(light)
+    normalize = getattr(light, "normalize", True)
+    kind = light.type
+    if kind == "SPOT":
+        log.warn(obj.name, "spot lights are not supported yet; rendering as a point light without its cone")
+        kind = "POINT"
+    if kind == "POINT":
+        r = float(light.shadow_soft_size)
+        if r > 0 and getattr(light, "use_soft_falloff", False):
+            log.warn(obj.name, "soft falloff is not supported yet; shading as a plain sphere light")
+        if not normalize and r > 0:
+            power = power * (4.0 * math.pi * r * r)
+        return PointLight(tuple(m[:3, 3]), tuple(power), r, name=obj.name)
+    if kind == "SUN":
+        direction = -m[:3, 2]
+        return SunLight(tuple(direction), tuple(power), float(light.angle), name=obj.name)
+    if kind == "AREA":
+        sx = float(light.size)
+        sy = float(light.size_y) if light.shape in ("RECTANGLE", "ELLIPSE") else sx
+        if light.shape in ("DISK", "ELLIPSE"):
+            log.warn(obj.name, f"{light.shape.lower()} area lights are not supported yet; "
+                               "rendering a rectangle of the same area")
+            sx, sy = sx * math.sqrt(math.pi) / 2, sy * math.sqrt(math.pi) / 2
+        if getattr(light, "spread", math.pi) < math.pi - 1e-6:
+            log.warn(obj.name, "area light spread is not supported yet; using 180 degrees")
+        if not normalize:
+            scale = np.linalg.norm(m[:3, 0]) * np.linalg.norm(m[:3, 1])
+            power = power * sx * sy * scale
+        return AreaLight(m, sx, sy, tuple(power), name=obj.name)
+    log.warn(obj.name, f"light type {light.type} is not supported; it is ignored")
+    return None

@@ -1,0 +1,95 @@
+"""Objects that evaluate to meshes (modifiers, curves, text, instances) -> triangle arrays.
+
+Everything is read with ``foreach_get`` into numpy. Each evaluated object is
+exported once; its instances reuse the local arrays with their own matrix.
+"""
+import numpy as np
+
+
+def _get(collection, attr, count, width, dtype):
+    out = np.empty(count * width, dtype)
+    if count:
+        collection.foreach_get(attr, out)
+    return out.reshape(count, width) if width > 1 else out
+
+
+class _LocalMesh:
+    def __init__(self, mesh, slots):
+        mesh.calc_loop_triangles()
+        tris = mesh.loop_triangles
+        n_t = len(tris)
+        self.vertices = _get(mesh.vertices, "co", len(mesh.vertices), 3, np.float32).astype(np.float64)
+        self.triangles = _get(tris, "vertices", n_t, 3, np.int32).astype(np.int64)
+        loops = _get(tris, "loops", n_t, 3, np.int32)
+        slot = _get(tris, "material_index", n_t, 1, np.int32)
+        corner = _get(mesh.corner_normals, "vector", len(mesh.corner_normals), 3, np.float32)
+        self.normals = corner[loops].astype(np.float64) if len(corner) else None
+        uv_layer = mesh.uv_layers.active
+        self.uvs = None
+        if uv_layer is not None:
+            uv = _get(uv_layer.uv, "vector", len(uv_layer.uv), 2, np.float32)
+            self.uvs = uv[loops].astype(np.float64)
+        self.material_ids = np.asarray(slots, np.int64)[np.clip(slot, 0, len(slots) - 1)] if n_t else \
+            np.zeros(0, np.int64)
+
+
+class MeshCollector:
+    TYPES = {"MESH", "CURVE", "SURFACE", "FONT", "META", "CURVES", "POINTCLOUD"}
+
+    def __init__(self, materials, log):
+        self.materials = materials
+        self.log = log
+        self._local = {}
+        self._parts = []
+
+    def _export(self, obj):
+        key = obj.name_full
+        if key in self._local:
+            return self._local[key]
+        local = None
+        try:
+            mesh = obj.to_mesh()
+        except RuntimeError as e:
+            self.log.warn(obj.name, f"could not be converted to a mesh ({e}); skipped")
+            mesh = None
+        if mesh is not None:
+            mats = [s.material for s in obj.material_slots] or list(mesh.materials) or [None]
+            slots = [self.materials.index(m) for m in mats]
+            local = _LocalMesh(mesh, slots)
+            obj.to_mesh_clear()
+            if len(local.triangles) == 0:
+                local = None
+        self._local[key] = local
+        return local
+
+    def add(self, inst):
+        obj = inst.object
+        if not getattr(obj, "visible_camera", True):
+            self.log.warn(obj.name, "'Camera' ray visibility off is not supported yet; the object stays visible")
+        local = self._export(obj)
+        if local is None:
+            return
+        self._parts.append((local, np.array(inst.matrix_world, np.float64)))
+
+    def arrays(self):
+        verts, tris, normals, uvs, mids = [], [], [], [], []
+        base = 0
+        any_uv = any(p.uvs is not None for p, _ in self._parts)
+        for local, m in self._parts:
+            r, t = m[:3, :3], m[:3, 3]
+            verts.append(local.vertices @ r.T + t)
+            tris.append(local.triangles + base)
+            base += len(local.vertices)
+            try:
+                normal_matrix = np.linalg.inv(r)        # n' = inv(R)^T n
+            except np.linalg.LinAlgError:
+                normal_matrix = np.eye(3)
+            n = local.normals @ normal_matrix if local.normals is not None else np.zeros((len(local.triangles), 3, 3))
+            normals.append(n)
+            uvs.append(local.uvs if local.uvs is not None else np.zeros((len(local.triangles), 3, 2)))
+            mids.append(local.material_ids)
+        if not self._parts:
+            return {"vertices": None, "triangles": None, "material_ids": None, "normals": None, "uvs": None}
+        return {"vertices": np.concatenate(verts), "triangles": np.concatenate(tris),
+                "material_ids": np.concatenate(mids), "normals": np.concatenate(normals),
+                "uvs": np.concatenate(uvs) if any_uv else None}

@@ -1,0 +1,62 @@
+"""Panels for the settings, and Blender's own panels opened to the OVTIGRE engine."""
+import bpy
+
+ENGINE = "OVTIGRE"
+
+# Blender's panels that read data we support, shown for our engine as the template does.
+_COMPAT_PANELS = (
+    "RENDER_PT_format", "RENDER_PT_format_presets", "RENDER_PT_output", "RENDER_PT_encoding",
+    "DATA_PT_lens", "DATA_PT_camera", "DATA_PT_camera_display", "DATA_PT_camera_dof",
+    "DATA_PT_camera_dof_aperture", "DATA_PT_context_light", "DATA_PT_light", "DATA_PT_EEVEE_light",
+    "DATA_PT_area", "WORLD_PT_context_world", "EEVEE_WORLD_PT_surface", "MATERIAL_PT_preview",
+    "EEVEE_MATERIAL_PT_context_material", "EEVEE_MATERIAL_PT_surface", "VIEWLAYER_PT_layer_passes",
+)
+
+
+class OVTIGRE_PT_sampling(bpy.types.Panel):
+    bl_label = "Sampling"
+    bl_space_type = "PROPERTIES"
+    bl_region_type = "WINDOW"
+    bl_context = "render"
+    COMPAT_ENGINES = {ENGINE}
+
+    @classmethod
+    def poll(cls, context):
+        return context.engine in cls.COMPAT_ENGINES
+
+    def draw(self, context):
+        layout = self.layout
+        layout.use_property_split = True
+        props = context.scene.ovtigre
+        col = layout.column()
+        for name in ("samples", "time_limit", "seed", "sampler", "light_sampling", "max_bounces"):
+            col.prop(props, name)
+        col.separator()
+        col.prop(props, "clamp_direct")
+        col.prop(props, "clamp_indirect")
+        col.separator()
+        col.prop(props, "threads")
+        col.prop(props, "denoising_passes")
+        ops = getattr(bpy.types, "OVTIGRE_OT_compare_with_cycles", None)
+        if ops is not None:
+            col.separator()
+            col.operator("ovtigre.compare_with_cycles")
+
+
+def _compat_panels():
+    for name in _COMPAT_PANELS:
+        panel = getattr(bpy.types, name, None)
+        if panel is not None and hasattr(panel, "COMPAT_ENGINES"):
+            yield panel
+
+
+def register():
+    bpy.utils.register_class(OVTIGRE_PT_sampling)
+    for panel in _compat_panels():
+        panel.COMPAT_ENGINES.add(ENGINE)
+
+
+def unregister():
+    for panel in _compat_panels():
+        panel.COMPAT_ENGINES.discard(ENGINE)
+    bpy.utils.unregister_class(OVTIGRE_PT_sampling)
