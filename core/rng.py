@@ -3,8 +3,9 @@
 Two generators share one interface, ``Sampler.get2d(dim, pixel, sample)``:
 
 * ``sobol``: the (0,2)-sequence (Sobol dimensions 0 and 1) with hash-based
-  Owen scrambling (Burley 2020), one independent scramble per pixel and per
-  dimension pair ("padded" Sobol). Low discrepancy within each pair.
+  Owen scrambling and index shuffling (Burley 2020), one independent scramble
+  per pixel and per dimension pair ("padded" Sobol). Low discrepancy within
+  each pair, independence between pairs.
 * ``random``: a counter-based hash, uniform and independent per dimension.
 
 Both are pure functions of their key, so an image is bit-identical for a seed
@@ -99,7 +100,11 @@ class Sampler:
             b = hash_combine(self.seed, pixel, sample, 2 * dim + 1)
             return np.stack([to_unit(a), to_unit(b)], axis=-1)
         key = hash_combine(self.seed, pixel, dim)
-        x, y = sobol02(sample)
+        # Shuffle the index per pixel and pair (a nested uniform scramble of the index):
+        # without it every pair would reuse the same point order and the pairs would be
+        # correlated. A power-of-two prefix still maps to an aligned block, i.e. a (0,m,2)-net.
+        index = owen_scramble(sample, hash_u32(key ^ _U32(0x1B873593)))
+        x, y = sobol02(index)
         x = owen_scramble(x, hash_u32(key ^ _U32(0xA511E9B3)))
         y = owen_scramble(y, hash_u32(key ^ _U32(0x63D83595)))
         return np.stack([to_unit(x), to_unit(y)], axis=-1)

@@ -59,7 +59,7 @@ class ValidationReport:
 
 
 def _finite_rows(a):
-    return np.isfinite(a).reshape(len(a), -1).all(axis=1)
+    return np.isfinite(a).all(axis=tuple(range(1, a.ndim)))
 
 
 class Scene:
