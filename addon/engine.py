@@ -9,7 +9,17 @@ from .properties import core_settings
 from .sync import SyncError, SyncLog, sync_scene
 
 _UPDATE_SECONDS = 1.0        # image refresh interval
-_WAVE_SECONDS = 0.25         # target duration of one wave, so test_break is seen often
+
+# Callables (fraction, text) told about progress; the command-line tool draws a bar with one.
+progress_hooks = []
+_errors = []
+last_film = None      # the core Film of the most recent render (variance, AOVs) for scripts and tests
+
+
+def last_errors():
+    """Errors reported by the most recent render (for scripts and the command line)."""
+    return list(_errors)
+_WAVE_SECONDS = 0.4          # target duration of one wave: test_break is checked after each
 
 
 def _passes(scene, view_layer):
@@ -19,6 +29,8 @@ def _passes(scene, view_layer):
         out.append(("Depth", 1, "Z", "VALUE"))
     if view_layer.use_pass_normal:
         out.append(("Normal", 3, "XYZ", "VECTOR"))
+    if scene.ovtigre.variance_pass:
+        out.append(("Variance", 3, "RGB", "COLOR"))
     if scene.ovtigre.denoising_passes:
         out.append(("Denoising Normal", 3, "XYZ", "VECTOR"))
         out.append(("Denoising Albedo", 3, "RGB", "COLOR"))
@@ -48,14 +60,25 @@ class OvtigreRenderEngine(bpy.types.RenderEngine):
             self.register_pass(scene, renderlayer, name, channels, chanid, kind)
 
     def render(self, depsgraph):
+        _errors.clear()
         try:
             self._render(depsgraph)
         except SyncError as e:
-            self.report({"ERROR"}, f"Ovtigre: {e}")
-            print(f"Ovtigre: error: {e}")
+            self._error(str(e))
         except Exception as e:  # never a traceback into Blender's UI
             traceback.print_exc()
-            self.report({"ERROR"}, f"Ovtigre: render failed: {type(e).__name__}: {e}")
+            self._error(f"render failed: {type(e).__name__}: {e}")
+
+    def _error(self, message):
+        _errors.append(message)
+        self.report({"ERROR"}, f"Ovtigre: {message}")
+        print(f"Ovtigre: error: {message}")
+
+    def _progress(self, fraction, text):
+        self.update_progress(fraction)
+        self.update_stats("Ovtigre", text)
+        for hook in progress_hooks:
+            hook(fraction, text)
 
     # ---------------------------------------------------------------------------------
     def _render(self, depsgraph):
@@ -106,13 +129,13 @@ class OvtigreRenderEngine(bpy.types.RenderEngine):
                     done += min(batch, total - done)
                 # Waves sized so one takes about _WAVE_SECONDS: test_break stays responsive.
                 paths_per_s = (w * h * batch) / max(dt, 1e-6)
-                settings.wave_size = int(np.clip(paths_per_s * _WAVE_SECONDS, 4096, 1 << 19))
+                settings.wave_size = int(np.clip(paths_per_s * _WAVE_SECONDS, 16384, 1 << 19))
                 elapsed = time.perf_counter() - t_render
                 spp = renderer.film.samples_per_pixel
                 remaining = elapsed / max(spp, 1e-9) * (total - spp)
-                self.update_progress(min(spp / total, 1.0))
-                self.update_stats("Ovtigre", f"Sample {int(spp)}/{total} | {renderer.stats['mrays_per_second']:.2f} "
-                                  f"Mrays/s | Time {elapsed:.1f}s | Remaining {remaining:.1f}s | {features}")
+                self._progress(min(spp / total, 1.0),
+                               f"Sample {int(spp)}/{total} | {renderer.stats['mrays_per_second']:.2f} Mrays/s | "
+                               f"Time {elapsed:.1f}s | Remaining {remaining:.1f}s | {features}")
                 if time.perf_counter() - last_update >= _UPDATE_SECONDS and done < total:
                     self._write(result, renderer.film, passes)
                     self.update_result(result)
@@ -123,6 +146,8 @@ class OvtigreRenderEngine(bpy.types.RenderEngine):
             renderer.close()
             self._write(result, renderer.film, passes)
             self.end_result(result)
+        global last_film
+        last_film = renderer.film
         elapsed = time.perf_counter() - t_render
         self.last_stats = dict(renderer.stats, sync_seconds=t_sync, render_seconds=elapsed, cancelled=cancelled)
         state = "cancelled" if cancelled else "done"
@@ -139,6 +164,8 @@ class OvtigreRenderEngine(bpy.types.RenderEngine):
             values["Depth"] = film.aov("depth").reshape(-1, 1)
         if "Normal" in names or "Denoising Normal" in names:
             values["Normal"] = values["Denoising Normal"] = film.aov("normal").reshape(-1, 3)
+        if "Variance" in names:
+            values["Variance"] = film.variance_of_mean().reshape(-1, 3)
         if "Denoising Albedo" in names:
             values["Denoising Albedo"] = film.aov("albedo").reshape(-1, 3)
         for name in names:

@@ -27,6 +27,10 @@ class OvtigreSettings(bpy.types.PropertyGroup):
                           items=[("sobol", "Sobol", "Owen-scrambled Sobol (low discrepancy)"),
                                  ("random", "Random", "Independent uniform random numbers")],
                           default="sobol")
+    variance_pass: BoolProperty(name="Variance",
+                                description="Write a Variance pass: the estimated variance of each pixel's mean, "
+                                            "from the sum of squared samples",
+                                default=False)
     denoising_passes: BoolProperty(name="Denoising Data",
                                    description="Write Denoising Albedo and Denoising Normal passes for the "
                                                "compositor's Denoise node",

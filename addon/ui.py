@@ -37,6 +37,7 @@ class OVTIGRE_PT_sampling(bpy.types.Panel):
         col.separator()
         col.prop(props, "threads")
         col.prop(props, "denoising_passes")
+        col.prop(props, "variance_pass")
         ops = getattr(bpy.types, "OVTIGRE_OT_compare_with_cycles", None)
         if ops is not None:
             col.separator()

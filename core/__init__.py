@@ -1,10 +1,11 @@
 """Ovtigre's core: a Monte Carlo path tracer on numpy and embreex. No bpy here."""
 from .camera import Camera
-from .film import Film, read_exr_rgb
+from .film import Film
+from .imageio import read_exr_rgb, write_png
 from .materials import Material
 from .render import Renderer, render
 from .scene import AreaLight, PointLight, Scene, SunLight
 from .settings import RenderSettings
 
 __all__ = ["Camera", "Film", "Material", "Renderer", "render", "Scene", "PointLight", "SunLight",
-           "AreaLight", "RenderSettings", "read_exr_rgb"]
+           "AreaLight", "RenderSettings", "read_exr_rgb", "write_png"]

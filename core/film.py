@@ -122,16 +122,3 @@ class Film:
         with OpenEXR.File(header, channels) as f:
             f.write(str(path))
 
-
-def read_exr_rgb(path):
-    """The RGB image of an EXR written by Film or by Blender, bottom row first, (H, W, 3)."""
-    import OpenEXR
-    with OpenEXR.File(str(path)) as f:
-        ch = f.channels()
-        for key in ("RGB", "RGBA", "ViewLayer.Combined.RGBA", "Combined.RGBA"):
-            if key in ch:
-                return np.asarray(ch[key].pixels, np.float64)[::-1, :, :3].copy()
-        singles = [ch[k].pixels for k in ("R", "G", "B") if k in ch]
-        if len(singles) == 3:
-            return np.stack(singles, -1).astype(np.float64)[::-1].copy()
-        raise KeyError(f"{path}: no RGB channels among {sorted(ch)}")

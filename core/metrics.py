@@ -46,13 +46,19 @@ class BlockTest:
                 f"worst |z| {np.abs(self.z).max():.2f} at block {self.worst_block}")
 
 
-def block_ztest(img, var, ref, ref_var=None, b=4, k=4.0, floor=1e-12):
-    """z = (block mean - reference block mean) / sqrt(var + ref_var), per channel."""
+def block_ztest(img, var, ref, ref_var=None, b=4, k=4.0, rel_floor=1e-4):
+    """z = (block mean - reference block mean) / sqrt(var + ref_var + floor), per channel.
+
+    ``rel_floor`` is the relative rounding error of a float32 accumulation of a
+    few thousand samples (Cycles' render buffers): noise-free pixels, such as a
+    constant background, differ by that much and carry no sample variance.
+    """
     m, r = block_means(img, b), block_means(ref, b)
     v = block_var(var, b)
     if ref_var is not None:
         v = v + block_var(ref_var, b)
-    z = (m - r) / np.sqrt(np.maximum(v, floor))
+    v = v + (rel_floor * np.abs(r)) ** 2
+    z = (m - r) / np.sqrt(np.maximum(v, 1e-30))
     within = (np.abs(z) <= k).all(axis=-1)
     ratio = img.reshape(-1, 3).mean(0) / np.maximum(ref.reshape(-1, 3).mean(0), 1e-300)
     worst = np.unravel_index(np.argmax(np.abs(z)), z.shape)

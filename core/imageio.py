@@ -1,0 +1,39 @@
+"""Image files: read RGB from EXR (ours or Blender's), write 8-bit sRGB PNG previews."""
+import struct
+import zlib
+
+import numpy as np
+
+
+def read_exr_rgb(path):
+    """The RGB image of an EXR written by Film or by Blender, bottom row first, (H, W, 3)."""
+    import OpenEXR
+    with OpenEXR.File(str(path)) as f:
+        ch = f.channels()
+        for key in ("RGB", "RGBA", "ViewLayer.Combined.RGBA", "Combined.RGBA"):
+            if key in ch:
+                return np.asarray(ch[key].pixels, np.float64)[::-1, :, :3].copy()
+        singles = [ch[k].pixels for k in ("R", "G", "B") if k in ch]
+        if len(singles) == 3:
+            return np.stack(singles, -1).astype(np.float64)[::-1].copy()
+        raise KeyError(f"{path}: no RGB channels among {sorted(ch)}")
+
+
+def srgb_encode(linear):
+    x = np.clip(np.nan_to_num(linear, nan=0.0), 0.0, 1.0)
+    return np.where(x <= 0.0031308, 12.92 * x, 1.055 * np.power(x, 1 / 2.4) - 0.055)
+
+
+def write_png(path, linear_rgb, exposure=0.0):
+    """Write a linear (H, W, 3) image, bottom row first, as an sRGB PNG."""
+    img = srgb_encode(np.asarray(linear_rgb, np.float64)[..., :3] * 2.0 ** exposure)[::-1]
+    a = (img * 255 + 0.5).astype(np.uint8)
+    h, w, _ = a.shape
+    raw = b"".join(b"\x00" + a[y].tobytes() for y in range(h))
+
+    def chunk(tag, data):
+        return struct.pack(">I", len(data)) + tag + data + struct.pack(">I", zlib.crc32(tag + data) & 0xFFFFFFFF)
+
+    with open(path, "wb") as f:
+        f.write(b"\x89PNG\r\n\x1a\n" + chunk(b"IHDR", struct.pack(">IIBBBBB", w, h, 8, 2, 0, 0, 0))
+                + chunk(b"IDAT", zlib.compress(raw, 6)) + chunk(b"IEND", b""))

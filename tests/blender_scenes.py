@@ -1,0 +1,201 @@
+"""Test scenes built with bpy; each is compared with a cached Cycles reference.
+
+Every builder starts from an empty factory scene and returns it. Resolution is
+small on purpose: the comparison works on 4x4 block means.
+"""
+import math
+
+import bpy
+from mathutils import Euler, Matrix
+
+from ovtigre.addon.demo_scene import add_mesh, black_world, build_cornell_box, diffuse_material
+
+RES = (48, 48)
+MAX_BOUNCES = 12
+
+
+def _empty():
+    bpy.ops.wm.read_factory_settings(use_empty=True)
+    return bpy.context.scene
+
+
+def _camera(scene, location, rotation_deg, lens=35.0, ortho_scale=None):
+    cam = bpy.data.cameras.new("Camera")
+    cam.lens = lens
+    if ortho_scale is not None:
+        cam.type, cam.ortho_scale = "ORTHO", ortho_scale
+    obj = bpy.data.objects.new("Camera", cam)
+    obj.location = location
+    obj.rotation_euler = Euler([math.radians(a) for a in rotation_deg])
+    scene.collection.objects.link(obj)
+    scene.camera = obj
+    scene.render.resolution_x, scene.render.resolution_y = RES
+    scene.render.resolution_percentage = 100
+    return obj
+
+
+def _plane(scene, size=20.0, color=(0.8, 0.8, 0.8)):
+    h = size / 2
+    return add_mesh(scene, "Plane", [(-h, -h, 0), (h, -h, 0), (h, h, 0), (-h, h, 0)], [(0, 1, 2, 3)],
+                    diffuse_material("Ground", color))
+
+
+def _cube_mesh(name, size):
+    h = size / 2
+    v = [(x, y, z) for z in (-h, h) for y in (-h, h) for x in (-h, h)]
+    f = [(0, 2, 3, 1), (4, 5, 7, 6), (0, 1, 5, 4), (2, 6, 7, 3), (0, 4, 6, 2), (1, 3, 7, 5)]
+    mesh = bpy.data.meshes.new(name)
+    mesh.from_pydata(v, [], f)
+    mesh.update()
+    return mesh
+
+
+def cornell():
+    return build_cornell_box(_empty(), RES)
+
+
+def cornell_emissive():
+    scene = cornell()
+    light = bpy.data.objects["Light"]
+    size = light.data.size
+    z = light.matrix_world.translation.z
+    bpy.data.objects.remove(light)
+    mat = bpy.data.materials.new("Lamp")
+    mat.use_nodes = True
+    tree = mat.node_tree
+    tree.nodes.clear()
+    em = tree.nodes.new("ShaderNodeEmission")
+    em.inputs["Strength"].default_value = 40.0 / (math.pi * size * size)
+    out = tree.nodes.new("ShaderNodeOutputMaterial")
+    tree.links.new(em.outputs[0], out.inputs["Surface"])
+    h = size / 2
+    add_mesh(scene, "LampMesh", [(-h, -h, z), (h, -h, z), (h, h, z), (-h, h, z)], [(0, 1, 2, 3)], mat)
+    # Mesh emission is two-sided: a black cap keeps the upper side from lighting the ceiling
+    # through a 2 cm slit, a path only BSDF sampling finds (heavy-tailed for any renderer).
+    c = h * 1.05
+    add_mesh(scene, "LampCap", [(-c, -c, z + 0.005), (c, -c, z + 0.005), (c, c, z + 0.005), (-c, c, z + 0.005)],
+             [(0, 1, 2, 3)], diffuse_material("Black", (0.0, 0.0, 0.0)))
+    return scene
+
+
+def sun_plane():
+    scene = _empty()
+    _plane(scene)
+    cube = bpy.data.objects.new("Cube", _cube_mesh("Cube", 1.0))
+    cube.location = (0, 0, 0.5)
+    cube.data.materials.append(diffuse_material("CubeMat", (0.3, 0.5, 0.8)))
+    scene.collection.objects.link(cube)
+    sun = bpy.data.lights.new("Sun", "SUN")
+    sun.energy, sun.angle = 3.0, math.radians(5.0)
+    so = bpy.data.objects.new("Sun", sun)
+    so.rotation_euler = Euler((math.radians(55.0), 0.0, math.radians(30.0)))    # 35 degrees elevation
+    scene.collection.objects.link(so)
+    black_world(scene)
+    _camera(scene, (4.0, -4.0, 3.0), (60, 0, 45))
+    return scene
+
+
+def uniform_world():
+    scene = _empty()
+    _plane(scene)
+    bpy.ops.mesh.primitive_uv_sphere_add(segments=24, ring_count=12, radius=0.7, location=(0, 0, 0.7))
+    sphere = bpy.context.active_object
+    bpy.ops.object.shade_smooth()
+    sphere.data.materials.append(diffuse_material("SphereMat", (0.8, 0.3, 0.2)))
+    world = black_world(scene)
+    world.node_tree.nodes["Background"].inputs["Color"].default_value = (0.5, 0.6, 0.8, 1.0)
+    world.node_tree.nodes["Background"].inputs["Strength"].default_value = 1.5
+    _camera(scene, (3.0, -3.0, 2.0), (65, 0, 45))
+    return scene
+
+
+def depth_of_field():
+    scene = cornell()
+    cam = scene.camera.data
+    cam.dof.use_dof = True
+    cam.dof.focus_distance = 4.2
+    cam.dof.aperture_fstop = 0.35
+    return scene
+
+
+def orthographic():
+    scene = cornell()
+    cam = scene.camera.data
+    cam.type, cam.ortho_scale = "ORTHO", 2.3
+    return scene
+
+
+def instances():
+    scene = _empty()
+    _plane(scene)
+    coll = bpy.data.collections.new("Blocks")
+    block = bpy.data.objects.new("Block", _cube_mesh("Block", 0.6))
+    block.location = (0, 0, 0.3)
+    block.data.materials.append(diffuse_material("BlockMat", (0.7, 0.7, 0.2)))
+    coll.objects.link(block)
+    for i, (x, y, rz) in enumerate(((-1.2, 0.0, 0.0), (0.0, 0.8, 0.5), (1.2, -0.2, 1.0))):
+        inst = bpy.data.objects.new(f"Instance{i}", None)
+        inst.instance_type, inst.instance_collection = "COLLECTION", coll
+        inst.location, inst.rotation_euler = (x, y, 0), (0, 0, rz)
+        scene.collection.objects.link(inst)
+    light = bpy.data.lights.new("Area", "AREA")
+    light.shape, light.size, light.size_y, light.energy = "RECTANGLE", 2.0, 1.0, 300.0
+    lo = bpy.data.objects.new("Area", light)
+    lo.location = (0.5, -0.5, 3.0)
+    scene.collection.objects.link(lo)
+    black_world(scene)
+    _camera(scene, (0.0, -5.0, 3.0), (60, 0, 0))
+    return scene
+
+
+SCENES = {f.__name__: f for f in (cornell, cornell_emissive, sun_plane, uniform_world, depth_of_field,
+                                  orthographic, instances)}
+
+
+def configure_cycles(scene, samples, seed):
+    """Cycles as the reference: no adaptive sampling, denoising, clamps, light threshold or glossy blur."""
+    scene.render.engine = "CYCLES"
+    c = scene.cycles
+    c.device = "CPU"
+    c.samples = samples
+    c.seed = seed
+    c.use_adaptive_sampling = False
+    c.use_denoising = False
+    c.sample_clamp_direct = 0.0
+    c.sample_clamp_indirect = 0.0
+    c.light_sampling_threshold = 0.0
+    c.blur_glossy = 0.0
+    c.max_bounces = MAX_BOUNCES
+    c.transparent_max_bounces = MAX_BOUNCES
+    for kind in ("diffuse", "glossy", "transmission", "volume"):
+        setattr(c, f"{kind}_bounces", MAX_BOUNCES)
+    c.caustics_reflective = c.caustics_refractive = True
+    c.pixel_filter_type = "BLACKMAN_HARRIS"
+    c.filter_width = 1.5
+    scene.render.film_transparent = False
+
+
+def configure_ovtigre(scene, samples, seed, sampler="random"):
+    """Random numbers by default: the two-seed variance is then an honest estimate of the error
+    of the mean, which Sobol's (non-iid, much smaller) error is not at silhouettes."""
+    scene.render.engine = "OVTIGRE"
+    o = scene.ovtigre
+    o.sampler = sampler
+    o.variance_pass = True
+    o.samples, o.seed, o.max_bounces = samples, seed, MAX_BOUNCES
+    o.clamp_direct = o.clamp_indirect = 0.0
+    o.light_sampling = "MIS"
+
+
+def render_exr(scene, path, multilayer=False):
+    s = scene.render.image_settings
+    if hasattr(s, "media_type"):            # Blender 5.x: multilayer is a media type
+        s.media_type = "MULTI_LAYER_IMAGE" if multilayer else "IMAGE"
+        s.file_format = "OPEN_EXR_MULTILAYER" if multilayer else "OPEN_EXR"
+    else:
+        s.file_format = "OPEN_EXR_MULTILAYER" if multilayer else "OPEN_EXR"
+    s.color_depth = "32"
+    scene.render.filepath = str(path)
+    scene.render.use_file_extension = False
+    bpy.ops.render.render(write_still=True)
+    return path

@@ -1,0 +1,68 @@
+"""Ovtigre against converged Cycles references (make references), through Blender.
+
+Claim: each 4x4 block mean of Ovtigre's image equals Cycles' within noise.
+Both sides are rendered with two seeds. Ours uses independent random numbers
+so each film's sum of squares estimates the variance of its mean honestly;
+the reference's variance comes from the difference of its two halves. With
+z = (ours - ref) / sqrt(var_ours + var_ref), at least 98% of the 144 blocks
+must have |z| <= 4 (at most 2 outliers; under the null hypothesis even 1 is
+unlikely), and the image mean must agree within 1.5% per channel.
+"""
+import json
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+pytestmark = pytest.mark.blender
+
+REFS = Path(__file__).resolve().parent.parent / "references"
+SAMPLES = 128
+
+
+def _render_ours(bpy_module, name, tmp_path, seed, tweak=None):
+    """The written EXR's Combined image and the film's per-pixel variance of the mean."""
+    import blender_scenes as bs
+    from ovtigre.addon import engine
+    from ovtigre.core import read_exr_rgb
+    scene = bs.SCENES[name]()
+    if tweak:
+        tweak(scene)
+    bs.configure_ovtigre(scene, SAMPLES, seed)
+    img = read_exr_rgb(bs.render_exr(scene, tmp_path / f"{name}_{seed}.exr"))
+    return img, engine.last_film.variance_of_mean()
+
+
+def compare(bpy_module, name, tmp_path, tweak=None):
+    """Two seeds of ours (variance from each film's sum of squares, 128 dof per pixel)
+    against the two Cycles halves (variance from their difference)."""
+    from ovtigre.core import read_exr_rgb
+    from ovtigre.core.metrics import block_ztest, two_seed_variance
+    a, va = _render_ours(bpy_module, name, tmp_path, 1, tweak)
+    b, vb = _render_ours(bpy_module, name, tmp_path, 2, tweak)
+    ra, rb = read_exr_rgb(REFS / f"{name}_a.exr"), read_exr_rgb(REFS / f"{name}_b.exr")
+    return block_ztest(0.5 * (a + b), 0.25 * (va + vb), 0.5 * (ra + rb), two_seed_variance(ra, rb))
+
+
+def test_references_are_recorded():
+    manifest = json.loads((REFS / "manifest.json").read_text())
+    import blender_scenes as bs
+    for name in bs.SCENES:
+        entry = manifest["scenes"][name]
+        assert entry["engine"] == "CYCLES" and entry["adaptive"] is False and entry["denoise"] is False
+        assert (REFS / f"{name}_a.exr").exists() and (REFS / f"{name}_b.exr").exists()
+
+
+@pytest.mark.parametrize("name", ["cornell", "cornell_emissive", "sun_plane", "uniform_world",
+                                  "depth_of_field", "orthographic", "instances"])
+def test_matches_cycles(bpy_module, name, tmp_path):
+    t = compare(bpy_module, name, tmp_path)
+    assert t.passed(min_fraction=0.98, mean_tolerance=0.015), f"{name}: {t}"
+
+
+def test_a_ten_percent_brighter_light_fails(bpy_module, tmp_path):
+    """The comparison is able to fail."""
+    def brighter(scene):
+        scene.objects["Light"].data.energy *= 1.1
+    t = compare(bpy_module, "cornell", tmp_path, brighter)
+    assert not t.passed(min_fraction=0.98, mean_tolerance=0.015), str(t)
