@@ -14,6 +14,8 @@ _UPDATE_SECONDS = 1.0        # image refresh interval
 progress_hooks = []
 _errors = []
 last_film = None      # the core Film of the most recent render (variance, AOVs) for scripts and tests
+last_warnings = []    # sync warnings of the most recent render
+last_stats = {}       # timings, ray counts and features of the most recent render
 
 
 def last_errors():
@@ -60,7 +62,10 @@ class OvtigreRenderEngine(bpy.types.RenderEngine):
             self.register_pass(scene, renderlayer, name, channels, chanid, kind)
 
     def render(self, depsgraph):
+        global last_film
         _errors.clear()
+        last_warnings.clear()
+        last_film = None
         try:
             self._render(depsgraph)
         except SyncError as e:
@@ -96,7 +101,7 @@ class OvtigreRenderEngine(bpy.types.RenderEngine):
         for w in log.warnings:
             self.report({"WARNING"}, f"Ovtigre: {w}")
             print(f"Ovtigre: warning: {w}")
-        self.sync_warnings = list(log.warnings)
+        last_warnings[:] = log.warnings
         t_sync = time.perf_counter() - t_start
 
         window = _render_window(scene, width, height)
@@ -116,7 +121,7 @@ class OvtigreRenderEngine(bpy.types.RenderEngine):
 
         def should_stop():
             nonlocal cancelled
-            if self.test_break():
+            if self._cancel_requested():
                 cancelled = True
             return cancelled or (limit > 0 and time.perf_counter() - t_render >= limit)
 
@@ -138,7 +143,7 @@ class OvtigreRenderEngine(bpy.types.RenderEngine):
                                f"Time {elapsed:.1f}s | Remaining {remaining:.1f}s | {features}")
                 if time.perf_counter() - last_update >= _UPDATE_SECONDS and done < total:
                     self._write(result, renderer.film, passes)
-                    self.update_result(result)
+                    self._show(result)
                     last_update = time.perf_counter()
                 if finished and dt < 0.5 * _UPDATE_SECONDS:
                     batch *= 2
@@ -149,10 +154,18 @@ class OvtigreRenderEngine(bpy.types.RenderEngine):
         global last_film
         last_film = renderer.film
         elapsed = time.perf_counter() - t_render
-        self.last_stats = dict(renderer.stats, sync_seconds=t_sync, render_seconds=elapsed, cancelled=cancelled)
+        last_stats.clear()
+        last_stats.update(renderer.stats, sync_seconds=t_sync, render_seconds=elapsed, cancelled=cancelled)
         state = "cancelled" if cancelled else "done"
         self.update_stats("Ovtigre", f"{state}: {renderer.film.samples_per_pixel:.0f} spp in {elapsed:.1f}s "
                           f"(sync {t_sync:.2f}s) | {features}")
+
+    def _cancel_requested(self):
+        return self.test_break()
+
+    def _show(self, result):
+        """Progressive refresh of the image shown in Blender."""
+        self.update_result(result)
 
     @staticmethod
     def _write(result, film, passes):

@@ -1,0 +1,198 @@
+"""The OVTIGRE engine inside Blender: contract, progress, cancel, passes, bad input, CLI."""
+import subprocess
+import sys
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+pytestmark = pytest.mark.blender
+ROOT = Path(__file__).resolve().parent.parent
+CLI = [sys.executable, str(ROOT / "tools" / "ovtigre_cli.py")]
+
+
+@pytest.fixture
+def engine(bpy_module):
+    from ovtigre.addon import engine as e
+    return e
+
+
+def _render(bpy, scene, path, samples=8):
+    import blender_scenes as bs
+    bs.configure_ovtigre(scene, samples, 0)
+    return bs.render_exr(scene, path)
+
+
+def test_contract(bpy_module):
+    bpy = bpy_module
+    engines = {getattr(c, "bl_idname", None): c for c in bpy.types.RenderEngine.__subclasses__()}
+    assert engines["OVTIGRE"].bl_label == "Ovtigre"
+    props = bpy.context.scene.ovtigre
+    for name in ("samples", "seed", "max_bounces", "light_sampling", "clamp_direct", "clamp_indirect",
+                 "threads", "time_limit"):
+        assert hasattr(props, name)
+    assert props.max_bounces == 12 and props.light_sampling == "MIS" and props.clamp_indirect == 0
+
+
+def test_exr_holds_linear_combined(bpy_module, engine, tmp_path):
+    import blender_scenes as bs
+    from ovtigre.core import read_exr_rgb
+    img = read_exr_rgb(_render(bpy_module, bs.cornell(), tmp_path / "c.exr"))
+    film = engine.last_film.mean()
+    assert np.allclose(img, film, rtol=1e-6, atol=1e-7)          # no view transform, no clipping
+
+
+def test_progressive_updates_and_stats(bpy_module, engine, tmp_path, monkeypatch):
+    import blender_scenes as bs
+    updates, stats = [], []
+    orig = engine.OvtigreRenderEngine._show
+    monkeypatch.setattr(engine.OvtigreRenderEngine, "_show",
+                        lambda self, result: (updates.append(1), orig(self, result)))
+    monkeypatch.setattr(engine, "_UPDATE_SECONDS", 0.05)
+    engine.progress_hooks.append(lambda f, text: stats.append(text))
+    try:
+        _render(bpy_module, bs.cornell(), tmp_path / "p.exr", samples=64)
+    finally:
+        engine.progress_hooks.clear()
+    assert len(updates) >= 2
+    assert stats and "Sample 64/64" in stats[-1] and "Mrays/s" in stats[-1] and "Remaining" in stats[-1]
+    assert "light:rect" in stats[-1] and "lobe:diffuse" in stats[-1]
+
+
+def test_cancel_keeps_the_average_of_samples_done(bpy_module, engine, tmp_path, monkeypatch):
+    import blender_scenes as bs
+    calls = []
+    monkeypatch.setattr(engine.OvtigreRenderEngine, "_cancel_requested",
+                        lambda self: (calls.append(1), len(calls) > 3)[1])
+    from ovtigre.core import read_exr_rgb
+    scene = bs.cornell()
+    scene.ovtigre.time_limit = 30.0                 # a broken cancel fails below instead of hanging
+    img = read_exr_rgb(_render(bpy_module, scene, tmp_path / "x.exr", samples=100000))
+    spp = engine.last_film.samples_per_pixel
+    assert engine.last_stats["cancelled"]
+    assert 0 < spp < 100000
+    assert np.all(np.isfinite(img)) and 0.1 < img.mean() < 0.3       # an averaged, not a summed, image
+
+
+def test_time_limit_stops_the_render(bpy_module, engine, tmp_path):
+    import blender_scenes as bs
+    scene = bs.cornell()
+    scene.ovtigre.time_limit = 0.5
+    _render(bpy_module, scene, tmp_path / "t.exr", samples=100000)
+    assert 0 < engine.last_film.samples_per_pixel < 100000
+    assert not engine.last_stats["cancelled"]
+
+
+def test_passes_are_registered_and_sane(bpy_module, engine, tmp_path, monkeypatch):
+    import blender_scenes as bs
+    seen = {}
+    orig = engine.OvtigreRenderEngine._write
+
+    def spy(result, film, passes):
+        orig(result, film, passes)
+        for p in result.layers[0].passes:
+            a = np.empty(len(p.rect) * p.channels, np.float32)
+            p.rect.foreach_get(a)
+            seen[p.name] = a.reshape(-1, p.channels)
+    monkeypatch.setattr(engine.OvtigreRenderEngine, "_write", staticmethod(spy))
+    scene = bs.cornell()
+    vl = scene.view_layers[0]
+    vl.use_pass_z = vl.use_pass_normal = True
+    scene.ovtigre.denoising_passes = True
+    _render(bpy_module, scene, tmp_path / "passes.exr")
+    assert {"Combined", "Depth", "Normal", "Denoising Normal", "Denoising Albedo"} <= set(seen)
+    inside = seen["Depth"][:, 0] < 1e9
+    assert inside.mean() > 0.3
+    # The camera stands 3.9 m in front of the box's opening; the back wall is 4.9 m away.
+    assert 2.0 < np.median(seen["Depth"][inside, 0]) < 4.95
+    n = np.linalg.norm(seen["Normal"][inside], axis=1)
+    assert np.allclose(n[n > 0.5], 1.0, atol=1e-3)
+    albedo = seen["Denoising Albedo"][inside]
+    assert albedo.min() >= 0 and albedo.max() <= 1 and albedo.max() > 0.5
+
+
+def test_no_camera_is_a_clear_error(bpy_module, engine, tmp_path):
+    import blender_scenes as bs
+    from ovtigre.addon.sync import SyncError, sync_scene
+    scene = bs.cornell()
+    scene.camera = None
+    with pytest.raises(RuntimeError, match="no camera"):        # Blender refuses before the engine runs
+        _render(bpy_module, scene, tmp_path / "nocam.exr")
+    with pytest.raises(SyncError, match="no active camera"):    # and so does our sync, for scripts
+        sync_scene(bpy_module.context.evaluated_depsgraph_get(), 8, 8)
+
+
+def test_unsupported_node_and_missing_material_warn_and_finish(bpy_module, engine, tmp_path):
+    import blender_scenes as bs
+    from ovtigre.core import read_exr_rgb
+    bpy = bpy_module
+    scene = bs.cornell()
+    mat = bpy.data.materials["Red"]
+    toon = mat.node_tree.nodes.new("ShaderNodeBsdfToon")
+    toon.name = "MyToon"
+    out = mat.node_tree.nodes["Material Output"]
+    mat.node_tree.links.new(toon.outputs[0], out.inputs["Surface"])
+    bpy.data.objects["ShortBlock"].data.materials.clear()
+    img = read_exr_rgb(_render(bpy, scene, tmp_path / "w.exr"))
+    assert any("Red" in w and "MyToon" in w and "not supported" in w for w in engine.last_warnings)
+    assert np.all(np.isfinite(img)) and img.mean() > 0
+
+
+def test_empty_scene_renders_the_world(bpy_module, engine, tmp_path):
+    import blender_scenes as bs
+    from ovtigre.core import read_exr_rgb
+    bpy = bpy_module
+    scene = bs._empty()
+    bs._camera(scene, (0, 0, 5), (0, 0, 0))
+    world = bpy.data.worlds.new("Sky")
+    world.use_nodes = True
+    world.node_tree.nodes["Background"].inputs["Color"].default_value = (0.2, 0.3, 0.4, 1)
+    scene.world = world
+    img = read_exr_rgb(_render(bpy, scene, tmp_path / "e.exr", samples=2))
+    assert np.allclose(img, [0.2, 0.3, 0.4], rtol=1e-5)
+
+
+def test_nan_and_degenerate_geometry_still_render(bpy_module, engine, tmp_path):
+    import blender_scenes as bs
+    from ovtigre.addon.demo_scene import add_mesh
+    from ovtigre.core import read_exr_rgb
+    scene = bs.cornell()
+    nan = float("nan")
+    add_mesh(scene, "Broken", [(0, 0, 1), (nan, 0, 1), (0.1, 0.1, 1), (0, 0, 1.5), (0, 0, 1.5)],
+             [(0, 1, 2), (0, 3, 4)], None)
+    img = read_exr_rgb(_render(bpy_module, scene, tmp_path / "n.exr"))
+    assert np.all(np.isfinite(img))
+    assert any("dropped" in w for w in engine.last_warnings)
+
+
+def test_cli_renders_a_blend_file(bpy_module, tmp_path):
+    import blender_scenes as bs
+    scene = bs.cornell()
+    blend = tmp_path / "box.blend"
+    bpy_module.ops.wm.save_as_mainfile(filepath=str(blend))
+    out = tmp_path / "box.png"
+    r = subprocess.run(CLI + ["render", str(blend), "--samples", "2", "--seed", "3", "-o", str(out), "-f", "1"],
+                       capture_output=True, text=True, timeout=300)
+    assert r.returncode == 0, r.stderr
+    assert out.exists() and out.stat().st_size > 100
+    assert "100%" in r.stderr                                    # the progress bar reached the end
+
+
+@pytest.mark.parametrize("args,code,message", [
+    (["render", "/nonexistent/scene.blend"], 2, "no such .blend file"),
+    (["render", "x.blend", "--bogus"], 2, "unrecognized arguments"),
+])
+def test_cli_bad_input_exits_non_zero(args, code, message):
+    r = subprocess.run(CLI + args, capture_output=True, text=True, timeout=120)
+    assert r.returncode == code and message in r.stderr
+
+
+def test_cli_scene_without_camera(bpy_module, tmp_path):
+    import blender_scenes as bs
+    scene = bs.cornell()
+    scene.camera = None
+    blend = tmp_path / "nocam.blend"
+    bpy_module.ops.wm.save_as_mainfile(filepath=str(blend))
+    r = subprocess.run(CLI + ["render", str(blend), "-o", str(tmp_path / "x.exr")],
+                       capture_output=True, text=True, timeout=120)
+    assert r.returncode == 3 and "no camera" in r.stderr
