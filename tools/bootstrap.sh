@@ -6,15 +6,19 @@ venv="$root/.venv"
 stamp="$venv/.installed-$(sha1sum "$root/requirements.txt" | cut -c1-12)"
 [ -f "$stamp" ] && exit 0
 
+works() {  # a pyenv shim exists even where it cannot run 3.13, so try each candidate
+  "$1" -c 'import sys; sys.exit(sys.version_info[:2] != (3, 13))' >/dev/null 2>&1
+}
 find_python() {
-  for c in "${OVTIGRE_PYTHON:-}" python3.13; do
-    [ -n "$c" ] && command -v "$c" >/dev/null 2>&1 && { command -v "$c"; return; }
+  local c r
+  for c in "${OVTIGRE_PYTHON:-}" "$(command -v python3.13 2>/dev/null)"; do
+    [ -n "$c" ] && works "$c" && { echo "$c"; return; }
   done
   if command -v pyenv >/dev/null 2>&1; then
-    local r; r="$(pyenv root)"
-    for p in "$r"/versions/3.13*/bin/python3.13; do [ -x "$p" ] && { echo "$p"; return; }; done
+    r="$(pyenv root)"
+    for c in "$r"/versions/3.13*/bin/python3.13; do [ -x "$c" ] && works "$c" && { echo "$c"; return; }; done
   fi
-  for p in "$HOME"/.pyenv/versions/3.13*/bin/python3.13; do [ -x "$p" ] && { echo "$p"; return; }; done
+  for c in "$HOME"/.pyenv/versions/3.13*/bin/python3.13; do [ -x "$c" ] && works "$c" && { echo "$c"; return; }; done
   return 1
 }
 py="$(find_python)" || {
