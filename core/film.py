@@ -20,7 +20,7 @@ def blackman_harris(x, width):
 class PixelFilter:
     """Separable Blackman-Harris; ``width`` 0 gives a box over the pixel."""
 
-    def __init__(self, width=1.5, table_size=4096):
+    def __init__(self, width=1.5, table_size=1024):
         self.width = float(width)
         if self.width > 0:
             x = np.linspace(-self.width, self.width, table_size)

@@ -5,17 +5,8 @@ from pathlib import Path
 
 import pytest
 
-ROOT = Path(__file__).resolve().parent.parent
-_PKG_DIR = ROOT / "build" / "pkgroot"
-_PKG_DIR.mkdir(parents=True, exist_ok=True)
-_link = _PKG_DIR / "ovtigre"
-if not _link.exists():
-    try:
-        _link.symlink_to(ROOT, target_is_directory=True)
-    except FileExistsError:
-        pass
-sys.path.insert(0, str(_PKG_DIR))
-sys.path.insert(0, str(ROOT / "tests"))
+sys.path.insert(0, str(Path(__file__).resolve().parent))
+import checkout_path  # noqa: E402,F401
 
 FULL = os.environ.get("OVTIGRE_FULL_TESTS") == "1"
 

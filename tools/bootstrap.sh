@@ -1,35 +1,38 @@
 #!/usr/bin/env bash
-# Creates .venv with Python 3.13 and the pinned packages; idempotent.
+# Creates a virtual environment with the pinned packages; idempotent.
+#   bootstrap.sh                      .venv, Python 3.13, requirements.txt
+#   bootstrap.sh VENV PYVER REQS      e.g. .venv-bpy42 3.11 requirements-bpy42.txt
 set -euo pipefail
 root="$(cd "$(dirname "$0")/.." && pwd)"
-venv="$root/.venv"
-stamp="$venv/.installed-$(sha1sum "$root/requirements.txt" | cut -c1-12)"
+venv="$root/${1:-.venv}"
+pyver="${2:-3.13}"
+reqs="$root/${3:-requirements.txt}"
+stamp="$venv/.installed-$(sha1sum "$reqs" | cut -c1-12)"
 [ -f "$stamp" ] && exit 0
 
-works() {  # a pyenv shim exists even where it cannot run 3.13, so try each candidate
-  "$1" -c 'import sys; sys.exit(sys.version_info[:2] != (3, 13))' >/dev/null 2>&1
+works() {  # a pyenv shim exists even where it cannot run that version, so try each candidate
+  "$1" -c "import sys; sys.exit(sys.version_info[:2] != tuple(map(int, '$pyver'.split('.'))))" >/dev/null 2>&1
 }
 find_python() {
   local c r
-  for c in "${OVTIGRE_PYTHON:-}" "$(command -v python3.13 2>/dev/null)"; do
-    [ -n "$c" ] && works "$c" && { echo "$c"; return; }
-  done
+  [ "$pyver" = "3.13" ] && [ -n "${OVTIGRE_PYTHON:-}" ] && works "$OVTIGRE_PYTHON" && { echo "$OVTIGRE_PYTHON"; return; }
+  c="$(command -v "python$pyver" 2>/dev/null || true)"
+  [ -n "$c" ] && works "$c" && { echo "$c"; return; }
   if command -v pyenv >/dev/null 2>&1; then
     r="$(pyenv root)"
-    for c in "$r"/versions/3.13*/bin/python3.13; do [ -x "$c" ] && works "$c" && { echo "$c"; return; }; done
+    for c in "$r"/versions/"$pyver"*/bin/python"$pyver"; do [ -x "$c" ] && works "$c" && { echo "$c"; return; }; done
   fi
-  for c in "$HOME"/.pyenv/versions/3.13*/bin/python3.13; do [ -x "$c" ] && works "$c" && { echo "$c"; return; }; done
+  for c in "$HOME"/.pyenv/versions/"$pyver"*/bin/python"$pyver"; do [ -x "$c" ] && works "$c" && { echo "$c"; return; }; done
   return 1
 }
 py="$(find_python)" || {
-  echo "ovtigre: Python 3.13 is needed (bpy 5.3 is built for it)." >&2
-  echo "  Install it (e.g. 'pyenv install 3.13') or set OVTIGRE_PYTHON=/path/to/python3.13." >&2
+  echo "ovtigre: Python $pyver is needed (for the bpy pinned in $(basename "$reqs"))." >&2
+  echo "  Install it (e.g. 'pyenv install $pyver') or, for 3.13, set OVTIGRE_PYTHON=/path/to/python3.13." >&2
   exit 1
 }
 echo "ovtigre: creating $venv with $py" >&2
 rm -rf "$venv"
 "$py" -m venv "$venv"
 "$venv/bin/python" -m pip install --quiet --upgrade pip
-"$venv/bin/python" -m pip install --quiet -r "$root/requirements.txt"
-ln -sfn "$root" "$venv/ovtigre-src" 2>/dev/null || true
+"$venv/bin/python" -m pip install --quiet -r "$reqs"
 touch "$stamp"

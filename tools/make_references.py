@@ -13,7 +13,7 @@ from pathlib import Path
 
 ROOT = Path(__file__).resolve().parent.parent
 sys.path.insert(0, str(ROOT / "tests"))
-import conftest  # noqa: E402,F401  (puts the checkout on sys.path as 'ovtigre')
+import checkout_path  # noqa: E402,F401  (the checkout as package 'ovtigre')
 import bpy  # noqa: E402
 import blender_scenes as bs  # noqa: E402
 

@@ -23,12 +23,8 @@ class CliError(Exception):
 
 
 def _import_ovtigre():
-    pkg = ROOT / "build" / "pkgroot"
-    pkg.mkdir(parents=True, exist_ok=True)
-    link = pkg / "ovtigre"
-    if not link.exists():
-        link.symlink_to(ROOT, target_is_directory=True)
-    sys.path.insert(0, str(pkg))
+    sys.path.insert(0, str(ROOT / "tests"))
+    import checkout_path  # noqa: F401  (the checkout as package 'ovtigre')
     import bpy  # noqa: F401  (fails clearly when bpy is missing)
     import ovtigre
     import bpy as _bpy

@@ -214,11 +214,13 @@ class PathTracer:
             tmax = np.full(len(k), _FAR)
             prev_pdf, prev_delta = pdf[k], delta[k]
 
+        bad = ~np.isfinite(radiance)
+        if bad.any():                       # a NaN or Inf sample is dropped, never spread into the film
+            radiance[bad.any(axis=1)] = 0.0
         film.add(film_index, radiance)
 
     def _add(self, radiance, path, contribution, scatterings):
-        contribution = self._clamp(np.nan_to_num(contribution, nan=0.0, posinf=0.0, neginf=0.0), scatterings)
-        radiance[path] += contribution      # live paths are distinct, so no np.add.at
+        radiance[path] += self._clamp(contribution, scatterings)   # live paths are distinct: no np.add.at
 
     def _write_aovs(self, film, film_index, hit, h, p, ns, mid, d, t):
         n = len(hit)

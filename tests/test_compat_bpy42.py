@@ -1,0 +1,35 @@
+"""Compatibility smoke test: the oldest supported Blender (bpy 4.2, Python 3.11) renders the
+Cornell box with Ovtigre, and it agrees with the Cycles reference (same block z-test as
+test_vs_cycles). The environment is bootstrapped like the main one (.venv-bpy42)."""
+import subprocess
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+ROOT = Path(__file__).resolve().parent.parent
+VENV = ROOT / ".venv-bpy42"
+
+
+@pytest.fixture(scope="module")
+def bpy42_python():
+    r = subprocess.run(["bash", str(ROOT / "tools" / "bootstrap.sh"), ".venv-bpy42", "3.11",
+                        "requirements-bpy42.txt"], capture_output=True, text=True, timeout=1800)
+    assert r.returncode == 0, f"could not bootstrap bpy 4.2: {r.stderr[-2000:]}"
+    return VENV / "bin" / "python"
+
+
+def test_bpy42_renders_cornell_like_cycles(bpy42_python, tmp_path):
+    from ovtigre.core import read_exr_rgb
+    from ovtigre.core.metrics import block_ztest, two_seed_variance
+    out = tmp_path / "cornell.npz"
+    r = subprocess.run([str(bpy42_python), str(ROOT / "tests" / "compat_render.py"), "cornell", str(out), "128"],
+                       capture_output=True, text=True, timeout=600)
+    assert r.returncode == 0, r.stderr[-3000:]
+    d = np.load(out)
+    assert str(d["version"]).startswith("4.2")
+    refs = ROOT / "references"
+    ra, rb = read_exr_rgb(refs / "cornell_a.exr"), read_exr_rgb(refs / "cornell_b.exr")
+    t = block_ztest(0.5 * (d["img1"] + d["img2"]), 0.25 * (d["var1"] + d["var2"]),
+                    0.5 * (ra + rb), two_seed_variance(ra, rb))
+    assert t.passed(min_fraction=0.98, mean_tolerance=0.015), str(t)
