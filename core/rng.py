@@ -60,20 +60,35 @@ def owen_scramble(x, seed):
     return reverse_bits(x)
 
 
+def _sobol_dim1_tables():
+    """XOR of the direction numbers of Sobol dimension 1 for every byte value at each byte position."""
+    v = [1 << 31]
+    for _ in range(31):
+        v.append(v[-1] ^ (v[-1] >> 1))
+    tables = np.zeros((4, 256), np.uint32)
+    for k in range(4):
+        for byte in range(256):
+            acc = 0
+            for bit in range(8):
+                if byte >> bit & 1:
+                    acc ^= v[8 * k + bit]
+            tables[k, byte] = acc
+    return tables
+
+
+_SOBOL1 = _sobol_dim1_tables()
+
+
 def _sobol_dim1(index):
-    out = np.zeros_like(index)
-    v = _U32(1 << 31)
-    i = index.copy()
-    while np.any(i):
-        out ^= np.where(i & _U32(1), v, _U32(0)).astype(_U32)
-        i >>= _U32(1)
-        v = _U32(v ^ (v >> _U32(1)))
-    return out
+    b = index.view(np.uint8).reshape(-1, 4) if index.dtype.byteorder in "=<" and np.little_endian else None
+    if b is None:
+        b = np.stack([(index >> _U32(8 * k)) & _U32(255) for k in range(4)], -1)
+    return _SOBOL1[0][b[:, 0]] ^ _SOBOL1[1][b[:, 1]] ^ _SOBOL1[2][b[:, 2]] ^ _SOBOL1[3][b[:, 3]]
 
 
 def sobol02(index):
     """The first two Sobol dimensions as uint32 fixed point."""
-    index = _u32(index)
+    index = np.ascontiguousarray(_u32(index)).reshape(-1)
     return reverse_bits(index), _sobol_dim1(index)
 
 
