@@ -110,7 +110,8 @@ class OvtigreRenderEngine(bpy.types.RenderEngine):
         renderer = Renderer(core_scene, settings, width, height, window)
         features = ", ".join(renderer.features) or "empty scene"
         passes = _passes(scene, view_layer)
-        result = self.begin_result(x0, y0, w, h)
+        # Blender's result covers only the border region: its coordinates start there.
+        result = self.begin_result(0, 0, w, h)
         limit = props.time_limit
         total = props.samples
         done = 0

@@ -196,3 +196,27 @@ def test_cli_scene_without_camera(bpy_module, tmp_path):
     r = subprocess.run(CLI + ["render", str(blend), "-o", str(tmp_path / "x.exr")],
                        capture_output=True, text=True, timeout=120)
     assert r.returncode == 3 and "no camera" in r.stderr
+
+
+def test_resolution_percentage_and_border(bpy_module, engine, tmp_path):
+    import blender_scenes as bs
+    from ovtigre.core import read_exr_rgb
+    scene = bs.cornell()
+    scene.render.resolution_percentage = 50
+    img = read_exr_rgb(_render(bpy_module, scene, tmp_path / "half.exr", samples=2))
+    assert img.shape[:2] == (24, 24)
+    scene.render.resolution_percentage = 100
+    scene.render.use_border, scene.render.use_crop_to_border = True, True
+    scene.render.border_min_x, scene.render.border_max_x = 0.25, 0.75
+    scene.render.border_min_y, scene.render.border_max_y = 0.5, 1.0
+    crop = read_exr_rgb(_render(bpy_module, scene, tmp_path / "crop.exr", samples=16))
+    assert crop.shape[:2] == (24, 24)
+    scene.render.use_crop_to_border = False
+    framed = read_exr_rgb(_render(bpy_module, scene, tmp_path / "framed.exr", samples=16))
+    assert framed.shape[:2] == (48, 48) and framed[:24].max() == 0 and framed[:, :12].max() == 0
+    full = read_exr_rgb(_render(bpy_module, bs.cornell(), tmp_path / "full.exr", samples=16))
+    # The border is the upper middle of the full frame (rows bottom-first): the same picture.
+    region = full[24:48, 12:36]
+    for part in (crop, framed[24:48, 12:36]):
+        assert abs(part.mean() / region.mean() - 1) < 0.1
+        assert np.corrcoef(part.ravel(), region.ravel())[0, 1] > 0.9
