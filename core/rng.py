@@ -120,9 +120,10 @@ class Sampler:
         # correlated. A power-of-two prefix still maps to an aligned block, i.e. a (0,m,2)-net.
         index = owen_scramble(sample, hash_u32(key ^ _U32(0x1B873593)))
         x, y = sobol02(index)
-        x = owen_scramble(x, hash_u32(key ^ _U32(0xA511E9B3)))
-        y = owen_scramble(y, hash_u32(key ^ _U32(0x63D83595)))
-        return np.stack([to_unit(x), to_unit(y)], axis=-1)
+        out = np.empty((len(index), 2))
+        np.multiply(owen_scramble(x, hash_u32(key ^ _U32(0xA511E9B3))), _INV_2_32, out=out[:, 0])
+        np.multiply(owen_scramble(y, hash_u32(key ^ _U32(0x63D83595))), _INV_2_32, out=out[:, 1])
+        return out
 
     def get1d(self, dim, pixel, sample):
         return self.get2d(dim, pixel, sample)[:, 0]
