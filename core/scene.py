@@ -71,7 +71,7 @@ class Scene:
 
     def __init__(self, vertices=None, triangles=None, material_ids=None, materials=None,
                  normals=None, uvs=None, lights=(), world=(0.0, 0.0, 0.0), camera=None,
-                 object_names=None, object_ids=None):
+                 camera_visible=None):
         self.report = ValidationReport()
         self.materials = list(materials) if materials else [DEFAULT_MATERIAL]
         verts = np.zeros((0, 3)) if vertices is None else np.asarray(vertices, dtype=np.float64).reshape(-1, 3)
@@ -80,8 +80,7 @@ class Scene:
         mids = np.zeros(n_tri, np.int64) if material_ids is None else np.asarray(material_ids, np.int64).reshape(-1)
         if len(mids) != n_tri:
             raise ValueError(f"material_ids has {len(mids)} entries for {n_tri} triangles")
-        self._set_geometry(verts, tris, mids, normals, uvs, object_ids)
-        self.object_names = list(object_names) if object_names else []
+        self._set_geometry(verts, tris, mids, normals, uvs, camera_visible)
         self.lights = self._validate_lights(lights)
         self.world = np.asarray(world, np.float64).reshape(3)
         if not np.all(np.isfinite(self.world)) or np.any(self.world < 0):
@@ -91,7 +90,7 @@ class Scene:
         self.geometry_revision = 0
 
     # -- geometry -----------------------------------------------------------------
-    def _set_geometry(self, verts, tris, mids, normals, uvs, object_ids):
+    def _set_geometry(self, verts, tris, mids, normals, uvs, camera_visible):
         r = self.report
         keep = np.ones(len(tris), bool)
         in_range = (tris >= 0).all(1) & (tris < len(verts)).all(1)
@@ -129,8 +128,11 @@ class Scene:
             r.messages.append(f"{r.bad_material_ids} triangle(s) had an invalid material index; using the default material")
             self.materials.append(DEFAULT_MATERIAL)
         self.material_ids = np.where(bad_mid, len(self.materials) - 1, mids[keep]).astype(np.int32)
-        self.object_ids = (np.zeros(len(self.corners), np.int32) if object_ids is None
-                           else np.asarray(object_ids, np.int32).reshape(-1)[keep])
+        # Per-triangle visibility to camera rays (Blender's Object > Visibility > Camera).
+        self.camera_visible = (None if camera_visible is None
+                               else np.asarray(camera_visible, bool).reshape(-1)[keep])
+        if self.camera_visible is not None and self.camera_visible.all():
+            self.camera_visible = None
 
         self.normals = None
         if normals is not None:

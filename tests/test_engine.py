@@ -220,3 +220,15 @@ def test_resolution_percentage_and_border(bpy_module, engine, tmp_path):
     for part in (crop, framed[24:48, 12:36]):
         assert abs(part.mean() / region.mean() - 1) < 0.1
         assert np.corrcoef(part.ravel(), region.ravel())[0, 1] > 0.9
+
+
+def test_camera_visibility_is_synced(bpy_module, engine, tmp_path):
+    import blender_scenes as bs
+    scene = bs.cornell()
+    _render(bpy_module, scene, tmp_path / "a.exr", samples=2)
+    depth_shown = engine.last_film.aov("depth")
+    scene.objects["TallBlock"].visible_camera = False
+    _render(bpy_module, scene, tmp_path / "b.exr", samples=2)
+    depth_hidden = engine.last_film.aov("depth")
+    farther = depth_hidden > depth_shown + 0.1                   # the back wall shows where the block was
+    assert 0.02 < farther.mean() < 0.5 and not engine.last_warnings

@@ -99,3 +99,22 @@ def test_bad_lights_are_reported_not_rendered():
     assert scene.report.bad_lights == 3
     assert all(name in str(scene.report) for name in ("Flat", "NaNLamp", "Off"))
     assert np.all(render(scene, RenderSettings(samples=1), 4, 4).mean() == 0)
+
+
+def test_camera_invisible_triangles_are_skipped_by_camera_rays_only():
+    """A white occluder hidden from the camera: the plane behind shows, and its shadow stays."""
+    from ovtigre.core import SunLight
+    from shapes import merge, quad
+    ground = quad((0, 0, 0), (4, 0, 0), (0, 4, 0))
+    occluder = quad((0, 0, 1), (1, 0, 0), (0, 1, 0))
+    v, t = merge(ground, occluder)
+    cam = np.eye(4)
+    cam[:3, 3] = (0, 0, 5)
+    sun = SunLight((0, 0, -1), (3, 3, 3))
+    kw = dict(materials=[Material("M", diffuse=(0.5,) * 3)], lights=[sun],
+              camera=Camera(cam, projection="ORTHO", ortho_scale=0.5))
+    hidden = render(Scene(v, t, camera_visible=[1, 1, 0, 0], **kw), RenderSettings(samples=4, max_bounces=0), 8, 8)
+    shown = render(Scene(v, t, **kw), RenderSettings(samples=4, max_bounces=0), 8, 8)
+    assert np.allclose(shown.mean(), 0.5 * 3 / np.pi)             # the lit top of the occluder
+    assert np.allclose(hidden.mean(), 0.0)                       # the ground, in the occluder's shadow
+    assert np.allclose(hidden.aov("depth"), 5.0, rtol=1e-5)      # camera rays went through to the ground

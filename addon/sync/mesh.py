@@ -64,18 +64,20 @@ class MeshCollector:
 
     def add(self, inst):
         obj = inst.object
-        if not getattr(obj, "visible_camera", True):
-            self.log.warn(obj.name, "'Camera' ray visibility off is not supported yet; the object stays visible")
         local = self._export(obj)
         if local is None:
             return
-        self._parts.append((local, np.array(inst.matrix_world, np.float64)))
+        for flag in ("visible_shadow", "visible_diffuse", "visible_glossy", "visible_transmission"):
+            if not getattr(obj, flag, True):
+                self.log.warn(obj.name, f"ray visibility '{flag[8:]}' off is not supported yet; ignored")
+        self._parts.append((local, np.array(inst.matrix_world, np.float64), bool(getattr(obj, "visible_camera", True))))
 
     def arrays(self):
-        verts, tris, normals, uvs, mids = [], [], [], [], []
+        verts, tris, normals, uvs, mids, cam = [], [], [], [], [], []
         base = 0
-        any_uv = any(p.uvs is not None for p, _ in self._parts)
-        for local, m in self._parts:
+        any_uv = any(p.uvs is not None for p, _, _ in self._parts)
+        for local, m, camera_visible in self._parts:
+            cam.append(np.full(len(local.triangles), camera_visible))
             r, t = m[:3, :3], m[:3, 3]
             verts.append(local.vertices @ r.T + t)
             tris.append(local.triangles + base)
@@ -89,7 +91,8 @@ class MeshCollector:
             uvs.append(local.uvs if local.uvs is not None else np.zeros((len(local.triangles), 3, 2)))
             mids.append(local.material_ids)
         if not self._parts:
-            return {"vertices": None, "triangles": None, "material_ids": None, "normals": None, "uvs": None}
+            return {"vertices": None, "triangles": None, "material_ids": None, "normals": None, "uvs": None,
+                    "camera_visible": None}
         return {"vertices": np.concatenate(verts), "triangles": np.concatenate(tris),
                 "material_ids": np.concatenate(mids), "normals": np.concatenate(normals),
-                "uvs": np.concatenate(uvs) if any_uv else None}
+                "uvs": np.concatenate(uvs) if any_uv else None, "camera_visible": np.concatenate(cam)}

@@ -129,6 +129,8 @@ class PathTracer:
             if len(path) == 0:
                 break
             prim, t, bu, bv = self.accel.intersect(o, d, tmax)
+            if bounce == 0 and self.scene.camera_visible is not None:
+                prim, t, bu, bv = self._skip_camera_invisible(o, d, tmax, prim, t, bu, bv)
             t = t.astype(np.float64)
             hit = prim >= 0
             collect = self.use_bsdf_emission or bool(prev_delta.any())
@@ -218,6 +220,26 @@ class PathTracer:
         if bad.any():                       # a NaN or Inf sample is dropped, never spread into the film
             radiance[bad.any(axis=1)] = 0.0
         film.add(film_index, radiance)
+
+    def _skip_camera_invisible(self, o, d, tmax, prim, t, bu, bv):
+        """Camera rays pass through triangles hidden from the camera (visible to other rays)."""
+        vis = self.scene.camera_visible
+        travelled = np.zeros(len(prim))
+        for _ in range(64):
+            again = np.flatnonzero((prim >= 0) & ~vis[np.maximum(prim, 0)])
+            if len(again) == 0:
+                break
+            ng = self.ng[prim[again]]
+            ng = ng * np.where(_dot(ng, d[again]) > 0, 1.0, -1.0)[:, None]      # the far side
+            c = self.corners[prim[again]]
+            w = (1.0 - bu[again] - bv[again])[:, None]
+            p = (w * c[:, 0] + bu[again, None] * c[:, 1] + bv[again, None] * c[:, 2]).astype(np.float32)
+            start = offset_origin(p, ng.astype(np.float32))
+            travelled[again] += t[again]
+            p2, t2, u2, v2 = self.accel.intersect(start, d[again].astype(np.float32),
+                                                  np.maximum(tmax[again] - travelled[again], 0.0))
+            prim[again], t[again], bu[again], bv[again] = p2, t2, u2, v2
+        return prim, (t + travelled).astype(np.float32), bu, bv
 
     def _add(self, radiance, path, contribution, scatterings):
         radiance[path] += self._clamp(contribution, scatterings)   # live paths are distinct: no np.add.at
