@@ -38,10 +38,8 @@ class OVTIGRE_PT_sampling(bpy.types.Panel):
         col.prop(props, "threads")
         col.prop(props, "denoising_passes")
         col.prop(props, "variance_pass")
-        ops = getattr(bpy.types, "OVTIGRE_OT_compare_with_cycles", None)
-        if ops is not None:
-            col.separator()
-            col.operator("ovtigre.compare_with_cycles")
+        col.separator()
+        col.operator("ovtigre.compare_with_cycles", icon="IMAGE_REFERENCE")
 
 
 def _compat_panels():
@@ -51,13 +49,21 @@ def _compat_panels():
             yield panel
 
 
+def _render_menu(self, context):
+    """In the Render menu, which also puts the operator in F3 search."""
+    if context.engine == ENGINE:
+        self.layout.operator("ovtigre.compare_with_cycles", icon="IMAGE_REFERENCE")
+
+
 def register():
     bpy.utils.register_class(OVTIGRE_PT_sampling)
     for panel in _compat_panels():
         panel.COMPAT_ENGINES.add(ENGINE)
+    bpy.types.TOPBAR_MT_render.append(_render_menu)
 
 
 def unregister():
+    bpy.types.TOPBAR_MT_render.remove(_render_menu)
     for panel in _compat_panels():
         panel.COMPAT_ENGINES.discard(ENGINE)
     bpy.utils.unregister_class(OVTIGRE_PT_sampling)

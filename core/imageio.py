@@ -37,3 +37,19 @@ def write_png(path, linear_rgb, exposure=0.0):
     with open(path, "wb") as f:
         f.write(b"\x89PNG\r\n\x1a\n" + chunk(b"IHDR", struct.pack(">IIBBBBB", w, h, 8, 2, 0, 0, 0))
                 + chunk(b"IDAT", zlib.compress(raw, 6)) + chunk(b"IEND", b""))
+
+
+def write_rgb_exr(path, linear_rgb):
+    """A float32 RGB EXR of a (H, W, 3) image, bottom row first."""
+    import OpenEXR
+    img = np.ascontiguousarray(np.asarray(linear_rgb, np.float32)[::-1, :, :3])
+    with OpenEXR.File({"compression": OpenEXR.ZIP_COMPRESSION, "type": OpenEXR.scanlineimage},
+                      {"RGB": img}) as f:
+        f.write(str(path))
+
+
+def diverging_colors(x, limit):
+    """Signed values -> blue (negative), white (zero), red (positive); linear RGB, (H, W, 3)."""
+    t = np.clip(np.nan_to_num(x) / limit, -1.0, 1.0)[..., None]
+    white, red, blue = np.ones(3), np.array([0.8, 0.02, 0.02]), np.array([0.02, 0.05, 0.8])
+    return np.where(t >= 0, white + t * (red - white), white - t * (blue - white))

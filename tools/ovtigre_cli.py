@@ -3,6 +3,8 @@
 
   ovtigre_cli.py demo   [--out DIR] [--samples N] [--resolution W H]
   ovtigre_cli.py render FILE.blend [--output PATH] [--samples N] [--seed S] [--frame F]
+  ovtigre_cli.py compare FILE.blend [--samples N | --time SECONDS] [--reference-samples M]
+                                    [--frame F] [--out DIR]
 
 ``render`` does what ``blender -b FILE.blend -E OVTIGRE -o PATH -f F`` does.
 The output format follows the extension: .exr (linear Combined) or .png.
@@ -113,7 +115,15 @@ def cmd_demo(args):
 
 
 def cmd_render(args):
-    blend = Path(args.file)
+    scene = _open_blend(args.file)
+    scene.frame_set(args.frame if args.frame is not None else scene.frame_current)
+    output = args.output or str(blend.with_suffix("")) + f"_{scene.frame_current:04d}.exr"
+    path = render_scene(scene, output, args.samples, args.seed)
+    print(f"wrote {path}")
+
+
+def _open_blend(path):
+    blend = Path(path)
     if not blend.is_file():
         raise CliError(f"no such .blend file: {blend}", 2)
     _import_ovtigre()
@@ -122,11 +132,26 @@ def cmd_render(args):
         bpy.ops.wm.open_mainfile(filepath=str(blend.resolve()))
     except RuntimeError as e:
         raise CliError(f"could not open {blend}: {e}", 2)
-    scene = bpy.context.scene
-    scene.frame_set(args.frame if args.frame is not None else scene.frame_current)
-    output = args.output or str(blend.with_suffix("")) + f"_{scene.frame_current:04d}.exr"
-    path = render_scene(scene, output, args.samples, args.seed)
-    print(f"wrote {path}")
+    return bpy.context.scene
+
+
+def cmd_compare(args):
+    scene = _open_blend(args.file)
+    if scene.camera is None:
+        raise CliError(f"scene '{scene.name}' has no camera: add one and make it the active camera", 3)
+    if args.frame is not None:
+        scene.frame_set(args.frame)
+    from ovtigre.addon.compare import compare_scene
+    bar = ProgressBar()
+    try:
+        result, files = compare_scene(scene, Path(args.out), args.samples or 32, args.time or 0.0,
+                                      args.reference_samples, progress=bar)
+    except (ValueError, RuntimeError) as e:
+        raise CliError(str(e), 4)
+    finally:
+        bar.close()
+    print(files["report"].read_text())
+    print("wrote " + ", ".join(str(p) for p in files.values()))
 
 
 def main(argv=None):
@@ -145,6 +170,15 @@ def main(argv=None):
     r.add_argument("--seed", type=int)
     r.add_argument("--frame", "-f", type=int)
     r.set_defaults(fn=cmd_render)
+    c = sub.add_parser("compare", help="compare Ovtigre with Cycles on a .blend file")
+    c.add_argument("file")
+    budget = c.add_mutually_exclusive_group()
+    budget.add_argument("--samples", type=int, help="samples per pixel for each engine (default 32)")
+    budget.add_argument("--time", type=float, help="seconds for each engine (equal-time mode)")
+    c.add_argument("--reference-samples", type=int, default=0, help="Cycles samples of a reference render")
+    c.add_argument("--frame", "-f", type=int)
+    c.add_argument("--out", default="out/compare")
+    c.set_defaults(fn=cmd_compare)
     args = p.parse_args(argv)
     try:
         args.fn(args)

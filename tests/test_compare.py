@@ -1,0 +1,92 @@
+"""Compare with Cycles: the command and the operator."""
+import subprocess
+import sys
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+pytestmark = pytest.mark.blender
+ROOT = Path(__file__).resolve().parent.parent
+CLI = [sys.executable, str(ROOT / "tools" / "ovtigre_cli.py")]
+
+
+def _figures_are_sane(report):
+    for needle in ("Verdict:", "sync time", "render time", "samples/s", "within 4 sigma", "mean ratio"):
+        assert needle in report, needle
+
+
+def test_operator_on_the_cornell_box_is_indistinguishable(bpy_module, tmp_path):
+    import blender_scenes as bs
+    scene = bs.cornell()
+    out = tmp_path / "cmp"
+    assert bpy_module.ops.ovtigre.compare_with_cycles(samples=64, reference_samples=256,
+                                                       output_dir=str(out)) == {"FINISHED"}
+    report = (out / "report.md").read_text()
+    assert "Verdict: statistically indistinguishable" in report
+    _figures_are_sane(report)
+    assert "relMSE vs reference" in report and "efficiency ratio 1/(relMSE x time), Ovtigre/Cycles:" in report
+    for name in ("ovtigre.exr", "cycles.exr", "reference.exr", "strip.png", "difference.png"):
+        assert (out / name).stat().st_size > 0
+    assert any(i.filepath.endswith("strip.png") for i in bpy_module.data.images)
+
+
+def test_settings_are_restored(bpy_module, tmp_path):
+    import blender_scenes as bs
+    scene = bs.cornell()
+    scene.render.engine = "CYCLES"
+    scene.cycles.samples, scene.ovtigre.samples = 17, 23
+    bpy_module.ops.ovtigre.compare_with_cycles(samples=8, output_dir=str(tmp_path))
+    assert (scene.render.engine, scene.cycles.samples, scene.ovtigre.samples) == ("CYCLES", 17, 23)
+
+
+def test_a_dimmer_lamp_in_ovtigre_differs(bpy_module, tmp_path, monkeypatch):
+    """Ovtigre's sync is patched to see the lamp at 0.9x power; Cycles renders it as is."""
+    import blender_scenes as bs
+    from ovtigre.addon import sync
+    from ovtigre.addon.compare import compare_scene
+    original = sync.sync_light
+
+    def dimmer(obj, matrix, log):
+        light = original(obj, matrix, log)
+        light.power = tuple(0.9 * np.asarray(light.power))
+        return light
+    monkeypatch.setattr(sync, "sync_light", dimmer)
+    result, files = compare_scene(bs.cornell(), tmp_path, samples=64)
+    assert not result.indistinguishable
+    assert result.verdict.startswith("Verdict: differs") and "region x" in result.verdict
+    assert np.all(result.test.mean_ratio < 0.95)
+
+
+def test_command_reports_unsupported_features_first(bpy_module, tmp_path):
+    import blender_scenes as bs
+    scene = bs.cornell()
+    scene.objects["Light"].data.type = "SPOT"
+    blend = tmp_path / "spot.blend"
+    bpy_module.ops.wm.save_as_mainfile(filepath=str(blend))
+    r = subprocess.run(CLI + ["compare", str(blend), "--samples", "8", "--out", str(tmp_path / "o")],
+                       capture_output=True, text=True, timeout=300)
+    assert r.returncode == 0, r.stderr
+    report = (tmp_path / "o" / "report.md").read_text()
+    assert report.index("Unsupported features") < report.index("Verdict:")
+    assert "Light: spot lights are not supported" in report
+
+
+@pytest.mark.parametrize("args,code,message", [
+    (["compare", "/nonexistent.blend"], 2, "no such .blend file"),
+    (["compare", "x.blend", "--samples", "4", "--time", "2"], 2, "not allowed with argument"),
+    (["compare", "x.blend", "--frobnicate"], 2, "unrecognized arguments"),
+])
+def test_command_bad_input(args, code, message):
+    r = subprocess.run(CLI + args, capture_output=True, text=True, timeout=120)
+    assert r.returncode == code and message in r.stderr
+
+
+def test_command_without_camera(bpy_module, tmp_path):
+    import blender_scenes as bs
+    scene = bs.cornell()
+    scene.camera = None
+    blend = tmp_path / "nocam.blend"
+    bpy_module.ops.wm.save_as_mainfile(filepath=str(blend))
+    r = subprocess.run(CLI + ["compare", str(blend)], capture_output=True, text=True, timeout=120)
+    assert r.returncode == 3 and "no camera" in r.stderr
