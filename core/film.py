@@ -46,12 +46,17 @@ class Film:
         self.count = np.zeros(n)
         self.aov_sum = {k: np.zeros((n, c)) for k, c in self.AOVS.items()}
         self.aov_count = np.zeros(n)
+        self.nonfinite_samples = 0      # samples that needed the finite guard; 0 in a healthy render
 
     @property
     def pixel_count(self):
         return self.width * self.height
 
     def add(self, pixel, radiance):
+        bad = ~np.isfinite(radiance).all(axis=1)
+        if bad.any():                   # a NaN or Inf sample is dropped, never spread into the film
+            self.nonfinite_samples += int(bad.sum())
+            radiance = np.where(bad[:, None], 0.0, radiance)
         n = self.pixel_count
         self.count += np.bincount(pixel, minlength=n)
         for c in range(3):
@@ -76,6 +81,7 @@ class Film:
         for k in self.aov_sum:
             self.aov_sum[k] += other.aov_sum[k]
         self.aov_count += other.aov_count
+        self.nonfinite_samples += other.nonfinite_samples
         return self
 
     def _image(self, flat):

@@ -47,12 +47,13 @@ class ValidationReport:
     bad_indices: int = 0
     bad_material_ids: int = 0
     bad_normals: int = 0
+    duplicate_triangles: int = 0
     bad_lights: int = 0
     messages: list = field(default_factory=list)
 
     @property
     def dropped_triangles(self):
-        return self.nonfinite_vertices + self.degenerate_triangles + self.bad_indices
+        return self.nonfinite_vertices + self.degenerate_triangles + self.bad_indices + self.duplicate_triangles
 
     def __str__(self):
         return "; ".join(self.messages) if self.messages else "scene valid"
@@ -110,9 +111,20 @@ class Scene:
         nondegenerate = np.isfinite(area2) & (area2 > 1e-12 * scale2) & (area2 > 0)
         r.degenerate_triangles = int((keep & ~nondegenerate).sum())
         keep &= nondegenerate
+        # Coincident faces (same three corners, either winding) z-fight; the first one is kept.
+        kept = np.flatnonzero(keep)
+        if len(kept):
+            key = np.sort(corners[kept].reshape(-1, 3).view([("x", "f8"), ("y", "f8"), ("z", "f8")])
+                          .reshape(len(kept), 3), axis=1)
+            _, first = np.unique(key.view(np.float64).reshape(len(kept), 9), axis=0, return_index=True)
+            dup = np.ones(len(kept), bool)
+            dup[first] = False
+            r.duplicate_triangles = int(dup.sum())
+            keep[kept[dup]] = False
         for count, what in ((r.bad_indices, "with out-of-range vertex indices"),
                             (r.nonfinite_vertices, "with NaN/Inf vertices"),
-                            (r.degenerate_triangles, "with zero area")):
+                            (r.degenerate_triangles, "with zero area"),
+                            (r.duplicate_triangles, "coinciding with another triangle")):
             if count:
                 r.messages.append(f"dropped {count} triangle(s) {what}")
 

@@ -3,6 +3,7 @@ import os
 import sys
 from pathlib import Path
 
+import numpy as np
 import pytest
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
@@ -32,3 +33,19 @@ def bpy_module():
     if not hasattr(bpy.types.Scene, "ovtigre"):
         ovtigre.register()
     return bpy
+
+
+@pytest.fixture(autouse=True)
+def every_sample_is_finite_and_non_negative(monkeypatch):
+    """Sanity on every render in the suite: no NaN, Inf or negative sample reaches a film."""
+    from ovtigre.core import film
+    seen = {"nonfinite": 0, "negative": 0}
+    original = film.Film.add
+
+    def checked(self, pixel, radiance):
+        seen["nonfinite"] += int((~np.isfinite(radiance)).any(axis=1).sum())
+        seen["negative"] += int((radiance < 0).any(axis=1).sum())
+        return original(self, pixel, radiance)
+    monkeypatch.setattr(film.Film, "add", checked)
+    yield
+    assert seen == {"nonfinite": 0, "negative": 0}, f"bad samples reached the film: {seen}"

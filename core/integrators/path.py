@@ -86,24 +86,29 @@ class PathTracer:
         return c * np.where(peak > limit, limit / np.where(peak > 0, peak, 1.0), 1.0)[:, None]
 
     def _surface(self, prim, u, v, d):
-        """Hit point (float32), geometric and shading normals facing the incoming ray."""
+        """Hit point (float32), geometric and shading normals facing the incoming ray, and the
+        origin for shadow rays (float32)."""
         c = self.corners[prim]
         w = (1.0 - u - v)
-        p = (w[:, None] * c[:, 0] + u[:, None] * c[:, 1] + v[:, None] * c[:, 2]).astype(np.float32)
+        bary = np.stack([w, u, v], axis=1)
+        p = np.einsum("ij,ijk->ik", bary, c).astype(np.float32)
         ng = self.ng[prim]
-        if self.normals is not None:
-            nc = self.normals[prim]
-            ns = w[:, None] * nc[:, 0] + u[:, None] * nc[:, 1] + v[:, None] * nc[:, 2]
-            ns /= np.maximum(np.linalg.norm(ns, axis=1, keepdims=True), 1e-30)
-        else:
-            ns = ng
         back = _dot(ng, d) > 0
         flip = np.where(back, -1.0, 1.0)[:, None]
         ng = ng * flip
-        ns = ns * flip
+        if self.normals is None:
+            return p, ng, ng, p
+        nc = self.normals[prim] * flip[:, :, None]
+        ns = np.einsum("ij,ijk->ik", bary, nc)
+        ns /= np.maximum(np.linalg.norm(ns, axis=1, keepdims=True), 1e-30)
         # A shading normal that hides the viewer is unusable; fall back to the face normal.
         ns = np.where((_dot(ns, -d) <= 0)[:, None], ng, ns)
-        return p, ng, ns
+        # Shadow terminator (Hanika 2021): lift the point onto the smooth surface that the vertex
+        # normals describe, so that shadow rays of low-poly smooth meshes clear their own facets.
+        p64 = p.astype(np.float64)
+        below = np.minimum(np.einsum("ijk,ijk->ij", p64[:, None, :] - c, nc), 0.0)
+        p_shadow = (p64 - np.einsum("ij,ijk->ik", bary * below, nc)).astype(np.float32)
+        return p, ng, ns, p_shadow
 
     # -- one wave ---------------------------------------------------------------------
     def trace(self, pixel_xy, pixel_key, sample, width, height, film_index, film):
@@ -154,7 +159,7 @@ class PathTracer:
             h = np.flatnonzero(hit)
             prim_h = prim[h]
             d_h = d[h].astype(np.float64)
-            p, ng, ns = self._surface(prim_h, bu[h], bv[h], d_h)
+            p, ng, ns, p_shadow = self._surface(prim_h, bu[h], bv[h], d_h)
             mid = self.scene.material_ids[prim_h]
             if self.materials.has_emission and len(h) and collect:
                 le = self.materials.emission[mid]
@@ -186,7 +191,9 @@ class PathTracer:
             if self.use_nee:
                 ls = self.lights.sample(p64, misc[:, 0], smp.get2d(dim, key, smpl))
                 f, pdf_b = bsdf.eval(wo_l, frame.to_local(ls.wi))
-                ok = (ls.pdf > 0) & (_dot(ls.wi, ng) > 0)
+                # Light below the facet but above the smooth shading surface is accepted: the shadow
+                # ray from the lifted point decides (no black facets at the terminator).
+                ok = ls.pdf > 0
                 with np.errstate(divide="ignore", invalid="ignore"):
                     w = (np.where(ls.delta, 1.0, _power_heuristic(ls.pdf, pdf_b)) if self.use_bsdf_emission
                          else np.ones(len(ls.pdf)))
@@ -195,7 +202,8 @@ class PathTracer:
                 s = np.flatnonzero(ok)
                 if len(s):
                     dist = np.where(np.isfinite(ls.dist[s]), ls.dist[s] * _SHADOW_SHORTEN, _FAR)
-                    blocked = self.accel.occluded(offset_origin(p[s], ng32[s]), ls.wi[s].astype(np.float32), dist)
+                    blocked = self.accel.occluded(offset_origin(p_shadow[s], ng32[s]), ls.wi[s].astype(np.float32),
+                                                  dist)
                     vis = s[~blocked]
                     self._add(radiance, path[vis], c[vis], bounce + 1)
 
@@ -216,9 +224,6 @@ class PathTracer:
             tmax = np.full(len(k), _FAR)
             prev_pdf, prev_delta = pdf[k], delta[k]
 
-        bad = ~np.isfinite(radiance)
-        if bad.any():                       # a NaN or Inf sample is dropped, never spread into the film
-            radiance[bad.any(axis=1)] = 0.0
         film.add(film_index, radiance)
 
     def _skip_camera_invisible(self, o, d, tmax, prim, t, bu, bv):
