@@ -180,8 +180,9 @@ class PathTracer:
             key, smpl = key[h], smpl[h]
             wo = -d_h
             frame = _Frame(ns)
-            bsdf = self.materials.bsdf(mid)
             wo_l = frame.to_local(wo)
+            wo_l[:, 2] = np.maximum(wo_l[:, 2], 1e-9)       # ns faces the viewer (see _surface)
+            bsdf = self.materials.bsdf(mid, wo_l)
             p64 = p.astype(np.float64)
             ng32 = ng.astype(np.float32)
             dim = DIM_BOUNCE0 + 3 * bounce

@@ -4,25 +4,32 @@
 per-lobe weight arrays and knows which lobes any material uses, so a scene only
 runs the lobe code it needs.
 """
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 import numpy as np
 
 from .bsdf import BSDF
 from .diffuse import Lambertian
+from .ggx import Conductor, DielectricSpecular, specular_layer_albedo
 from .lobe import Lobe
 
-LOBES = {"diffuse": Lambertian()}
+LOBES = {lobe.name: lobe for lobe in (Lambertian(), Conductor(), DielectricSpecular())}
 
 
 @dataclass
 class Material:
+    """``diffuse`` is a Lambertian albedo; ``lobes`` adds others by name with their parameters,
+    e.g. {"conductor": {"weight": (1, 1, 1), "roughness": 0.3, "f0": (0.9, 0.6, 0.3)}}. A
+    "specular" lobe is a dielectric layer over the diffuse: the diffuse is attenuated by its albedo."""
     name: str = "Material"
-    diffuse: tuple = (0.8, 0.8, 0.8)      # Lambertian albedo
+    diffuse: tuple = (0.8, 0.8, 0.8)
     emission: tuple = (0.0, 0.0, 0.0)     # emitted radiance, W/(m^2 sr), both sides
+    lobes: dict = field(default_factory=dict)
 
-    def lobe_weights(self):
-        return {"diffuse": self.diffuse}
+    def lobe_params(self):
+        out = {"diffuse": {"weight": self.diffuse}}
+        out.update(self.lobes)
+        return out
 
 
 DEFAULT_MATERIAL = Material("Default")
@@ -32,23 +39,47 @@ class MaterialTable:
     def __init__(self, materials):
         self.names = [m.name for m in materials]
         self.emission = np.array([m.emission for m in materials], np.float64).reshape(-1, 3)
-        weights = {name: [] for name in LOBES}
-        for m in materials:
-            w = m.lobe_weights()
-            for name in LOBES:
-                weights[name].append(w.get(name, (0.0, 0.0, 0.0)))
-        self.weights = {n: np.clip(np.array(w, np.float64).reshape(-1, 3), 0.0, None) for n, w in weights.items()}
-        self.lobes = {n: LOBES[n] for n, w in self.weights.items() if w.max() > 0}
+        per_material = [m.lobe_params() for m in materials]
+        self.params = {}
+        for name, lobe in LOBES.items():
+            table = {}
+            for key, default in lobe.PARAMS.items():
+                rows = [np.broadcast_to(np.asarray(pm.get(name, {}).get(key, default), np.float64),
+                                        (len(default),)) for pm in per_material]
+                table[key] = np.array(rows).reshape(len(materials), len(default))
+            table["weight"] = np.clip(table["weight"], 0.0, None)
+            self.params[name] = table
+        self.lobes = {n: LOBES[n] for n, t in self.params.items() if t["weight"].max() > 0}
         self.has_emission = bool(self.emission.max() > 0) if len(self.emission) else False
+        self._layer = None
+        if "specular" in self.lobes and "diffuse" in self.lobes:
+            sp = self.params["specular"]
+            self._layer_mu, self._layer = specular_layer_albedo(sp["eta"][:, 0], sp["roughness"][:, 0],
+                                                                sp["weight"])
 
-    def bsdf(self, material_ids):
-        """The BSDF at shading points with these material ids."""
-        return BSDF({n: (lobe, self.weights[n][material_ids]) for n, lobe in self.lobes.items()})
+    def bsdf(self, material_ids, wo):
+        """The BSDF at shading points with these material ids, seen from local directions wo."""
+        lobes = {}
+        for n, lobe in self.lobes.items():
+            params = {k: v[material_ids] for k, v in self.params[n].items()}
+            if n == "diffuse" and self._layer is not None:
+                params["weight"] = params["weight"] * (1.0 - self._layer_albedo(material_ids, wo[:, 2]))
+            lobes[n] = (lobe, params)
+        return BSDF(lobes, wo)
+
+    def _layer_albedo(self, material_ids, mu):
+        mu_grid = self._layer_mu
+        x = np.clip((mu - mu_grid[0]) / (mu_grid[-1] - mu_grid[0]), 0.0, 1.0) * (len(mu_grid) - 1)
+        i = np.minimum(x.astype(int), len(mu_grid) - 2)
+        f = (x - i)[:, None]
+        t = self._layer[material_ids]
+        rows = np.arange(len(material_ids))
+        return t[rows, i] * (1 - f) + t[rows, i + 1] * f
 
     def albedo(self, material_ids):
         a = np.zeros((len(material_ids), 3))
         for n in self.lobes:
-            a += self.weights[n][material_ids]
+            a += self.params[n]["weight"][material_ids]
         return np.clip(a, 0.0, 1.0)
 
     @property

@@ -8,17 +8,12 @@ from .lobe import Lobe
 class Lambertian(Lobe):
     name = "diffuse"
 
-    def eval(self, weight, wo, wi):
-        same_side = (wi[:, 2] * wo[:, 2]) > 0
-        cos_i = np.abs(wi[:, 2])
-        return weight * (np.where(same_side, cos_i, 0.0) / np.pi)[:, None]
+    def eval(self, params, wo, wi):
+        return params["weight"] * (np.maximum(wi[:, 2], 0.0) / np.pi)[:, None]
 
-    def pdf(self, wo, wi):
-        same_side = (wi[:, 2] * wo[:, 2]) > 0
-        return np.where(same_side, np.abs(wi[:, 2]) / np.pi, 0.0)
+    def pdf(self, params, wo, wi):
+        return np.maximum(wi[:, 2], 0.0) / np.pi
 
-    def sample(self, weight, wo, u):
+    def sample(self, params, wo, u):
         wi = warp.cosine_hemisphere(u)
-        wi[:, 2] *= np.where(wo[:, 2] < 0, -1.0, 1.0)
-        pdf = np.abs(wi[:, 2]) / np.pi
-        return wi, weight.copy(), pdf
+        return wi, params["weight"].copy(), wi[:, 2] / np.pi, self.no_delta(len(wo))

@@ -1,23 +1,33 @@
 """The lobe interface: every lobe is vectorised over N shading points.
 
-Directions are in the local shading frame (normal = +z). ``weight`` is the
-lobe's colour weight per point, shape (N, 3).
+Directions are in the local shading frame (normal = +z), wo.z > 0. ``params``
+is a dict of per-point arrays; ``params["weight"]`` (N, 3) is the lobe's colour
+weight, the others are listed in ``PARAMS`` with their defaults.
 
-* ``eval(weight, wo, wi)`` -> f_r(wi -> wo) * |cos theta_i|, shape (N, 3)
-* ``pdf(wo, wi)`` -> solid-angle density of ``sample``, shape (N,)
-* ``sample(weight, wo, u)`` -> (wi, f*cos/pdf, pdf)
+* ``eval(params, wo, wi)`` -> f_r(wi -> wo) |cos theta_i|, (N, 3); 0 where the lobe is a delta
+* ``pdf(params, wo, wi)`` -> solid-angle density of ``sample``, (N,)
+* ``sample(params, wo, u)`` -> (wi, f cos / pdf, pdf, delta mask)
+* ``albedo_hint(params, wo)`` -> rough reflectance, (N, 3), used to choose between lobes
 """
+import numpy as np
 
 
 class Lobe:
     name = "lobe"
-    is_delta = False
+    PARAMS = {"weight": (0.0, 0.0, 0.0)}
 
-    def eval(self, weight, wo, wi):
+    def eval(self, params, wo, wi):
         raise NotImplementedError
 
-    def pdf(self, wo, wi):
+    def pdf(self, params, wo, wi):
         raise NotImplementedError
 
-    def sample(self, weight, wo, u):
+    def sample(self, params, wo, u):
         raise NotImplementedError
+
+    def albedo_hint(self, params, wo):
+        return params["weight"]
+
+    @staticmethod
+    def no_delta(n):
+        return np.zeros(n, bool)

@@ -1,0 +1,128 @@
+"""GGX lobes: chi^2 of the samplers, white furnace, the single-scatter loss, reciprocity, layering."""
+import numpy as np
+import pytest
+
+from ovtigre.core.materials import LOBES, Material, MaterialTable
+from ovtigre.core.materials import microfacet as mf
+from ovtigre.core.rng import Sampler
+from stats_util import chi2_test
+
+N = 200_000
+
+
+def params(n, lobe, **kw):
+    p = {k: np.tile(np.asarray(kw.get(k, d), float).reshape(1, -1), (n, 1)) for k, d in LOBES[lobe].PARAMS.items()}
+    return p
+
+
+def wo_at(mu, n):
+    return np.tile([np.sqrt(1 - mu * mu), 0.0, mu], (n, 1))
+
+
+def uniforms(n, seed):
+    return Sampler(seed, "random").get2d(0, np.zeros(n, np.uint32), np.arange(n, dtype=np.uint32))
+
+
+@pytest.mark.parametrize("lobe", ["conductor", "specular"])
+@pytest.mark.parametrize("roughness", [0.224, 0.5, 1.0])          # 0.224: alpha = 0.05, near specular
+@pytest.mark.parametrize("mu", [1.0, 0.6, 0.1])                   # 0.1: grazing
+def test_sampler_matches_pdf(lobe, roughness, mu):
+    L = LOBES[lobe]
+    p = params(N, lobe, roughness=roughness, weight=(1, 1, 1))
+    wo = wo_at(mu, N)
+    wi, w, pdf, delta = L.sample(p, wo, uniforms(N, 3))
+    assert not delta.any() and np.all(np.isfinite(w)) and np.all(w >= 0)
+    up = wi[:, 2] > 0
+    nt, nphi = 10, 20
+    ct = wi[up, 2]
+    phi = np.arctan2(wi[up, 1], wi[up, 0]) % (2 * np.pi)
+    hist, _, _ = np.histogram2d(ct, phi, bins=[np.linspace(0, 1, nt + 1), np.linspace(0, 2 * np.pi, nphi + 1)])
+    # Expected counts: the pdf integrated over each (cos theta, phi) bin by a fine midpoint rule
+    # (fine enough for the alpha = 0.05 peak).
+    sc, sp = (128, 96) if roughness < 0.3 else (32, 16)
+    c = (np.arange(nt * sc) + 0.5) / (nt * sc)
+    f = (np.arange(nphi * sp) + 0.5) / (nphi * sp) * 2 * np.pi
+    cc, ff = np.meshgrid(c, f, indexing="ij")
+    s = np.sqrt(1 - cc ** 2)
+    dirs = np.stack([s * np.cos(ff), s * np.sin(ff), cc], -1).reshape(-1, 3)
+    pp = params(len(dirs), lobe, roughness=roughness, weight=(1, 1, 1))
+    dens = L.pdf(pp, wo_at(mu, len(dirs)), dirs).reshape(nt * sc, nphi * sp)
+    cell = (1.0 / (nt * sc)) * (2 * np.pi / (nphi * sp))
+    expected = dens.reshape(nt, sc, nphi, sp).sum(axis=(1, 3)) * cell * N
+    _, _, pval = chi2_test(hist, expected)
+    assert pval > 1e-4, pval
+    # The sample weight is f cos / pdf: check it against eval / pdf at the sampled directions.
+    f_eval = L.eval(p, wo, wi)
+    ok = pdf > 0
+    assert np.allclose(w[ok], f_eval[ok] / pdf[ok, None], rtol=1e-6, atol=1e-9)
+
+
+@pytest.mark.parametrize("roughness", [0.1, 0.3, 0.6, 1.0])
+@pytest.mark.parametrize("mu", [1.0, 0.5, 0.2])
+def test_multiscatter_white_furnace(roughness, mu):
+    """A conductor with F = 1 reflects all the energy: mean sample weight 1 within 1%."""
+    p = params(N, "conductor", roughness=roughness, weight=(1, 1, 1), f0=(1, 1, 1))
+    _, w, _, _ = LOBES["conductor"].sample(p, wo_at(mu, N), uniforms(N, 4))
+    assert abs(w[:, 0].mean() - 1.0) < 0.01, w[:, 0].mean()
+
+
+def test_single_scatter_loss_at_alpha_one():
+    """Independent estimate (uniform hemisphere, no VNDF) of the single-scatter albedo: ~0.31."""
+    u = uniforms(N, 5)
+    z = u[:, 0]
+    r = np.sqrt(1 - z * z)
+    wi = np.stack([r * np.cos(2 * np.pi * u[:, 1]), r * np.sin(2 * np.pi * u[:, 1]), z], -1)
+    h = wi + np.array([0, 0, 1.0])
+    h /= np.linalg.norm(h, axis=1, keepdims=True)
+    a2 = 1.0
+    g2 = 1 / (1 + mf.ggx_lambda(np.ones(N), a2) + mf.ggx_lambda(wi[:, 2], a2))
+    f_cos = mf.ggx_d(h[:, 2], a2) * g2 / 4.0                 # F = 1, wo = normal
+    e = (f_cos * 2 * np.pi).mean()
+    assert abs(e - 0.307) < 0.01, e
+    assert abs(mf.AlbedoTable.lookup(np.array([1.0]), np.array([1.0]))[0] - e) < 0.01
+
+
+def test_stored_albedo_table_matches_quadrature():
+    t = mf.AlbedoTable.table()
+    mu, r = mf.albedo_grid()
+    for i, j in ((31, 31), (5, 20), (16, 3), (1, 28)):
+        assert abs(t[i, j] - mf.single_scatter_albedo([mu[i]], [r[j] ** 2], n=64)[0]) < 2e-3
+
+
+def test_reciprocity_and_non_negativity():
+    n = 20000
+    u = uniforms(2 * n, 6)
+    def dirs(uu):
+        z = uu[:, 0]
+        s = np.sqrt(1 - z * z)
+        return np.stack([s * np.cos(2 * np.pi * uu[:, 1]), s * np.sin(2 * np.pi * uu[:, 1]), z], -1)
+    a, b = dirs(u[:n]), dirs(u[n:])
+    for lobe in ("conductor", "specular", "diffuse"):
+        L = LOBES[lobe]
+        p = params(n, lobe, roughness=0.4, weight=(0.9, 0.5, 0.2), f0=(0.8, 0.6, 0.3))
+        fab = L.eval(p, a, b) / b[:, 2:3]
+        fba = L.eval(p, b, a) / a[:, 2:3]
+        assert np.all(fab >= 0) and np.all(np.isfinite(fab))
+        if lobe != "diffuse":          # Cycles' energy compensation depends on wo only: divide it out
+            fab = fab / L._energy(p, a, p["roughness"][:, 0])
+            fba = fba / L._energy(p, b, p["roughness"][:, 0])
+        assert np.allclose(fab, fba, rtol=1e-6, atol=1e-12)
+
+
+def test_specular_layer_over_white_diffuse_conserves_energy():
+    """A white base under a clear dielectric coat: reflected energy ~1 at every angle, never more."""
+    mat = Material("Layered", diffuse=(1, 1, 1), lobes={"specular": {"weight": (1, 1, 1), "roughness": 0.3,
+                                                                     "eta": 1.5}})
+    table = MaterialTable([mat])
+    for mu in (1.0, 0.5, 0.15):
+        wo = wo_at(mu, N)
+        _, w, _, _ = table.bsdf(np.zeros(N, int), wo).sample(wo, uniforms(N, 7))
+        assert 0.985 < w[:, 0].mean() < 1.01, (mu, w[:, 0].mean())
+
+
+def test_mirror_is_a_delta():
+    p = params(4, "conductor", roughness=0.0, weight=(1, 1, 1), f0=(1, 1, 1))
+    wo = wo_at(0.6, 4)
+    wi, w, pdf, delta = LOBES["conductor"].sample(p, wo, uniforms(4, 1))
+    assert delta.all() and np.allclose(wi, wo * [-1, -1, 1]) and np.allclose(w, 1.0)
+    assert np.all(LOBES["conductor"].eval(p, wo, wi) == 0)
