@@ -148,8 +148,70 @@ def instances():
     return scene
 
 
+def _node_material(name, kind, **inputs):
+    mat = bpy.data.materials.new(name)
+    mat.use_nodes = True
+    tree = mat.node_tree
+    tree.nodes.clear()
+    node = tree.nodes.new(kind)
+    for key, value in inputs.items():
+        if key == "distribution":
+            node.distribution = value
+        else:
+            node.inputs[key].default_value = value
+    out = tree.nodes.new("ShaderNodeOutputMaterial")
+    tree.links.new(node.outputs[0], out.inputs["Surface"])
+    return mat
+
+
+def _sphere_row(scene, materials):
+    for i, mat in enumerate(materials):
+        bpy.ops.mesh.primitive_uv_sphere_add(segments=48, ring_count=24, radius=0.45,
+                                             location=(1.0 * (i - (len(materials) - 1) / 2), 0, 0.45))
+        obj = bpy.context.active_object
+        bpy.ops.object.shade_smooth()
+        obj.data.materials.append(mat)
+
+
+def _studio(scene):
+    _plane(scene, color=(0.5, 0.5, 0.5))
+    light = bpy.data.lights.new("Key", "AREA")
+    light.shape, light.size, light.size_y, light.energy = "RECTANGLE", 1.5, 0.8, 150.0
+    lo = bpy.data.objects.new("Key", light)
+    lo.location, lo.rotation_euler = (-1.0, -1.5, 2.5), Euler((math.radians(40), 0, math.radians(-30)))
+    scene.collection.objects.link(lo)
+    world = black_world(scene)
+    world.node_tree.nodes["Background"].inputs["Color"].default_value = (0.15, 0.17, 0.2, 1.0)
+    _camera(scene, (0.0, -3.6, 1.4), (75, 0, 0), lens=40)
+
+
+def glossy_spheres():
+    scene = _empty()
+    _studio(scene)
+    _sphere_row(scene, [
+        _node_material("Glossy02", "ShaderNodeBsdfGlossy", Color=(0.8, 0.8, 0.8, 1), Roughness=0.2),
+        _node_material("Glossy05", "ShaderNodeBsdfGlossy", Color=(0.9, 0.6, 0.3, 1), Roughness=0.5),
+        _node_material("GlossySS", "ShaderNodeBsdfGlossy", Color=(0.8, 0.8, 0.8, 1), Roughness=0.7,
+                       distribution="GGX"),
+        _node_material("Gold", "ShaderNodeBsdfMetallic", **{"Base Color": (1.0, 0.78, 0.34, 1), "Roughness": 0.3})])
+    return scene
+
+
+def principled_spheres():
+    scene = _empty()
+    _studio(scene)
+    p = "ShaderNodeBsdfPrincipled"
+    _sphere_row(scene, [
+        _node_material("Plastic", p, **{"Base Color": (0.7, 0.1, 0.1, 1), "Roughness": 0.3}),
+        _node_material("Rough", p, **{"Base Color": (0.2, 0.5, 0.8, 1), "Roughness": 0.8, "IOR": 1.8}),
+        _node_material("Copper", p, **{"Base Color": (0.95, 0.64, 0.54, 1), "Metallic": 1.0, "Roughness": 0.4}),
+        _node_material("Half", p, **{"Base Color": (0.8, 0.8, 0.3, 1), "Metallic": 0.5, "Roughness": 0.25,
+                                     "Specular IOR Level": 0.8})])
+    return scene
+
+
 SCENES = {f.__name__: f for f in (cornell, cornell_emissive, sun_plane, uniform_world, depth_of_field,
-                                  orthographic, instances)}
+                                  orthographic, instances, glossy_spheres, principled_spheres)}
 
 
 def configure_cycles(scene, samples, seed):

@@ -9,15 +9,40 @@ from ...core import Material
 
 
 class Closure:
-    def __init__(self, diffuse=(0.0, 0.0, 0.0), emission=(0.0, 0.0, 0.0)):
+    """A diffuse albedo, an emitted radiance and other lobes: name -> params (with a "weight")."""
+
+    def __init__(self, diffuse=(0.0, 0.0, 0.0), emission=(0.0, 0.0, 0.0), lobes=None):
         self.diffuse = np.array(diffuse, np.float64)
         self.emission = np.array(emission, np.float64)
+        self.lobes = lobes or {}
 
     def __add__(self, other):
-        return Closure(self.diffuse + other.diffuse, self.emission + other.emission)
+        lobes = dict(self.lobes)
+        for name, p in other.lobes.items():
+            lobes[name] = _merge_lobe(lobes[name], p) if name in lobes else p
+        return Closure(self.diffuse + other.diffuse, self.emission + other.emission, lobes)
 
     def __mul__(self, k):
-        return Closure(self.diffuse * k, self.emission * k)
+        lobes = {n: dict(p, weight=np.asarray(p["weight"], float) * k) for n, p in self.lobes.items()}
+        return Closure(self.diffuse * k, self.emission * k, lobes)
+
+
+def _merge_lobe(a, b):
+    """Two lobes of one kind in one material: weights add, parameters average by weight."""
+    wa, wb = float(np.sum(a["weight"])), float(np.sum(b["weight"]))
+    t = wb / (wa + wb) if wa + wb > 0 else 0.5
+    out = {k: (1 - t) * np.asarray(a[k], float) + t * np.asarray(b[k], float) for k in a if k != "weight"}
+    out["weight"] = np.asarray(a["weight"], float) + np.asarray(b["weight"], float)
+    return out
+
+
+def _f0_from_ior(ior):
+    return ((ior - 1.0) / (ior + 1.0)) ** 2
+
+
+def _ior_from_f0(f0):
+    s = np.sqrt(np.clip(f0, 0.0, 0.999))
+    return (1.0 + s) / (1.0 - s)
 
 
 GREY = Closure(diffuse=(0.8, 0.8, 0.8))
@@ -68,17 +93,58 @@ class _Walker:
         f = float(np.clip(self.value(node, "Fac", color=False), 0.0, 1.0))
         return self.shader(node.inputs[1]) * (1.0 - f) + self.shader(node.inputs[2]) * f
 
+    def _multiscatter(self, node):
+        dist = getattr(node, "distribution", "MULTI_GGX")
+        if dist not in ("GGX", "MULTI_GGX"):
+            self.warn(node, f"distribution {dist} is not supported; using multiscatter GGX")
+        return 0.0 if dist == "GGX" else 1.0
+
+    def _ignored(self, node, inputs):
+        present = [name for name, default in inputs
+                   if name in node.inputs and self.value(node, name, color=False) != default]
+        if present:
+            self.warn(node, f"not supported yet, ignored: {', '.join(present)}")
+
+    def node_ShaderNodeBsdfGlossy(self, node):
+        self._ignored(node, (("Anisotropy", 0.0),))
+        return Closure(lobes={"conductor": {"weight": np.ones(3), "f0": self.value(node, "Color"), "schlick": 0.0,
+                                            "roughness": self.value(node, "Roughness", color=False),
+                                            "multiscatter": self._multiscatter(node)}})
+
+    node_ShaderNodeBsdfAnisotropic = node_ShaderNodeBsdfGlossy       # the Glossy BSDF's legacy idname
+
+    def node_ShaderNodeBsdfMetallic(self, node):
+        if getattr(node, "fresnel_type", "F82") != "F82":
+            self.warn(node, "physical conductor Fresnel is not supported yet; using Schlick with the base colour")
+        edge = self.value(node, "Edge Tint") if "Edge Tint" in node.inputs else np.ones(3)
+        self._ignored(node, (("Anisotropy", 0.0), ("Thin Film Thickness", 0.0)))
+        return Closure(lobes={"conductor": {"weight": np.ones(3), "f0": self.value(node, "Base Color"), "f82": edge,
+                                            "roughness": self.value(node, "Roughness", color=False),
+                                            "multiscatter": self._multiscatter(node)}})
+
     def node_ShaderNodeBsdfPrincipled(self, node):
         base = self.value(node, "Base Color")
+        metallic = float(np.clip(self.value(node, "Metallic", color=False), 0.0, 1.0))
+        roughness = self.value(node, "Roughness", color=False)
+        ior = max(self.value(node, "IOR", color=False), 1.0)
+        level = self.value(node, "Specular IOR Level", color=False) if "Specular IOR Level" in node.inputs else 0.5
+        tint = self.value(node, "Specular Tint") if "Specular Tint" in node.inputs else np.ones(3)
         emission = self.value(node, "Emission Color") * self.value(node, "Emission Strength", color=False)
-        ignored = [name for name, default in (("Metallic", 0.0), ("Transmission Weight", 0.0),
-                                               ("Coat Weight", 0.0), ("Sheen Weight", 0.0),
-                                               ("Subsurface Weight", 0.0))
-                   if name in node.inputs and self.value(node, name, color=False) != default]
-        ignored.append("specular layer")
-        self.warn(node, "Principled BSDF is rendered as diffuse base colour plus emission until the materials "
-                        f"work lands; ignored: {', '.join(ignored)}")
-        return Closure(diffuse=base, emission=emission)
+        self._ignored(node, (("Transmission Weight", 0.0), ("Coat Weight", 0.0), ("Sheen Weight", 0.0),
+                             ("Subsurface Weight", 0.0), ("Anisotropic", 0.0), ("Alpha", 1.0),
+                             ("Diffuse Roughness", 0.0), ("Thin Film Thickness", 0.0)))
+        if np.any(np.abs(tint - 1.0) > 1e-6):
+            self.warn(node, "specular tint is approximated: it scales the whole Fresnel term")
+        ms = self._multiscatter(node)
+        eta = float(_ior_from_f0(_f0_from_ior(ior) * 2.0 * level)) if level != 0.5 else ior
+        lobes = {}
+        if metallic > 0:
+            lobes["conductor"] = {"weight": np.full(3, metallic), "f0": base, "roughness": roughness,
+                                  "multiscatter": ms}
+        if metallic < 1 and level > 0 and eta > 1.0:
+            lobes["specular"] = {"weight": np.full(3, 1.0 - metallic), "eta": eta, "tint": tint,
+                                 "roughness": roughness, "multiscatter": ms}
+        return Closure(diffuse=base * (1.0 - metallic), emission=emission, lobes=lobes)
 
 
 def _surface_socket(tree):
@@ -98,8 +164,9 @@ def translate(material, log):
         log.warn(material.name, "no Material Output node; rendering black")
         return Material(material.name, diffuse=(0.0, 0.0, 0.0))
     c = _Walker(material, log).shader(sock)
+    lobes = {n: {k: np.asarray(v, float) for k, v in p.items()} for n, p in c.lobes.items()}
     return Material(material.name, diffuse=tuple(np.clip(c.diffuse, 0.0, 1.0)),
-                    emission=tuple(np.maximum(c.emission, 0.0)))
+                    emission=tuple(np.maximum(c.emission, 0.0)), lobes=lobes)
 
 
 class MaterialCache:

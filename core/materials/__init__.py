@@ -20,7 +20,8 @@ LOBES = {lobe.name: lobe for lobe in (Lambertian(), Conductor(), DielectricSpecu
 class Material:
     """``diffuse`` is a Lambertian albedo; ``lobes`` adds others by name with their parameters,
     e.g. {"conductor": {"weight": (1, 1, 1), "roughness": 0.3, "f0": (0.9, 0.6, 0.3)}}. A
-    "specular" lobe is a dielectric layer over the diffuse: the diffuse is attenuated by its albedo."""
+    "specular" lobe is a dielectric layer over the diffuse: the diffuse is attenuated by the layer's
+    albedo (of its tinted Fresnel; ``weight`` only scales how much of the surface it covers)."""
     name: str = "Material"
     diffuse: tuple = (0.8, 0.8, 0.8)
     emission: tuple = (0.0, 0.0, 0.0)     # emitted radiance, W/(m^2 sr), both sides
@@ -55,7 +56,8 @@ class MaterialTable:
         if "specular" in self.lobes and "diffuse" in self.lobes:
             sp = self.params["specular"]
             self._layer_mu, self._layer = specular_layer_albedo(sp["eta"][:, 0], sp["roughness"][:, 0],
-                                                                sp["weight"])
+                                                                sp["tint"], sp["multiscatter"][:, 0])
+            self._layer *= (sp["weight"].max(axis=1) > 0)[:, None, None]     # only under a specular layer
 
     def bsdf(self, material_ids, wo):
         """The BSDF at shading points with these material ids, seen from local directions wo."""

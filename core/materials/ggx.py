@@ -24,7 +24,10 @@ class _GGX(Lobe):
 
     def _energy(self, params, wo, r):
         e = np.maximum(mf.AlbedoTable.lookup(wo[:, 2], r), 1e-3)
-        return 1.0 + self.fresnel_average(params) * ((1.0 - e) / e)[:, None]
+        e_avg = mf.AlbedoTable.average(r)[:, None]
+        f_avg = self.fresnel_average(params)
+        f_ms = f_avg * e_avg / np.maximum(1.0 - f_avg * (1.0 - e_avg), 1e-9)
+        return 1.0 + params["multiscatter"] * f_ms * ((1.0 - e) / e)[:, None]
 
     def eval(self, params, wo, wi):
         r, a = self._alpha(params)
@@ -65,24 +68,41 @@ class _GGX(Lobe):
         return params["weight"] * self.fresnel(params, wo[:, 2])
 
 
+_MU_BAR = 1.0 / 7.0
+
+
 class Conductor(_GGX):
+    """Schlick's Fresnel from f0 with the F82 tint (Hoffman 2019, as the Principled metal and Metallic
+    BSDF use): F(mu) = Schlick(mu) - a mu (1 - mu)^6, with a set so that F(1/7) = f82 Schlick(1/7).
+    With ``schlick`` = 0 the Fresnel term is the constant f0 (Blender's Glossy BSDF colour)."""
     name = "conductor"
-    PARAMS = {"weight": (0.0, 0.0, 0.0), "roughness": (0.5,), "f0": (1.0, 1.0, 1.0)}
+    PARAMS = {"weight": (0.0, 0.0, 0.0), "roughness": (0.5,), "f0": (1.0, 1.0, 1.0), "f82": (1.0, 1.0, 1.0),
+              "schlick": (1.0,), "multiscatter": (1.0,)}
+
+    @staticmethod
+    def _a(params):
+        s_bar = params["f0"] + (1.0 - params["f0"]) * (1.0 - _MU_BAR) ** 5
+        return s_bar * (1.0 - params["f82"]) / (_MU_BAR * (1.0 - _MU_BAR) ** 6)
 
     def fresnel(self, params, cos):
-        return mf.schlick(params["f0"], cos)
+        c = np.clip(cos, 0.0, 1.0)[:, None]
+        f = np.clip(mf.schlick(params["f0"], cos) - self._a(params) * c * (1.0 - c) ** 6, 0.0, 1.0)
+        return np.where(params["schlick"] > 0.5, f, params["f0"])
 
     def fresnel_average(self, params):
-        return params["f0"] + (1.0 - params["f0"]) / 21.0
+        # 2 int mu F dmu: Schlick gives f0 + (1 - f0) / 21, the tint term a / 126.
+        f = params["f0"] + (1.0 - params["f0"]) / 21.0 - self._a(params) / 126.0
+        return np.where(params["schlick"] > 0.5, f, params["f0"])
 
 
 class DielectricSpecular(_GGX):
-    """Reflection off a dielectric of relative IOR ``eta`` (the Principled specular layer)."""
+    """Reflection off a dielectric of relative IOR ``eta`` (the Principled specular layer), tinted."""
     name = "specular"
-    PARAMS = {"weight": (0.0, 0.0, 0.0), "roughness": (0.5,), "eta": (1.5,)}
+    PARAMS = {"weight": (0.0, 0.0, 0.0), "roughness": (0.5,), "eta": (1.5,), "tint": (1.0, 1.0, 1.0),
+              "multiscatter": (1.0,)}
 
     def fresnel(self, params, cos):
-        return mf.fresnel_dielectric(np.clip(cos, 0.0, 1.0), params["eta"].reshape(-1))[:, None]
+        return params["tint"] * mf.fresnel_dielectric(np.clip(cos, 0.0, 1.0), params["eta"].reshape(-1))[:, None]
 
     def fresnel_average(self, params):
         return dielectric_fresnel_average(params["eta"].reshape(-1))[:, None]
@@ -95,7 +115,7 @@ def dielectric_fresnel_average(eta, n=64):
     return (2.0 * f * mu[None, :]).mean(axis=1)
 
 
-def specular_layer_albedo(eta, roughness, tint, n_mu=32, n=24):
+def specular_layer_albedo(eta, roughness, tint, multiscatter, n_mu=32, n=24):
     """Directional albedo of the specular layer, (M, n_mu, 3), for attenuating the base below it."""
     lobe = DielectricSpecular()
     mu = np.linspace(0.02, 1.0, n_mu)
@@ -105,8 +125,9 @@ def specular_layer_albedo(eta, roughness, tint, n_mu=32, n=24):
     for m in range(len(eta)):
         k = n_mu * len(u)
         wo = np.repeat(np.stack([np.sqrt(1 - mu * mu), np.zeros(n_mu), mu], -1), len(u), axis=0)
-        params = {"weight": np.tile(tint[m], (k, 1)), "roughness": np.full((k, 1), roughness[m]),
-                  "eta": np.full((k, 1), eta[m])}
+        params = {"weight": np.ones((k, 3)), "roughness": np.full((k, 1), roughness[m]),
+                  "eta": np.full((k, 1), eta[m]), "tint": np.tile(tint[m], (k, 1)),
+                  "multiscatter": np.full((k, 1), multiscatter[m])}
         _, w, _, _ = lobe.sample(params, wo, np.tile(u, (n_mu, 1)))
         out[m] = w.reshape(n_mu, len(u), 3).mean(axis=1)
     return mu, np.clip(out, 0.0, 1.0)

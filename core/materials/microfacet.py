@@ -3,16 +3,17 @@
 Local frame, normal +z; alpha = roughness^2 as in Blender. The visible normals
 are sampled after Heitz 2018, so the sample weight is F G2 / G1(wo).
 Multiple scattering is compensated as Cycles' multiscatter GGX does: the
-single-scatter lobe is scaled by 1 + F_avg (1 - E(mu_o)) / E(mu_o), with E the
-single-scatter albedo for F = 1, tabulated once by quadrature.
+single-scatter lobe is scaled by 1 + F_ms (1 - E(mu_o)) / E(mu_o), with E the
+single-scatter albedo for F = 1 (a stored table) and, after Kulla & Conty 2017,
+F_ms = F_avg E_avg / (1 - F_avg (1 - E_avg)) the Fresnel of the extra bounces.
 
-Below alpha^2 = 1e-7 a lobe is a mirror (a delta), as in Cycles.
+Below alpha^2 = 5e-7 a lobe is a mirror (a delta), as in Cycles.
 """
 from pathlib import Path
 
 import numpy as np
 
-DELTA_ALPHA2 = 1e-7
+DELTA_ALPHA2 = 5e-7
 _TABLE_N = 32
 _TABLE_FILE = Path(__file__).with_name("ggx_albedo.npy")      # written by tools/make_tables.py
 
@@ -90,6 +91,17 @@ class AlbedoTable:
         if cls._table is None:
             cls._table = np.load(_TABLE_FILE) if _TABLE_FILE.exists() else compute_albedo_table()
         return cls._table
+
+    @classmethod
+    def average(cls, roughness):
+        """E_avg(r) = 2 int E(mu, r) mu dmu."""
+        if not hasattr(cls, "_avg"):
+            mu, _ = albedo_grid()
+            t = cls.table()
+            w = 2.0 * mu
+            cls._avg = np.trapezoid(t * w[:, None], mu, axis=0) / np.trapezoid(w, mu)
+        g = np.linspace(0.0, 1.0, _TABLE_N)
+        return np.interp(np.clip(roughness, 0.0, 1.0), g, cls._avg)
 
     @classmethod
     def lookup(cls, mu, roughness):
