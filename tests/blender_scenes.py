@@ -210,8 +210,22 @@ def principled_spheres():
     return scene
 
 
+def glass_spheres():
+    scene = _empty()
+    _studio(scene)
+    _sphere_row(scene, [
+        _node_material("Clear", "ShaderNodeBsdfGlass", Color=(1, 1, 1, 1), Roughness=0.0, IOR=1.45),
+        _node_material("Tinted", "ShaderNodeBsdfGlass", Color=(0.6, 0.9, 0.7, 1), Roughness=0.0, IOR=1.8),
+        _node_material("Frosted", "ShaderNodeBsdfGlass", Color=(1, 1, 1, 1), Roughness=0.15, IOR=1.45,
+                       distribution="GGX"),
+        _node_material("PrincipledGlass", "ShaderNodeBsdfPrincipled",
+                       **{"Base Color": (0.9, 0.9, 1.0, 1), "Transmission Weight": 1.0, "Roughness": 0.0,
+                          "IOR": 1.5})])
+    return scene
+
+
 SCENES = {f.__name__: f for f in (cornell, cornell_emissive, sun_plane, uniform_world, depth_of_field,
-                                  orthographic, instances, glossy_spheres, principled_spheres)}
+                                  orthographic, instances, glossy_spheres, principled_spheres, glass_spheres)}
 
 
 def configure_cycles(scene, samples, seed):

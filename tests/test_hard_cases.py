@@ -163,3 +163,34 @@ def test_camera_inside_an_object_and_empty_meshes():
     assert np.all(img == 0)                                   # closed sphere: no light gets in
     empty = Scene(np.zeros((0, 3)), np.zeros((0, 3), int), world=(0.3, 0.3, 0.3))
     assert np.allclose(render(empty, RenderSettings(samples=2), 4, 4).mean(), 0.3)
+
+
+def test_ior_one_glass_is_invisible():
+    """A sphere of IOR 1 glass in front of an emissive wall: the image is the wall."""
+    v, t = uv_sphere(0.5, rings=12, segments=24)
+    wall = quad((0, 0, -2), (10, 0, 0), (0, 10, 0))
+    vv, tt = merge((v, t), wall)
+    mats = [Material("Glass", diffuse=(0, 0, 0), lobes={"glass": {"weight": (1, 1, 1), "roughness": 0.0,
+                                                                  "eta": 1.0}}),
+            Material("Wall", diffuse=(0, 0, 0), emission=(0.7, 0.7, 0.7))]
+    mids = np.concatenate([np.zeros(len(t), int), np.ones(len(wall[1]), int)])
+    scene = Scene(vv, tt, mids, mats, camera=_top_down(3.0, 2.0))
+    img = render(scene, RenderSettings(samples=4), 16, 16).mean()
+    assert np.allclose(img, 0.7, rtol=1e-6)
+
+
+@pytest.mark.parametrize("roughness", [0.0, 1e-4, 1e-2, 0.05])
+@pytest.mark.parametrize("lobe", ["conductor", "glass"])
+def test_near_specular_is_finite_and_continuous(lobe, roughness):
+    """Metal and glass at roughness 0, 1e-4, 1e-2, 0.05 (around the delta threshold) under a uniform sky:
+    finite, and the same image mean (a furnace-like setup where only energy matters) within 1%."""
+    v, t = uv_sphere(0.5, rings=16, segments=32)
+    params = {"weight": (1, 1, 1), "roughness": roughness}
+    if lobe == "glass":
+        params["eta"] = 1.5
+    scene = Scene(v, t, materials=[Material("M", diffuse=(0, 0, 0), lobes={lobe: params})], world=(1, 1, 1),
+                  normals=(v / np.linalg.norm(v, axis=1, keepdims=True))[t], camera=_top_down(3.0, 1.2))
+    film = render(scene, RenderSettings(samples=16, max_bounces=32), 16, 16)
+    img = film.mean()
+    assert np.all(np.isfinite(img))
+    assert abs(img.mean() - 1.0) < 0.01, img.mean()              # a white conductor/glass in a white sky

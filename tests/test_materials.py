@@ -20,7 +20,10 @@ def wo_at(mu, n):
 
 
 def uniforms(n, seed):
-    return Sampler(seed, "random").get2d(0, np.zeros(n, np.uint32), np.arange(n, dtype=np.uint32))
+    """(n, 4): a direction pair and the two discrete choices a BSDF sample takes."""
+    s = Sampler(seed, "random")
+    key, idx = np.zeros(n, np.uint32), np.arange(n, dtype=np.uint32)
+    return np.concatenate([s.get2d(0, key, idx), s.get2d(1, key, idx)], axis=1)
 
 
 @pytest.mark.parametrize("lobe", ["conductor", "specular"])
@@ -126,3 +129,56 @@ def test_mirror_is_a_delta():
     wi, w, pdf, delta = LOBES["conductor"].sample(p, wo, uniforms(4, 1))
     assert delta.all() and np.allclose(wi, wo * [-1, -1, 1]) and np.allclose(w, 1.0)
     assert np.all(LOBES["conductor"].eval(p, wo, wi) == 0)
+
+
+@pytest.mark.parametrize("roughness", [0.224, 0.5])
+@pytest.mark.parametrize("eta", [1.5, 1 / 1.5])                 # entering and leaving
+@pytest.mark.parametrize("mu", [0.95, 0.3])
+def test_glass_sampler_matches_pdf(roughness, eta, mu):
+    L = LOBES["glass"]
+    p = params(N, "glass", roughness=roughness, weight=(1, 1, 1), eta=eta)
+    wo = wo_at(mu, N)
+    wi, w, pdf, delta = L.sample(p, wo, uniforms(N, 8))
+    assert not delta.any() and np.all(np.isfinite(w)) and np.all(w >= 0)
+    nt, nphi = 20, 16
+    phi = np.arctan2(wi[:, 1], wi[:, 0]) % (2 * np.pi)
+    hist, _, _ = np.histogram2d(wi[:, 2], phi, bins=[np.linspace(-1, 1, nt + 1), np.linspace(0, 2 * np.pi, nphi + 1)])
+    sc, sp = (96, 64) if roughness < 0.3 else (24, 16)
+    c = -1 + 2 * (np.arange(nt * sc) + 0.5) / (nt * sc)
+    f = (np.arange(nphi * sp) + 0.5) / (nphi * sp) * 2 * np.pi
+    cc, ff = np.meshgrid(c, f, indexing="ij")
+    s = np.sqrt(1 - cc ** 2)
+    dirs = np.stack([s * np.cos(ff), s * np.sin(ff), cc], -1).reshape(-1, 3)
+    pp = params(len(dirs), "glass", roughness=roughness, weight=(1, 1, 1), eta=eta)
+    dens = L.pdf(pp, wo_at(mu, len(dirs)), dirs).reshape(nt * sc, nphi * sp)
+    cell = (2.0 / (nt * sc)) * (2 * np.pi / (nphi * sp))
+    expected = dens.reshape(nt, sc, nphi, sp).sum(axis=(1, 3)) * cell * N
+    valid = w[:, 0] > 0                                       # samples the pdf accounts for
+    hist_valid, _, _ = np.histogram2d(wi[valid, 2], phi[valid], bins=[np.linspace(-1, 1, nt + 1),
+                                                                      np.linspace(0, 2 * np.pi, nphi + 1)])
+    _, _, pval = chi2_test(hist_valid, expected)
+    assert pval > 1e-4, pval
+    ok = (pdf > 0) & valid
+    assert np.allclose(w[ok], L.eval(p, wo, wi)[ok] / pdf[ok, None], rtol=1e-5, atol=1e-9)
+
+
+@pytest.mark.parametrize("eta", [1.5, 1 / 1.5, 1.0])
+def test_smooth_glass_conserves_energy_and_ior_one_is_invisible(eta):
+    p = params(N, "glass", roughness=0.0, weight=(1, 1, 1), eta=eta)
+    wo = wo_at(0.4, N)
+    wi, w, pdf, delta = LOBES["glass"].sample(p, wo, uniforms(N, 9))
+    assert delta.all() and np.allclose(w, 1.0)
+    if eta == 1.0:
+        assert np.allclose(wi, -wo)                           # straight through
+    refracted = wi[:, 2] < 0
+    f = mf.fresnel_dielectric(np.array([0.4]), np.array([eta]))[0]
+    assert abs((~refracted).mean() - f) < 4 * np.sqrt(f * (1 - f) / N) + 1e-12
+
+
+@pytest.mark.parametrize("roughness", [0.3, 0.5])
+def test_rough_glass_never_gains_energy(roughness):
+    """Single-scatter rough dielectric: total weight <= 1 (within 3 SE), losing < 10% by r = 0.5."""
+    p = params(N, "glass", roughness=roughness, weight=(1, 1, 1), eta=1.5)
+    _, w, _, _ = LOBES["glass"].sample(p, wo_at(0.7, N), uniforms(N, 10))
+    m, se = w[:, 0].mean(), w[:, 0].std() / np.sqrt(N)
+    assert m <= 1 + 3 * se and m > 0.9, m

@@ -5,6 +5,7 @@ import pytest
 from ovtigre.core import PointLight, RenderSettings, render
 from ovtigre.core.demo_scenes import cornell_box
 from ovtigre.core.metrics import block_ztest
+from stats_util import mean_and_se
 
 
 def cornell_with_sphere_light():
@@ -24,7 +25,8 @@ def test_single_strategy_agrees_with_mis(mis_film, mode):
                                                                light_sampling=mode), 32, 32)
     t = block_ztest(other.mean(), other.variance_of_mean(), mis_film.mean(), mis_film.variance_of_mean())
     assert t.pass_fraction >= 0.98, str(t)
-    assert np.all(np.abs(t.mean_ratio - 1) < 0.03), str(t)
+    (m1, se1), (m2, se2) = mean_and_se(other), mean_and_se(mis_film)
+    assert np.all(np.abs(m1 - m2) <= 4 * np.hypot(se1, se2)), (m1, m2, se1, se2)
 
 
 def test_mis_has_lower_error_than_bsdf_only(mis_film):

@@ -61,6 +61,14 @@ def test_matches_cycles(bpy_module, name, tmp_path):
     assert t.passed(min_fraction=0.98, mean_tolerance=0.015), f"{name}: {t}"
 
 
+@pytest.mark.xfail(strict=True, reason="known: area-light paths through tinted glass (the floor seen through a "
+                   "tinted sphere) come out up to ~4% darker than Cycles in the tinted channels; the same "
+                   "spheres lit by the world alone match to 0.2%. Strict: fixing it makes this fail.")
+def test_glass_matches_cycles(bpy_module, tmp_path):
+    t = compare(bpy_module, "glass_spheres", tmp_path)
+    assert t.passed(min_fraction=0.98, mean_tolerance=0.015), f"glass_spheres: {t}"
+
+
 def test_a_ten_percent_brighter_light_fails(bpy_module, tmp_path):
     """The comparison is able to fail."""
     def brighter(scene):

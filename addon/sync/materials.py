@@ -113,6 +113,24 @@ class _Walker:
 
     node_ShaderNodeBsdfAnisotropic = node_ShaderNodeBsdfGlossy       # the Glossy BSDF's legacy idname
 
+    def _glass(self, node, refract_only):
+        dist = getattr(node, "distribution", "MULTI_GGX")
+        if dist == "MULTI_GGX":
+            self.warn(node, "multiscatter glass is rendered single-scatter: rough glass is slightly darker "
+                            "than in Cycles")
+        elif dist not in ("GGX", "SHARP"):
+            self.warn(node, f"distribution {dist} is not supported; using GGX")
+        return Closure(lobes={"glass": {"weight": self.value(node, "Color"),
+                                        "roughness": self.value(node, "Roughness", color=False),
+                                        "eta": max(self.value(node, "IOR", color=False), 1e-3),
+                                        "refract_only": 1.0 if refract_only else 0.0}})
+
+    def node_ShaderNodeBsdfGlass(self, node):
+        return self._glass(node, refract_only=False)
+
+    def node_ShaderNodeBsdfRefraction(self, node):
+        return self._glass(node, refract_only=True)
+
     def node_ShaderNodeBsdfMetallic(self, node):
         if getattr(node, "fresnel_type", "F82") != "F82":
             self.warn(node, "physical conductor Fresnel is not supported yet; using Schlick with the base colour")
@@ -130,7 +148,8 @@ class _Walker:
         level = self.value(node, "Specular IOR Level", color=False) if "Specular IOR Level" in node.inputs else 0.5
         tint = self.value(node, "Specular Tint") if "Specular Tint" in node.inputs else np.ones(3)
         emission = self.value(node, "Emission Color") * self.value(node, "Emission Strength", color=False)
-        self._ignored(node, (("Transmission Weight", 0.0), ("Coat Weight", 0.0), ("Sheen Weight", 0.0),
+        transmission = float(np.clip(self.value(node, "Transmission Weight", color=False), 0.0, 1.0))
+        self._ignored(node, (("Coat Weight", 0.0), ("Sheen Weight", 0.0),
                              ("Subsurface Weight", 0.0), ("Anisotropic", 0.0), ("Alpha", 1.0),
                              ("Diffuse Roughness", 0.0), ("Thin Film Thickness", 0.0)))
         if np.any(np.abs(tint - 1.0) > 1e-6):
@@ -141,10 +160,17 @@ class _Walker:
         if metallic > 0:
             lobes["conductor"] = {"weight": np.full(3, metallic), "f0": base, "roughness": roughness,
                                   "multiscatter": ms}
-        if metallic < 1 and level > 0 and eta > 1.0:
-            lobes["specular"] = {"weight": np.full(3, 1.0 - metallic), "eta": eta, "tint": tint,
+        dielectric = (1.0 - metallic) * (1.0 - transmission)
+        if dielectric > 0 and level > 0 and eta > 1.0:
+            lobes["specular"] = {"weight": np.full(3, dielectric), "eta": eta, "tint": tint,
                                  "roughness": roughness, "multiscatter": ms}
-        return Closure(diffuse=base * (1.0 - metallic), emission=emission, lobes=lobes)
+        if transmission > 0 and metallic < 1:
+            # The base colour tints only the refracted light (Cycles' transmission tint).
+            lobes["glass"] = {"weight": base * (1.0 - metallic) * transmission, "roughness": roughness,
+                              "eta": ior, "refract_only": 0.0, "tint_reflection": 0.0}
+            if roughness > 0.05:
+                self.warn(node, "rough transmission is rendered single-scatter: slightly darker than Cycles")
+        return Closure(diffuse=base * dielectric, emission=emission, lobes=lobes)
 
 
 def _surface_socket(tree):

@@ -21,6 +21,7 @@ from ..materials import MaterialTable
 from ..rng import Sampler
 
 DIM_FILTER, DIM_LENS, DIM_BOUNCE0 = 0, 1, 2
+DIMS_PER_BOUNCE = 4      # pairs: light position, BSDF direction, (light pick, RR), (lobe pick, lobe choice)
 _SHADOW_SHORTEN = 1.0 - 1e-4
 _FAR = 1e30
 
@@ -86,8 +87,8 @@ class PathTracer:
         return c * np.where(peak > limit, limit / np.where(peak > 0, peak, 1.0), 1.0)[:, None]
 
     def _surface(self, prim, u, v, d):
-        """Hit point (float32), geometric and shading normals facing the incoming ray, and the
-        origin for shadow rays (float32)."""
+        """Hit point (float32), geometric and shading normals facing the incoming ray, the origin
+        for shadow rays (float32), and whether the ray arrived on the front (entering) side."""
         c = self.corners[prim]
         w = (1.0 - u - v)
         bary = np.stack([w, u, v], axis=1)
@@ -96,8 +97,9 @@ class PathTracer:
         back = _dot(ng, d) > 0
         flip = np.where(back, -1.0, 1.0)[:, None]
         ng = ng * flip
+        entering = ~back
         if self.normals is None:
-            return p, ng, ng, p
+            return p, ng, ng, p, entering
         nc = self.normals[prim] * flip[:, :, None]
         ns = np.einsum("ij,ijk->ik", bary, nc)
         ns /= np.maximum(np.linalg.norm(ns, axis=1, keepdims=True), 1e-30)
@@ -108,7 +110,7 @@ class PathTracer:
         p64 = p.astype(np.float64)
         below = np.minimum(np.einsum("ijk,ijk->ij", p64[:, None, :] - c, nc), 0.0)
         p_shadow = (p64 - np.einsum("ij,ijk->ik", bary * below, nc)).astype(np.float32)
-        return p, ng, ns, p_shadow
+        return p, ng, ns, p_shadow, entering
 
     # -- one wave ---------------------------------------------------------------------
     def trace(self, pixel_xy, pixel_key, sample, width, height, film_index, film):
@@ -159,7 +161,7 @@ class PathTracer:
             h = np.flatnonzero(hit)
             prim_h = prim[h]
             d_h = d[h].astype(np.float64)
-            p, ng, ns, p_shadow = self._surface(prim_h, bu[h], bv[h], d_h)
+            p, ng, ns, p_shadow, entering = self._surface(prim_h, bu[h], bv[h], d_h)
             mid = self.scene.material_ids[prim_h]
             if self.materials.has_emission and len(h) and collect:
                 le = self.materials.emission[mid]
@@ -182,16 +184,17 @@ class PathTracer:
             frame = _Frame(ns)
             wo_l = frame.to_local(wo)
             wo_l[:, 2] = np.maximum(wo_l[:, 2], 1e-9)       # ns faces the viewer (see _surface)
-            bsdf = self.materials.bsdf(mid, wo_l)
+            bsdf = self.materials.bsdf(mid, wo_l, entering)
             p64 = p.astype(np.float64)
             ng32 = ng.astype(np.float32)
-            dim = DIM_BOUNCE0 + 3 * bounce
+            dim = DIM_BOUNCE0 + DIMS_PER_BOUNCE * bounce
             misc = smp.get2d(dim + 2, key, smpl)
 
             # 2. Next-event estimation (area form).
             if self.use_nee:
                 ls = self.lights.sample(p64, misc[:, 0], smp.get2d(dim, key, smpl))
-                f, pdf_b = bsdf.eval(wo_l, frame.to_local(ls.wi))
+                wi_nee = frame.to_local(ls.wi)
+                f, pdf_b = bsdf.eval(wo_l, wi_nee)
                 # Light below the facet but above the smooth shading surface is accepted: the shadow
                 # ray from the lifted point decides (no black facets at the terminator).
                 ok = ls.pdf > 0
@@ -203,29 +206,41 @@ class PathTracer:
                 s = np.flatnonzero(ok)
                 if len(s):
                     dist = np.where(np.isfinite(ls.dist[s]), ls.dist[s] * _SHADOW_SHORTEN, _FAR)
-                    blocked = self.accel.occluded(offset_origin(p_shadow[s], ng32[s]), ls.wi[s].astype(np.float32),
-                                                  dist)
+                    origin = self._spawn(p[s], p_shadow[s], ng32[s], wi_nee[s, 2] >= 0) \
+                        if self.materials.transmits else offset_origin(p_shadow[s], ng32[s])
+                    blocked = self.accel.occluded(origin, ls.wi[s].astype(np.float32), dist)
                     vis = s[~blocked]
                     self._add(radiance, path[vis], c[vis], bounce + 1)
 
             # 3. BSDF sampling (angular form), Russian roulette, compaction.
-            wi_l, weight, pdf, delta = bsdf.sample(wo_l, smp.get2d(dim + 1, key, smpl))
+            u = np.concatenate([smp.get2d(dim + 1, key, smpl), smp.get2d(dim + 3, key, smpl)], axis=1)
+            wi_l, weight, pdf, delta = bsdf.sample(wo_l, u)
             wi = frame.to_world(wi_l)
             beta = beta * weight
-            alive = (pdf > 0) & (_dot(wi, ng) > 0) & (beta.max(axis=1) > 0)
+            geometric_above = _dot(wi, ng) > 0
+            # Reflection must stay above the geometric surface; refraction is trusted, as in Cycles,
+            # and leaves on whichever geometric side it points to.
+            alive = (pdf > 0) & (geometric_above | (wi_l[:, 2] < 0)) & (beta.max(axis=1) > 0)
+            above = geometric_above
             if bounce + 1 >= st.rr_min_bounces:
                 q = np.minimum(beta.max(axis=1), 1.0)
                 alive &= misc[:, 1] < q
                 beta = beta / np.where(alive, q, 1.0)[:, None]
             k = np.flatnonzero(alive)
             path, beta, key, smpl = path[k], beta[k], key[k], smpl[k]
-            o = offset_origin(p[k], ng32[k])
+            o = self._spawn(p[k], p[k], ng32[k], above[k])
             d = wi[k]
             d /= np.linalg.norm(d, axis=1, keepdims=True)
             tmax = np.full(len(k), _FAR)
             prev_pdf, prev_delta = pdf[k], delta[k]
 
         film.add(film_index, radiance)
+
+    @staticmethod
+    def _spawn(p, p_lifted, ng, above):
+        """Ray origins off the surface on the side the ray leaves to (the lifted point above)."""
+        side = np.where(above, 1.0, -1.0).astype(np.float32)[:, None]
+        return offset_origin(np.where(above[:, None], p_lifted, p), ng * side)
 
     def _skip_camera_invisible(self, o, d, tmax, prim, t, bu, bv):
         """Camera rays pass through triangles hidden from the camera (visible to other rays)."""

@@ -10,10 +10,10 @@ import numpy as np
 
 from .bsdf import BSDF
 from .diffuse import Lambertian
-from .ggx import Conductor, DielectricSpecular, specular_layer_albedo
+from .ggx import Conductor, DielectricSpecular, Glass, specular_layer_albedo
 from .lobe import Lobe
 
-LOBES = {lobe.name: lobe for lobe in (Lambertian(), Conductor(), DielectricSpecular())}
+LOBES = {lobe.name: lobe for lobe in (Lambertian(), Conductor(), DielectricSpecular(), Glass())}
 
 
 @dataclass
@@ -59,11 +59,18 @@ class MaterialTable:
                                                                 sp["tint"], sp["multiscatter"][:, 0])
             self._layer *= (sp["weight"].max(axis=1) > 0)[:, None, None]     # only under a specular layer
 
-    def bsdf(self, material_ids, wo):
-        """The BSDF at shading points with these material ids, seen from local directions wo."""
+    @property
+    def transmits(self):
+        return any(lobe.transmits for lobe in self.lobes.values())
+
+    def bsdf(self, material_ids, wo, entering=None):
+        """The BSDF at shading points with these material ids, seen from local directions wo;
+        ``entering`` (N,) tells refractive lobes which side the path arrives from."""
         lobes = {}
         for n, lobe in self.lobes.items():
             params = {k: v[material_ids] for k, v in self.params[n].items()}
+            if "eta" in params and lobe.transmits and entering is not None:
+                params["eta"] = np.where(entering[:, None], params["eta"], 1.0 / params["eta"])
             if n == "diffuse" and self._layer is not None:
                 params["weight"] = params["weight"] * (1.0 - self._layer_albedo(material_ids, wo[:, 2]))
             lobes[n] = (lobe, params)

@@ -45,11 +45,8 @@ class BSDF:
             return lobe.sample(p, wo, u)
         p_sel = self._selection()
         cdf = np.cumsum(p_sel, axis=1)
-        choice = np.minimum((u[:, :1] >= cdf).sum(1), len(items) - 1)
-        lo = np.where(choice > 0, np.take_along_axis(cdf, np.maximum(choice - 1, 0)[:, None], 1)[:, 0], 0.0)
+        choice = np.minimum((u[:, 2:3] >= cdf).sum(1), len(items) - 1)
         width = np.take_along_axis(p_sel, choice[:, None], 1)[:, 0]
-        u = u.copy()
-        u[:, 0] = np.clip((u[:, 0] - lo) / np.maximum(width, 1e-12), 0.0, np.nextafter(1.0, 0.0))
         wi = np.zeros_like(wo)
         delta = np.zeros(len(wo), bool)
         delta_weight = np.zeros((len(wo), 3))

@@ -131,3 +131,98 @@ def specular_layer_albedo(eta, roughness, tint, multiscatter, n_mu=32, n=24):
         _, w, _, _ = lobe.sample(params, wo, np.tile(u, (n_mu, 1)))
         out[m] = w.reshape(n_mu, len(u), 3).mean(axis=1)
     return mu, np.clip(out, 0.0, 1.0)
+
+
+def _refract(wo, h, eta):
+    """Refract wo (pointing away) through microfacet h into a medium of relative IOR eta.
+    Returns (wi, valid); invalid under total internal reflection."""
+    c = np.einsum("ij,ij->i", wo, h)
+    inv = 1.0 / eta
+    s2 = inv * inv * np.maximum(1.0 - c * c, 0.0)
+    ok = s2 < 1.0
+    ct = np.sqrt(np.maximum(1.0 - s2, 0.0))
+    wi = -inv[:, None] * wo + (inv * c - ct)[:, None] * h
+    return wi / np.maximum(np.linalg.norm(wi, axis=1, keepdims=True), 1e-300), ok
+
+
+class Glass(Lobe):
+    """Rough dielectric reflection and refraction (Walter et al. 2007), in Cycles' convention:
+    ``eta`` is the relative IOR of the side the path goes into when refracting (IOR when entering,
+    1/IOR when leaving). Reflection and refraction are chosen by the Fresnel term, so both sample
+    weights are G2/G1 (a delta below alpha^2 = 5e-7). IOR 1 passes straight through."""
+    name = "glass"
+    PARAMS = {"weight": (0.0, 0.0, 0.0), "roughness": (0.0,), "eta": (1.45,), "refract_only": (0.0,),
+              "tint_reflection": (1.0,)}          # 0: the weight tints refraction only (Principled)
+    transmits = True
+
+    def _parts(self, params, wo, wi):
+        r = np.clip(params["roughness"].reshape(-1), 0.0, 1.0)
+        a2 = (r * r) ** 2
+        eta = np.maximum(params["eta"].reshape(-1), 1e-6)
+        refr = wi[:, 2] < 0
+        h = np.where(refr[:, None], -(wo + eta[:, None] * wi), wo + wi)
+        h /= np.maximum(np.linalg.norm(h, axis=1, keepdims=True), 1e-300)
+        h *= np.where(h[:, 2] < 0, -1.0, 1.0)[:, None]
+        return r, a2, eta, refr, h
+
+    def eval(self, params, wo, wi):
+        r, a2, eta, refr, h = self._parts(params, wo, wi)
+        i_h, o_h = np.einsum("ij,ij->i", wo, h), np.einsum("ij,ij->i", wi, h)
+        f = mf.fresnel_dielectric(np.clip(i_h, 0.0, 1.0), eta)
+        d = mf.ggx_d(h[:, 2], np.maximum(a2, 1e-300))
+        g2 = 1.0 / (1.0 + mf.ggx_lambda(wo[:, 2], a2) + mf.ggx_lambda(wi[:, 2], a2))
+        cos_i = np.maximum(wo[:, 2], 1e-12)
+        reflect_val = f * d * g2 / (4.0 * cos_i)
+        denom = (i_h + eta * o_h) ** 2
+        refract_val = (1.0 - f) * d * g2 * eta * eta * np.abs(i_h * o_h) / (cos_i * np.maximum(denom, 1e-300))
+        refract_only = params["refract_only"].reshape(-1) > 0.5
+        val = np.where(refr, refract_val, np.where(refract_only, 0.0, reflect_val))
+        ok = (a2 > mf.DELTA_ALPHA2) & (i_h > 0) & np.where(refr, o_h < 0, o_h > 0) & (np.abs(eta - 1.0) > 1e-4)
+        return self._tint(params, refr) * np.where(ok, val, 0.0)[:, None]
+
+    @staticmethod
+    def _tint(params, refracted):
+        plain = (params["tint_reflection"].reshape(-1) < 0.5) & ~refracted
+        return np.where(plain[:, None], 1.0, params["weight"])
+
+    def pdf(self, params, wo, wi):
+        r, a2, eta, refr, h = self._parts(params, wo, wi)
+        i_h, o_h = np.einsum("ij,ij->i", wo, h), np.einsum("ij,ij->i", wi, h)
+        f = mf.fresnel_dielectric(np.clip(i_h, 0.0, 1.0), eta)
+        refract_only = params["refract_only"].reshape(-1) > 0.5
+        p_reflect = np.where(refract_only, 0.0, f)
+        g1 = 1.0 / (1.0 + mf.ggx_lambda(wo[:, 2], a2))
+        dv = g1 * np.maximum(i_h, 0.0) * mf.ggx_d(h[:, 2], np.maximum(a2, 1e-300)) / np.maximum(wo[:, 2], 1e-12)
+        jac = np.where(refr, eta * eta * np.abs(o_h) / np.maximum((i_h + eta * o_h) ** 2, 1e-300),
+                       1.0 / np.maximum(4.0 * np.abs(i_h), 1e-300))
+        p = dv * jac * np.where(refr, 1.0 - p_reflect, p_reflect)
+        ok = (a2 > mf.DELTA_ALPHA2) & (i_h > 0) & np.where(refr, o_h < 0, o_h > 0) & (np.abs(eta - 1.0) > 1e-4)
+        return np.where(ok, p, 0.0)
+
+    def sample(self, params, wo, u):
+        r = np.clip(params["roughness"].reshape(-1), 0.0, 1.0)
+        a = r * r
+        a2 = a * a
+        eta = np.maximum(params["eta"].reshape(-1), 1e-6)
+        passthrough = np.abs(eta - 1.0) <= 1e-4
+        delta = (a2 <= mf.DELTA_ALPHA2) | passthrough
+        h = mf.sample_visible_normal(wo, np.maximum(a, 1e-6), u[:, :2])
+        h = np.where(delta[:, None], np.array([0.0, 0.0, 1.0]), h)
+        i_h = np.einsum("ij,ij->i", wo, h)
+        f = mf.fresnel_dielectric(np.clip(i_h, 0.0, 1.0), eta)
+        refract_only = params["refract_only"].reshape(-1) > 0.5
+        p_reflect = np.where(refract_only | passthrough, 0.0, f)
+        do_refract = u[:, 3] >= p_reflect          # u[:, 3]: the lobe's own discrete choice
+        wt, ok_t = _refract(wo, h, eta)
+        wi = np.where(do_refract[:, None], wt, mf.reflect(wo, h))
+        wi = np.where(passthrough[:, None], -wo, wi)
+        valid = np.where(do_refract, ok_t & (wi[:, 2] < 0), wi[:, 2] > 0)
+        lo, li = mf.ggx_lambda(wo[:, 2], a2), mf.ggx_lambda(wi[:, 2], a2)
+        g = np.where(delta, 1.0, (1.0 + lo) / (1.0 + lo + li))
+        # Refract-only under TIR loses the path, as Cycles' Refraction BSDF does.
+        weight = self._tint(params, do_refract) * np.where(valid, g, 0.0)[:, None]
+        pdf = np.where(delta, np.where(do_refract, 1.0 - p_reflect, p_reflect), self.pdf(params, wo, wi))
+        return wi, weight, pdf, delta
+
+    def albedo_hint(self, params, wo):
+        return params["weight"]

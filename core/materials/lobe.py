@@ -6,7 +6,8 @@ weight, the others are listed in ``PARAMS`` with their defaults.
 
 * ``eval(params, wo, wi)`` -> f_r(wi -> wo) |cos theta_i|, (N, 3); 0 where the lobe is a delta
 * ``pdf(params, wo, wi)`` -> solid-angle density of ``sample``, (N,)
-* ``sample(params, wo, u)`` -> (wi, f cos / pdf, pdf, delta mask)
+* ``sample(params, wo, u)`` -> (wi, f cos / pdf, pdf, delta mask); u is (N, 4): u[:, :2] for the
+  direction, u[:, 2] is the mixture's lobe choice, u[:, 3] a lobe's own discrete choice
 * ``albedo_hint(params, wo)`` -> rough reflectance, (N, 3), used to choose between lobes
 """
 import numpy as np
@@ -15,6 +16,7 @@ import numpy as np
 class Lobe:
     name = "lobe"
     PARAMS = {"weight": (0.0, 0.0, 0.0)}
+    transmits = False          # True if the lobe scatters into the lower hemisphere
 
     def eval(self, params, wo, wi):
         raise NotImplementedError

@@ -21,7 +21,7 @@ _TABLE_FILE = Path(__file__).with_name("ggx_albedo.npy")      # written by tools
 def ggx_d(hz, a2):
     c2 = hz * hz
     t = c2 * (a2 - 1.0) + 1.0
-    return a2 / (np.pi * t * t)
+    return a2 / np.maximum(np.pi * t * t, 1e-300)
 
 
 def ggx_lambda(z, a2):
@@ -118,9 +118,9 @@ def fresnel_dielectric(cos_i, eta):
     """Unpolarised Fresnel reflectance for relative IOR eta, light arriving at cos_i > 0."""
     s2 = np.maximum(1.0 - cos_i * cos_i, 0.0) / (eta * eta)
     cos_t = np.sqrt(np.maximum(1.0 - s2, 0.0))
-    rs = (cos_i - eta * cos_t) / (cos_i + eta * cos_t)
-    rp = (eta * cos_i - cos_t) / (eta * cos_i + cos_t)
-    return np.where(s2 >= 1.0, 1.0, 0.5 * (rs * rs + rp * rp))
+    rs = (cos_i - eta * cos_t) / np.maximum(cos_i + eta * cos_t, 1e-30)
+    rp = (eta * cos_i - cos_t) / np.maximum(eta * cos_i + cos_t, 1e-30)
+    return np.where(s2 >= 1.0, 1.0, np.minimum(0.5 * (rs * rs + rp * rp), 1.0))
 
 
 def schlick(f0, cos):
