@@ -20,10 +20,14 @@ references: venv
 	$(PY) tools/make_references.py
 
 bench: venv
+	$(PY) -m pip install --quiet -r requirements-bench.txt
 	$(PY) bench/bench_core.py
+	$(PY) bench/bench_vs_cycles.py
 
 bench-quick: venv
+	$(PY) -m pip install --quiet -r requirements-bench.txt
 	$(PY) bench/bench_core.py --quick
+	$(PY) bench/bench_vs_cycles.py --quick
 
 package: venv
 	$(PY) tools/package.py
