@@ -12,7 +12,7 @@ class RenderSettings:
     light_sampling: str = "MIS"    # MIS | BSDF (angular form only) | LIGHTS (area form only)
     clamp_direct: float = 0.0      # 0 = off
     clamp_indirect: float = 0.0    # 0 = off
-    rr_min_bounces: int = 3
+    rr_min_bounces: int = 1        # Russian roulette from this path vertex on (Cycles: after the first hit)
     sampler: str = "sobol"         # sobol | random
     filter_width: float = 1.5      # Blackman-Harris, pixels
     wave_size: int = 1 << 17       # paths in flight; bounds memory

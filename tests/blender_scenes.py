@@ -224,8 +224,21 @@ def glass_spheres():
     return scene
 
 
+def cornell_clamped():
+    """The Cornell box with both sample clamps on (see CLAMPS): both engines must clamp alike."""
+    scene = cornell()
+    scene["ovtigre_test_scene"] = "cornell_clamped"
+    return scene
+
+
 SCENES = {f.__name__: f for f in (cornell, cornell_emissive, sun_plane, uniform_world, depth_of_field,
-                                  orthographic, instances, glossy_spheres, principled_spheres, glass_spheres)}
+                                  orthographic, instances, glossy_spheres, principled_spheres, glass_spheres,
+                                  cornell_clamped)}
+CLAMPS = {"cornell_clamped": (3.0, 0.25)}        # scene -> (direct, indirect), on both engines
+
+
+def _scene_name(scene):
+    return scene.get("ovtigre_test_scene", "")
 
 
 def configure_cycles(scene, samples, seed):
@@ -237,8 +250,7 @@ def configure_cycles(scene, samples, seed):
     c.seed = seed
     c.use_adaptive_sampling = False
     c.use_denoising = False
-    c.sample_clamp_direct = 0.0
-    c.sample_clamp_indirect = 0.0
+    c.sample_clamp_direct, c.sample_clamp_indirect = CLAMPS.get(_scene_name(scene), (0.0, 0.0))
     c.light_sampling_threshold = 0.0
     c.blur_glossy = 0.0
     c.max_bounces = MAX_BOUNCES
@@ -259,7 +271,7 @@ def configure_ovtigre(scene, samples, seed, sampler="random"):
     o.sampler = sampler
     o.variance_pass = True
     o.samples, o.seed, o.max_bounces = samples, seed, MAX_BOUNCES
-    o.clamp_direct = o.clamp_indirect = 0.0
+    o.clamp_direct, o.clamp_indirect = CLAMPS.get(_scene_name(scene), (0.0, 0.0))
     o.light_sampling = "MIS"
 
 

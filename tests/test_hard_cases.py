@@ -194,3 +194,16 @@ def test_near_specular_is_finite_and_continuous(lobe, roughness):
     img = film.mean()
     assert np.all(np.isfinite(img))
     assert abs(img.mean() - 1.0) < 0.01, img.mean()              # a white conductor/glass in a white sky
+
+
+@pytest.mark.parametrize("ior", [1.0001, 1.01, 10.0, 100.0])
+def test_extreme_ior_glass_stays_finite(ior):
+    v, t = uv_sphere(0.5, rings=12, segments=24)
+    scene = Scene(v, t, materials=[Material("G", diffuse=(0, 0, 0), lobes={"glass": {"weight": (1, 1, 1),
+                  "roughness": 0.1, "eta": ior}})], world=(1, 1, 1), camera=_top_down(3.0, 1.2),
+                  normals=(v / np.linalg.norm(v, axis=1, keepdims=True))[t])
+    film = render(scene, RenderSettings(samples=8, max_bounces=16), 12, 12)
+    img = film.mean()
+    mean, se = mean_and_se(film)
+    # A non-emitting dielectric in a white sky cannot be brighter than the sky on average.
+    assert np.all(np.isfinite(img)) and img.min() >= 0 and np.all(mean <= 1.0 + 4 * se + 1e-9), (mean, se)

@@ -80,11 +80,13 @@ class PathTracer:
         return np.where(prev_delta, 1.0, _power_heuristic(prev_pdf, light_pdf))
 
     def _clamp(self, c, scatterings):
+        """Cycles' sample clamp: light that scattered at most once (camera-seen emission, NEE at the first
+        hit and the emission its MIS partner finds) is direct, the rest indirect; the channel sum is capped."""
         limit = self.settings.clamp_direct if scatterings <= 1 else self.settings.clamp_indirect
         if limit <= 0:
             return c
-        peak = c.max(axis=1)
-        return c * np.where(peak > limit, limit / np.where(peak > 0, peak, 1.0), 1.0)[:, None]
+        total = np.abs(c).sum(axis=1)
+        return c * np.where(total > limit, limit / np.where(total > 0, total, 1.0), 1.0)[:, None]
 
     def _surface(self, prim, u, v, d):
         """Hit point (float32), geometric and shading normals facing the incoming ray, the origin
@@ -222,8 +224,9 @@ class PathTracer:
             # and leaves on whichever geometric side it points to.
             alive = (pdf > 0) & (geometric_above | (wi_l[:, 2] < 0)) & (beta.max(axis=1) > 0)
             above = geometric_above
-            if bounce + 1 >= st.rr_min_bounces:
-                q = np.minimum(beta.max(axis=1), 1.0)
+            if bounce >= st.rr_min_bounces:
+                # Cycles' rule: survive with sqrt of the throughput (terminates a bit later on average).
+                q = np.minimum(np.sqrt(beta.max(axis=1)), 1.0)
                 alive &= misc[:, 1] < q
                 beta = beta / np.where(alive, q, 1.0)[:, None]
             k = np.flatnonzero(alive)
