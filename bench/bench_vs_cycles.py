@@ -155,14 +155,19 @@ def scaling(counts):
         scene = grid_mesh_scene(n)
         scene.render.engine = "OVTIGRE"
         dg = bpy.context.evaluated_depsgraph_get()
-        tracemalloc.start()
+        from ovtigre.core.accel import Accelerator
         t0 = time.perf_counter()
         core_scene, _ = sync_scene(dg, 64, 64)
         sync = time.perf_counter() - t0
-        from ovtigre.core.accel import Accelerator
         t1 = time.perf_counter()
-        accel = Accelerator(core_scene.corners - core_scene.camera.position)
+        accel = Accelerator(core_scene.vertices - core_scene.camera.position, 0, core_scene.triangles)
+        accel.occluded(np.zeros((1, 3), np.float32), np.ones((1, 3), np.float32), np.ones(1))  # builds the BVH
         build_s = time.perf_counter() - t1
+        accel.close()
+        del core_scene, accel
+        tracemalloc.start()                      # a second pass for memory: tracing slows allocation down
+        core_scene, _ = sync_scene(dg, 64, 64)
+        accel = Accelerator(core_scene.vertices - core_scene.camera.position, 0, core_scene.triangles)
         _, peak = tracemalloc.get_traced_memory()
         tracemalloc.stop()
         accel.close()

@@ -33,15 +33,20 @@ def offset_origin(p, ng):
 
 
 class Accelerator:
-    """Wraps one embreex scene over a triangle soup of shape (F, 3, 3)."""
+    """Wraps one embreex scene over triangles: a soup (F, 3, 3), or vertices (V, 3) with
+    ``triangles`` (F, 3) indices (half the build time and memory). Prim ids are triangle indices."""
 
-    def __init__(self, corners, threads=0):
+    def __init__(self, corners, threads=0, triangles=None):
         self.threads = threads if threads > 0 else (os.cpu_count() or 1)
-        self.triangle_count = len(corners)
+        self.triangle_count = len(corners) if triangles is None else len(triangles)
         self._scene = None
-        if len(corners):
+        if self.triangle_count:
             self._scene = rtcore_scene.EmbreeScene()
-            self._mesh = TriangleMesh(self._scene, np.ascontiguousarray(corners, np.float32))
+            if triangles is None:
+                self._mesh = TriangleMesh(self._scene, np.ascontiguousarray(corners, np.float32))
+            else:
+                self._mesh = TriangleMesh(self._scene, np.ascontiguousarray(corners, np.float32),
+                                          np.ascontiguousarray(triangles, np.int32))
         self._pool = ThreadPoolExecutor(self.threads) if self.threads > 1 else None
         self.rays_cast = 0
         self.seconds = 0.0

@@ -36,7 +36,7 @@ class Renderer:
         if self.accel is not None:
             self.accel.close()
         shift = self.scene.camera.position
-        self.accel = Accelerator(self.scene.corners - shift, self.settings.threads)
+        self.accel = Accelerator(self.scene.vertices - shift, self.settings.threads, self.scene.triangles)
         self.integrator = PathTracer(self.scene, self.settings, self.accel, shift)
         self._revision = self.scene.geometry_revision
         self.build_seconds += time.perf_counter() - start

@@ -111,12 +111,16 @@ class Scene:
         nondegenerate = np.isfinite(area2) & (area2 > 1e-12 * scale2) & (area2 > 0)
         r.degenerate_triangles = int((keep & ~nondegenerate).sum())
         keep &= nondegenerate
-        # Coincident faces (same three corners, either winding) z-fight; the first one is kept.
+        # Faces on the same three vertices (either winding) z-fight; the first one is kept.
         kept = np.flatnonzero(keep)
         if len(kept):
-            key = np.sort(corners[kept].reshape(-1, 3).view([("x", "f8"), ("y", "f8"), ("z", "f8")])
-                          .reshape(len(kept), 3), axis=1)
-            _, first = np.unique(key.view(np.float64).reshape(len(kept), 9), axis=0, return_index=True)
+            tri = np.sort(tris[kept], axis=1).astype(np.int64)
+            width = max(int(tri.max()).bit_length(), 1)
+            if 3 * width <= 63:
+                key = (tri[:, 0] << (2 * width)) | (tri[:, 1] << width) | tri[:, 2]
+                _, first = np.unique(key, return_index=True)
+            else:
+                _, first = np.unique(tri, axis=0, return_index=True)
             dup = np.ones(len(kept), bool)
             dup[first] = False
             r.duplicate_triangles = int(dup.sum())
@@ -124,7 +128,7 @@ class Scene:
         for count, what in ((r.bad_indices, "with out-of-range vertex indices"),
                             (r.nonfinite_vertices, "with NaN/Inf vertices"),
                             (r.degenerate_triangles, "with zero area"),
-                            (r.duplicate_triangles, "coinciding with another triangle")):
+                            (r.duplicate_triangles, "duplicating another triangle")):
             if count:
                 r.messages.append(f"dropped {count} triangle(s) {what}")
 
