@@ -241,7 +241,9 @@ def main():
         # Equal time: Cycles gets our wall time at that spp (its time limit), then both are scored.
         img, wall, _, _ = render(name, "CYCLES", 1 << 20, res, 2, tmp, time_limit=o[at]["render_seconds"])
         eq = relmse(img, ref) / o[at]["relmse"]
-        write_png(OUT / f"{name}_cycles_equal_time.png", img)
+        ours_img = read_exr_rgb(tmp / f"{name}_OVTIGRE_{at}.exr")
+        gap = np.zeros((res, 2, 3))
+        write_png(OUT / f"{name}_strip_equal_time.png", np.concatenate([ours_img, gap, img, gap, ref], axis=1))
         top_o, top_c = o[ladder[-1]], c[ladder[-1]]
         summary.append({"scene": name, "spp_eff": at, "efficiency": eff,
                         "equal_time": eq,
@@ -270,6 +272,12 @@ def main():
                      f"{100 * s['embree_share']:.0f}% | {s['raw']:.1f} | {s['sync_ours']:.2f} / "
                      f"{s['sync_cycles']:.2f} |")
     if not args.quick:
+        lines += ["", "Render time against resolution (Cornell box, 16 spp): time per pixel-sample should stay flat.",
+                  "", "| resolution | Ovtigre render (s) | ns per pixel-sample | Cycles render (s) |", "|---|---|---|---|"]
+        for r in (48, 96, 192):
+            _, w_o, s_o, _ = render("cornell", "OVTIGRE", 16, r, 1, tmp)
+            _, w_c, s_c, _ = render("cornell", "CYCLES", 16, r, 1, tmp)
+            lines.append(f"| {r}x{r} | {w_o - s_o:.2f} | {1e9 * (w_o - s_o) / (r * r * 16):.0f} | {w_c - s_c:.2f} |")
         lines += ["", "| triangles | sync (s) | embree build (s) | peak memory (MiB) |", "|---|---|---|---|"]
         for r in scaling([10_000, 100_000, 1_000_000]):
             lines.append(f"| {r['triangles']:,} | {r['sync_s']:.2f} | {r['bvh_s']:.2f} | {r['peak_mib']:.0f} |")

@@ -232,3 +232,25 @@ def test_camera_visibility_is_synced(bpy_module, engine, tmp_path):
     depth_hidden = engine.last_film.aov("depth")
     farther = depth_hidden > depth_shown + 0.1                   # the back wall shows where the block was
     assert 0.02 < farther.mean() < 0.5 and not engine.last_warnings
+
+
+def test_text_curves_and_modifiers_become_triangles(bpy_module):
+    """Every object that evaluates to a mesh is exported: a subdivided cube, a text, a bevelled curve."""
+    import blender_scenes as bs
+    from ovtigre.addon.sync import sync_scene
+    bpy = bpy_module
+    scene = bs._empty()
+    bs._camera(scene, (0, -6, 1), (90, 0, 0))
+    counts = {}
+    bpy.ops.mesh.primitive_cube_add()
+    counts["cube"] = sync_scene(bpy.context.evaluated_depsgraph_get(), 8, 8)[0].triangle_count
+    bpy.context.active_object.modifiers.new("Subsurf", "SUBSURF").levels = 2
+    counts["subdivided"] = sync_scene(bpy.context.evaluated_depsgraph_get(), 8, 8)[0].triangle_count
+    bpy.ops.object.text_add(location=(2, 0, 0))
+    counts["text"] = sync_scene(bpy.context.evaluated_depsgraph_get(), 8, 8)[0].triangle_count
+    bpy.ops.curve.primitive_bezier_circle_add(location=(-2, 0, 0))
+    bpy.context.active_object.data.bevel_depth = 0.1
+    counts["curve"] = sync_scene(bpy.context.evaluated_depsgraph_get(), 8, 8)[0].triangle_count
+    assert counts["cube"] == 12
+    assert counts["subdivided"] == 12 * 16                       # two Catmull-Clark levels: 4^2 per face
+    assert counts["text"] > counts["subdivided"] and counts["curve"] > counts["text"]
