@@ -96,7 +96,7 @@ class CyclesStats:
         self.peak_mb = 0.0
 
     def __call__(self, *args):
-        text = str(args[-1])
+        text = str(args[0])                        # (stats, None)
         if self.first_sample is None and re.search(r"Sample \d+/", text):
             self.first_sample = time.perf_counter()
         m = re.search(r"Peak:?\s*([\d.]+)\s*M", text) or re.search(r"Mem:?\s*([\d.]+)\s*M", text)
@@ -251,6 +251,7 @@ def main():
                         "ours_sps": top_o["samples_per_s"], "cycles_sps": top_c["samples_per_s"],
                         "mrays": top_o["mrays_per_s"], "embree_share": top_o["embree_share"], "raw": raw,
                         "sync_ours": top_o["sync_seconds"], "sync_cycles": top_c["sync_seconds"],
+                        "cycles_mem": top_c.get("peak_mb", float("nan")),
                         "triangles": core_scene.triangle_count})
         write_png(OUT / f"{name}_reference.png", ref)
     with open(OUT / "results.csv", "w", newline="") as f:
@@ -263,14 +264,14 @@ def main():
              "this run.", "",
              "| scene | triangles | efficiency ours/Cycles (spp) | relMSE Cycles/ours at our time "
              "| relMSE at top spp ours / Cycles | samples/s ours / Cycles | Mrays/s ours | share in embreex "
-             "| raw embreex Mrays/s | sync s ours / Cycles |",
-             "|---|---|---|---|---|---|---|---|---|---|"]
+             "| raw embreex Mrays/s | sync s ours / Cycles | Cycles memory (MiB) |",
+             "|---|---|---|---|---|---|---|---|---|---|---|"]
     for s in summary:
         lines.append(f"| {s['scene']} | {s['triangles']:,} | {s['efficiency']:.3f} ({s['spp_eff']}) | "
                      f"{s['equal_time']:.3f} | {s['bias_ours']:.2e} / {s['bias_cycles']:.2e} | "
                      f"{s['ours_sps']:,.0f} / {s['cycles_sps']:,.0f} | {s['mrays']:.2f} | "
                      f"{100 * s['embree_share']:.0f}% | {s['raw']:.1f} | {s['sync_ours']:.2f} / "
-                     f"{s['sync_cycles']:.2f} |")
+                     f"{s['sync_cycles']:.2f} | {s['cycles_mem']:.0f} |")
     if not args.quick:
         lines += ["", "Render time against resolution (Cornell box, 16 spp): time per pixel-sample should stay flat.",
                   "", "| resolution | Ovtigre render (s) | ns per pixel-sample | Cycles render (s) |", "|---|---|---|---|"]
