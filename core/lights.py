@@ -5,7 +5,8 @@
   sampled by the cone it subtends;
 * sun: irradiance E at normal incidence; angle a > 0 gives a disc of radiance
   E / (pi sin^2(a/2)), sampled as a cone;
-* area (rectangle): one-sided, radiance P / (pi A), sampled by area;
+* area (rectangle): one-sided, radiance P / (pi A), sampled uniformly in the solid angle
+  it subtends (spherical rectangles), by area where it looks tiny or edge-on;
 * emissive triangles: their material's radiance on both sides, chosen in
   proportion to area x luminance;
 * world: uniform radiance, sampled over the sphere.
@@ -21,6 +22,12 @@ Lights are not geometry: they cast no shadows, and rays pass through them
 import numpy as np
 
 from . import warp
+from .spherical_rect import SphericalRectangle
+
+# Rectangles are sampled by solid angle unless they subtend less than this or the point lies
+# almost in their plane (relative to their size): there area sampling is as good and stabler.
+_MIN_SOLID_ANGLE = 1e-3
+_MIN_PLANE_DISTANCE = 1e-3
 from .materials.bsdf import LUMINANCE
 from .scene import AreaLight, PointLight, SunLight
 
@@ -77,6 +84,8 @@ class LightSet:
         self.rect_normal = n / np.maximum(self.rect_area, 1e-300)[:, None]   # emitting side
         power = np.array([l.power for l in rects], np.float64).reshape(-1, 3)
         self.rect_value = power / (np.pi * np.maximum(self.rect_area, 1e-300))[:, None]
+        uv = np.abs(np.einsum("ij,ij->i", self.rect_u, self.rect_v))
+        self.rect_orthogonal = uv <= 1e-6 * np.linalg.norm(self.rect_u, axis=1) * np.linalg.norm(self.rect_v, axis=1)
 
         emissive = scene.emissive_triangles
         self.tri_ids = emissive
@@ -186,10 +195,34 @@ class LightSet:
             s.pdf[m] = np.where(delta, 1.0, warp.uniform_cone_pdf(np.maximum(omc, 1e-300)))
         s.delta[m] = delta
 
+    def _rect_solid_angle(self, p, k):
+        """The spherical rectangles seen from p, and where solid-angle sampling is used."""
+        corner = self.rect_center[k] - 0.5 * self.rect_u[k] - 0.5 * self.rect_v[k]
+        sph = SphericalRectangle(p, corner, self.rect_u[k], self.rect_v[k])
+        size = np.sqrt(self.rect_area[k])
+        use = (sph.solid_angle > _MIN_SOLID_ANGLE) & (np.abs(sph.z0) > _MIN_PLANE_DISTANCE * size) \
+            & self.rect_orthogonal[k]
+        return sph, use
+
     def _sample_rect(self, s, m, p, k, u):
-        q = (self.rect_center[k] + (u[:, :1] - 0.5) * self.rect_u[k] + (u[:, 1:] - 0.5) * self.rect_v[k])
-        self._area_sample(s, m, p, q, self.rect_normal[k], self.rect_area[k], self.rect_value[k],
-                          one_sided=True, pick=1.0)
+        # Points behind the one-sided light get nothing: leave their pdf at 0.
+        facing = _dot(p - self.rect_center[k], self.rect_normal[k]) > 0
+        m, p, k, u = m[facing], p[facing], k[facing], u[facing]
+        sph, use = self._rect_solid_angle(p, k)
+        a = ~use
+        if a.any():
+            q = (self.rect_center[k[a]] + (u[a, :1] - 0.5) * self.rect_u[k[a]]
+                 + (u[a, 1:] - 0.5) * self.rect_v[k[a]])
+            self._area_sample(s, m[a], p[a], q, self.rect_normal[k[a]], self.rect_area[k[a]],
+                              self.rect_value[k[a]], one_sided=True, pick=1.0)
+        if use.any():
+            idx = m[use]
+            to = sph.sample(u)[use] - p[use]
+            d = np.linalg.norm(to, axis=1)
+            s.wi[idx] = to / np.maximum(d, 1e-300)[:, None]
+            s.dist[idx] = d
+            s.radiance[idx] = self.rect_value[k[use]]
+            s.pdf[idx] = 1.0 / sph.solid_angle[use]
 
     def _sample_triangles(self, s, m, p, k, u):
         pick_u = u[:, 0]
@@ -277,6 +310,10 @@ class LightSet:
             hit &= (np.abs(uu) <= 0.5) & (np.abs(vv) <= 0.5)
             with np.errstate(divide="ignore", invalid="ignore"):
                 pdf = self.pick * t * t / (self.rect_area[k] * -denom)
+            hits = np.flatnonzero(hit)
+            if len(hits):
+                sph, use = self._rect_solid_angle(o[hits], np.full(len(hits), k))
+                pdf[hits] = np.where(use, self.pick / np.maximum(sph.solid_angle, 1e-300), pdf[hits])
             terms.append((np.where(hit[:, None], self.rect_value[k], 0.0), np.where(hit, pdf, 0.0)))
         return terms
 

@@ -104,20 +104,41 @@ def test_triangle_area_sampler():
     assert hist[area == 0].sum() == 0
 
 
-def test_rectangle_light_area_sampler():
+def _rect_light(size_x, size_y, height):
     from ovtigre.core import AreaLight
     m = np.eye(4)
-    m[:3, 3] = (0, 0, 1)
-    ls = light_set([AreaLight(m, 2.0, 0.5, (1, 1, 1))])
+    m[:3, 3] = (0.3, -0.2, height)
+    return light_set([AreaLight(m, size_x, size_y, (1, 1, 1))])
+
+
+def test_rectangle_light_solid_angle_sampler():
+    """Points on the rectangle distributed as cos(theta_l) / d^2 dA (uniform in solid angle), pdf 1/S."""
+    ls = _rect_light(2.0, 0.5, 1.0)
     s = ls.sample(np.zeros((N, 3)), np.zeros(N), uniforms(seed=10))
     q = s.wi * s.dist[:, None]
     assert np.allclose(q[:, 2], 1.0)
-    hist, _, _ = np.histogram2d(q[:, 0], q[:, 1], bins=[np.linspace(-1, 1, 11), np.linspace(-0.25, 0.25, 6)])
+    ex, ey = np.linspace(-0.7, 1.3, 11), np.linspace(-0.45, 0.05, 6)
+    hist, _, _ = np.histogram2d(q[:, 0], q[:, 1], bins=[ex, ey])
+    fx, fy = np.linspace(-0.7, 1.3, 1001), np.linspace(-0.45, 0.05, 501)
+    cx, cy = 0.5 * (fx[1:] + fx[:-1]), 0.5 * (fy[1:] + fy[:-1])
+    gx, gy = np.meshgrid(cx, cy, indexing="ij")
+    dens = 1.0 / (gx ** 2 + gy ** 2 + 1.0) ** 1.5            # cos / d^2 at height 1
+    solid = dens.sum() * (fx[1] - fx[0]) * (fy[1] - fy[0])
+    expected = dens.reshape(10, 100, 5, 100).sum(axis=(1, 3)) / dens.sum() * N
+    _, _, p = chi2_test(hist, expected)
+    assert p > ALPHA
+    assert np.allclose(s.pdf, 1.0 / solid, rtol=1e-3)
+
+
+def test_rectangle_light_falls_back_to_area_sampling_when_tiny():
+    ls = _rect_light(0.01, 0.01, 5.0)                        # subtends ~4e-6 sr
+    s = ls.sample(np.zeros((N, 3)), np.zeros(N), uniforms(seed=11))
+    q = s.wi * s.dist[:, None]
+    hist, _, _ = np.histogram2d(q[:, 0], q[:, 1], bins=[np.linspace(0.295, 0.305, 6), np.linspace(-0.205, -0.195, 6)])
     _, _, p = chi2_test(hist, np.full(hist.shape, N / hist.size))
     assert p > ALPHA
-    # Area-form density converted to solid angle: pdf = d^2 / (A cos).
     cos_l = q[:, 2] / s.dist
-    assert np.allclose(s.pdf, s.dist ** 2 / (1.0 * cos_l))
+    assert np.allclose(s.pdf, s.dist ** 2 / (1e-4 * cos_l))
 
 
 def test_sobol_pairs_are_stratified_and_uniform():

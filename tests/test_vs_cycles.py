@@ -70,9 +70,9 @@ def test_glass_matches_cycles(bpy_module, tmp_path):
 
 
 @pytest.mark.xfail(strict=True, reason="known: with the indirect clamp on, Ovtigre's clamped box is darker than "
-                   "Cycles' (0.83x at clamp 0.25): a clamp biases by the estimator's tail, and Cycles samples "
-                   "rectangle lights by solid angle while Ovtigre samples them by area (issue: lights). The direct "
-                   "clamp alone agrees within 1.2%. Strict: fixing it makes this fail.")
+                   "Cycles' (0.82x at clamp 0.25; 0.90x at 1.0). A clamp biases by the estimator's tail, so the "
+                   "two estimators still differ in a way not found yet (solid-angle sampling of the rectangle "
+                   "did not change it); the direct clamp alone agrees within 1.2%. Strict: a fix makes this fail.")
 def test_clamps_match_cycles(bpy_module, tmp_path):
     t = compare(bpy_module, "cornell_clamped", tmp_path)
     assert t.passed(min_fraction=0.98, mean_tolerance=0.015), f"cornell_clamped: {t}"
