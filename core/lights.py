@@ -2,7 +2,8 @@
 
 * point, radius 0: intensity I = P / (4 pi) W/sr (a delta light);
 * point, radius r: a Lambertian sphere of power P, radiance P / (4 pi^2 r^2),
-  sampled by the cone it subtends;
+  sampled by the cone it subtends; with soft falloff (Blender's default) Cycles'
+  model instead: a disk of radius r facing the shading point, same radiance;
 * sun: irradiance E at normal incidence; angle a > 0 gives a disc of radiance
   E / (pi sin^2(a/2)), sampled as a cone;
 * area (rectangle): one-sided, radiance P / (pi A), sampled uniformly in the solid angle
@@ -52,17 +53,24 @@ class LightSample:
 class LightSet:
     def __init__(self, scene, origin_shift, materials):
         shift = np.asarray(origin_shift, np.float64)
-        points = [l for l in scene.lights if isinstance(l, PointLight)]
+        points = [l for l in scene.lights if isinstance(l, PointLight) and not (l.soft_falloff and l.radius > 0)]
+        disks = [l for l in scene.lights if isinstance(l, PointLight) and l.soft_falloff and l.radius > 0]
         suns = [l for l in scene.lights if isinstance(l, SunLight)]
         rects = [l for l in scene.lights if isinstance(l, AreaLight)]
 
         self.point_pos = np.array([l.position for l in points], np.float64).reshape(-1, 3) - shift
         self.point_radius = np.array([l.radius for l in points], np.float64)
         power = np.array([l.power for l in points], np.float64).reshape(-1, 3)
-        r2 = np.maximum(self.point_radius, 1e-300) ** 2
+        r2 = np.maximum(self.point_radius, 1e-150) ** 2
         self.point_value = np.where(self.point_radius[:, None] > 0,
                                     power / (4 * np.pi ** 2 * r2[:, None]),   # sphere radiance
                                     power / (4 * np.pi))                       # intensity
+
+        self.disk_pos = np.array([l.position for l in disks], np.float64).reshape(-1, 3) - shift
+        self.disk_radius = np.array([l.radius for l in disks], np.float64)
+        self.disk_area = np.pi * self.disk_radius ** 2
+        power = np.array([l.power for l in disks], np.float64).reshape(-1, 3)
+        self.disk_value = power / (4 * np.pi ** 2 * np.maximum(self.disk_radius, 1e-300) ** 2)[:, None]
 
         d = np.array([l.direction for l in suns], np.float64).reshape(-1, 3)
         self.sun_to_light = -d / np.linalg.norm(d, axis=1, keepdims=True) if len(d) else d
@@ -105,6 +113,7 @@ class LightSet:
 
         # Entries: (kind, local index); picked uniformly.
         self.entries = ([("point", i) for i in range(len(points))]
+                        + [("disk", i) for i in range(len(disks))]
                         + [("sun", i) for i in range(len(suns))]
                         + [("rect", i) for i in range(len(rects))]
                         + ([("triangles", 0)] if len(emissive) else [])
@@ -114,7 +123,7 @@ class LightSet:
         self._kind_of = np.array([k for k, _ in self.entries] or [""], dtype=object)
         self._local = np.array([i for _, i in self.entries] or [0], np.int64)
         self.has_area_sun = bool(np.any(half > 0))
-        self.names = [l.name for l in points] + [l.name for l in suns] + [l.name for l in rects]
+        self.names = [l.name for l in points + disks + suns + rects]
 
     @property
     def count(self):
@@ -181,6 +190,16 @@ class LightSet:
             s.wi[idx] = wi
             s.dist[idx] = t
             s.pdf[idx] = warp.UNIFORM_SPHERE_PDF
+
+    def _sample_disk(self, s, m, p, k, u):
+        """Cycles' soft point light: a disk of the light's radius facing the shading point."""
+        c = self.disk_pos[k]
+        n = p - c
+        n /= np.maximum(np.linalg.norm(n, axis=1, keepdims=True), 1e-300)
+        t, b = warp.orthonormal_basis(n)
+        xy = warp.concentric_disk(u) * self.disk_radius[k][:, None]
+        q = c + xy[:, :1] * t + xy[:, 1:] * b
+        self._area_sample(s, m, p, q, n, self.disk_area[k], self.disk_value[k], one_sided=True, pick=1.0)
 
     def _sample_sun(self, s, m, p, k, u):
         axis = self.sun_to_light[k]
@@ -297,6 +316,18 @@ class LightSet:
             with np.errstate(divide="ignore"):
                 pdf = self.pick * warp.uniform_cone_pdf(np.maximum(omc, 1e-300))
             terms.append((np.where(hit[:, None], self.point_value[k], 0.0), np.where(hit, pdf, 0.0)))
+        for k in range(len(self.disk_pos)):
+            n = o - self.disk_pos[k]
+            n /= np.maximum(np.linalg.norm(n, axis=1, keepdims=True), 1e-300)
+            denom = _dot(d, n)
+            with np.errstate(divide="ignore", invalid="ignore"):
+                t = _dot(self.disk_pos[k] - o, n) / denom
+            hit = (denom < 0) & (t > 0) & (t < tmax)
+            q = o + d * np.where(hit, t, 0.0)[:, None] - self.disk_pos[k]
+            hit &= _dot(q, q) <= self.disk_radius[k] ** 2
+            with np.errstate(divide="ignore", invalid="ignore"):
+                pdf = self.pick * t * t / (self.disk_area[k] * -denom)
+            terms.append((np.where(hit[:, None], self.disk_value[k], 0.0), np.where(hit, pdf, 0.0)))
         for k in range(len(self.rect_center)):
             nrm = self.rect_normal[k]
             denom = d @ nrm
@@ -319,4 +350,4 @@ class LightSet:
 
     @property
     def has_analytic_area(self):
-        return bool(np.any(self.point_radius > 0) or len(self.rect_center))
+        return bool(np.any(self.point_radius > 0) or len(self.rect_center) or len(self.disk_pos))

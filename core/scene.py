@@ -14,11 +14,14 @@ from .materials import Material, DEFAULT_MATERIAL
 
 @dataclass
 class PointLight:
-    """A point (radius 0) or a Lambertian sphere light of total power ``power`` W."""
+    """A point (radius 0) or a Lambertian sphere light of total power ``power`` W. With
+    ``soft_falloff`` (Blender's default) a radius gives Cycles' soft point light instead: a disk
+    of that radius facing the shading point, radiance P / (4 pi^2 r^2)."""
     position: tuple
     power: tuple                  # RGB watts (colour x energy)
     radius: float = 0.0
     name: str = "Point"
+    soft_falloff: bool = False
 
 
 @dataclass

@@ -224,6 +224,26 @@ def glass_spheres():
     return scene
 
 
+def point_lights():
+    """Point lights three ways: soft falloff (Cycles' facing disk), a hard sphere, and radius 0."""
+    scene = _empty()
+    _plane(scene)
+    bpy.ops.mesh.primitive_uv_sphere_add(segments=32, ring_count=16, radius=0.6, location=(0, 0.3, 0.6))
+    bpy.ops.object.shade_smooth()
+    bpy.context.active_object.data.materials.append(diffuse_material("Ball", (0.7, 0.6, 0.5)))
+    for name, loc, radius, soft, energy in (("Soft", (-1.2, -0.6, 1.2), 0.4, True, 120.0),
+                                            ("Sphere", (1.3, -0.4, 1.0), 0.25, False, 80.0),
+                                            ("Tiny", (0.2, 1.6, 1.8), 0.0, False, 60.0)):
+        light = bpy.data.lights.new(name, "POINT")
+        light.energy, light.shadow_soft_size, light.use_soft_falloff = energy, radius, soft
+        obj = bpy.data.objects.new(name, light)
+        obj.location = loc
+        scene.collection.objects.link(obj)
+    black_world(scene)
+    _camera(scene, (0.0, -4.0, 2.5), (62, 0, 0))
+    return scene
+
+
 def cornell_clamped():
     """The Cornell box with both sample clamps on (see CLAMPS): both engines must clamp alike."""
     scene = cornell()
@@ -233,7 +253,7 @@ def cornell_clamped():
 
 SCENES = {f.__name__: f for f in (cornell, cornell_emissive, sun_plane, uniform_world, depth_of_field,
                                   orthographic, instances, glossy_spheres, principled_spheres, glass_spheres,
-                                  cornell_clamped)}
+                                  cornell_clamped, point_lights)}
 CLAMPS = {"cornell_clamped": (3.0, 0.25)}        # scene -> (direct, indirect), on both engines
 
 

@@ -84,3 +84,14 @@ def test_plane_under_square_area_light(mode):
     z = (img - expected) / np.sqrt(var)
     assert np.mean(np.abs(z) <= 4) >= 0.99, np.abs(z).max()
     assert abs(img.mean() - expected.mean()) <= 4 * np.sqrt(var.sum()) / img.size
+
+
+@pytest.mark.parametrize("mode", ["MIS", "BSDF", "LIGHTS"])
+def test_soft_falloff_point_light_is_a_facing_disk(mode):
+    """Cycles' soft point light: E = P / (4 pi (r^2 + h^2)) on the axis (0.941 of r = 0 at r 0.5, h 2)."""
+    from ovtigre.core import PointLight
+    r, h, power = 0.5, 2.0, 100.0
+    light = PointLight((0, 0, h), (power,) * 3, radius=r, soft_falloff=True)
+    film = render(plane_scene(lights=[light], ortho_scale=0.02), RenderSettings(samples=256, seed=5,
+                  light_sampling=mode, max_bounces=0), 8, 8)
+    assert_mean(film, RHO * power / (4 * np.pi * (r * r + h * h)) / np.pi)

@@ -23,11 +23,10 @@ def sync_light(obj, matrix_world, log):
         kind = "POINT"
     if kind == "POINT":
         r = float(light.shadow_soft_size)
-        if r > 0 and getattr(light, "use_soft_falloff", False):
-            log.warn(obj.name, "soft falloff is not supported yet; shading as a plain sphere light")
         if not normalize and r > 0:
             power = power * (4.0 * math.pi * r * r)
-        return PointLight(tuple(m[:3, 3]), tuple(power), r, name=obj.name)
+        return PointLight(tuple(m[:3, 3]), tuple(power), r, name=obj.name,
+                          soft_falloff=bool(getattr(light, "use_soft_falloff", False)))
     if kind == "SUN":
         direction = -m[:3, 2]
         return SunLight(tuple(direction), tuple(power), float(light.angle), name=obj.name)
