@@ -39,6 +39,29 @@ def _dot(a, b):
     return np.einsum("ij,ij->i", a, b)
 
 
+class _SpotCones:
+    """Spot cones of a list of point lights (non-spots get no falloff)."""
+
+    def __init__(self, lights):
+        d = np.array([l.spot_direction if l.spot_direction is not None else (0.0, 0.0, -1.0) for l in lights],
+                     np.float64).reshape(-1, 3)
+        self.dir = d / np.maximum(np.linalg.norm(d, axis=1, keepdims=True), 1e-300)
+        self.is_spot = np.array([l.spot_direction is not None for l in lights], bool)
+        half = np.array([l.spot_half_angle for l in lights], np.float64)
+        self.cos_half = np.where(self.is_spot, np.cos(half), -2.0)
+        self.smooth = np.array([l.spot_blend for l in lights], np.float64) * (1.0 - self.cos_half)
+        self.any = bool(self.is_spot.any())
+
+    def factor(self, k, direction):
+        """Falloff towards ``direction`` (from the light): 1 outside any spot."""
+        if not self.any:
+            return np.ones(len(k))
+        c = np.einsum("ij,ij->i", direction, self.dir[k])
+        t = (c - self.cos_half[k]) / np.where(self.smooth[k] > 0, self.smooth[k], 1.0)
+        t = np.where(self.smooth[k] > 0, np.clip(t, 0.0, 1.0), (c > self.cos_half[k]).astype(float))
+        return np.where(self.is_spot[k], t * t * (3.0 - 2.0 * t), 1.0)
+
+
 class LightSample:
     __slots__ = ("wi", "dist", "radiance", "pdf", "delta")
 
@@ -66,6 +89,8 @@ class LightSet:
                                     power / (4 * np.pi ** 2 * r2[:, None]),   # sphere radiance
                                     power / (4 * np.pi))                       # intensity
 
+        self.point_spot = _SpotCones(points)
+        self.disk_spot = _SpotCones(disks)
         self.disk_pos = np.array([l.position for l in disks], np.float64).reshape(-1, 3) - shift
         self.disk_radius = np.array([l.radius for l in disks], np.float64)
         self.disk_area = np.pi * self.disk_radius ** 2
@@ -150,7 +175,7 @@ class LightSet:
         s.pdf *= self.pick
         return s
 
-    def _sample_point(self, s, m, p, k, u):
+    def _sample_point_unspotted(self, s, m, p, k, u):
         c = self.point_pos[k]
         r = self.point_radius[k]
         to = c - p
@@ -191,6 +216,11 @@ class LightSet:
             s.dist[idx] = t
             s.pdf[idx] = warp.UNIFORM_SPHERE_PDF
 
+    def _sample_point(self, s, m, p, k, u):
+        self._sample_point_unspotted(s, m, p, k, u)
+        if self.point_spot.any:
+            s.radiance[m] *= self.point_spot.factor(k, -s.wi[m])[:, None]
+
     def _sample_disk(self, s, m, p, k, u):
         """Cycles' soft point light: a disk of the light's radius facing the shading point."""
         c = self.disk_pos[k]
@@ -200,6 +230,8 @@ class LightSet:
         xy = warp.concentric_disk(u) * self.disk_radius[k][:, None]
         q = c + xy[:, :1] * t + xy[:, 1:] * b
         self._area_sample(s, m, p, q, n, self.disk_area[k], self.disk_value[k], one_sided=True, pick=1.0)
+        if self.disk_spot.any:
+            s.radiance[m] *= self.disk_spot.factor(k, -s.wi[m])[:, None]
 
     def _sample_sun(self, s, m, p, k, u):
         axis = self.sun_to_light[k]
@@ -315,7 +347,8 @@ class LightSet:
             omc = sin2 / (1.0 + np.sqrt(1.0 - sin2))
             with np.errstate(divide="ignore"):
                 pdf = self.pick * warp.uniform_cone_pdf(np.maximum(omc, 1e-300))
-            terms.append((np.where(hit[:, None], self.point_value[k], 0.0), np.where(hit, pdf, 0.0)))
+            value = self.point_value[k] * self.point_spot.factor(np.full(len(d), k), -d)[:, None]
+            terms.append((np.where(hit[:, None], value, 0.0), np.where(hit, pdf, 0.0)))
         for k in range(len(self.disk_pos)):
             n = o - self.disk_pos[k]
             n /= np.maximum(np.linalg.norm(n, axis=1, keepdims=True), 1e-300)
@@ -327,7 +360,8 @@ class LightSet:
             hit &= _dot(q, q) <= self.disk_radius[k] ** 2
             with np.errstate(divide="ignore", invalid="ignore"):
                 pdf = self.pick * t * t / (self.disk_area[k] * -denom)
-            terms.append((np.where(hit[:, None], self.disk_value[k], 0.0), np.where(hit, pdf, 0.0)))
+            value = self.disk_value[k] * self.disk_spot.factor(np.full(len(d), k), -d)[:, None]
+            terms.append((np.where(hit[:, None], value, 0.0), np.where(hit, pdf, 0.0)))
         for k in range(len(self.rect_center)):
             nrm = self.rect_normal[k]
             denom = d @ nrm

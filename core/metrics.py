@@ -46,18 +46,23 @@ class BlockTest:
                 f"worst |z| {np.abs(self.z).max():.2f} at block {self.worst_block}")
 
 
-def block_ztest(img, var, ref, ref_var=None, b=4, k=4.0, rel_floor=1e-4):
-    """z = (block mean - reference block mean) / sqrt(var + ref_var + floor), per channel.
+def block_ztest(img, var, ref, ref_var=None, b=4, k=4.0, rel_floor=1e-4, image_floor=1e-3):
+    """z = (block mean - reference block mean) / sqrt(var + ref_var + floors), per channel.
 
-    ``rel_floor`` is the relative rounding error of a float32 accumulation of a
-    few thousand samples (Cycles' render buffers): noise-free pixels, such as a
-    constant background, differ by that much and carry no sample variance.
+    Two floors stand in for what sample variances cannot see:
+    * ``rel_floor`` x the block's value: the rounding of a float32 accumulation of a few
+      thousand samples (Cycles' render buffers); noise-free pixels such as a constant
+      background differ by that much with no sample variance;
+    * ``image_floor`` x the image's mean: a block where every sample of one engine is
+      exactly 0 (light found by no path at this spp) has a variance estimate of 0, so
+      differences below 0.1% of the image's mean are not resolved.
     """
     m, r = block_means(img, b), block_means(ref, b)
     v = block_var(var, b)
     if ref_var is not None:
         v = v + block_var(ref_var, b)
-    v = v + (rel_floor * np.abs(r)) ** 2
+    image_mean = np.abs(ref).reshape(-1, ref.shape[-1]).mean(axis=0)
+    v = v + (rel_floor * np.abs(r)) ** 2 + (image_floor * image_mean) ** 2
     z = (m - r) / np.sqrt(np.maximum(v, 1e-30))
     within = (np.abs(z) <= k).all(axis=-1)
     ratio = img.reshape(-1, 3).mean(0) / np.maximum(ref.reshape(-1, 3).mean(0), 1e-300)

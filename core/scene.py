@@ -22,6 +22,11 @@ class PointLight:
     radius: float = 0.0
     name: str = "Point"
     soft_falloff: bool = False
+    # A spot: the cone's axis (the direction light travels), half-angle and blend, as Blender's.
+    # Intensity as a point light of equal power, times smoothstep((cos - cos_half) / (blend (1 - cos_half))).
+    spot_direction: tuple = None
+    spot_half_angle: float = np.pi
+    spot_blend: float = 0.0
 
 
 @dataclass

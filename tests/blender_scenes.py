@@ -244,6 +244,27 @@ def point_lights():
     return scene
 
 
+def spot_lights():
+    """Spots: a hard cone, a blended one with a soft radius, tilted; over a plane with a cube."""
+    scene = _empty()
+    _plane(scene)
+    cube = bpy.data.objects.new("Cube", _cube_mesh("Cube", 0.8))
+    cube.location = (0.4, 0.5, 0.4)
+    cube.data.materials.append(diffuse_material("CubeMat", (0.6, 0.7, 0.8)))
+    scene.collection.objects.link(cube)
+    for name, loc, rot, size, blend, radius in (("Hard", (-1.0, 0.0, 2.5), (20, 0, 0), 50, 0.0, 0.0),
+                                                ("Blended", (1.2, -0.5, 2.2), (-15, 25, 0), 70, 0.5, 0.2)):
+        light = bpy.data.lights.new(name, "SPOT")
+        light.energy, light.spot_size, light.spot_blend = 300.0, math.radians(size), blend
+        light.shadow_soft_size = radius
+        obj = bpy.data.objects.new(name, light)
+        obj.location, obj.rotation_euler = loc, Euler([math.radians(a) for a in rot])
+        scene.collection.objects.link(obj)
+    black_world(scene)
+    _camera(scene, (0.0, -4.5, 3.0), (58, 0, 0))
+    return scene
+
+
 def cornell_clamped():
     """The Cornell box with both sample clamps on (see CLAMPS): both engines must clamp alike."""
     scene = cornell()
@@ -253,7 +274,7 @@ def cornell_clamped():
 
 SCENES = {f.__name__: f for f in (cornell, cornell_emissive, sun_plane, uniform_world, depth_of_field,
                                   orthographic, instances, glossy_spheres, principled_spheres, glass_spheres,
-                                  cornell_clamped, point_lights)}
+                                  cornell_clamped, point_lights, spot_lights)}
 CLAMPS = {"cornell_clamped": (3.0, 0.25)}        # scene -> (direct, indirect), on both engines
 
 

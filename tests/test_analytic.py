@@ -95,3 +95,30 @@ def test_soft_falloff_point_light_is_a_facing_disk(mode):
     film = render(plane_scene(lights=[light], ortho_scale=0.02), RenderSettings(samples=256, seed=5,
                   light_sampling=mode, max_bounces=0), 8, 8)
     assert_mean(film, RHO * power / (4 * np.pi * (r * r + h * h)) / np.pi)
+
+
+@pytest.mark.parametrize("blend", [0.0, 0.6])
+def test_spot_light_cone_and_blend(blend):
+    """Along a line on the floor, E = P/(4 pi d^2) cos(theta) smoothstep((cos - cos_half)/(blend (1 - cos_half)))."""
+    from ovtigre.core import PointLight
+    half, h, power = np.radians(30.0), 2.0, 100.0
+    spot = PointLight((0, 0, h), (power,) * 3, spot_direction=(0, 0, -1), spot_half_angle=half, spot_blend=blend)
+    cam = np.eye(4)
+    cam[:3, 3] = (0, 0, 5)
+    scene = plane_scene(lights=[spot])
+    scene.camera = Camera(cam, projection="ORTHO", ortho_scale=4.0)
+    res = 64
+    film = render(scene, RenderSettings(samples=256, max_bounces=0, filter_width=0.0), res, 1)
+    x = (np.arange(res) + 0.5) / res * 4.0 - 2.0
+    # A box filter over each pixel: integrate the closed form over the pixel's width.
+    sub = (np.arange(64) + 0.5) / 64 * (4.0 / res) - 2.0 / res
+    xs = x[:, None] + sub[None, :]
+    d2 = xs * xs + h * h
+    cos = h / np.sqrt(d2)
+    ch = np.cos(half)
+    t = np.clip((cos - ch) / (blend * (1 - ch)), 0, 1) if blend > 0 else (cos > ch).astype(float)
+    e = power / (4 * np.pi * d2) * cos * t * t * (3 - 2 * t)
+    expected = (RHO * e / np.pi).mean(axis=1)
+    img = film.mean()[0, :, 0]
+    # 256 Sobol samples on a 1D pixel integral: within 1% (the hard edge pixel is a coverage estimate).
+    assert np.allclose(img, expected, rtol=1e-2, atol=2e-4), np.c_[x, img, expected][np.abs(img - expected) > 1e-3]

@@ -55,7 +55,7 @@ def test_references_are_recorded():
 
 @pytest.mark.parametrize("name", ["cornell", "cornell_emissive", "sun_plane", "uniform_world",
                                   "depth_of_field", "orthographic", "instances", "glossy_spheres",
-                                  "principled_spheres", "point_lights"])
+                                  "principled_spheres", "point_lights", "spot_lights"])
 def test_matches_cycles(bpy_module, name, tmp_path):
     t = compare(bpy_module, name, tmp_path)
     assert t.passed(min_fraction=0.98, mean_tolerance=0.015), f"{name}: {t}"

@@ -18,15 +18,19 @@ def sync_light(obj, matrix_world, log):
     power = _strength(light)
     normalize = getattr(light, "normalize", True)
     kind = light.type
-    if kind == "SPOT":
-        log.warn(obj.name, "spot lights are not supported yet; rendering as a point light without its cone")
-        kind = "POINT"
-    if kind == "POINT":
+    if kind in ("POINT", "SPOT"):
         r = float(light.shadow_soft_size)
         if not normalize and r > 0:
             power = power * (4.0 * math.pi * r * r)
+        spot = {}
+        if kind == "SPOT":
+            scale = np.linalg.norm(m[:3, :3], axis=0)
+            if np.ptp(scale) > 1e-6 * scale.max():
+                log.warn(obj.name, "a non-uniformly scaled spot cone is not supported; using a round cone")
+            spot = dict(spot_direction=tuple(-m[:3, 2] / max(scale[2], 1e-300)),
+                        spot_half_angle=0.5 * float(light.spot_size), spot_blend=float(light.spot_blend))
         return PointLight(tuple(m[:3, 3]), tuple(power), r, name=obj.name,
-                          soft_falloff=bool(getattr(light, "use_soft_falloff", False)))
+                          soft_falloff=bool(getattr(light, "use_soft_falloff", False)), **spot)
     if kind == "SUN":
         direction = -m[:3, 2]
         return SunLight(tuple(direction), tuple(power), float(light.angle), name=obj.name)
