@@ -50,6 +50,33 @@ def _cube_mesh(name, size):
     return mesh
 
 
+def _cube(scene, name, size, location, color):
+    cube = bpy.data.objects.new(name, _cube_mesh(name, size))
+    cube.location = location
+    cube.data.materials.append(diffuse_material(name + "Mat", color))
+    scene.collection.objects.link(cube)
+    return cube
+
+
+def _light(scene, name, kind, location=(0, 0, 0), rotation_deg=(0, 0, 0), **props):
+    light = bpy.data.lights.new(name, kind)
+    for key, value in props.items():
+        setattr(light, key, value)
+    obj = bpy.data.objects.new(name, light)
+    obj.location = location
+    obj.rotation_euler = Euler([math.radians(a) for a in rotation_deg])
+    scene.collection.objects.link(obj)
+    return obj
+
+
+def save_without_camera(path):
+    """The Cornell box with its camera unset, saved as a .blend (for bad-input tests)."""
+    scene = cornell()
+    scene.camera = None
+    bpy.ops.wm.save_as_mainfile(filepath=str(path))
+    return path
+
+
 def cornell():
     return build_cornell_box(_empty(), RES)
 
@@ -81,15 +108,8 @@ def cornell_emissive():
 def sun_plane():
     scene = _empty()
     _plane(scene)
-    cube = bpy.data.objects.new("Cube", _cube_mesh("Cube", 1.0))
-    cube.location = (0, 0, 0.5)
-    cube.data.materials.append(diffuse_material("CubeMat", (0.3, 0.5, 0.8)))
-    scene.collection.objects.link(cube)
-    sun = bpy.data.lights.new("Sun", "SUN")
-    sun.energy, sun.angle = 3.0, math.radians(5.0)
-    so = bpy.data.objects.new("Sun", sun)
-    so.rotation_euler = Euler((math.radians(55.0), 0.0, math.radians(30.0)))    # 35 degrees elevation
-    scene.collection.objects.link(so)
+    _cube(scene, "Cube", 1.0, (0, 0, 0.5), (0.3, 0.5, 0.8))
+    _light(scene, "Sun", "SUN", rotation_deg=(55, 0, 30), energy=3.0, angle=math.radians(5.0))  # 35 deg elevation
     black_world(scene)
     _camera(scene, (4.0, -4.0, 3.0), (60, 0, 45))
     return scene
@@ -138,11 +158,7 @@ def instances():
         inst.instance_type, inst.instance_collection = "COLLECTION", coll
         inst.location, inst.rotation_euler = (x, y, 0), (0, 0, rz)
         scene.collection.objects.link(inst)
-    light = bpy.data.lights.new("Area", "AREA")
-    light.shape, light.size, light.size_y, light.energy = "RECTANGLE", 2.0, 1.0, 300.0
-    lo = bpy.data.objects.new("Area", light)
-    lo.location = (0.5, -0.5, 3.0)
-    scene.collection.objects.link(lo)
+    _light(scene, "Area", "AREA", (0.5, -0.5, 3.0), shape="RECTANGLE", size=2.0, size_y=1.0, energy=300.0)
     black_world(scene)
     _camera(scene, (0.0, -5.0, 3.0), (60, 0, 0))
     return scene
@@ -175,11 +191,8 @@ def _sphere_row(scene, materials):
 
 def _studio(scene):
     _plane(scene, color=(0.5, 0.5, 0.5))
-    light = bpy.data.lights.new("Key", "AREA")
-    light.shape, light.size, light.size_y, light.energy = "RECTANGLE", 1.5, 0.8, 150.0
-    lo = bpy.data.objects.new("Key", light)
-    lo.location, lo.rotation_euler = (-1.0, -1.5, 2.5), Euler((math.radians(40), 0, math.radians(-30)))
-    scene.collection.objects.link(lo)
+    _light(scene, "Key", "AREA", (-1.0, -1.5, 2.5), (40, 0, -30), shape="RECTANGLE", size=1.5, size_y=0.8,
+           energy=150.0)
     world = black_world(scene)
     world.node_tree.nodes["Background"].inputs["Color"].default_value = (0.15, 0.17, 0.2, 1.0)
     _camera(scene, (0.0, -3.6, 1.4), (75, 0, 0), lens=40)
@@ -234,11 +247,7 @@ def point_lights():
     for name, loc, radius, soft, energy in (("Soft", (-1.2, -0.6, 1.2), 0.4, True, 120.0),
                                             ("Sphere", (1.3, -0.4, 1.0), 0.25, False, 80.0),
                                             ("Tiny", (0.2, 1.6, 1.8), 0.0, False, 60.0)):
-        light = bpy.data.lights.new(name, "POINT")
-        light.energy, light.shadow_soft_size, light.use_soft_falloff = energy, radius, soft
-        obj = bpy.data.objects.new(name, light)
-        obj.location = loc
-        scene.collection.objects.link(obj)
+        _light(scene, name, "POINT", loc, energy=energy, shadow_soft_size=radius, use_soft_falloff=soft)
     black_world(scene)
     _camera(scene, (0.0, -4.0, 2.5), (62, 0, 0))
     return scene
@@ -248,18 +257,11 @@ def spot_lights():
     """Spots: a hard cone, a blended one with a soft radius, tilted; over a plane with a cube."""
     scene = _empty()
     _plane(scene)
-    cube = bpy.data.objects.new("Cube", _cube_mesh("Cube", 0.8))
-    cube.location = (0.4, 0.5, 0.4)
-    cube.data.materials.append(diffuse_material("CubeMat", (0.6, 0.7, 0.8)))
-    scene.collection.objects.link(cube)
+    _cube(scene, "Cube", 0.8, (0.4, 0.5, 0.4), (0.6, 0.7, 0.8))
     for name, loc, rot, size, blend, radius in (("Hard", (-1.0, 0.0, 2.5), (20, 0, 0), 50, 0.0, 0.0),
                                                 ("Blended", (1.2, -0.5, 2.2), (-15, 25, 0), 70, 0.5, 0.2)):
-        light = bpy.data.lights.new(name, "SPOT")
-        light.energy, light.spot_size, light.spot_blend = 300.0, math.radians(size), blend
-        light.shadow_soft_size = radius
-        obj = bpy.data.objects.new(name, light)
-        obj.location, obj.rotation_euler = loc, Euler([math.radians(a) for a in rot])
-        scene.collection.objects.link(obj)
+        _light(scene, name, "SPOT", loc, rot, energy=300.0, spot_size=math.radians(size), spot_blend=blend,
+               shadow_soft_size=radius)
     black_world(scene)
     _camera(scene, (0.0, -4.5, 3.0), (58, 0, 0))
     return scene

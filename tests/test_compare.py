@@ -84,9 +84,6 @@ def test_command_bad_input(args, code, message):
 
 def test_command_without_camera(bpy_module, tmp_path):
     import blender_scenes as bs
-    scene = bs.cornell()
-    scene.camera = None
-    blend = tmp_path / "nocam.blend"
-    bpy_module.ops.wm.save_as_mainfile(filepath=str(blend))
+    blend = bs.save_without_camera(tmp_path / "nocam.blend")
     r = subprocess.run(CLI + ["compare", str(blend)], capture_output=True, text=True, timeout=120)
     assert r.returncode == 3 and "no camera" in r.stderr
