@@ -147,8 +147,6 @@ class LightSet:
         self.kinds = sorted({k for k, _ in self.entries})
         self._kind_of = np.array([k for k, _ in self.entries] or [""], dtype=object)
         self._local = np.array([i for _, i in self.entries] or [0], np.int64)
-        self.has_area_sun = bool(np.any(half > 0))
-        self.names = [l.name for l in points + disks + suns + rects]
 
     @property
     def count(self):

@@ -124,6 +124,3 @@ class Sampler:
         np.multiply(owen_scramble(x, hash_u32(key ^ _U32(0xA511E9B3))), _INV_2_32, out=out[:, 0])
         np.multiply(owen_scramble(y, hash_u32(key ^ _U32(0x63D83595))), _INV_2_32, out=out[:, 1])
         return out
-
-    def get1d(self, dim, pixel, sample):
-        return self.get2d(dim, pixel, sample)[:, 0]

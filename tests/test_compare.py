@@ -72,16 +72,6 @@ def test_command_reports_unsupported_features_first(bpy_module, tmp_path):
     assert "Light: disk area lights are not supported yet" in report
 
 
-@pytest.mark.parametrize("args,code,message", [
-    (["compare", "/nonexistent.blend"], 2, "no such .blend file"),
-    (["compare", "x.blend", "--samples", "4", "--time", "2"], 2, "not allowed with argument"),
-    (["compare", "x.blend", "--frobnicate"], 2, "unrecognized arguments"),
-])
-def test_command_bad_input(args, code, message):
-    r = subprocess.run(CLI + args, capture_output=True, text=True, timeout=120)
-    assert r.returncode == code and message in r.stderr
-
-
 def test_command_without_camera(bpy_module, tmp_path):
     import blender_scenes as bs
     blend = bs.save_without_camera(tmp_path / "nocam.blend")

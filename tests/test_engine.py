@@ -181,6 +181,9 @@ def test_cli_renders_a_blend_file(bpy_module, tmp_path):
 @pytest.mark.parametrize("args,code,message", [
     (["render", "/nonexistent/scene.blend"], 2, "no such .blend file"),
     (["render", "x.blend", "--bogus"], 2, "unrecognized arguments"),
+    (["compare", "/nonexistent.blend"], 2, "no such .blend file"),
+    (["compare", "x.blend", "--samples", "4", "--time", "2"], 2, "not allowed with argument"),
+    (["compare", "x.blend", "--frobnicate"], 2, "unrecognized arguments"),
 ])
 def test_cli_bad_input_exits_non_zero(args, code, message):
     r = subprocess.run(CLI + args, capture_output=True, text=True, timeout=120)

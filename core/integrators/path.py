@@ -208,8 +208,7 @@ class PathTracer:
                 s = np.flatnonzero(ok)
                 if len(s):
                     dist = np.where(np.isfinite(ls.dist[s]), ls.dist[s] * _SHADOW_SHORTEN, _FAR)
-                    origin = self._spawn(p[s], p_shadow[s], ng32[s], wi_nee[s, 2] >= 0) \
-                        if self.materials.transmits else offset_origin(p_shadow[s], ng32[s])
+                    origin = self._spawn(p[s], p_shadow[s], ng32[s], wi_nee[s, 2] >= 0)
                     blocked = self.accel.occluded(origin, ls.wi[s].astype(np.float32), dist)
                     vis = s[~blocked]
                     self._add(radiance, path[vis], c[vis], bounce + 1)

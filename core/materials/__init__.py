@@ -38,7 +38,6 @@ DEFAULT_MATERIAL = Material("Default")
 
 class MaterialTable:
     def __init__(self, materials):
-        self.names = [m.name for m in materials]
         self.emission = np.array([m.emission for m in materials], np.float64).reshape(-1, 3)
         per_material = [m.lobe_params() for m in materials]
         self.params = {}
@@ -58,10 +57,6 @@ class MaterialTable:
             self._layer_mu, self._layer = specular_layer_albedo(sp["eta"][:, 0], sp["roughness"][:, 0],
                                                                 sp["tint"], sp["multiscatter"][:, 0])
             self._layer *= (sp["weight"].max(axis=1) > 0)[:, None, None]     # only under a specular layer
-
-    @property
-    def transmits(self):
-        return any(lobe.transmits for lobe in self.lobes.values())
 
     def bsdf(self, material_ids, wo, entering=None):
         """The BSDF at shading points with these material ids, seen from local directions wo;
