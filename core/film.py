@@ -5,6 +5,11 @@ order. Each sample is drawn from the pixel filter and lands whole in its pixel
 (filter importance sampling), so a pixel is a plain mean and its variance is
 estimated from the sum of squares. Sums are float64, so two films with
 different seeds merge exactly.
+
+With bounce passes on (K >= 0) the film also keeps, per pixel, the sum of the
+light that scattered exactly i times, i = 0..K, and of the rest: the terms of
+the Neumann series L = sum_i T^i Le. They are summed from the same samples as
+the combined image, so they add up to it up to float rounding.
 """
 import numpy as np
 
@@ -35,12 +40,19 @@ class PixelFilter:
         return np.interp(u, self._cdf, self._x)
 
 
+def bounce_pass_names(k):
+    """Blender pass names of the Neumann terms 0..K and the remainder."""
+    return [f"Bounce {i}" for i in range(k + 1)] + [f"Bounce >{k}"]
+
+
 class Film:
     AOVS = {"depth": 1, "normal": 3, "albedo": 3}
 
-    def __init__(self, width, height):
+    def __init__(self, width, height, bounce_passes=-1):
         self.width, self.height = int(width), int(height)
         n = self.width * self.height
+        self.bounce_passes = int(bounce_passes)
+        self.bounce_sum = np.zeros((self.bounce_passes + 2, n, 3)) if self.bounce_passes >= 0 else None
         self.sum = np.zeros((n, 3))
         self.sum_sq = np.zeros((n, 3))
         self.count = np.zeros(n)
@@ -52,16 +64,25 @@ class Film:
     def pixel_count(self):
         return self.width * self.height
 
-    def add(self, pixel, radiance):
+    def add(self, pixel, radiance, bounces=None):
+        """Samples ``radiance`` (N, 3) of pixels ``pixel``; ``bounces`` (K+2, N, 3) their Neumann terms."""
         bad = ~np.isfinite(radiance).all(axis=1)
+        if bounces is not None:
+            bad |= ~np.isfinite(bounces).all(axis=(0, 2))
         if bad.any():                   # a NaN or Inf sample is dropped, never spread into the film
             self.nonfinite_samples += int(bad.sum())
             radiance = np.where(bad[:, None], 0.0, radiance)
+            if bounces is not None:
+                bounces = np.where(bad[None, :, None], 0.0, bounces)
         n = self.pixel_count
         self.count += np.bincount(pixel, minlength=n)
         for c in range(3):
             self.sum[:, c] += np.bincount(pixel, weights=radiance[:, c], minlength=n)
             self.sum_sq[:, c] += np.bincount(pixel, weights=radiance[:, c] ** 2, minlength=n)
+        if self.bounce_sum is not None and bounces is not None:
+            for i in range(len(self.bounce_sum)):
+                for c in range(3):
+                    self.bounce_sum[i, :, c] += np.bincount(pixel, weights=bounces[i, :, c], minlength=n)
 
     def add_aovs(self, pixel, values):
         n = self.pixel_count
@@ -81,6 +102,10 @@ class Film:
         for k in self.aov_sum:
             self.aov_sum[k] += other.aov_sum[k]
         self.aov_count += other.aov_count
+        if self.bounce_sum is not None:
+            if other.bounce_sum is None or other.bounce_sum.shape != self.bounce_sum.shape:
+                raise ValueError("films with different bounce passes cannot be merged")
+            self.bounce_sum += other.bounce_sum
         self.nonfinite_samples += other.nonfinite_samples
         return self
 
@@ -92,6 +117,10 @@ class Film:
         with np.errstate(invalid="ignore", divide="ignore"):
             m = self.sum / np.maximum(self.count, 1)[:, None]
         return self._image(m)
+
+    def bounce(self, i):
+        """(H, W, 3) mean of Neumann term i (i = K+1 is everything beyond K)."""
+        return self._image(self.bounce_sum[i] / np.maximum(self.count, 1)[:, None])
 
     def variance_of_mean(self):
         """Per-pixel variance of the mean estimate, (H, W, 3)."""
@@ -112,7 +141,7 @@ class Film:
         return float(self.count.mean()) if self.pixel_count else 0.0
 
     def write_exr(self, path):
-        """Multi-layer EXR: RGB, variance, depth, normal and albedo (top row first)."""
+        """Multi-layer EXR: RGB, variance, depth, normal, albedo and any bounce passes (top row first)."""
         import OpenEXR
 
         def top_first(img):
@@ -124,6 +153,9 @@ class Film:
                     "depth.Z": top_first(self.aov("depth"))[..., 0],
                     "normal.XYZ": top_first(self.aov("normal")),
                     "albedo.RGB": top_first(self.aov("albedo"))}
+        if self.bounce_sum is not None:
+            for i, name in enumerate(bounce_pass_names(self.bounce_passes)):
+                channels[f"{name}.RGB"] = top_first(self.bounce(i))
         header = {"compression": OpenEXR.ZIP_COMPRESSION, "type": OpenEXR.scanlineimage}
         with OpenEXR.File(header, channels) as f:
             f.write(str(path))

@@ -74,12 +74,14 @@ class LightSample:
 
 
 class LightSet:
-    def __init__(self, scene, origin_shift, materials):
+    def __init__(self, scene, origin_shift, materials, lamps=None, triangles=True):
+        """``lamps`` replaces the scene's lamp list; ``triangles`` False leaves emissive triangles out."""
         shift = np.asarray(origin_shift, np.float64)
-        points = [l for l in scene.lights if isinstance(l, PointLight) and not (l.soft_falloff and l.radius > 0)]
-        disks = [l for l in scene.lights if isinstance(l, PointLight) and l.soft_falloff and l.radius > 0]
-        suns = [l for l in scene.lights if isinstance(l, SunLight)]
-        rects = [l for l in scene.lights if isinstance(l, AreaLight)]
+        lamps = scene.lights if lamps is None else lamps
+        points = [l for l in lamps if isinstance(l, PointLight) and not (l.soft_falloff and l.radius > 0)]
+        disks = [l for l in lamps if isinstance(l, PointLight) and l.soft_falloff and l.radius > 0]
+        suns = [l for l in lamps if isinstance(l, SunLight)]
+        rects = [l for l in lamps if isinstance(l, AreaLight)]
 
         self.point_pos = np.array([l.position for l in points], np.float64).reshape(-1, 3) - shift
         self.point_radius = np.array([l.radius for l in points], np.float64)
@@ -120,7 +122,7 @@ class LightSet:
         uv = np.abs(np.einsum("ij,ij->i", self.rect_u, self.rect_v))
         self.rect_orthogonal = uv <= 1e-6 * np.linalg.norm(self.rect_u, axis=1) * np.linalg.norm(self.rect_v, axis=1)
 
-        emissive = scene.emissive_triangles
+        emissive = scene.emissive_triangles if triangles else np.zeros(0, np.int64)
         self.tri_ids = emissive
         self.tri_corners = scene.corners[emissive] - shift
         self.tri_normal = scene.geometric_normals[emissive]

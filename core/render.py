@@ -6,6 +6,8 @@ import numpy as np
 from .accel import Accelerator
 from .film import Film
 from .integrators import PathTracer
+from .integrators.methods import method_for
+from .radiosity import non_diffuse_materials, solve as solve_radiosity
 from .settings import RenderSettings
 
 
@@ -23,8 +25,14 @@ class Renderer:
         self.width, self.height = int(width), int(height)
         x0, y0, w, h = window if window is not None else (0, 0, self.width, self.height)
         self.window = (int(x0), int(y0), int(w), int(h))
-        self.film = Film(w, h)
+        self.warnings = []
+        passes = self.settings.bounce_passes
+        if passes >= 0 and self.settings.method == "RADIOSITY":
+            self.warnings.append("bounce passes are not written with RADIOSITY: its patch term has no bounce count")
+            passes = -1
+        self.film = Film(w, h, passes)
         self.next_sample = 0
+        self.radiosity = None
         self._revision = None
         self.accel = None
         self.seconds = 0.0
@@ -37,7 +45,17 @@ class Renderer:
             self.accel.close()
         shift = self.scene.camera.position
         self.accel = Accelerator(self.scene.vertices - shift, self.settings.threads, self.scene.triangles)
-        self.integrator = PathTracer(self.scene, self.settings, self.accel, shift)
+        if self.settings.method == "RADIOSITY":
+            self.radiosity = solve_radiosity(self.scene, self.settings, self.accel, shift)
+            flattened = non_diffuse_materials(self.scene.materials)
+            if flattened and not any("as diffuse" in w for w in self.warnings):
+                self.warnings.append("radiosity treats glossy and transmissive materials as diffuse of their "
+                                     "albedo: " + ", ".join(sorted(set(flattened))))
+            if not self.radiosity.stats["converged"]:
+                self.warnings.append(f"radiosity stopped after {self.radiosity.stats['iterations']} sweeps at a "
+                                     f"residual of {self.radiosity.stats['residual']:.2e}")
+        method = method_for(self.settings, self.radiosity)
+        self.integrator = PathTracer(self.scene, self.settings, self.accel, shift, method)
         self._revision = self.scene.geometry_revision
         self.build_seconds += time.perf_counter() - start
 
@@ -84,7 +102,8 @@ class Renderer:
                 "build_seconds": self.build_seconds,
                 "embree_seconds": self.accel.seconds,
                 "mrays_per_second": rays / self.seconds / 1e6 if self.seconds > 0 else 0.0,
-                "features": list(self.features)}
+                "features": list(self.features),
+                **({"radiosity": dict(self.radiosity.stats)} if self.radiosity is not None else {})}
 
     def close(self):
         self.accel.close()

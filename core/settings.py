@@ -2,6 +2,9 @@
 from dataclasses import dataclass
 
 LIGHT_SAMPLING = ("MIS", "BSDF", "LIGHTS")
+# Ways of solving L = Le + T L (the seed's solution methods); PATH is the full random walk.
+METHODS = ("PATH", "DIRECT", "WHITTED", "DISTRIBUTED", "RADIOSITY")
+RADIOSITY_DISPLAY = ("GATHER", "PATCHES")
 
 
 @dataclass
@@ -17,6 +20,13 @@ class RenderSettings:
     filter_width: float = 1.5      # Blackman-Harris, pixels
     wave_size: int = 1 << 17       # paths in flight; bounds memory
     threads: int = 0               # 0 = all cores
+    method: str = "PATH"           # one of METHODS
+    bounce_passes: int = -1        # K >= 0 writes passes Bounce 0..K and Bounce >K (the Neumann terms); -1 = off
+    radiosity_patch_size: float = 0.25    # metres: longest patch edge
+    radiosity_max_patches: int = 20000    # patch sides; beyond it radiosity refuses the scene
+    radiosity_rays: int = 256             # form-factor rays per patch side
+    radiosity_tolerance: float = 1e-4     # stop when the largest residual is below this times the largest radiance
+    radiosity_display: str = "GATHER"     # GATHER: one bounce into the patches; PATCHES: the patches themselves
 
     def __post_init__(self):
         if self.light_sampling not in LIGHT_SAMPLING:
@@ -27,3 +37,11 @@ class RenderSettings:
             raise ValueError("max_bounces must be non-negative")
         if self.wave_size < 1:
             raise ValueError("wave_size must be positive")
+        if self.method not in METHODS:
+            raise ValueError(f"method must be one of {METHODS}, not {self.method!r}")
+        if self.radiosity_display not in RADIOSITY_DISPLAY:
+            raise ValueError(f"radiosity_display must be one of {RADIOSITY_DISPLAY}, not {self.radiosity_display!r}")
+        if not self.radiosity_patch_size > 0:
+            raise ValueError("radiosity_patch_size must be positive")
+        if self.radiosity_rays < 1 or self.radiosity_max_patches < 1:
+            raise ValueError("radiosity_rays and radiosity_max_patches must be positive")

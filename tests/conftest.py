@@ -42,10 +42,10 @@ def every_sample_is_finite_and_non_negative(monkeypatch):
     seen = {"nonfinite": 0, "negative": 0}
     original = film.Film.add
 
-    def checked(self, pixel, radiance):
+    def checked(self, pixel, radiance, bounces=None):
         seen["nonfinite"] += int((~np.isfinite(radiance)).any(axis=1).sum())
         seen["negative"] += int((radiance < 0).any(axis=1).sum())
-        return original(self, pixel, radiance)
+        return original(self, pixel, radiance, bounces)
     monkeypatch.setattr(film.Film, "add", checked)
     yield
     assert seen == {"nonfinite": 0, "negative": 0}, f"bad samples reached the film: {seen}"

@@ -67,7 +67,14 @@ def test_plane_under_square_area_light(mode):
     h = side / 2
     corners = np.array([[0.2 - h, 0.1 - h, height], [0.2 + h, 0.1 - h, height],
                         [0.2 + h, 0.1 + h, height], [0.2 - h, 0.1 + h, height]])
-    # Expected pixel: irradiance convolved with the pixel filter (separable Blackman-Harris).
+    expected = RHO / np.pi * filtered_image(
+        lambda pts: polygon_irradiance(pts, corners, np.array([0, 0, 1.0]), radiance), res, scale)
+    assert_pixels(film, expected)
+
+
+def filtered_image(irradiance, res, scale):
+    """Expected pixels of the plane_scene view: irradiance(points) convolved with the pixel filter
+    (separable Blackman-Harris), on a res x res ortho view of width ``scale``."""
     o = np.linspace(-1.5, 1.5, 13)
     w = blackman_harris(o, 1.5)
     ox, oy = np.meshgrid(o, o, indexing="ij")
@@ -77,13 +84,17 @@ def test_plane_under_square_area_light(mode):
     for j, y in enumerate(px):
         for i, x in enumerate(px):
             pts = np.stack([x + ox.ravel() * scale / res, y + oy.ravel() * scale / res, np.zeros(o.size ** 2)], 1)
-            expected[j, i] = wxy @ polygon_irradiance(pts, corners, np.array([0, 0, 1.0]), radiance)
-    expected = RHO * expected / np.pi
+            expected[j, i] = wxy @ irradiance(pts)
+    return expected
+
+
+def assert_pixels(film, expected, k=4.0):
+    """Pixel-wise z-test (red channel) and the image mean within k standard errors."""
     img = film.mean()[..., 0]
     var = film.variance_of_mean()[..., 0]
-    z = (img - expected) / np.sqrt(var)
-    assert np.mean(np.abs(z) <= 4) >= 0.99, np.abs(z).max()
-    assert abs(img.mean() - expected.mean()) <= 4 * np.sqrt(var.sum()) / img.size
+    z = (img - expected) / np.sqrt(var + (1e-9 * expected) ** 2)
+    assert np.mean(np.abs(z) <= k) >= 0.99, np.abs(z).max()
+    assert abs(img.mean() - expected.mean()) <= k * np.sqrt(var.sum()) / img.size + 1e-9 * expected.mean()
 
 
 @pytest.mark.parametrize("mode", ["MIS", "BSDF", "LIGHTS"])

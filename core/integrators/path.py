@@ -10,6 +10,10 @@ batches; dead paths are compacted away after every bounce. At each vertex:
 
 Cycles' convention: max_bounces = N does NEE at vertices 0..N and only
 collects emission at vertex N+1, so the terms up to rho^(N+1) are kept.
+
+The solution methods (methods.py) are settings of this one loop: its depth,
+the lobes a path may recurse through, the lamps NEE sees, and a radiance cache
+read at the last vertex.
 """
 import numpy as np
 
@@ -17,8 +21,9 @@ from .. import warp
 from ..accel import offset_origin
 from ..film import PixelFilter
 from ..lights import LightSet
-from ..materials import MaterialTable
+from ..materials import MaterialTable, as_diffuse
 from ..rng import Sampler
+from .methods import RECURSE_ALL, RECURSE_DELTA, hard_lamps, method_for
 
 DIM_FILTER, DIM_LENS, DIM_BOUNCE0 = 0, 1, 2
 DIMS_PER_BOUNCE = 4      # pairs: light position, BSDF direction, (light pick, RR), (lobe pick, lobe choice)
@@ -50,17 +55,36 @@ class _Frame:
         return v[:, :1] * self.t + v[:, 1:2] * self.b + v[:, 2:3] * self.n
 
 
+class _Accumulator:
+    """A wave's radiance, and with bounce passes K >= 0 its Neumann terms: a contribution that
+    scattered i times goes to term min(i, K+1). Both get the same clamped numbers."""
+
+    def __init__(self, n, bounce_passes, clamp):
+        self.radiance = np.zeros((n, 3))
+        self.k = bounce_passes
+        self.bounces = np.zeros((bounce_passes + 2, n, 3)) if bounce_passes >= 0 else None
+        self.clamp = clamp
+
+    def add(self, path, contribution, scatterings):
+        c = self.clamp(contribution, scatterings)
+        self.radiance[path] += c                # live paths are distinct: no np.add.at
+        if self.bounces is not None:
+            self.bounces[min(scatterings, self.k + 1), path] += c
+
+
 class PathTracer:
-    def __init__(self, scene, settings, accel, origin_shift):
+    def __init__(self, scene, settings, accel, origin_shift, method=None):
         self.scene = scene
         self.settings = settings
+        self.method = method or method_for(settings)
         self.accel = accel
         self.shift = origin_shift
         self.corners = (scene.corners - origin_shift).astype(np.float32)
         self.ng = scene.geometric_normals
         self.normals = scene.normals
-        self.materials = MaterialTable(scene.materials)
-        self.lights = LightSet(scene, origin_shift, self.materials)
+        self.materials = MaterialTable(as_diffuse(scene.materials) if self.method.diffuse_only else scene.materials)
+        lamps = hard_lamps(scene.lights) if self.method.hard_lamps else None
+        self.lights = LightSet(scene, origin_shift, self.materials, lamps)
         self.filter = PixelFilter(settings.filter_width)
         self.sampler = Sampler(settings.seed, settings.sampler)
         mode = settings.light_sampling
@@ -69,6 +93,8 @@ class PathTracer:
         self.features = (["geometry"] if scene.triangle_count else []) + self.materials.features + self.lights.features
         if scene.camera.aperture_radius > 0:
             self.features.append("dof")
+        if self.method.name != "PATH":
+            self.features.append(f"method:{self.method.name.lower()}")
 
     # -- helpers ----------------------------------------------------------------------
     def _emission_weight(self, prev_pdf, prev_delta, light_pdf):
@@ -78,6 +104,18 @@ class PathTracer:
         if not self.use_bsdf_emission:
             return prev_delta.astype(np.float64)
         return np.where(prev_delta, 1.0, _power_heuristic(prev_pdf, light_pdf))
+
+    def _recursive_weight(self, bsdf, wo, wi, weight, pdf, delta):
+        """f_R cos / pdf: the part of the sampled throughput that the method lets a path continue with."""
+        rec = self.method.recursive
+        if rec == RECURSE_ALL:
+            return weight
+        if rec == RECURSE_DELTA:
+            return np.where(delta[:, None], weight, 0.0)
+        f = bsdf.eval_lobes(wo, wi, rec)
+        with np.errstate(invalid="ignore", divide="ignore"):
+            smooth = np.where(pdf[:, None] > 0, f / np.where(pdf > 0, pdf, 1.0)[:, None], 0.0)
+        return np.where(delta[:, None], weight, smooth)    # delta lobes are glossy in the limit
 
     def _clamp(self, c, scatterings):
         """Cycles' sample clamp: light that scattered at most once (camera-seen emission, NEE at the first
@@ -117,6 +155,7 @@ class PathTracer:
     # -- one wave ---------------------------------------------------------------------
     def trace(self, pixel_xy, pixel_key, sample, width, height, film_index, film):
         st = self.settings
+        max_bounces = self.method.max_bounces
         cam = self.scene.camera
         n = len(sample)
         smp = self.sampler
@@ -127,14 +166,15 @@ class PathTracer:
         o = (o + d * t0[:, None]).astype(np.float32)
         tmax = t1 - t0
 
-        radiance = np.zeros((n, 3))
+        acc = _Accumulator(n, st.bounce_passes, self._clamp)
         path = np.arange(n)
-        beta = np.ones((n, 3))
+        beta = np.ones((n, 3))          # throughput the walk continues with
+        beta_e = beta                   # throughput of the emission this ray finds (differs if a lobe may not recurse)
         prev_pdf = np.zeros(n)
         prev_delta = np.ones(n, bool)
         key, smpl = pixel_key, sample
 
-        for bounce in range(st.max_bounces + 2):
+        for bounce in range(max_bounces + 2):
             if len(path) == 0:
                 break
             prim, t, bu, bv = self.accel.intersect(o, d, tmax)
@@ -150,15 +190,15 @@ class PathTracer:
                     t_surf = np.where(hit, t, np.inf)
                     for rad, pdf in self.lights.analytic_hits(o.astype(np.float64), d, t_surf):
                         w = self._emission_weight(prev_pdf, prev_delta, pdf)
-                        self._add(radiance, path, beta * rad * w[:, None], bounce)
+                        acc.add(path, beta_e * rad * w[:, None], bounce)
             esc = np.flatnonzero(~hit)
             if len(esc) and collect:
                 if bounce == 0:
-                    self._add(radiance, path[esc], beta[esc] * self.lights.world, 0)
+                    acc.add(path[esc], beta_e[esc] * self.lights.world, 0)
                 else:
                     for rad, pdf in self.lights.escaped(d[esc]):
                         w = self._emission_weight(prev_pdf[esc], prev_delta[esc], pdf)
-                        self._add(radiance, path[esc], beta[esc] * rad * w[:, None], bounce)
+                        acc.add(path[esc], beta_e[esc] * rad * w[:, None], bounce)
 
             h = np.flatnonzero(hit)
             prim_h = prim[h]
@@ -172,14 +212,22 @@ class PathTracer:
                 else:
                     w = self._emission_weight(prev_pdf[h], prev_delta[h],
                                               self.lights.triangle_pdf(prim_h, t[h], d_h, ng))
-                self._add(radiance, path[h], beta[h] * le * w[:, None], bounce)
+                acc.add(path[h], beta_e[h] * le * w[:, None], bounce)
 
             if bounce == 0:
                 self._write_aovs(film, film_index, hit, h, p, ns, mid, d, t)
-            if bounce > st.max_bounces or len(h) == 0:
+            if bounce > max_bounces:
+                if self.method.terminal is not None and len(h):
+                    cached = self.method.terminal.radiance(prim_h, bu[h], bv[h], ~entering)
+                    acc.add(path[h], beta_e[h] * cached, bounce + 1)
                 break
-
-            # Continue only from surface hits.
+            # Continue only from surface hits, and only where the method lets the path recurse.
+            if beta is not beta_e:
+                keep = np.flatnonzero(beta[h].max(axis=1) > 0)
+                h, prim_h, d_h, mid = h[keep], prim_h[keep], d_h[keep], mid[keep]
+                p, ng, ns, p_shadow, entering = p[keep], ng[keep], ns[keep], p_shadow[keep], entering[keep]
+            if len(h) == 0:
+                break
             path, beta = path[h], beta[h]
             key, smpl = key[h], smpl[h]
             wo = -d_h
@@ -211,32 +259,46 @@ class PathTracer:
                     origin = self._spawn(p[s], p_shadow[s], ng32[s], wi_nee[s, 2] >= 0)
                     blocked = self.accel.occluded(origin, ls.wi[s].astype(np.float32), dist)
                     vis = s[~blocked]
-                    self._add(radiance, path[vis], c[vis], bounce + 1)
+                    acc.add(path[vis], c[vis], bounce + 1)
 
             # 3. BSDF sampling (angular form), Russian roulette, compaction.
             u = np.concatenate([smp.get2d(dim + 1, key, smpl), smp.get2d(dim + 3, key, smpl)], axis=1)
             wi_l, weight, pdf, delta = bsdf.sample(wo_l, u)
             wi = frame.to_world(wi_l)
-            beta = beta * weight
+            weight_r = self._recursive_weight(bsdf, wo_l, wi_l, weight, pdf, delta)
+            beta_e = beta * weight
+            beta = beta_e if weight_r is weight else beta * weight_r
+            if not self.use_bsdf_emission and beta is not beta_e:
+                beta_e = beta               # emission found by a non-recursing ray would get MIS weight 0
             geometric_above = _dot(wi, ng) > 0
             # Reflection must stay above the geometric surface; refraction is trusted, as in Cycles,
             # and leaves on whichever geometric side it points to.
-            alive = (pdf > 0) & (geometric_above | (wi_l[:, 2] < 0)) & (beta.max(axis=1) > 0)
+            alive = (pdf > 0) & (geometric_above | (wi_l[:, 2] < 0)) & (beta_e.max(axis=1) > 0)
             above = geometric_above
             if bounce >= st.rr_min_bounces:
                 # Cycles' rule: survive with sqrt of the throughput (terminates a bit later on average).
-                q = np.minimum(np.sqrt(beta.max(axis=1)), 1.0)
+                q = np.minimum(np.sqrt(beta_e.max(axis=1)), 1.0)
                 alive &= misc[:, 1] < q
-                beta = beta / np.where(alive, q, 1.0)[:, None]
+                scale = np.where(alive, q, 1.0)[:, None]
+                beta, beta_e = self._both(beta, beta_e, lambda b: b / scale)
             k = np.flatnonzero(alive)
-            path, beta, key, smpl = path[k], beta[k], key[k], smpl[k]
+            path, key, smpl = path[k], key[k], smpl[k]
+            beta, beta_e = self._both(beta, beta_e, lambda b: b[k])
             o = self._spawn(p[k], p[k], ng32[k], above[k])
             d = wi[k]
             d /= np.linalg.norm(d, axis=1, keepdims=True)
             tmax = np.full(len(k), _FAR)
             prev_pdf, prev_delta = pdf[k], delta[k]
 
-        film.add(film_index, radiance)
+        film.add(film_index, acc.radiance, acc.bounces)
+
+    @staticmethod
+    def _both(beta, beta_e, op):
+        """Apply op to both throughputs, keeping them one array where they are one."""
+        if beta is beta_e:
+            b = op(beta)
+            return b, b
+        return op(beta), op(beta_e)
 
     @staticmethod
     def _spawn(p, p_lifted, ng, above):
@@ -264,8 +326,6 @@ class PathTracer:
             prim[again], t[again], bu[again], bv[again] = p2, t2, u2, v2
         return prim, (t + travelled).astype(np.float32), bu, bv
 
-    def _add(self, radiance, path, contribution, scatterings):
-        radiance[path] += self._clamp(contribution, scatterings)   # live paths are distinct: no np.add.at
 
     def _write_aovs(self, film, film_index, hit, h, p, ns, mid, d, t):
         n = len(hit)

@@ -94,4 +94,10 @@ class MaterialTable:
         return f
 
 
-__all__ = ["Material", "MaterialTable", "DEFAULT_MATERIAL", "Lobe", "LOBES", "BSDF"]
+def as_diffuse(materials):
+    """Each material as a Lambertian of its albedo, emission kept: how radiosity sees a scene."""
+    albedo = MaterialTable(materials).albedo(np.arange(len(materials)))
+    return [Material(m.name, diffuse=tuple(a), emission=m.emission) for m, a in zip(materials, albedo)]
+
+
+__all__ = ["as_diffuse", "Material", "MaterialTable", "DEFAULT_MATERIAL", "Lobe", "LOBES", "BSDF"]

@@ -37,6 +37,14 @@ class BSDF:
             pdf = pdf + p_sel[:, k] * lobe.pdf(p, wo, wi)
         return f, pdf
 
+    def eval_lobes(self, wo, wi, names):
+        """f*|cos| of the named lobes only (the others are left out of the sum)."""
+        f = np.zeros((len(wo), 3))
+        for name, (lobe, p) in self.lobes.items():
+            if name in names:
+                f = f + lobe.eval(p, wo, wi)
+        return f
+
     def sample(self, wo, u):
         """wi, weight f*cos/pdf, pdf, is_delta."""
         items = list(self.lobes.values())

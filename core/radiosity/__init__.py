@@ -1,0 +1,131 @@
+"""Radiosity (Goral et al. 1984): the rendering equation on diffuse, piecewise-constant patches.
+
+With every surface Lambertian and radiance constant over each patch side, the
+rendering equation becomes the linear system L_i = E_i + rho_i sum_j F_ij L_j.
+Here E_i is the side's emission plus the lamp and world light it reflects
+(next-event estimation at points of the side: lamps are not patches), so only
+the inter-reflection goes through the form factors. Glossy and transmissive
+materials take part as Lambertians of their albedo.
+
+``solve(...)`` returns a ``PatchRadiance``: the integrator reads it at the last
+vertex of a walk (``radiance``), either at the camera hit (PATCHES display) or
+one gathering bounce later (GATHER display, a final gather).
+"""
+import hashlib
+import time
+
+import numpy as np
+
+from ..accel import offset_origin
+from ..lights import LightSet
+from ..materials import MaterialTable, as_diffuse
+from . import form_factors
+from .patches import Patches
+from .solver import gauss_seidel
+
+_CACHE = {}
+_CACHE_SIZE = 2
+_DIRECT_CHUNK = 1 << 18
+
+
+class RadiosityTooLarge(ValueError):
+    """The scene needs more patch sides than the budget allows."""
+
+
+class PatchRadiance:
+    def __init__(self, patches, radiance, emission, stats):
+        self.patches = patches
+        self.total = radiance                 # (sides, 3) radiance leaving each side
+        self.reflected = radiance - emission  # what the integrator adds: emission it finds itself
+        self.stats = stats
+
+    def radiance(self, prim, u, v, back):
+        """Reflected radiance of the side a ray hits (emission is left to the integrator)."""
+        return self.reflected[self.patches.side_index(prim, u, v, back)]
+
+
+def non_diffuse_materials(materials):
+    """Names of materials that radiosity flattens to a Lambertian of their albedo."""
+    return [m.name for m in materials if any(np.max(p.get("weight", 0.0)) > 0 for p in m.lobes.values())]
+
+
+def _key(scene, settings):
+    h = hashlib.sha1()
+    for a in (scene.corners, scene.material_ids):
+        h.update(np.ascontiguousarray(a).tobytes())
+    h.update(repr([(m.diffuse, m.emission, m.lobes) for m in scene.materials]).encode())
+    h.update(repr(scene.lights).encode())
+    h.update(repr((tuple(np.asarray(scene.world).tolist()), settings.radiosity_patch_size,
+                   settings.radiosity_rays, settings.radiosity_tolerance, settings.seed)).encode())
+    return h.hexdigest()
+
+
+def lamp_irradiance(patches, lights, accel, rays, rng):
+    """Mean irradiance on each side from lamps and the world (one light sample per point)."""
+    n_sides = patches.sides
+    total = n_sides * rays
+    e = np.zeros((n_sides, 3))
+    if lights.count == 0:
+        return e
+    for first in range(0, total, _DIRECT_CHUNK):
+        ray = np.arange(first, min(first + _DIRECT_CHUNK, total))
+        src = ray // rays
+        p, n = form_factors.side_points(patches, src, rng.random((len(ray), 2)))
+        ls = lights.sample(p, rng.random(len(ray)), rng.random((len(ray), 2)))
+        cos = np.einsum("ij,ij->i", ls.wi, n)
+        ok = (ls.pdf > 0) & (cos > 0)
+        with np.errstate(divide="ignore", invalid="ignore"):
+            c = np.where(ok[:, None], ls.radiance * (cos / np.where(ok, ls.pdf, 1.0))[:, None], 0.0)
+        s = np.flatnonzero(c.max(axis=1) > 0)
+        if len(s):
+            dist = np.where(np.isfinite(ls.dist[s]), ls.dist[s] * (1.0 - 1e-4), 1e30)
+            o = offset_origin(p[s].astype(np.float32), n[s].astype(np.float32))
+            blocked = accel.occluded(o, ls.wi[s].astype(np.float32), dist)
+            c[s[blocked]] = 0.0
+        for ch in range(3):
+            e[:, ch] += np.bincount(src, weights=c[:, ch], minlength=n_sides)
+    return e / rays
+
+
+def solve(scene, settings, accel, origin_shift):
+    """The patch radiances of ``scene`` (cached per scene and settings)."""
+    key = _key(scene, settings)
+    if key in _CACHE:
+        hit = _CACHE[key]
+        again = PatchRadiance(hit.patches, hit.total, hit.total - hit.reflected, dict(hit.stats, cached=True))
+        again.form_factors = hit.form_factors
+        return again
+    size = settings.radiosity_patch_size
+    corners = scene.corners - origin_shift
+    patches = Patches(corners, scene.geometric_normals, size)
+    if patches.sides > settings.radiosity_max_patches:
+        raise RadiosityTooLarge(
+            f"radiosity needs {patches.sides} patch sides at a patch size of {size:g} m, more than the "
+            f"budget of {settings.radiosity_max_patches}; raise the patch size or the budget")
+    rng = np.random.default_rng(settings.seed)
+    materials = MaterialTable(as_diffuse(scene.materials))
+    side_material = scene.material_ids[patches.triangle].repeat(2)
+    albedo = materials.albedo(side_material)
+    emission = materials.emission[side_material] if len(materials.emission) else np.zeros((patches.sides, 3))
+
+    t0 = time.perf_counter()
+    ff = form_factors.estimate(patches, accel, settings.radiosity_rays, rng)
+    t1 = time.perf_counter()
+    lamps = LightSet(scene, origin_shift, materials, triangles=False)
+    direct = albedo / np.pi * lamp_irradiance(patches, lamps, accel, settings.radiosity_rays, rng)
+    t2 = time.perf_counter()
+    sol = gauss_seidel(ff, emission + direct, albedo, settings.radiosity_tolerance)
+    t3 = time.perf_counter()
+    stats = {"patches": patches.count, "sides": patches.sides, "form_factor_seconds": t1 - t0,
+             "lamp_seconds": t2 - t1, "solve_seconds": t3 - t2, "iterations": sol.iterations,
+             "residual": sol.residual, "converged": sol.converged, "form_factor_entries": len(ff.data),
+             "cached": False}
+    result = PatchRadiance(patches, sol.radiance, emission, stats)
+    result.form_factors = ff
+    while len(_CACHE) >= _CACHE_SIZE:
+        _CACHE.pop(next(iter(_CACHE)))
+    _CACHE[key] = result
+    return result
+
+
+__all__ = ["PatchRadiance", "RadiosityTooLarge", "Patches", "solve", "non_diffuse_materials"]
