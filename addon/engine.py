@@ -5,6 +5,8 @@ import traceback
 import bpy
 import numpy as np
 
+from ..core.film import bounce_pass_names
+from ..core.radiosity import RadiosityTooLarge
 from .properties import core_settings
 from .sync import SyncError, SyncLog, sync_scene
 
@@ -36,6 +38,8 @@ def _passes(scene, view_layer):
     if scene.ovtigre.denoising_passes:
         out.append(("Denoising Normal", 3, "XYZ", "VECTOR"))
         out.append(("Denoising Albedo", 3, "RGB", "COLOR"))
+    if scene.ovtigre.bounce_passes and scene.ovtigre.method != "RADIOSITY":
+        out += [(name, 3, "RGB", "COLOR") for name in bounce_pass_names(scene.ovtigre.bounce_pass_count)]
     return out
 
 
@@ -68,7 +72,7 @@ class OvtigreRenderEngine(bpy.types.RenderEngine):
         last_film = None
         try:
             self._render(depsgraph)
-        except SyncError as e:
+        except (SyncError, RadiosityTooLarge) as e:
             self._error(str(e))
         except Exception as e:  # never a traceback into Blender's UI
             traceback.print_exc()
@@ -78,6 +82,12 @@ class OvtigreRenderEngine(bpy.types.RenderEngine):
         _errors.append(message)
         self.report({"ERROR"}, f"Ovtigre: {message}")
         print(f"Ovtigre: error: {message}")
+
+    def _warn(self, warnings):
+        for w in warnings:
+            self.report({"WARNING"}, f"Ovtigre: {w}")
+            print(f"Ovtigre: warning: {w}")
+        last_warnings.extend(warnings)
 
     def _progress(self, fraction, text):
         self.update_progress(fraction)
@@ -98,17 +108,22 @@ class OvtigreRenderEngine(bpy.types.RenderEngine):
         t_start = time.perf_counter()
         self.update_stats("Ovtigre", "Synchronizing scene")
         core_scene, log = sync_scene(depsgraph, width, height, SyncLog())
-        for w in log.warnings:
-            self.report({"WARNING"}, f"Ovtigre: {w}")
-            print(f"Ovtigre: warning: {w}")
-        last_warnings[:] = log.warnings
+        self._warn(log.warnings)
         t_sync = time.perf_counter() - t_start
 
         window = _render_window(scene, width, height)
         x0, y0, w, h = window
         settings = core_settings(props)
+        if settings.method == "RADIOSITY":
+            self.update_stats("Ovtigre", "Radiosity: form factors and solve")
         renderer = Renderer(core_scene, settings, width, height, window)
+        self._warn(renderer.warnings)
         features = ", ".join(renderer.features) or "empty scene"
+        if renderer.radiosity is not None:
+            rs = renderer.radiosity.stats
+            features += (f" | radiosity: {rs['sides']} patch sides, form factors {rs['form_factor_seconds']:.2f}s"
+                         f"{' (cached)' if rs['cached'] else ''}, {rs['iterations']} sweeps, "
+                         f"residual {rs['residual']:.1e}")
         passes = _passes(scene, view_layer)
         # Blender's result covers only the border region: its coordinates start there.
         result = self.begin_result(0, 0, w, h)
@@ -182,6 +197,9 @@ class OvtigreRenderEngine(bpy.types.RenderEngine):
             values["Variance"] = film.variance_of_mean().reshape(-1, 3)
         if "Denoising Albedo" in names:
             values["Denoising Albedo"] = film.aov("albedo").reshape(-1, 3)
+        if film.bounce_sum is not None:
+            for i, name in enumerate(bounce_pass_names(film.bounce_passes)):
+                values[name] = film.bounce(i).reshape(-1, 3)
         for name in names:
             p = layer.passes.find_by_name(name, "")
             if p is not None:

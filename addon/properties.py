@@ -31,6 +31,43 @@ class OvtigreSettings(bpy.types.PropertyGroup):
                                 description="Write a Variance pass: the estimated variance of each pixel's mean, "
                                             "from the sum of squared samples",
                                 default=False)
+    method: EnumProperty(
+        name="Method",
+        description="How the rendering equation is solved: each is a truncation or estimate of the "
+                    "Neumann series L = sum T^i Le",
+        items=[("PATH", "Path Tracing", "Kajiya 1986: the full random walk (the default)"),
+               ("DIRECT", "Direct", "Local illumination: emission plus one bounce of light (Max Bounces 0)"),
+               ("WHITTED", "Whitted", "Whitted 1980: lamps as points with hard shadows, recursion through "
+                                      "mirrors and smooth glass only"),
+               ("DISTRIBUTED", "Distributed", "Cook 1984: soft shadows, recursion through glossy lobes, "
+                                              "depth of field; no diffuse inter-reflection"),
+               ("RADIOSITY", "Radiosity", "Goral 1984: diffuse patches, form factors by ray casting, "
+                                          "Gauss-Seidel solve")],
+        default="PATH")
+    bounce_passes: BoolProperty(name="Bounce Passes",
+                                description="Write passes Bounce 0 ... Bounce K and Bounce >K: the light that "
+                                            "scattered exactly i times (the terms of the Neumann series); "
+                                            "they sum to Combined",
+                                default=False)
+    bounce_pass_count: IntProperty(name="Last Bounce Pass", description="K: the last bounce with a pass of its own",
+                                   default=3, min=0, soft_max=16)
+    radiosity_patch_size: FloatProperty(name="Patch Size", description="Longest edge of a radiosity patch",
+                                        default=0.25, min=1e-4, soft_min=0.01, unit="LENGTH")
+    radiosity_max_patches: IntProperty(name="Patch Budget",
+                                       description="Most patch sides radiosity accepts (memory and time grow "
+                                                   "with sides x rays)", default=20000, min=1)
+    radiosity_rays: IntProperty(name="Form Factor Rays", description="Rays cast from each patch side",
+                                default=256, min=1, soft_max=4096)
+    radiosity_tolerance: FloatProperty(name="Tolerance",
+                                       description="Stop the solve when the largest residual is below this "
+                                                   "fraction of the largest radiance", default=1e-4, min=1e-12,
+                                       max=1.0)
+    radiosity_display: EnumProperty(
+        name="Display",
+        items=[("GATHER", "Final Gather", "Shade each pixel's hit point with exact direct light and one "
+                                          "bounce into the patches"),
+               ("PATCHES", "Patches", "Show the piecewise-constant patch radiosities themselves")],
+        default="GATHER")
     denoising_passes: BoolProperty(name="Denoising Data",
                                    description="Write Denoising Albedo and Denoising Normal passes for the "
                                                "compositor's Denoise node",
@@ -51,6 +88,10 @@ def core_settings(props, **overrides):
     from ..core import RenderSettings
     values = dict(samples=props.samples, seed=props.seed, max_bounces=props.max_bounces,
                   light_sampling=props.light_sampling, clamp_direct=props.clamp_direct,
-                  clamp_indirect=props.clamp_indirect, threads=props.threads, sampler=props.sampler)
+                  clamp_indirect=props.clamp_indirect, threads=props.threads, sampler=props.sampler,
+                  method=props.method, bounce_passes=props.bounce_pass_count if props.bounce_passes else -1,
+                  radiosity_patch_size=props.radiosity_patch_size, radiosity_max_patches=props.radiosity_max_patches,
+                  radiosity_rays=props.radiosity_rays, radiosity_tolerance=props.radiosity_tolerance,
+                  radiosity_display=props.radiosity_display)
     values.update(overrides)
     return RenderSettings(**values)

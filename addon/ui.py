@@ -29,8 +29,17 @@ class OVTIGRE_PT_sampling(bpy.types.Panel):
         layout.use_property_split = True
         props = context.scene.ovtigre
         col = layout.column()
-        for name in ("samples", "time_limit", "seed", "sampler", "light_sampling", "max_bounces"):
+        col.prop(props, "method")
+        if props.method == "RADIOSITY":
+            for name in ("radiosity_display", "radiosity_patch_size", "radiosity_rays", "radiosity_tolerance",
+                         "radiosity_max_patches"):
+                col.prop(props, name)
+        col.separator()
+        for name in ("samples", "time_limit", "seed", "sampler", "light_sampling"):
             col.prop(props, name)
+        sub = col.column()
+        sub.active = props.method not in ("DIRECT", "RADIOSITY")
+        sub.prop(props, "max_bounces")
         col.separator()
         col.prop(props, "clamp_direct")
         col.prop(props, "clamp_indirect")
@@ -38,6 +47,12 @@ class OVTIGRE_PT_sampling(bpy.types.Panel):
         col.prop(props, "threads")
         col.prop(props, "denoising_passes")
         col.prop(props, "variance_pass")
+        row = col.row(heading="Bounce Passes")
+        row.active = props.method != "RADIOSITY"
+        row.prop(props, "bounce_passes", text="")
+        sub = row.row()
+        sub.active = props.bounce_passes
+        sub.prop(props, "bounce_pass_count", text="K")
         col.separator()
         col.operator("ovtigre.compare_with_cycles", icon="IMAGE_REFERENCE")
 

@@ -274,10 +274,22 @@ def cornell_clamped():
     return scene
 
 
+def cornell_direct():
+    """The Cornell box at max bounces 0 (Cycles) against Ovtigre's DIRECT method: local illumination."""
+    scene = cornell()
+    scene["ovtigre_test_scene"] = "cornell_direct"
+    return scene
+
+
 SCENES = {f.__name__: f for f in (cornell, cornell_emissive, sun_plane, uniform_world, depth_of_field,
                                   orthographic, instances, glossy_spheres, principled_spheres, glass_spheres,
-                                  cornell_clamped, point_lights, spot_lights)}
+                                  cornell_clamped, point_lights, spot_lights, cornell_direct)}
 CLAMPS = {"cornell_clamped": (3.0, 0.25)}        # scene -> (direct, indirect), on both engines
+BOUNCES = {"cornell_direct": 0}                  # scene -> max bounces, on both engines (default MAX_BOUNCES)
+
+
+def max_bounces(scene):
+    return BOUNCES.get(_scene_name(scene), MAX_BOUNCES)
 
 
 def _scene_name(scene):
@@ -296,10 +308,10 @@ def configure_cycles(scene, samples, seed):
     c.sample_clamp_direct, c.sample_clamp_indirect = CLAMPS.get(_scene_name(scene), (0.0, 0.0))
     c.light_sampling_threshold = 0.0
     c.blur_glossy = 0.0
-    c.max_bounces = MAX_BOUNCES
+    c.max_bounces = max_bounces(scene)
     c.transparent_max_bounces = MAX_BOUNCES
     for kind in ("diffuse", "glossy", "transmission", "volume"):
-        setattr(c, f"{kind}_bounces", MAX_BOUNCES)
+        setattr(c, f"{kind}_bounces", max_bounces(scene))
     c.caustics_reflective = c.caustics_refractive = True
     c.pixel_filter_type = "BLACKMAN_HARRIS"
     c.filter_width = 1.5
@@ -313,7 +325,7 @@ def configure_ovtigre(scene, samples, seed, sampler="random"):
     o = scene.ovtigre
     o.sampler = sampler
     o.variance_pass = True
-    o.samples, o.seed, o.max_bounces = samples, seed, MAX_BOUNCES
+    o.samples, o.seed, o.max_bounces = samples, seed, max_bounces(scene)
     o.clamp_direct, o.clamp_indirect = CLAMPS.get(_scene_name(scene), (0.0, 0.0))
     o.light_sampling = "MIS"
 

@@ -85,16 +85,7 @@ def test_time_limit_stops_the_render(bpy_module, engine, tmp_path):
 
 def test_passes_are_registered_and_sane(bpy_module, engine, tmp_path, monkeypatch):
     import blender_scenes as bs
-    seen = {}
-    orig = engine.OvtigreRenderEngine._write
-
-    def spy(result, film, passes):
-        orig(result, film, passes)
-        for p in result.layers[0].passes:
-            a = np.empty(len(p.rect) * p.channels, np.float32)
-            p.rect.foreach_get(a)
-            seen[p.name] = a.reshape(-1, p.channels)
-    monkeypatch.setattr(engine.OvtigreRenderEngine, "_write", staticmethod(spy))
+    seen = _spy_passes(engine, monkeypatch)
     scene = bs.cornell()
     vl = scene.view_layers[0]
     vl.use_pass_z = vl.use_pass_normal = True
@@ -254,3 +245,67 @@ def test_text_curves_and_modifiers_become_triangles(bpy_module):
     assert counts["cube"] == 12
     assert counts["subdivided"] == 12 * 16                       # two Catmull-Clark levels: 4^2 per face
     assert counts["text"] > counts["subdivided"] and counts["curve"] > counts["text"]
+
+
+def _spy_passes(engine, monkeypatch):
+    seen = {}
+    orig = engine.OvtigreRenderEngine._write
+
+    def spy(result, film, passes):
+        orig(result, film, passes)
+        for p in result.layers[0].passes:
+            a = np.empty(len(p.rect) * p.channels, np.float32)
+            p.rect.foreach_get(a)
+            seen[p.name] = a.reshape(-1, p.channels)
+    monkeypatch.setattr(engine.OvtigreRenderEngine, "_write", staticmethod(spy))
+    return seen
+
+
+def test_bounce_passes_reach_blender_and_sum_to_combined(bpy_module, engine, tmp_path, monkeypatch):
+    import blender_scenes as bs
+    seen = _spy_passes(engine, monkeypatch)
+    scene = bs.cornell_emissive()
+    scene.ovtigre.bounce_passes = True
+    scene.ovtigre.bounce_pass_count = 2
+    _render(bpy_module, scene, tmp_path / "bounces.exr")
+    names = ["Bounce 0", "Bounce 1", "Bounce 2", "Bounce >2"]
+    assert set(names) <= set(seen), sorted(seen)
+    total = sum(seen[n].astype(np.float64) for n in names)
+    combined = seen["Combined"][:, :3]
+    assert np.allclose(total, combined, rtol=1e-5, atol=1e-6 * combined.max())   # float32 passes
+    assert seen["Bounce 0"].max() > 0 and seen["Bounce >2"].max() > 0
+
+
+@pytest.mark.parametrize("method", ["DIRECT", "WHITTED", "DISTRIBUTED", "RADIOSITY"])
+def test_every_method_renders_from_blender(bpy_module, engine, tmp_path, method):
+    import blender_scenes as bs
+    from ovtigre.core import read_exr_rgb
+    scene = bs.cornell()
+    scene.ovtigre.method = method
+    scene.ovtigre.radiosity_patch_size = 1.0
+    img = read_exr_rgb(_render(bpy_module, scene, tmp_path / f"{method}.exr", samples=4))
+    assert not engine.last_errors() and img.mean() > 0.02
+    assert f"method:{method.lower()}" in engine.last_stats["features"]
+    if method == "RADIOSITY":
+        assert engine.last_stats["radiosity"]["sides"] > 0 and engine.last_stats["radiosity"]["converged"]
+
+
+def test_radiosity_over_budget_is_a_clear_error(bpy_module, engine, tmp_path):
+    import blender_scenes as bs
+    scene = bs.cornell()
+    scene.ovtigre.method = "RADIOSITY"
+    scene.ovtigre.radiosity_patch_size = 0.01
+    scene.ovtigre.radiosity_max_patches = 5000
+    with pytest.raises(RuntimeError, match="budget of 5000"):     # an error report fails the operator
+        _render(bpy_module, scene, tmp_path / "refused.exr", samples=1)
+    errors = engine.last_errors()
+    assert len(errors) == 1 and "budget of 5000" in errors[0] and "patch size" in errors[0], errors
+
+
+def test_cli_knows_every_method():
+    import importlib.util
+    from ovtigre.core.settings import METHODS
+    spec = importlib.util.spec_from_file_location("ovtigre_cli", ROOT / "tools" / "ovtigre_cli.py")
+    cli = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(cli)
+    assert cli.METHODS == METHODS

@@ -61,6 +61,19 @@ def test_matches_cycles(bpy_module, name, tmp_path):
     assert t.passed(min_fraction=0.98, mean_tolerance=0.015), f"{name}: {t}"
 
 
+def test_direct_method_matches_cycles_at_no_bounces(bpy_module, tmp_path):
+    """DIRECT (local illumination) is Cycles with max bounces 0; the full path tracer is not."""
+    def direct(scene):
+        scene.ovtigre.method = "DIRECT"
+    t = compare(bpy_module, "cornell_direct", tmp_path, direct)
+    assert t.passed(min_fraction=0.98, mean_tolerance=0.015), f"cornell_direct: {t}"
+
+    def path(scene):
+        scene["ovtigre_test_scene"] = "cornell"      # configured with the full 12 bounces
+    assert not compare(bpy_module, "cornell_direct", tmp_path, path).passed(min_fraction=0.98,
+                                                                             mean_tolerance=0.015)
+
+
 @pytest.mark.xfail(strict=True, reason="known: area-light paths through tinted glass (the floor seen through a "
                    "tinted sphere) come out up to ~4% darker than Cycles in the tinted channels; the same "
                    "spheres lit by the world alone match to 0.2%. Strict: fixing it makes this fail.")

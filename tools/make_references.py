@@ -35,7 +35,7 @@ def main():
             bs.render_exr(scene, out / f"{name}_{half}.exr")
         manifest["scenes"][name] = {
             "blender": bpy.app.version_string, "engine": "CYCLES", "samples_per_half": args.samples,
-            "seeds": [1, 2], "resolution": list(bs.RES), "max_bounces": bs.MAX_BOUNCES,
+            "seeds": [1, 2], "resolution": list(bs.RES), "max_bounces": bs.max_bounces(scene),
             "filter": "BLACKMAN_HARRIS 1.5", "adaptive": False, "denoise": False, "clamps": 0,
             "light_threshold": 0, "blur_glossy": 0, "seconds": round(time.perf_counter() - t0, 1)}
         print(f"{name}: {manifest['scenes'][name]['seconds']} s", flush=True)

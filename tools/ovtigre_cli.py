@@ -16,6 +16,7 @@ import time
 from pathlib import Path
 
 ROOT = Path(__file__).resolve().parent.parent
+METHODS = ("PATH", "DIRECT", "WHITTED", "DISTRIBUTED", "RADIOSITY")    # core.settings.METHODS, without bpy
 
 
 class CliError(Exception):
@@ -72,7 +73,7 @@ def _set_output(scene, output):
     scene.render.use_file_extension = False
 
 
-def render_scene(scene, output, samples=None, seed=None):
+def render_scene(scene, output, samples=None, seed=None, method=None):
     import bpy
     from ovtigre.addon import engine
     if scene.camera is None:
@@ -82,6 +83,8 @@ def render_scene(scene, output, samples=None, seed=None):
         scene.ovtigre.samples = samples
     if seed is not None:
         scene.ovtigre.seed = seed
+    if method is not None:
+        scene.ovtigre.method = method
     Path(output).parent.mkdir(parents=True, exist_ok=True)
     _set_output(scene, output)
     bar = ProgressBar()
@@ -108,7 +111,7 @@ def cmd_demo(args):
     scene = bpy.context.scene
     build_cornell_box(scene, tuple(args.resolution))
     out = Path(args.out)
-    exr = render_scene(scene, out / "cornell.exr", args.samples, args.seed)
+    exr = render_scene(scene, out / "cornell.exr", args.samples, args.seed, args.method)
     png = out / "cornell.png"
     write_png(png, read_exr_rgb(exr))
     print(f"wrote {exr} and {png}")
@@ -118,7 +121,7 @@ def cmd_render(args):
     scene = _open_blend(args.file)
     scene.frame_set(args.frame if args.frame is not None else scene.frame_current)
     output = args.output or str(blend.with_suffix("")) + f"_{scene.frame_current:04d}.exr"
-    path = render_scene(scene, output, args.samples, args.seed)
+    path = render_scene(scene, output, args.samples, args.seed, args.method)
     print(f"wrote {path}")
 
 
@@ -162,6 +165,7 @@ def main(argv=None):
     d.add_argument("--samples", type=int, default=64)
     d.add_argument("--seed", type=int, default=0)
     d.add_argument("--resolution", type=int, nargs=2, default=(256, 256), metavar=("W", "H"))
+    d.add_argument("--method", choices=METHODS, help="solution method (default PATH)")
     d.set_defaults(fn=cmd_demo)
     r = sub.add_parser("render", help="render a .blend file with Ovtigre")
     r.add_argument("file")
@@ -169,6 +173,7 @@ def main(argv=None):
     r.add_argument("--samples", type=int)
     r.add_argument("--seed", type=int)
     r.add_argument("--frame", "-f", type=int)
+    r.add_argument("--method", choices=METHODS, help="solution method (default: the scene's)")
     r.set_defaults(fn=cmd_render)
     c = sub.add_parser("compare", help="compare Ovtigre with Cycles on a .blend file")
     c.add_argument("file")

@@ -97,11 +97,12 @@ def solve(scene, settings, accel, origin_shift):
         return again
     size = settings.radiosity_patch_size
     corners = scene.corners - origin_shift
-    patches = Patches(corners, scene.geometric_normals, size)
-    if patches.sides > settings.radiosity_max_patches:
+    sides = 2 * int((Patches.subdivisions(corners, size) ** 2).sum())
+    if sides > settings.radiosity_max_patches:
         raise RadiosityTooLarge(
-            f"radiosity needs {patches.sides} patch sides at a patch size of {size:g} m, more than the "
+            f"radiosity needs {sides} patch sides at a patch size of {size:g} m, more than the "
             f"budget of {settings.radiosity_max_patches}; raise the patch size or the budget")
+    patches = Patches(corners, scene.geometric_normals, size)
     rng = np.random.default_rng(settings.seed)
     materials = MaterialTable(as_diffuse(scene.materials))
     side_material = scene.material_ids[patches.triangle].repeat(2)

@@ -21,9 +21,7 @@ def _upper_index(i, j, m):
 class Patches:
     def __init__(self, corners, normals, patch_size):
         corners = np.asarray(corners, np.float64)
-        edges = np.stack([np.linalg.norm(corners[:, (k + 1) % 3] - corners[:, k], axis=1) for k in range(3)], 1)
-        longest = edges.max(axis=1) if len(corners) else np.zeros(0)
-        self.m = np.maximum(np.ceil(longest / patch_size - 1e-9), 1).astype(np.int64)
+        self.m = self.subdivisions(corners, patch_size)
         per_tri = self.m * self.m
         self.offset = np.concatenate([[0], np.cumsum(per_tri)[:-1]]).astype(np.int64)
         self.count = int(per_tri.sum())
@@ -42,6 +40,14 @@ class Patches:
         self.area = 0.5 * np.linalg.norm(cross, axis=1)
         self.triangle_normal = np.asarray(normals, np.float64)
         self.normal = self.triangle_normal[self.triangle]
+
+    @staticmethod
+    def subdivisions(corners, patch_size):
+        """m per triangle: its longest edge over the patch size, rounded up."""
+        corners = np.asarray(corners, np.float64)
+        edges = np.stack([np.linalg.norm(corners[:, (k + 1) % 3] - corners[:, k], axis=1) for k in range(3)], 1)
+        longest = edges.max(axis=1) if len(corners) else np.zeros(0)
+        return np.maximum(np.ceil(longest / patch_size - 1e-9), 1).astype(np.int64)
 
     @property
     def sides(self):
