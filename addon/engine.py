@@ -6,7 +6,7 @@ import bpy
 import numpy as np
 
 from ..core.film import bounce_pass_names
-from ..core.radiosity import RadiosityTooLarge
+from ..core.radiosity import RadiosityCancelled, RadiosityTooLarge
 from .properties import core_settings
 from .sync import SyncError, SyncLog, sync_scene
 
@@ -114,9 +114,14 @@ class OvtigreRenderEngine(bpy.types.RenderEngine):
         window = _render_window(scene, width, height)
         x0, y0, w, h = window
         settings = core_settings(props)
-        if settings.method == "RADIOSITY":
-            self.update_stats("Ovtigre", "Radiosity: form factors and solve")
-        renderer = Renderer(core_scene, settings, width, height, window)
+        try:
+            renderer = Renderer(core_scene, settings, width, height, window, should_stop=self._cancel_requested,
+                                progress=lambda f, stage: self._progress(f, f"Radiosity: {stage} ({100 * f:.0f}%)"))
+        except RadiosityCancelled as e:
+            self.update_stats("Ovtigre", f"cancelled: {e}")
+            print(f"Ovtigre: {e}")
+            self.end_result(self.begin_result(0, 0, w, h))     # an empty (black) image, never none
+            return
         self._warn(renderer.warnings)
         features = ", ".join(renderer.features) or "empty scene"
         if renderer.radiosity is not None:

@@ -50,7 +50,7 @@ class OvtigreSettings(bpy.types.PropertyGroup):
                                             "they sum to Combined",
                                 default=False)
     bounce_pass_count: IntProperty(name="Last Bounce Pass", description="K: the last bounce with a pass of its own",
-                                   default=3, min=0, soft_max=16)
+                                   default=3, min=0, max=16)
     radiosity_patch_size: FloatProperty(name="Patch Size", description="Longest edge of a radiosity patch",
                                         default=0.25, min=1e-4, soft_min=0.01, unit="LENGTH")
     radiosity_max_patches: IntProperty(name="Patch Budget",

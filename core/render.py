@@ -16,10 +16,12 @@ class Renderer:
 
     ``add_samples(k)`` adds k samples to every pixel of the window; it can be
     called repeatedly (progressive rendering) and stops early, between waves,
-    when ``should_stop()`` returns True.
+    when ``should_stop()`` returns True. RADIOSITY solves its patches when the
+    renderer is built: ``should_stop`` and ``progress(fraction, stage)`` given
+    here reach that solve (it raises RadiosityCancelled when stopped).
     """
 
-    def __init__(self, scene, settings=None, width=64, height=64, window=None):
+    def __init__(self, scene, settings=None, width=64, height=64, window=None, should_stop=None, progress=None):
         self.scene = scene
         self.settings = settings or RenderSettings()
         self.width, self.height = int(width), int(height)
@@ -33,11 +35,16 @@ class Renderer:
         self.film = Film(w, h, passes)
         self.next_sample = 0
         self.radiosity = None
+        self._should_stop, self._progress = should_stop, progress
         self._revision = None
         self.accel = None
         self.seconds = 0.0
         self.build_seconds = 0.0
-        self._build()
+        try:
+            self._build()
+        except BaseException:
+            self.close()            # a refused or cancelled radiosity solve leaves no embree scene behind
+            raise
 
     def _build(self):
         start = time.perf_counter()
@@ -46,7 +53,8 @@ class Renderer:
         shift = self.scene.camera.position
         self.accel = Accelerator(self.scene.vertices - shift, self.settings.threads, self.scene.triangles)
         if self.settings.method == "RADIOSITY":
-            self.radiosity = solve_radiosity(self.scene, self.settings, self.accel, shift)
+            self.radiosity = solve_radiosity(self.scene, self.settings, self.accel, shift,
+                                             self._should_stop, self._progress)
             flattened = non_diffuse_materials(self.scene.materials)
             if flattened and not any("as diffuse" in w for w in self.warnings):
                 self.warnings.append("radiosity treats glossy and transmissive materials as diffuse of their "
@@ -106,7 +114,8 @@ class Renderer:
                 **({"radiosity": dict(self.radiosity.stats)} if self.radiosity is not None else {})}
 
     def close(self):
-        self.accel.close()
+        if self.accel is not None:
+            self.accel.close()
 
 
 def render(scene, settings=None, width=64, height=64):

@@ -5,6 +5,8 @@ LIGHT_SAMPLING = ("MIS", "BSDF", "LIGHTS")
 # Ways of solving L = Le + T L (the seed's solution methods); PATH is the full random walk.
 METHODS = ("PATH", "DIRECT", "WHITTED", "DISTRIBUTED", "RADIOSITY")
 RADIOSITY_DISPLAY = ("GATHER", "PATCHES")
+MAX_BOUNCE_PASSES = 16        # each adds a float64 RGB image to the film and to every wave
+MAX_FORM_FACTOR_RAYS = 1 << 26  # patch sides x rays per side: bounds the form-factor memory (~1 GiB)
 
 
 @dataclass
@@ -37,6 +39,8 @@ class RenderSettings:
             raise ValueError("max_bounces must be non-negative")
         if self.wave_size < 1:
             raise ValueError("wave_size must be positive")
+        if not -1 <= self.bounce_passes <= MAX_BOUNCE_PASSES:
+            raise ValueError(f"bounce_passes must be -1 (off) or 0..{MAX_BOUNCE_PASSES}")
         if self.method not in METHODS:
             raise ValueError(f"method must be one of {METHODS}, not {self.method!r}")
         if self.radiosity_display not in RADIOSITY_DISPLAY:

@@ -302,6 +302,26 @@ def test_radiosity_over_budget_is_a_clear_error(bpy_module, engine, tmp_path):
     assert len(errors) == 1 and "budget of 5000" in errors[0] and "patch size" in errors[0], errors
 
 
+def test_cli_method_bounce_passes_and_layers(bpy_module, tmp_path):
+    """The farm path: a .blend rendered with a method and bounce passes; the layers EXR holds them."""
+    import blender_scenes as bs
+    import OpenEXR
+    bs.cornell()
+    blend = tmp_path / "box.blend"
+    bpy_module.ops.wm.save_as_mainfile(filepath=str(blend))
+    layers = tmp_path / "layers.exr"
+    r = subprocess.run(CLI + ["render", str(blend), "--samples", "2", "--method", "WHITTED", "--bounce-passes", "1",
+                              "--layers", str(layers)], capture_output=True, text=True, timeout=300)
+    assert r.returncode == 0, r.stderr
+    assert (tmp_path / "box_0001.exr").exists()                  # the default output, next to the .blend
+    with OpenEXR.File(str(layers)) as f:
+        ch = f.channels()
+        rgb = ch["RGB"].pixels.astype(np.float64)
+        bounces = [ch[f"{n}.RGB"].pixels.astype(np.float64) for n in ("Bounce 0", "Bounce 1", "Bounce >1")]
+    assert np.allclose(sum(bounces), rgb, rtol=1e-5, atol=1e-6 * rgb.max())
+    assert bounces[1].max() > 0 and bounces[2].max() == 0      # Whitted: diffuse surfaces do not recurse
+
+
 def test_cli_knows_every_method():
     import importlib.util
     from ovtigre.core.settings import METHODS
@@ -309,3 +329,17 @@ def test_cli_knows_every_method():
     cli = importlib.util.module_from_spec(spec)
     spec.loader.exec_module(cli)
     assert cli.METHODS == METHODS
+
+
+def test_cancel_during_the_radiosity_solve(bpy_module, engine, tmp_path, monkeypatch):
+    import blender_scenes as bs
+    calls = []
+    monkeypatch.setattr(engine.OvtigreRenderEngine, "_cancel_requested",
+                        lambda self: (calls.append(1), len(calls) > 1)[1])
+    scene = bs.cornell()
+    scene.ovtigre.method = "RADIOSITY"
+    scene.ovtigre.radiosity_patch_size = 0.2
+    scene.ovtigre.seed = 77                         # not in the solution cache
+    bs.configure_ovtigre(scene, 4, 77)
+    bs.render_exr(scene, tmp_path / "cancelled.exr")
+    assert not engine.last_errors() and len(calls) == 2

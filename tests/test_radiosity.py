@@ -6,7 +6,7 @@ import pytest
 from ovtigre.core import Camera, Material, Renderer, RenderSettings, Scene, render
 from ovtigre.core.accel import Accelerator
 from ovtigre.core.demo_scenes import cornell_box
-from ovtigre.core.radiosity import Patches, RadiosityTooLarge, form_factors, solve
+from ovtigre.core.radiosity import Patches, RadiosityCancelled, RadiosityTooLarge, form_factors
 from ovtigre.core.radiosity.patches import _lower_index, _upper_index
 from shapes import merge, quad
 from stats_util import mean_and_se
@@ -204,3 +204,46 @@ def test_radiosity_warns_about_flattened_materials():
         assert any("bounce passes" in w for w in r.warnings), r.warnings
     finally:
         r.close()
+
+
+def test_radiosity_reports_progress_and_stops_when_asked():
+    seen = []
+    settings = RenderSettings(method="RADIOSITY", radiosity_patch_size=0.25, seed=12)
+    with pytest.raises(RadiosityCancelled, match="form factors"):
+        Renderer(cornell_box(), settings, 8, 8, should_stop=lambda: len(seen) >= 2,
+                 progress=lambda f, stage: seen.append((f, stage)))
+    assert [s for _, s in seen] == ["form factors", "form factors"]
+    seen.clear()
+    r = Renderer(cornell_box(), settings, 8, 8, progress=lambda f, stage: seen.append((f, stage)))
+    r.close()
+    fractions = [f for f, _ in seen]
+    assert fractions == sorted(fractions) and 0 <= fractions[0] and fractions[-1] <= 1
+    assert {"form factors", "lamps", "solve"} == {s for _, s in seen}
+
+
+def test_flattened_albedo_is_the_hemispherical_albedo():
+    """Exact cases: a Lambertian keeps its colour, a smooth constant-Fresnel mirror scatters f0,
+    smooth clear glass scatters everything (reflection plus transmission)."""
+    from ovtigre.core.materials import hemispherical_albedo
+    mats = [Material("D", diffuse=(0.5, 0.4, 0.3)),
+            Material("Mirror", diffuse=(0, 0, 0), lobes={"conductor": {"weight": (1, 1, 1), "roughness": 0.0,
+                                                                        "f0": (0.9, 0.6, 0.3), "schlick": 0.0}}),
+            Material("Glass", diffuse=(0, 0, 0), lobes={"glass": {"weight": (1, 1, 1), "roughness": 0.0,
+                                                                  "eta": 1.5}})]
+    np.testing.assert_allclose(hemispherical_albedo(mats), [(0.5, 0.4, 0.3), (0.9, 0.6, 0.3), (1, 1, 1)],
+                               rtol=1e-9)     # a mean of 16384 equal weights
+
+
+def test_radiosity_of_coated_materials_keeps_their_energy():
+    """A Principled-style dielectric coat over every Cornell wall: flattened to its albedo, the
+    coat changes the image mean by a few percent at most (it is not diffuse); taking the lobe
+    weights for albedos made the walls white and the image 5.5 times too bright."""
+    def coated():
+        scene = cornell_box()
+        for m in scene.materials:
+            m.lobes = {"specular": {"weight": (1, 1, 1), "roughness": 0.5, "eta": 1.5}}
+        return scene
+    path = mean_and_se(render(coated(), RenderSettings(samples=128, seed=3), 32, 32))[0]
+    rad = mean_and_se(render(coated(), RenderSettings(samples=64, seed=3, method="RADIOSITY",
+                                                      radiosity_patch_size=0.5), 32, 32))[0]
+    assert np.all(np.abs(rad / path - 1) < 0.05), (rad, path)

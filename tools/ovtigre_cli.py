@@ -73,7 +73,9 @@ def _set_output(scene, output):
     scene.render.use_file_extension = False
 
 
-def render_scene(scene, output, samples=None, seed=None, method=None):
+def render_scene(scene, output, samples=None, seed=None, method=None, bounce_passes=None, layers=None):
+    """Render ``scene`` to ``output``; ``layers`` also writes the film's multi-layer EXR there (variance,
+    depth, normal, albedo and the bounce passes: Blender's own EXR writer keeps only Combined)."""
     import bpy
     from ovtigre.addon import engine
     if scene.camera is None:
@@ -85,6 +87,9 @@ def render_scene(scene, output, samples=None, seed=None, method=None):
         scene.ovtigre.seed = seed
     if method is not None:
         scene.ovtigre.method = method
+    if bounce_passes is not None:
+        scene.ovtigre.bounce_passes = bounce_passes >= 0
+        scene.ovtigre.bounce_pass_count = max(bounce_passes, 0)
     Path(output).parent.mkdir(parents=True, exist_ok=True)
     _set_output(scene, output)
     bar = ProgressBar()
@@ -99,6 +104,12 @@ def render_scene(scene, output, samples=None, seed=None, method=None):
         raise CliError("; ".join(errors), 4)
     if not Path(output).exists():
         raise CliError(f"render produced no file at {output}", 4)
+    if layers:
+        if engine.last_film is None:
+            raise CliError("no film to write as layers: the render was cancelled", 4)
+        Path(layers).parent.mkdir(parents=True, exist_ok=True)
+        engine.last_film.write_exr(layers)
+        print(f"wrote {layers}")
     return Path(output)
 
 
@@ -111,7 +122,8 @@ def cmd_demo(args):
     scene = bpy.context.scene
     build_cornell_box(scene, tuple(args.resolution))
     out = Path(args.out)
-    exr = render_scene(scene, out / "cornell.exr", args.samples, args.seed, args.method)
+    exr = render_scene(scene, out / "cornell.exr", args.samples, args.seed, args.method, args.bounce_passes,
+                       args.layers)
     png = out / "cornell.png"
     write_png(png, read_exr_rgb(exr))
     print(f"wrote {exr} and {png}")
@@ -120,8 +132,8 @@ def cmd_demo(args):
 def cmd_render(args):
     scene = _open_blend(args.file)
     scene.frame_set(args.frame if args.frame is not None else scene.frame_current)
-    output = args.output or str(blend.with_suffix("")) + f"_{scene.frame_current:04d}.exr"
-    path = render_scene(scene, output, args.samples, args.seed, args.method)
+    output = args.output or str(Path(args.file).with_suffix("")) + f"_{scene.frame_current:04d}.exr"
+    path = render_scene(scene, output, args.samples, args.seed, args.method, args.bounce_passes, args.layers)
     print(f"wrote {path}")
 
 
@@ -166,6 +178,8 @@ def main(argv=None):
     d.add_argument("--seed", type=int, default=0)
     d.add_argument("--resolution", type=int, nargs=2, default=(256, 256), metavar=("W", "H"))
     d.add_argument("--method", choices=METHODS, help="solution method (default PATH)")
+    d.add_argument("--bounce-passes", type=int, metavar="K", help="write passes Bounce 0..K and Bounce >K")
+    d.add_argument("--layers", metavar="EXR", help="also write a multi-layer EXR with every pass")
     d.set_defaults(fn=cmd_demo)
     r = sub.add_parser("render", help="render a .blend file with Ovtigre")
     r.add_argument("file")
@@ -174,6 +188,9 @@ def main(argv=None):
     r.add_argument("--seed", type=int)
     r.add_argument("--frame", "-f", type=int)
     r.add_argument("--method", choices=METHODS, help="solution method (default: the scene's)")
+    r.add_argument("--bounce-passes", type=int, metavar="K",
+                   help="write passes Bounce 0..K and Bounce >K (-1: off; default: the scene's)")
+    r.add_argument("--layers", metavar="EXR", help="also write a multi-layer EXR with every pass")
     r.set_defaults(fn=cmd_render)
     c = sub.add_parser("compare", help="compare Ovtigre with Cycles on a .blend file")
     c.add_argument("file")

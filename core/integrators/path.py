@@ -166,7 +166,7 @@ class PathTracer:
         o = (o + d * t0[:, None]).astype(np.float32)
         tmax = t1 - t0
 
-        acc = _Accumulator(n, st.bounce_passes, self._clamp)
+        acc = _Accumulator(n, film.bounce_passes, self._clamp)
         path = np.arange(n)
         beta = np.ones((n, 3))          # throughput the walk continues with
         beta_e = beta                   # throughput of the emission this ray finds (differs if a lobe may not recurse)

@@ -94,9 +94,31 @@ class MaterialTable:
         return f
 
 
+_ALBEDO_SAMPLES = 1 << 14
+
+
+def hemispherical_albedo(materials, samples=_ALBEDO_SAMPLES, seed=0):
+    """(M, 3) fraction of uniform diffuse light each material scatters (reflection plus transmission):
+    the mean BSDF sample weight over cosine-distributed incident directions, from the front.
+    Lambertian-only materials are exact; the others carry a Monte Carlo error of about 1/sqrt(samples)."""
+    from .. import warp
+    table = MaterialTable(materials)
+    out = np.array([m.diffuse for m in materials], np.float64).reshape(-1, 3)
+    layered = [i for i, m in enumerate(materials) if any(np.max(p.get("weight", 0.0)) > 0 for p in m.lobes.values())]
+    if layered:
+        rng = np.random.default_rng(seed)
+        mid = np.repeat(np.array(layered), samples)
+        wo = warp.cosine_hemisphere(rng.random((len(mid), 2)))
+        bsdf = table.bsdf(mid, wo, np.ones(len(mid), bool))
+        _, weight, _, _ = bsdf.sample(wo, rng.random((len(mid), 4)))
+        out[layered] = weight.reshape(len(layered), samples, 3).mean(axis=1)
+    return np.clip(out, 0.0, 1.0)
+
+
 def as_diffuse(materials):
-    """Each material as a Lambertian of its albedo, emission kept: how radiosity sees a scene."""
-    albedo = MaterialTable(materials).albedo(np.arange(len(materials)))
+    """Each material as a Lambertian of its hemispherical albedo, emission kept: how radiosity sees
+    a scene."""
+    albedo = hemispherical_albedo(materials)
     return [Material(m.name, diffuse=tuple(a), emission=m.emission) for m, a in zip(materials, albedo)]
 
 

@@ -65,9 +65,12 @@ class BSDF:
                 wi[m], w, _, d = lobe.sample(sub, wo[m], u[m])
                 delta[m] = d
                 delta_weight[m] = w
+        # A lobe that failed to sample (a reflection below the horizon) returns weight 0: its wi is
+        # no sample of the mixture density, so it must not be scored with the other lobes' f.
+        failed = delta_weight.max(axis=1) <= 0
         f, pdf = self.eval(wo, wi)
         with np.errstate(invalid="ignore", divide="ignore"):
-            weight = np.where(pdf[:, None] > 0, f / np.where(pdf > 0, pdf, 1.0)[:, None], 0.0)
+            weight = np.where((pdf[:, None] > 0) & ~failed[:, None], f / np.where(pdf > 0, pdf, 1.0)[:, None], 0.0)
             weight = np.where(delta[:, None], delta_weight / np.maximum(width, 1e-12)[:, None], weight)
         pdf = np.where(delta, width, pdf)
         return wi, weight, pdf, delta

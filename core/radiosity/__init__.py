@@ -19,6 +19,7 @@ import numpy as np
 from ..accel import offset_origin
 from ..lights import LightSet
 from ..materials import MaterialTable, as_diffuse
+from ..settings import MAX_FORM_FACTOR_RAYS
 from . import form_factors
 from .patches import Patches
 from .solver import gauss_seidel
@@ -30,6 +31,24 @@ _DIRECT_CHUNK = 1 << 18
 
 class RadiosityTooLarge(ValueError):
     """The scene needs more patch sides than the budget allows."""
+
+
+class RadiosityCancelled(Exception):
+    """should_stop() asked for the solve to end."""
+
+
+_STAGES = (("form factors", 0.0, 0.5), ("lamps", 0.5, 0.9), ("solve", 0.9, 1.0))
+
+
+def _ticker(stage, should_stop, progress):
+    name, lo, hi = next(s for s in _STAGES if s[0] == stage)
+
+    def tick(fraction):
+        if should_stop is not None and should_stop():
+            raise RadiosityCancelled(f"radiosity cancelled during {name}")
+        if progress is not None:
+            progress(lo + (hi - lo) * fraction, name)
+    return tick
 
 
 class PatchRadiance:
@@ -60,7 +79,7 @@ def _key(scene, settings):
     return h.hexdigest()
 
 
-def lamp_irradiance(patches, lights, accel, rays, rng):
+def lamp_irradiance(patches, lights, accel, rays, rng, tick=None):
     """Mean irradiance on each side from lamps and the world (one light sample per point)."""
     n_sides = patches.sides
     total = n_sides * rays
@@ -68,6 +87,8 @@ def lamp_irradiance(patches, lights, accel, rays, rng):
     if lights.count == 0:
         return e
     for first in range(0, total, _DIRECT_CHUNK):
+        if tick is not None:
+            tick(first / total)
         ray = np.arange(first, min(first + _DIRECT_CHUNK, total))
         src = ray // rays
         p, n = form_factors.side_points(patches, src, rng.random((len(ray), 2)))
@@ -87,8 +108,9 @@ def lamp_irradiance(patches, lights, accel, rays, rng):
     return e / rays
 
 
-def solve(scene, settings, accel, origin_shift):
-    """The patch radiances of ``scene`` (cached per scene and settings)."""
+def solve(scene, settings, accel, origin_shift, should_stop=None, progress=None):
+    """The patch radiances of ``scene`` (cached per scene and settings). ``progress(fraction, stage)``
+    is told how far it got; ``should_stop()`` True ends it with RadiosityCancelled."""
     key = _key(scene, settings)
     if key in _CACHE:
         hit = _CACHE[key]
@@ -102,6 +124,10 @@ def solve(scene, settings, accel, origin_shift):
         raise RadiosityTooLarge(
             f"radiosity needs {sides} patch sides at a patch size of {size:g} m, more than the "
             f"budget of {settings.radiosity_max_patches}; raise the patch size or the budget")
+    if sides * settings.radiosity_rays > MAX_FORM_FACTOR_RAYS:
+        raise RadiosityTooLarge(
+            f"radiosity would cast {sides * settings.radiosity_rays:,} form-factor rays ({sides} patch sides x "
+            f"{settings.radiosity_rays}), more than {MAX_FORM_FACTOR_RAYS:,}; lower the rays or raise the patch size")
     patches = Patches(corners, scene.geometric_normals, size)
     rng = np.random.default_rng(settings.seed)
     materials = MaterialTable(as_diffuse(scene.materials))
@@ -110,12 +136,15 @@ def solve(scene, settings, accel, origin_shift):
     emission = materials.emission[side_material] if len(materials.emission) else np.zeros((patches.sides, 3))
 
     t0 = time.perf_counter()
-    ff = form_factors.estimate(patches, accel, settings.radiosity_rays, rng)
+    ff = form_factors.estimate(patches, accel, settings.radiosity_rays, rng,
+                               _ticker("form factors", should_stop, progress))
     t1 = time.perf_counter()
     lamps = LightSet(scene, origin_shift, materials, triangles=False)
-    direct = albedo / np.pi * lamp_irradiance(patches, lamps, accel, settings.radiosity_rays, rng)
+    direct = albedo / np.pi * lamp_irradiance(patches, lamps, accel, settings.radiosity_rays, rng,
+                                              _ticker("lamps", should_stop, progress))
     t2 = time.perf_counter()
-    sol = gauss_seidel(ff, emission + direct, albedo, settings.radiosity_tolerance)
+    sol = gauss_seidel(ff, emission + direct, albedo, settings.radiosity_tolerance,
+                       tick=_ticker("solve", should_stop, progress))
     t3 = time.perf_counter()
     stats = {"patches": patches.count, "sides": patches.sides, "form_factor_seconds": t1 - t0,
              "lamp_seconds": t2 - t1, "solve_seconds": t3 - t2, "iterations": sol.iterations,
@@ -129,4 +158,4 @@ def solve(scene, settings, accel, origin_shift):
     return result
 
 
-__all__ = ["PatchRadiance", "RadiosityTooLarge", "Patches", "solve", "non_diffuse_materials"]
+__all__ = ["PatchRadiance", "RadiosityCancelled", "RadiosityTooLarge", "Patches", "solve", "non_diffuse_materials"]

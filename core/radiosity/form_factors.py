@@ -51,12 +51,14 @@ def side_points(patches, sides, u):
     return p, n
 
 
-def estimate(patches, accel, rays, rng):
-    """F for every side, from ``rays`` cosine-distributed rays each."""
+def estimate(patches, accel, rays, rng, tick=None):
+    """F for every side, from ``rays`` cosine-distributed rays each; ``tick(fraction)`` between batches."""
     n_sides = patches.sides
     keys, escaped = [], np.zeros(n_sides)
     total = n_sides * rays
     for first in range(0, total, _CHUNK):
+        if tick is not None:
+            tick(first / total)
         ray = np.arange(first, min(first + _CHUNK, total))
         src = ray // rays
         p, n = side_points(patches, src, rng.random((len(ray), 2)))

@@ -38,7 +38,7 @@ def residual(ff, emitted, albedo, radiance):
     return float(np.abs(r).max()) / scale if r.size else 0.0
 
 
-def gauss_seidel(ff, emitted, albedo, tolerance=1e-4, max_iterations=1000):
+def gauss_seidel(ff, emitted, albedo, tolerance=1e-4, max_iterations=1000, tick=None):
     rows = ff.row_of_entries()
     radiance = emitted.copy()
     n = ff.sides
@@ -50,4 +50,7 @@ def gauss_seidel(ff, emitted, albedo, tolerance=1e-4, max_iterations=1000):
             radiance[lo:hi] = emitted[lo:hi] + albedo[lo:hi] * _gather(ff, rows, lo, hi, radiance)
         it += 1
         res = residual(ff, emitted, albedo, radiance)
+        if tick is not None:
+            # Progress as the residual's decades towards the tolerance.
+            tick(min(np.log(max(res, 1e-300)) / np.log(max(tolerance, 1e-300)), 1.0))
     return Solution(radiance, it, res, res <= tolerance)
