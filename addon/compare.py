@@ -62,7 +62,7 @@ def _exr_output(scene, path):
 
 def _match_cycles(scene, samples, seed, time_limit):
     c = scene.cycles
-    bounces = scene.ovtigre.max_bounces
+    bounces = 0 if scene.ovtigre.method == "DIRECT" else scene.ovtigre.max_bounces     # DIRECT is max bounces 0
     c.device = "CPU"
     c.samples, c.seed, c.time_limit = samples, seed, time_limit
     c.use_adaptive_sampling = c.use_denoising = False
@@ -162,6 +162,9 @@ def compare_steps(scene, out_dir, samples=64, seconds=0.0, reference_samples=0):
                 o_sync += stats["sync_seconds"]
                 o_render += stats["render_seconds"]
             warnings = list(ovtigre_engine.last_warnings)
+            if scene.ovtigre.method not in ("PATH", "DIRECT"):
+                warnings.append(f"method {scene.ovtigre.method} has no Cycles counterpart: Cycles path traces, "
+                                "so the difference shows what the method leaves out")
             cyc, c_sync, c_render, spp_cycles = [], 0.0, 0.0, 0.0
             for seed in (1, 2):
                 yield step(f"Cycles, seed {seed}")

@@ -77,3 +77,16 @@ def test_command_without_camera(bpy_module, tmp_path):
     blend = bs.save_without_camera(tmp_path / "nocam.blend")
     r = subprocess.run(CLI + ["compare", str(blend)], capture_output=True, text=True, timeout=120)
     assert r.returncode == 3 and "no camera" in r.stderr
+
+
+def test_direct_compares_with_cycles_at_no_bounces_and_other_methods_are_flagged(bpy_module, tmp_path):
+    import blender_scenes as bs
+    from ovtigre.addon.compare import compare_scene
+    scene = bs.cornell()
+    scene.ovtigre.method = "DIRECT"
+    result, _ = compare_scene(scene, tmp_path / "direct", samples=64)
+    assert result.indistinguishable, result.verdict
+    scene.ovtigre.method = "WHITTED"
+    result, files = compare_scene(scene, tmp_path / "whitted", samples=16)
+    assert not result.indistinguishable
+    assert any("no Cycles counterpart" in w for w in result.warnings)
