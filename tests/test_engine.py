@@ -343,3 +343,38 @@ def test_cancel_during_the_radiosity_solve(bpy_module, engine, tmp_path, monkeyp
     bs.configure_ovtigre(scene, 4, 77)
     bs.render_exr(scene, tmp_path / "cancelled.exr")
     assert not engine.last_errors() and len(calls) == 2
+
+
+class _Layout:
+    """Records what a panel draws (bpy cannot draw panels headless)."""
+
+    def __init__(self, seen):
+        self.seen, self.use_property_split, self.active = seen, False, True
+
+    def column(self, **_):
+        return _Layout(self.seen)
+
+    row = column
+
+    def separator(self):
+        pass
+
+    def prop(self, data, name, **_):
+        assert hasattr(data, name), name
+        self.seen.append(name)
+
+    def operator(self, idname, **_):
+        self.seen.append(idname)
+
+
+@pytest.mark.parametrize("method", ["PATH", "RADIOSITY"])
+def test_sampling_panel_draws_every_setting(bpy_module, method):
+    from types import SimpleNamespace
+    from ovtigre.addon.ui import OVTIGRE_PT_sampling
+    scene = bpy_module.context.scene
+    scene.ovtigre.method = method
+    seen = []
+    panel = SimpleNamespace(layout=_Layout(seen))
+    OVTIGRE_PT_sampling.draw(panel, SimpleNamespace(scene=scene))
+    assert {"method", "samples", "bounce_passes", "bounce_pass_count"} <= set(seen)
+    assert ("radiosity_patch_size" in seen) == (method == "RADIOSITY")
