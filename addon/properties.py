@@ -66,7 +66,9 @@ class OvtigreSettings(bpy.types.PropertyGroup):
         name="Display",
         items=[("GATHER", "Final Gather", "Shade each pixel's hit point with exact direct light and one "
                                           "bounce into the patches"),
-               ("PATCHES", "Patches", "Show the piecewise-constant patch radiosities themselves")],
+               ("PATCHES", "Patches", "Show the piecewise-constant patch radiosities themselves"),
+               ("SMOOTH", "Interpolated", "Show the patch radiosities interpolated over each triangle "
+                                          "(continuous across triangles of one plane)")],
         default="GATHER")
     denoising_passes: BoolProperty(name="Denoising Data",
                                    description="Write Denoising Albedo and Denoising Normal passes for the "

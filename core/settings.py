@@ -4,7 +4,7 @@ from dataclasses import dataclass
 LIGHT_SAMPLING = ("MIS", "BSDF", "LIGHTS")
 # Ways of solving L = Le + T L (the seed's solution methods); PATH is the full random walk.
 METHODS = ("PATH", "DIRECT", "WHITTED", "DISTRIBUTED", "RADIOSITY")
-RADIOSITY_DISPLAY = ("GATHER", "PATCHES")
+RADIOSITY_DISPLAY = ("GATHER", "PATCHES", "SMOOTH")
 MAX_BOUNCE_PASSES = 16        # each adds a float64 RGB image to the film and to every wave
 MAX_FORM_FACTOR_RAYS = 1 << 26  # patch sides x rays per side: bounds the form-factor memory (~1 GiB)
 
@@ -28,7 +28,8 @@ class RenderSettings:
     radiosity_max_patches: int = 20000    # patch sides; beyond it radiosity refuses the scene
     radiosity_rays: int = 256             # form-factor rays per patch side
     radiosity_tolerance: float = 1e-4     # stop when the largest residual is below this times the largest radiance
-    radiosity_display: str = "GATHER"     # GATHER: one bounce into the patches; PATCHES: the patches themselves
+    radiosity_display: str = "GATHER"     # GATHER: one bounce into the patches; PATCHES: the patches themselves;
+                                          # SMOOTH: the patches interpolated over each triangle
 
     def __post_init__(self):
         if self.light_sampling not in LIGHT_SAMPLING:

@@ -139,14 +139,15 @@ def _furnace_box(rho, le):
                  camera=Camera(np.eye(4), clip_start=0.0))
 
 
+@pytest.mark.parametrize("display", ["PATCHES", "SMOOTH"])
 @pytest.mark.parametrize("rho", [0.5, 0.9])
-def test_radiosity_furnace_is_exact_to_the_solver_tolerance(rho):
+def test_radiosity_furnace_is_exact_to_the_solver_tolerance(rho, display):
     """Rows of a closed box sum to 1 whatever the rays, so L = Le / (1 - rho) on every inner side;
     the residual bound |L - L*| <= |r| / (1 - rho) gives the tolerance."""
     le, tol = 0.5, 1e-7
     scene = _furnace_box(rho, le)
     settings = RenderSettings(method="RADIOSITY", radiosity_patch_size=0.5, radiosity_rays=64,
-                              radiosity_tolerance=tol, radiosity_display="PATCHES", samples=4)
+                              radiosity_tolerance=tol, radiosity_display=display, samples=4)
     r = Renderer(scene, settings, 16, 16)
     try:
         film = r.render()
@@ -179,6 +180,27 @@ def test_radiosity_converges_to_path_on_the_cornell_box():
     k = 4 * np.sqrt(ref_se ** 2 + se_c ** 2 + se_f ** 2)
     assert np.all(err_c - err_f > k), (err_c, err_f, k)
     assert np.all(err_f <= np.abs(coarse - fine) + k), (err_f, np.abs(coarse - fine), k)
+
+
+def test_interpolated_display_is_continuous_across_the_triangles_of_a_quad():
+    """The floor's two triangles share their diagonal: the interpolated field agrees along it from
+    both sides, where the flat patches jump."""
+    r = Renderer(cornell_box(), RenderSettings(samples=1, method="RADIOSITY", radiosity_patch_size=0.25), 8, 8)
+    try:
+        sol = r.radiosity
+        t = np.linspace(0.01, 0.99, 101)
+        zero, back = np.zeros_like(t), np.zeros(len(t), bool)
+        first = (np.zeros(len(t), int), zero, t, back)          # triangle (v0, v1, v2): the diagonal is v0 -> v2
+        second = (np.ones(len(t), int), t, zero, back)          # triangle (v0, v2, v3): the diagonal is v0 -> v1
+        smooth = sol.smooth()
+        np.testing.assert_allclose(smooth.radiance(*first), smooth.radiance(*second), rtol=1e-9)
+        assert np.abs(sol.radiance(*first) - sol.radiance(*second)).max() > 1e-3
+        # Inside a triangle the interpolation is a blend: within the range of the patches it comes from.
+        lo, hi = sol.reflected[0::2].min(axis=0), sol.reflected[0::2].max(axis=0)
+        vals = smooth.radiance(*first)
+        assert np.all(vals >= lo - 1e-12) and np.all(vals <= hi + 1e-12)
+    finally:
+        r.close()
 
 
 def test_radiosity_solution_is_cached_per_scene():

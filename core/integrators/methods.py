@@ -52,9 +52,12 @@ def method_for(settings, radiosity=None):
     if name == "RADIOSITY":
         if radiosity is None:
             raise ValueError("RADIOSITY needs a solved patch cache")
-        # GATHER shades the camera hit and reads the patches one bounce later; PATCHES reads them at once.
-        depth = 0 if settings.radiosity_display == "GATHER" else -1
-        return Method(name, depth, diffuse_only=True, terminal=radiosity)
+        # GATHER shades the camera hit and reads the patches one bounce later; PATCHES and SMOOTH read
+        # them at the camera hit, flat or interpolated.
+        display = settings.radiosity_display
+        depth = 0 if display == "GATHER" else -1
+        return Method(name, depth, diffuse_only=True,
+                      terminal=radiosity.smooth() if display == "SMOOTH" else radiosity)
     raise ValueError(f"unknown method {name!r}")
 
 

@@ -9,7 +9,8 @@ materials take part as Lambertians of their albedo.
 
 ``solve(...)`` returns a ``PatchRadiance``: the integrator reads it at the last
 vertex of a walk (``radiance``), either at the camera hit (PATCHES display) or
-one gathering bounce later (GATHER display, a final gather).
+one gathering bounce later (GATHER display, a final gather), flat or
+interpolated over each triangle (``smooth()``, the SMOOTH display).
 """
 import hashlib
 import time
@@ -21,6 +22,7 @@ from ..lights import LightSet
 from ..materials import MaterialTable, as_diffuse
 from ..settings import MAX_FORM_FACTOR_RAYS
 from . import form_factors
+from .interpolate import SmoothRadiance
 from .patches import Patches
 from .solver import gauss_seidel
 
@@ -57,10 +59,17 @@ class PatchRadiance:
         self.total = radiance                 # (sides, 3) radiance leaving each side
         self.reflected = radiance - emission  # what the integrator adds: emission it finds itself
         self.stats = stats
+        self._smooth = None
 
     def radiance(self, prim, u, v, back):
         """Reflected radiance of the side a ray hits (emission is left to the integrator)."""
         return self.reflected[self.patches.side_index(prim, u, v, back)]
+
+    def smooth(self):
+        """The same solution interpolated over each triangle (built once)."""
+        if self._smooth is None:
+            self._smooth = SmoothRadiance(self.patches, self.reflected)
+        return self._smooth
 
 
 def non_diffuse_materials(materials):
