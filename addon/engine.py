@@ -38,7 +38,7 @@ def _passes(scene, view_layer):
     if scene.ovtigre.denoising_passes:
         out.append(("Denoising Normal", 3, "XYZ", "VECTOR"))
         out.append(("Denoising Albedo", 3, "RGB", "COLOR"))
-    if scene.ovtigre.bounce_passes and scene.ovtigre.method != "RADIOSITY":
+    if scene.ovtigre.bounce_passes:
         out += [(name, 3, "RGB", "COLOR") for name in bounce_pass_names(scene.ovtigre.bounce_pass_count)]
     return out
 

@@ -48,7 +48,6 @@ class OVTIGRE_PT_sampling(bpy.types.Panel):
         col.prop(props, "denoising_passes")
         col.prop(props, "variance_pass")
         row = col.row(heading="Bounce Passes")
-        row.active = props.method != "RADIOSITY"
         row.prop(props, "bounce_passes", text="")
         sub = row.row()
         sub.active = props.bounce_passes

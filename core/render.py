@@ -28,11 +28,7 @@ class Renderer:
         x0, y0, w, h = window if window is not None else (0, 0, self.width, self.height)
         self.window = (int(x0), int(y0), int(w), int(h))
         self.warnings = []
-        passes = self.settings.bounce_passes
-        if passes >= 0 and self.settings.method == "RADIOSITY":
-            self.warnings.append("bounce passes are not written with RADIOSITY: its patch term has no bounce count")
-            passes = -1
-        self.film = Film(w, h, passes)
+        self.film = Film(w, h, self.settings.bounce_passes)
         self.next_sample = 0
         self.radiosity = None
         self._should_stop, self._progress = should_stop, progress

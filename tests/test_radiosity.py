@@ -192,7 +192,7 @@ def test_interpolated_display_is_continuous_across_the_triangles_of_a_quad():
         zero, back = np.zeros_like(t), np.zeros(len(t), bool)
         first = (np.zeros(len(t), int), zero, t, back)          # triangle (v0, v1, v2): the diagonal is v0 -> v2
         second = (np.ones(len(t), int), t, zero, back)          # triangle (v0, v2, v3): the diagonal is v0 -> v1
-        smooth = sol.smooth()
+        smooth = sol.lookup("SMOOTH")
         np.testing.assert_allclose(smooth.radiance(*first), smooth.radiance(*second), rtol=1e-9)
         assert np.abs(sol.radiance(*first) - sol.radiance(*second)).max() > 1e-3
         # Inside a triangle the interpolation is a blend: within the range of the patches it comes from.
@@ -219,13 +219,35 @@ def test_radiosity_solution_is_cached_per_scene():
 def test_radiosity_warns_about_flattened_materials():
     scene = cornell_box()
     scene.materials[0].lobes = {"conductor": {"weight": (1, 1, 1), "roughness": 0.2}}
-    r = Renderer(scene, RenderSettings(samples=1, method="RADIOSITY", radiosity_patch_size=1.0,
-                                       bounce_passes=2), 8, 8)
+    r = Renderer(scene, RenderSettings(samples=1, method="RADIOSITY", radiosity_patch_size=1.0), 8, 8)
     try:
         assert any("as diffuse" in w and "White" in w for w in r.warnings), r.warnings
-        assert any("bounce passes" in w for w in r.warnings), r.warnings
     finally:
         r.close()
+
+
+@pytest.mark.parametrize("display", ["PATCHES", "SMOOTH"])
+def test_radiosity_bounce_terms_of_the_furnace_are_le_rho_to_the_n(display):
+    """In a closed box (F rows sum to 1) the n-th Neumann term of every inner side is Le rho^n:
+    the passes show it exactly, and the rest is Le rho^(K+1) / (1 - rho) to the solver's bound."""
+    rho, le, k, tol = 0.7, 0.5, 3, 1e-9
+    settings = RenderSettings(method="RADIOSITY", radiosity_patch_size=0.5, radiosity_rays=64, samples=2,
+                              radiosity_tolerance=tol, radiosity_display=display, bounce_passes=k)
+    film = render(_furnace_box(rho, le), settings, 8, 8)
+    for n in range(k + 1):
+        np.testing.assert_allclose(film.bounce(n), le * rho ** n, rtol=1e-9)
+    bound = tol * le / (1 - rho) / (1 - rho)
+    assert np.abs(film.bounce(k + 1) - le * rho ** (k + 1) / (1 - rho)).max() <= bound
+    np.testing.assert_allclose(sum(film.bounce(n) for n in range(k + 2)), film.mean(), rtol=1e-12)
+
+
+def test_radiosity_gather_bounce_passes_sum_to_combined():
+    """With the final gather the patch terms arrive one scattering later; the clamp scales them alike."""
+    for clamp in (0.0, 0.5):
+        film = render(cornell_box(), RenderSettings(samples=8, method="RADIOSITY", radiosity_patch_size=0.5,
+                                                    bounce_passes=2, clamp_indirect=clamp), 16, 16)
+        np.testing.assert_allclose(sum(film.bounce(n) for n in range(4)), film.mean(), rtol=1e-10, atol=1e-14)
+        assert film.bounce(0).max() == 0 and film.bounce(1).mean() > 0 and film.bounce(2).mean() > 0
 
 
 def test_radiosity_reports_progress_and_stops_when_asked():

@@ -35,7 +35,7 @@ class Method:
     recursive: object = RECURSE_ALL       # RECURSE_ALL, RECURSE_DELTA or a set of lobe names
     hard_lamps: bool = False
     diffuse_only: bool = False            # every material shades as a Lambertian of its albedo
-    terminal: object = None               # .radiance(prim, u, v, back) -> reflected radiance (N, 3)
+    terminal: object = None               # radiosity.PatchLookup: reflected radiance at the last vertex
 
 
 def method_for(settings, radiosity=None):
@@ -56,8 +56,7 @@ def method_for(settings, radiosity=None):
         # them at the camera hit, flat or interpolated.
         display = settings.radiosity_display
         depth = 0 if display == "GATHER" else -1
-        return Method(name, depth, diffuse_only=True,
-                      terminal=radiosity.smooth() if display == "SMOOTH" else radiosity)
+        return Method(name, depth, diffuse_only=True, terminal=radiosity.lookup(display, settings.bounce_passes))
     raise ValueError(f"unknown method {name!r}")
 
 

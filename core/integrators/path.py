@@ -71,6 +71,17 @@ class _Accumulator:
         if self.bounces is not None:
             self.bounces[min(scatterings, self.k + 1), path] += c
 
+    def add_terms(self, path, terms, first, scatterings):
+        """One contribution given as its Neumann terms (n, N, 3): term n scattered first + n times.
+        The clamp sees the whole contribution and scales every term alike."""
+        total = terms.sum(axis=0)
+        c = self.clamp(total, scatterings)
+        s_total = total.sum(axis=1)
+        scale = np.where(s_total > 0, c.sum(axis=1) / np.where(s_total > 0, s_total, 1.0), 1.0)[:, None]
+        self.radiance[path] += c
+        for n, term in enumerate(terms):
+            self.bounces[min(first + n, self.k + 1), path] += term * scale
+
 
 class PathTracer:
     def __init__(self, scene, settings, accel, origin_shift, method=None):
@@ -218,8 +229,11 @@ class PathTracer:
                 self._write_aovs(film, film_index, hit, h, p, ns, mid, d, t)
             if bounce > max_bounces:
                 if self.method.terminal is not None and len(h):
-                    cached = self.method.terminal.radiance(prim_h, bu[h], bv[h], ~entering)
-                    acc.add(path[h], beta_e[h] * cached, bounce + 1)
+                    hit_at = (prim_h, bu[h], bv[h], ~entering)
+                    if acc.bounces is None:
+                        acc.add(path[h], beta_e[h] * self.method.terminal.radiance(*hit_at), bounce + 1)
+                    else:
+                        acc.add_terms(path[h], beta_e[h] * self.method.terminal.terms(*hit_at), bounce, bounce + 1)
                 break
             # Continue only from surface hits, and only where the method lets the path recurse.
             if beta is not beta_e:

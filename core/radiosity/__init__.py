@@ -10,7 +10,7 @@ materials take part as Lambertians of their albedo.
 ``solve(...)`` returns a ``PatchRadiance``: the integrator reads it at the last
 vertex of a walk (``radiance``), either at the camera hit (PATCHES display) or
 one gathering bounce later (GATHER display, a final gather), flat or
-interpolated over each triangle (``smooth()``, the SMOOTH display).
+interpolated over each triangle (the SMOOTH display), through ``lookup``.
 """
 import hashlib
 import time
@@ -24,7 +24,7 @@ from ..settings import MAX_FORM_FACTOR_RAYS
 from . import form_factors
 from .interpolate import SmoothRadiance
 from .patches import Patches
-from .solver import gauss_seidel
+from .solver import gather, gauss_seidel
 
 _CACHE = {}
 _CACHE_SIZE = 2
@@ -54,22 +54,76 @@ def _ticker(stage, should_stop, progress):
 
 
 class PatchRadiance:
-    def __init__(self, patches, radiance, emission, stats):
+    """The solved system: L = Le + R on every side, R = Ld + rho F L the reflected part."""
+
+    def __init__(self, patches, form_factors, albedo, emission, lamp, radiance, stats):
         self.patches = patches
+        self.form_factors = form_factors
+        self.albedo, self.emission, self.lamp = albedo, emission, lamp
         self.total = radiance                 # (sides, 3) radiance leaving each side
         self.reflected = radiance - emission  # what the integrator adds: emission it finds itself
         self.stats = stats
-        self._smooth = None
+        self._lookups = {}
+
+    def with_stats(self, **changes):
+        return PatchRadiance(self.patches, self.form_factors, self.albedo, self.emission, self.lamp,
+                             self.total, dict(self.stats, **changes))
 
     def radiance(self, prim, u, v, back):
         """Reflected radiance of the side a ray hits (emission is left to the integrator)."""
         return self.reflected[self.patches.side_index(prim, u, v, back)]
 
-    def smooth(self):
-        """The same solution interpolated over each triangle (built once)."""
-        if self._smooth is None:
-            self._smooth = SmoothRadiance(self.patches, self.reflected)
-        return self._smooth
+    def bounce_terms(self, k):
+        """(k+2, sides, 3): R split by how often its light scattered, the scattering at the side
+        included: term n = (rho F)^n Le + (rho F)^(n-1) Ld for n = 1..k (term 0 is empty) and
+        term k+1 the rest, R minus the others (so they sum to R exactly)."""
+        rows = self.form_factors.row_of_entries()
+        n_sides = self.patches.sides
+
+        def bounce(x):
+            return self.albedo * gather(self.form_factors, rows, 0, n_sides, x)
+        out = np.zeros((k + 2, n_sides, 3))
+        from_emission, from_lamps = self.emission, self.lamp
+        for n in range(1, k + 1):
+            from_emission = bounce(from_emission)
+            out[n] = from_emission + from_lamps
+            from_lamps = bounce(from_lamps)
+        out[k + 1] = self.reflected - out[:k + 1].sum(axis=0)
+        return out
+
+    def lookup(self, display, bounce_passes=-1):
+        """What the integrator reads at its last vertex: flat (PATCHES, GATHER) or interpolated
+        (SMOOTH) reflected radiance, split into bounce terms when ``bounce_passes`` K >= 0."""
+        key = (display, bounce_passes)
+        if key not in self._lookups:
+            values = self.reflected if bounce_passes < 0 else \
+                self.bounce_terms(bounce_passes).transpose(1, 0, 2).reshape(self.patches.sides, -1)
+            field = SmoothRadiance(self.patches, values) if display == "SMOOTH" else _Flat(self.patches, values)
+            self._lookups[key] = PatchLookup(field, bounce_passes)
+        return self._lookups[key]
+
+
+class _Flat:
+    def __init__(self, patches, values):
+        self.patches, self.values = patches, values
+
+    def values_at(self, prim, u, v, back):
+        return self.values[self.patches.side_index(prim, u, v, back)]
+
+
+class PatchLookup:
+    """``radiance`` (N, 3) at ray hits, and with bounce passes ``terms`` (K+2, N, 3) summing to it."""
+
+    def __init__(self, field, bounce_passes):
+        self.field, self.k = field, bounce_passes
+
+    def radiance(self, prim, u, v, back):
+        vals = self.field.values_at(prim, u, v, back)
+        return vals if self.k < 0 else vals.reshape(len(vals), self.k + 2, 3).sum(axis=1)
+
+    def terms(self, prim, u, v, back):
+        vals = self.field.values_at(prim, u, v, back)
+        return vals.reshape(len(vals), self.k + 2, 3).transpose(1, 0, 2)
 
 
 def non_diffuse_materials(materials):
@@ -122,10 +176,7 @@ def solve(scene, settings, accel, origin_shift, should_stop=None, progress=None)
     is told how far it got; ``should_stop()`` True ends it with RadiosityCancelled."""
     key = _key(scene, settings)
     if key in _CACHE:
-        hit = _CACHE[key]
-        again = PatchRadiance(hit.patches, hit.total, hit.total - hit.reflected, dict(hit.stats, cached=True))
-        again.form_factors = hit.form_factors
-        return again
+        return _CACHE[key].with_stats(cached=True)
     size = settings.radiosity_patch_size
     corners = scene.corners - origin_shift
     sides = 2 * int((Patches.subdivisions(corners, size) ** 2).sum())
@@ -159,8 +210,7 @@ def solve(scene, settings, accel, origin_shift, should_stop=None, progress=None)
              "lamp_seconds": t2 - t1, "solve_seconds": t3 - t2, "iterations": sol.iterations,
              "residual": sol.residual, "converged": sol.converged, "form_factor_entries": len(ff.data),
              "cached": False}
-    result = PatchRadiance(patches, sol.radiance, emission, stats)
-    result.form_factors = ff
+    result = PatchRadiance(patches, ff, albedo, emission, direct, sol.radiance, stats)
     while len(_CACHE) >= _CACHE_SIZE:
         _CACHE.pop(next(iter(_CACHE)))
     _CACHE[key] = result

@@ -37,13 +37,16 @@ def _neighbours(i, j, m):
 
 
 class SmoothRadiance:
-    def __init__(self, patches, reflected):
+    """``values`` (sides, C) interpolated; ``values_at`` reads them at ray hits."""
+
+    def __init__(self, patches, values):
         self.patches = patches
+        channels = values.shape[1]
         per_tri = (patches.m + 1) * (patches.m + 2) // 2
         self.offset = np.concatenate([[0], np.cumsum(per_tri)[:-1]]).astype(np.int64)
         n_vert = int(per_tri.sum())
         pos = np.zeros((n_vert, 3))
-        value = np.zeros((n_vert, 2, 3))
+        value = np.zeros((n_vert, 2, channels))
         count = np.zeros(n_vert)
         for m in np.unique(patches.m):
             m = int(m)
@@ -59,7 +62,7 @@ class SmoothRadiance:
             valid = nb >= 0
             patch = first[:, None, None] + np.where(valid, nb, 0)[None]           # (T, V, 6)
             for side in (0, 1):
-                vals = reflected[2 * patch + side] * valid[None, :, :, None]
+                vals = values[2 * patch + side] * valid[None, :, :, None]
                 value[ids, side] = vals.sum(axis=2)
             count[ids] = valid.sum(axis=1)[None]
         # Merge coincident vertices of triangles that face the same way.
@@ -68,15 +71,15 @@ class SmoothRadiance:
         key = np.concatenate([np.round(pos / (1e-7 * scale)), np.round(normal * 1e3)], axis=1).astype(np.int64)
         self.vertex = np.unique(key, axis=0, return_inverse=True)[1].ravel() if n_vert else np.zeros(0, np.int64)
         n_merged = int(self.vertex.max()) + 1 if n_vert else 0
-        merged = np.zeros((n_merged, 2, 3))
+        merged = np.zeros((n_merged, 2, channels))
         weight = np.bincount(self.vertex, weights=count, minlength=n_merged)
         for side in (0, 1):
-            for ch in range(3):
+            for ch in range(channels):
                 merged[:, side, ch] = np.bincount(self.vertex, weights=value[:, side, ch], minlength=n_merged)
         self.value = merged / np.maximum(weight, 1)[:, None, None]
 
-    def radiance(self, prim, u, v, back):
-        """Interpolated reflected radiance of the side a ray hits."""
+    def values_at(self, prim, u, v, back):
+        """(N, C) interpolated values of the side a ray hits."""
         m = self.patches.m[prim]
         x, y = np.asarray(u, np.float64) * m, np.asarray(v, np.float64) * m
         j = np.clip(np.floor(y).astype(np.int64), 0, m - 1)
@@ -95,5 +98,5 @@ class SmoothRadiance:
         w /= np.maximum(w.sum(axis=1, keepdims=True), 1e-300)
         vid = self.vertex[self.offset[prim][:, None] + corners]
         side = np.asarray(back, np.int64)
-        vals = self.value[vid, side[:, None]]                                    # (N, 3, 3)
+        vals = self.value[vid, side[:, None]]                                    # (N, 3, C)
         return np.einsum("nk,nkc->nc", w, vals)

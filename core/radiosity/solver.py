@@ -22,18 +22,18 @@ class Solution:
     converged: bool
 
 
-def _gather(ff, rows, lo, hi, radiance):
-    """(F L) for rows lo..hi-1."""
+def gather(ff, rows, lo, hi, radiance):
+    """(F L) for rows lo..hi-1; ``rows`` is ff.row_of_entries()."""
     a, b = ff.indptr[lo], ff.indptr[hi]
     vals = ff.data[a:b, None] * radiance[ff.indices[a:b]]
     r = rows[a:b] - lo
-    return np.stack([np.bincount(r, weights=vals[:, c], minlength=hi - lo) for c in range(3)], 1)
+    return np.stack([np.bincount(r, weights=vals[:, c], minlength=hi - lo) for c in range(radiance.shape[1])], 1)
 
 
 def residual(ff, emitted, albedo, radiance):
     """max |E + rho F L - L| / max L."""
     rows = ff.row_of_entries()
-    r = emitted + albedo * _gather(ff, rows, 0, ff.sides, radiance) - radiance
+    r = emitted + albedo * gather(ff, rows, 0, ff.sides, radiance) - radiance
     scale = max(float(np.abs(radiance).max()) if radiance.size else 0.0, 1e-300)
     return float(np.abs(r).max()) / scale if r.size else 0.0
 
@@ -47,7 +47,7 @@ def gauss_seidel(ff, emitted, albedo, tolerance=1e-4, max_iterations=1000, tick=
     while res > tolerance and it < max_iterations:
         for lo in range(0, n, _BLOCK):
             hi = min(lo + _BLOCK, n)
-            radiance[lo:hi] = emitted[lo:hi] + albedo[lo:hi] * _gather(ff, rows, lo, hi, radiance)
+            radiance[lo:hi] = emitted[lo:hi] + albedo[lo:hi] * gather(ff, rows, lo, hi, radiance)
         it += 1
         res = residual(ff, emitted, albedo, radiance)
         if tick is not None:
