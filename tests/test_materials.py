@@ -182,3 +182,28 @@ def test_rough_glass_never_gains_energy(roughness):
     _, w, _, _ = LOBES["glass"].sample(p, wo_at(0.7, N), uniforms(N, 10))
     m, se = w[:, 0].mean(), w[:, 0].std() / np.sqrt(N)
     assert m <= 1 + 3 * se and m > 0.9, m
+
+
+@pytest.mark.parametrize("mu", [0.18, 0.6])
+def test_mixture_sampling_estimates_the_integral_of_eval(mu):
+    """E[sample weight] = integral of f cos over the hemisphere, for a mixture whose lobes can
+    return weight 0 for a valid direction (an F82 tint of 0 clips the Fresnel term to 0) and fail
+    for invalid ones (reflections below the horizon). Independent estimate: uniform directions."""
+    from ovtigre.core import warp
+    mats = [Material("Edge", diffuse=(0.3, 0.3, 0.3),
+                     lobes={"conductor": {"weight": (1, 1, 1), "roughness": 0.4, "f0": (0.04,) * 3,
+                                          "f82": (0.0,) * 3}}),
+            Material("Black", diffuse=(0, 0, 0),
+                     lobes={"conductor": {"weight": (1, 1, 1), "roughness": 0.4, "f0": (0.04,) * 3,
+                                          "f82": (0.0,) * 3}})]
+    table = MaterialTable(mats)
+    for mid in (0, 1):
+        wo = wo_at(mu, N)
+        bsdf = table.bsdf(np.full(N, mid), wo)
+        _, w, _, _ = bsdf.sample(wo, uniforms(N, 11))
+        wi = warp.uniform_sphere(uniforms(N, 12)[:, :2])
+        wi[:, 2] = np.abs(wi[:, 2])
+        f, _ = bsdf.eval(wo, wi)
+        e = 2 * np.pi * f[:, 0]
+        se = np.hypot(w[:, 0].std(), e.std()) / np.sqrt(N)
+        assert abs(w[:, 0].mean() - e.mean()) <= 4 * se, (mid, w[:, 0].mean(), e.mean(), se)

@@ -7,7 +7,8 @@ each, and measures its relMSE against a converged PATH render; then the
 Neumann-series bounce passes 0..3 and >3 of PATH. Every render uses Cycles'
 default indirect clamp of 10: without it the caustics of the mirror and the
 ball (light a path finds only by chance) make every error figure a count of
-fireflies. Writes docs/methods.png, docs/bounces.png and prints the README
+fireflies. Writes docs/methods.png, docs/bounces.png, docs/radiosity.png (the
+three radiosity displays and PATH on the diffuse box) and prints the README
 table. Core only (no Blender). About three minutes on a 2-core machine.
 """
 import argparse
@@ -88,7 +89,8 @@ def main():
         rows.append((method, seconds, relmse(film.mean(), ref.mean()), extra))
     write_png(out / "methods.png", np.concatenate(tiles, axis=1))
 
-    # Where radiosity's assumption holds: the diffuse Cornell box, two refinement levels.
+    # Where radiosity's assumption holds: the diffuse Cornell box, three refinement levels, and the
+    # three displays of the coarsest next to PATH.
     diffuse = cornell_box()
     dref, dref_s, _ = run(diffuse, res, samples=args.reference_samples // 2, seed=99)
     for size in (0.5, 0.25, 0.125):
@@ -100,6 +102,9 @@ def main():
                      f"{film.mean().mean() / dref.mean().mean():.4f}"))
     film, seconds, _ = run(diffuse, res, samples=args.samples, seed=1)
     rows.append(("PATH, diffuse box", seconds, relmse(film.mean(), dref.mean()), ""))
+    displays = [run(diffuse, res, samples=args.samples, seed=1, method="RADIOSITY", radiosity_patch_size=0.5,
+                    radiosity_display=d)[0].mean() for d in ("PATCHES", "SMOOTH", "GATHER")]    # solve cached
+    write_png(out / "radiosity.png", np.concatenate(displays + [dref.mean()], axis=1))
 
     film, _, _ = run(scene, res, samples=args.samples, seed=1, bounce_passes=3)
     bounces = [film.bounce(i) for i in range(5)]

@@ -59,14 +59,14 @@ class _Accumulator:
     """A wave's radiance, and with bounce passes K >= 0 its Neumann terms: a contribution that
     scattered i times goes to term min(i, K+1). Both get the same clamped numbers."""
 
-    def __init__(self, n, bounce_passes, clamp):
+    def __init__(self, n, bounce_passes, clamp_scale):
         self.radiance = np.zeros((n, 3))
         self.k = bounce_passes
         self.bounces = np.zeros((bounce_passes + 2, n, 3)) if bounce_passes >= 0 else None
-        self.clamp = clamp
+        self.clamp_scale = clamp_scale
 
     def add(self, path, contribution, scatterings):
-        c = self.clamp(contribution, scatterings)
+        c = contribution * self.clamp_scale(contribution, scatterings)
         self.radiance[path] += c                # live paths are distinct: no np.add.at
         if self.bounces is not None:
             self.bounces[min(scatterings, self.k + 1), path] += c
@@ -75,10 +75,8 @@ class _Accumulator:
         """One contribution given as its Neumann terms (n, N, 3): term n scattered first + n times.
         The clamp sees the whole contribution and scales every term alike."""
         total = terms.sum(axis=0)
-        c = self.clamp(total, scatterings)
-        s_total = total.sum(axis=1)
-        scale = np.where(s_total > 0, c.sum(axis=1) / np.where(s_total > 0, s_total, 1.0), 1.0)[:, None]
-        self.radiance[path] += c
+        scale = self.clamp_scale(total, scatterings)
+        self.radiance[path] += total * scale
         for n, term in enumerate(terms):
             self.bounces[min(first + n, self.k + 1), path] += term * scale
 
@@ -128,14 +126,15 @@ class PathTracer:
             smooth = np.where(pdf[:, None] > 0, f / np.where(pdf > 0, pdf, 1.0)[:, None], 0.0)
         return np.where(delta[:, None], weight, smooth)    # delta lobes are glossy in the limit
 
-    def _clamp(self, c, scatterings):
-        """Cycles' sample clamp: light that scattered at most once (camera-seen emission, NEE at the first
-        hit and the emission its MIS partner finds) is direct, the rest indirect; the channel sum is capped."""
+    def _clamp_scale(self, c, scatterings):
+        """Cycles' sample clamp as a factor (N, 1): light that scattered at most once (camera-seen
+        emission, NEE at the first hit and the emission its MIS partner finds) is direct, the rest
+        indirect; the channel sum is capped. A radiosity patch term counts by its first scattering."""
         limit = self.settings.clamp_direct if scatterings <= 1 else self.settings.clamp_indirect
         if limit <= 0:
-            return c
+            return 1.0
         total = np.abs(c).sum(axis=1)
-        return c * np.where(total > limit, limit / np.where(total > 0, total, 1.0), 1.0)[:, None]
+        return np.where(total > limit, limit / np.where(total > 0, total, 1.0), 1.0)[:, None]
 
     def _surface(self, prim, u, v, d):
         """Hit point (float32), geometric and shading normals facing the incoming ray, the origin
@@ -177,7 +176,7 @@ class PathTracer:
         o = (o + d * t0[:, None]).astype(np.float32)
         tmax = t1 - t0
 
-        acc = _Accumulator(n, film.bounce_passes, self._clamp)
+        acc = _Accumulator(n, film.bounce_passes, self._clamp_scale)
         path = np.arange(n)
         beta = np.ones((n, 3))          # throughput the walk continues with
         beta_e = beta                   # throughput of the emission this ray finds (differs if a lobe may not recurse)

@@ -58,16 +58,18 @@ class BSDF:
         wi = np.zeros_like(wo)
         delta = np.zeros(len(wo), bool)
         delta_weight = np.zeros((len(wo), 3))
+        failed = np.zeros(len(wo), bool)
         for k, (lobe, p) in enumerate(items):
             m = np.flatnonzero(choice == k)
             if len(m):
                 sub = {key: v[m] for key, v in p.items()}
-                wi[m], w, _, d = lobe.sample(sub, wo[m], u[m])
+                wi[m], w, lobe_pdf, d = lobe.sample(sub, wo[m], u[m])
                 delta[m] = d
                 delta_weight[m] = w
-        # A lobe that failed to sample (a reflection below the horizon) returns weight 0: its wi is
-        # no sample of the mixture density, so it must not be scored with the other lobes' f.
-        failed = delta_weight.max(axis=1) <= 0
+                failed[m] = lobe_pdf <= 0
+        # A failed lobe sample (a reflection below the horizon) is no sample of the mixture density:
+        # it scores 0, not the other lobes' f at its direction. A valid one of weight 0 (a Fresnel
+        # term clipped to 0) still scores the mixture.
         f, pdf = self.eval(wo, wi)
         with np.errstate(invalid="ignore", divide="ignore"):
             weight = np.where((pdf[:, None] > 0) & ~failed[:, None], f / np.where(pdf > 0, pdf, 1.0)[:, None], 0.0)

@@ -222,7 +222,7 @@ class Glass(Lobe):
         # Refract-only under TIR loses the path, as Cycles' Refraction BSDF does.
         weight = self._tint(params, do_refract) * np.where(valid, g, 0.0)[:, None]
         pdf = np.where(delta, np.where(do_refract, 1.0 - p_reflect, p_reflect), self.pdf(params, wo, wi))
-        return wi, weight, pdf, delta
+        return wi, weight, np.where(valid, pdf, 0.0), delta
 
     def albedo_hint(self, params, wo):
         return params["weight"]

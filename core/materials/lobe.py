@@ -7,7 +7,8 @@ weight, the others are listed in ``PARAMS`` with their defaults.
 * ``eval(params, wo, wi)`` -> f_r(wi -> wo) |cos theta_i|, (N, 3); 0 where the lobe is a delta
 * ``pdf(params, wo, wi)`` -> solid-angle density of ``sample``, (N,)
 * ``sample(params, wo, u)`` -> (wi, f cos / pdf, pdf, delta mask); u is (N, 4): u[:, :2] for the
-  direction, u[:, 2] is the mixture's lobe choice, u[:, 3] a lobe's own discrete choice
+  direction, u[:, 2] is the mixture's lobe choice, u[:, 3] a lobe's own discrete choice; pdf 0
+  marks a failed sample (a direction the lobe cannot produce, e.g. below the horizon)
 * ``albedo_hint(params, wo)`` -> rough reflectance, (N, 3), used to choose between lobes
 """
 import numpy as np

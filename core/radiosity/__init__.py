@@ -66,8 +66,11 @@ class PatchRadiance:
         self._lookups = {}
 
     def with_stats(self, **changes):
-        return PatchRadiance(self.patches, self.form_factors, self.albedo, self.emission, self.lamp,
+        """The same solution (sharing its lookups) with other stats."""
+        copy = PatchRadiance(self.patches, self.form_factors, self.albedo, self.emission, self.lamp,
                              self.total, dict(self.stats, **changes))
+        copy._lookups = self._lookups
+        return copy
 
     def radiance(self, prim, u, v, back):
         """Reflected radiance of the side a ray hits (emission is left to the integrator)."""

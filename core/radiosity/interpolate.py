@@ -2,9 +2,10 @@
 
 Every grid vertex (i, j) of a triangle's patch grid takes the mean of the
 patches around it, per side. Grid vertices that coincide in space on
-triangles of the same plane and orientation (the two triangles of a quad) are
-merged, so the field is continuous across them; across a crease, or between
-the facets of a curved mesh, it is not (no smoothing groups). A hit point gets
+triangles of the same plane and orientation (the two triangles of a square)
+are merged, so the field is continuous across them where their grids meet
+(the same subdivision along the shared edge); across a crease, between the
+facets of a curved mesh, or where the subdivisions differ, it is not. A hit point gets
 the barycentric blend of its patch's three vertices.
 """
 import numpy as np
