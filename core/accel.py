@@ -21,6 +21,12 @@ _CHUNK = 1 << 15
 _FAR = np.float32(1e30)
 
 
+def shadow_tmax(dist):
+    """Shadow-ray length to a light sample at ``dist``: stopped just short of the sample, so the
+    light's own surface does not occlude it (infinite for distant lights; ``_run`` caps it)."""
+    return np.asarray(dist, np.float64) * (1.0 - 1e-4)
+
+
 def offset_origin(p, ng):
     """Move float32 points p off their surface along (unit) ng, by a few ULPs."""
     p = np.ascontiguousarray(p, np.float32)

@@ -28,6 +28,10 @@ class Renderer:
         x0, y0, w, h = window if window is not None else (0, 0, self.width, self.height)
         self.window = (int(x0), int(y0), int(w), int(h))
         self.warnings = []
+        flattened = non_diffuse_materials(self.scene.materials) if self.settings.method == "RADIOSITY" else []
+        if flattened:
+            self.warnings.append("radiosity treats glossy and transmissive materials as diffuse of their "
+                                 "albedo: " + ", ".join(sorted(set(flattened))))
         self.film = Film(w, h, self.settings.bounce_passes)
         self.next_sample = 0
         self.radiosity = None
@@ -51,10 +55,6 @@ class Renderer:
         if self.settings.method == "RADIOSITY":
             self.radiosity = solve_radiosity(self.scene, self.settings, self.accel, shift,
                                              self._should_stop, self._progress)
-            flattened = non_diffuse_materials(self.scene.materials)
-            if flattened and not any("as diffuse" in w for w in self.warnings):
-                self.warnings.append("radiosity treats glossy and transmissive materials as diffuse of their "
-                                     "albedo: " + ", ".join(sorted(set(flattened))))
             if not self.radiosity.stats["converged"]:
                 self.warnings.append(f"radiosity stopped after {self.radiosity.stats['iterations']} sweeps at a "
                                      f"residual of {self.radiosity.stats['residual']:.2e}")

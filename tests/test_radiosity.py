@@ -194,7 +194,8 @@ def test_interpolated_display_is_continuous_across_the_triangles_of_a_quad():
         second = (np.ones(len(t), int), t, zero, back)          # triangle (v0, v2, v3): the diagonal is v0 -> v1
         smooth = sol.lookup("SMOOTH")
         np.testing.assert_allclose(smooth.radiance(*first), smooth.radiance(*second), rtol=1e-9)
-        assert np.abs(sol.radiance(*first) - sol.radiance(*second)).max() > 1e-3
+        flat = sol.lookup("PATCHES")
+        assert np.abs(flat.radiance(*first) - flat.radiance(*second)).max() > 1e-3
         # Inside a triangle the interpolation is a blend: within the range of the patches it comes from.
         lo, hi = sol.reflected[0::2].min(axis=0), sol.reflected[0::2].max(axis=0)
         vals = smooth.radiance(*first)

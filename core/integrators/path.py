@@ -18,7 +18,7 @@ read at the last vertex.
 import numpy as np
 
 from .. import warp
-from ..accel import offset_origin
+from ..accel import offset_origin, shadow_tmax
 from ..film import PixelFilter
 from ..lights import LightSet
 from ..materials import MaterialTable, as_diffuse
@@ -27,7 +27,6 @@ from .methods import RECURSE_ALL, RECURSE_DELTA, hard_lamps, method_for
 
 DIM_FILTER, DIM_LENS, DIM_BOUNCE0 = 0, 1, 2
 DIMS_PER_BOUNCE = 4      # pairs: light position, BSDF direction, (light pick, RR), (lobe pick, lobe choice)
-_SHADOW_SHORTEN = 1.0 - 1e-4
 _FAR = 1e30
 
 
@@ -268,7 +267,7 @@ class PathTracer:
                 ok &= c.max(axis=1) > 0
                 s = np.flatnonzero(ok)
                 if len(s):
-                    dist = np.where(np.isfinite(ls.dist[s]), ls.dist[s] * _SHADOW_SHORTEN, _FAR)
+                    dist = shadow_tmax(ls.dist[s])
                     origin = self._spawn(p[s], p_shadow[s], ng32[s], wi_nee[s, 2] >= 0)
                     blocked = self.accel.occluded(origin, ls.wi[s].astype(np.float32), dist)
                     vis = s[~blocked]

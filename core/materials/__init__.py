@@ -27,6 +27,11 @@ class Material:
     emission: tuple = (0.0, 0.0, 0.0)     # emitted radiance, W/(m^2 sr), both sides
     lobes: dict = field(default_factory=dict)
 
+    @property
+    def is_lambertian(self):
+        """No lobe beyond the diffuse one carries weight."""
+        return not any(np.max(p.get("weight", 0.0)) > 0 for p in self.lobes.values())
+
     def lobe_params(self):
         out = {"diffuse": {"weight": self.diffuse}}
         out.update(self.lobes)
@@ -104,7 +109,7 @@ def hemispherical_albedo(materials, samples=_ALBEDO_SAMPLES, seed=0):
     from .. import warp
     table = MaterialTable(materials)
     out = np.array([m.diffuse for m in materials], np.float64).reshape(-1, 3)
-    layered = [i for i, m in enumerate(materials) if any(np.max(p.get("weight", 0.0)) > 0 for p in m.lobes.values())]
+    layered = [i for i, m in enumerate(materials) if not m.is_lambertian]
     if layered:
         rng = np.random.default_rng(seed)
         mid = np.repeat(np.array(layered), samples)

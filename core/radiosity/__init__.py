@@ -8,7 +8,7 @@ the inter-reflection goes through the form factors. Glossy and transmissive
 materials take part as Lambertians of their albedo.
 
 ``solve(...)`` returns a ``PatchRadiance``: the integrator reads it at the last
-vertex of a walk (``radiance``), either at the camera hit (PATCHES display) or
+vertex of a walk, either at the camera hit (PATCHES display) or
 one gathering bounce later (GATHER display, a final gather), flat or
 interpolated over each triangle (the SMOOTH display), through ``lookup``.
 """
@@ -17,7 +17,7 @@ import time
 
 import numpy as np
 
-from ..accel import offset_origin
+from ..accel import offset_origin, shadow_tmax
 from ..lights import LightSet
 from ..materials import MaterialTable, as_diffuse
 from ..settings import MAX_FORM_FACTOR_RAYS
@@ -72,15 +72,11 @@ class PatchRadiance:
         copy._lookups = self._lookups
         return copy
 
-    def radiance(self, prim, u, v, back):
-        """Reflected radiance of the side a ray hits (emission is left to the integrator)."""
-        return self.reflected[self.patches.side_index(prim, u, v, back)]
-
     def bounce_terms(self, k):
         """(k+2, sides, 3): R split by how often its light scattered, the scattering at the side
         included: term n = (rho F)^n Le + (rho F)^(n-1) Ld for n = 1..k (term 0 is empty) and
         term k+1 the rest, R minus the others (so they sum to R exactly)."""
-        rows = self.form_factors.row_of_entries()
+        rows = self.form_factors.row_of_entries
         n_sides = self.patches.sides
 
         def bounce(x):
@@ -131,7 +127,7 @@ class PatchLookup:
 
 def non_diffuse_materials(materials):
     """Names of materials that radiosity flattens to a Lambertian of their albedo."""
-    return [m.name for m in materials if any(np.max(p.get("weight", 0.0)) > 0 for p in m.lobes.values())]
+    return [m.name for m in materials if not m.is_lambertian]
 
 
 def _key(scene, settings):
@@ -165,9 +161,8 @@ def lamp_irradiance(patches, lights, accel, rays, rng, tick=None):
             c = np.where(ok[:, None], ls.radiance * (cos / np.where(ok, ls.pdf, 1.0))[:, None], 0.0)
         s = np.flatnonzero(c.max(axis=1) > 0)
         if len(s):
-            dist = np.where(np.isfinite(ls.dist[s]), ls.dist[s] * (1.0 - 1e-4), 1e30)
             o = offset_origin(p[s].astype(np.float32), n[s].astype(np.float32))
-            blocked = accel.occluded(o, ls.wi[s].astype(np.float32), dist)
+            blocked = accel.occluded(o, ls.wi[s].astype(np.float32), shadow_tmax(ls.dist[s]))
             c[s[blocked]] = 0.0
         for ch in range(3):
             e[:, ch] += np.bincount(src, weights=c[:, ch], minlength=n_sides)

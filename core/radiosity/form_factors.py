@@ -10,13 +10,13 @@ The matrix is kept sparse (CSR): a row has at most R entries, so memory grows
 with sides x R rather than sides^2.
 """
 from dataclasses import dataclass
+from functools import cached_property
 
 import numpy as np
 
 from .. import warp
 from ..accel import offset_origin
 
-_FAR = 1e30
 _CHUNK = 1 << 18          # rays per batch: bounds the memory of the estimate
 
 
@@ -32,13 +32,15 @@ class FormFactors:
     def sides(self):
         return len(self.indptr) - 1
 
+    @cached_property
     def row_of_entries(self):
+        """The row of every stored entry."""
         return np.repeat(np.arange(self.sides), np.diff(self.indptr))
 
     def dense(self):
         """The full matrix (small scenes and tests only)."""
         out = np.zeros((self.sides, self.sides))
-        out[self.row_of_entries(), self.indices] = self.data
+        out[self.row_of_entries, self.indices] = self.data
         return out
 
 
@@ -64,7 +66,7 @@ def estimate(patches, accel, rays, rng, tick=None):
         p, n = side_points(patches, src, rng.random((len(ray), 2)))
         d = warp.to_world(warp.cosine_hemisphere(rng.random((len(ray), 2))), n)
         o = offset_origin(p.astype(np.float32), n.astype(np.float32))
-        prim, _, u, v = accel.intersect(o, d.astype(np.float32), np.full(len(ray), _FAR))
+        prim, _, u, v = accel.intersect(o, d.astype(np.float32), np.full(len(ray), np.inf))
         hit = prim >= 0
         escaped += np.bincount(src[~hit], minlength=n_sides)
         ph = prim[hit]

@@ -23,7 +23,7 @@ class Solution:
 
 
 def gather(ff, rows, lo, hi, radiance):
-    """(F L) for rows lo..hi-1; ``rows`` is ff.row_of_entries()."""
+    """(F L) for rows lo..hi-1; ``rows`` is ff.row_of_entries."""
     a, b = ff.indptr[lo], ff.indptr[hi]
     vals = ff.data[a:b, None] * radiance[ff.indices[a:b]]
     r = rows[a:b] - lo
@@ -32,14 +32,14 @@ def gather(ff, rows, lo, hi, radiance):
 
 def residual(ff, emitted, albedo, radiance):
     """max |E + rho F L - L| / max L."""
-    rows = ff.row_of_entries()
+    rows = ff.row_of_entries
     r = emitted + albedo * gather(ff, rows, 0, ff.sides, radiance) - radiance
     scale = max(float(np.abs(radiance).max()) if radiance.size else 0.0, 1e-300)
     return float(np.abs(r).max()) / scale if r.size else 0.0
 
 
 def gauss_seidel(ff, emitted, albedo, tolerance=1e-4, max_iterations=1000, tick=None):
-    rows = ff.row_of_entries()
+    rows = ff.row_of_entries
     radiance = emitted.copy()
     n = ff.sides
     res = residual(ff, emitted, albedo, radiance)
