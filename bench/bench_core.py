@@ -1,9 +1,10 @@
 #!/usr/bin/env python3
-"""Core benchmark on the Cornell box (one area light): speed, overhead against raw embreex, memory.
+"""Core benchmark on the Cornell box (one area light): speed, overhead against raw Embree, memory.
 
-Prints samples/s, Mrays/s, the share of time spent inside embreex (overhead
-ratio = total / embreex time), the raw embreex incoherent ray rate measured in
-the same run, and peak memory (tracemalloc, numpy included).
+Prints samples/s, Mrays/s, the raw rates of Embree's C API (closest hit and occlusion, incoherent
+rays in the scene's bounds, from the same compiled call the megakernel makes) measured in the same
+run, the overhead ratio (total time over the time those raw rates take for the render's own counts
+of closest-hit and shadow rays), and peak memory (tracemalloc, numpy included).
 
   bench_core.py            512x512 at 16 spp
   bench_core.py --quick    256x256 at 8 spp
@@ -24,8 +25,8 @@ sys.path.insert(0, str(ROOT / "tools"))
 import checkout  # noqa: E402,F401  (the checkout as package 'ovtigre')
 
 from ovtigre.core import Renderer, RenderSettings  # noqa: E402
-from ovtigre.core.accel import Accelerator  # noqa: E402
 from ovtigre.core.demo_scenes import cornell_box  # noqa: E402
+from ovtigre.core.device import embree, rays  # noqa: E402
 
 
 def cpu_name():
@@ -38,20 +39,34 @@ def cpu_name():
     return platform.processor() or "unknown CPU"
 
 
-def raw_embree_rate(scene, threads, n=1 << 20, repeats=3):
-    """Closest-hit rays with random origins inside the box and random directions."""
-    accel = Accelerator((scene.corners - scene.camera.position), threads)
+def raw_rates(scene, threads, n=1 << 20, repeats=3):
+    """Mrays/s of Embree's C API on this scene: closest hits of rays with random origins in the
+    scene's bounds and random directions, and occlusion of segments between two such points."""
+    shift = scene.camera.position
     rng = np.random.default_rng(0)
-    o = (rng.uniform([-0.95, -0.95, 0.05], [0.95, 0.95, 1.95], (n, 3)) - scene.camera.position).astype(np.float32)
+    lo, hi = scene.vertices.min(axis=0), scene.vertices.max(axis=0)
+    a = rng.uniform(lo, hi, (n, 3)) - shift
+    b = rng.uniform(lo, hi, (n, 3)) - shift
     d = rng.normal(size=(n, 3))
-    d = (d / np.linalg.norm(d, axis=1, keepdims=True)).astype(np.float32)
-    best = 0.0
-    for _ in range(repeats):
-        t0 = time.perf_counter()
-        accel.intersect(o, d, np.full(n, 1e30, np.float32))
-        best = max(best, n / (time.perf_counter() - t0))
-    accel.close()
-    return best / 1e6
+    d /= np.linalg.norm(d, axis=1, keepdims=True)
+    seg = b - a
+    length = np.linalg.norm(seg, axis=1)
+    best = [0.0, 0.0]
+    with embree.Scene(scene.vertices, scene.triangles, origin=shift) as es:
+        for _ in range(repeats + 1):           # the first pass compiles or loads the batch kernels
+            for k, trace in enumerate((lambda: rays.intersect(es, a, d, threads=threads),
+                                       lambda: rays.occluded(es, a, seg / length[:, None], tfar=length,
+                                                             threads=threads))):
+                t0 = time.perf_counter()
+                trace()
+                best[k] = max(best[k], n / (time.perf_counter() - t0))
+    return best[0] / 1e6, best[1] / 1e6
+
+
+def embree_seconds(stats, rates):
+    """The time the raw rates take for a render's closest-hit and shadow rays."""
+    closest = stats["rays"] - stats["shadow_rays"]
+    return closest / (rates[0] * 1e6) + stats["shadow_rays"] / (rates[1] * 1e6)
 
 
 def main():
@@ -65,7 +80,7 @@ def main():
     scene = cornell_box()
     threads = args.threads or os.cpu_count()
     print(f"machine: {cpu_name()}, {os.cpu_count()} cores; threads {threads}; numpy {np.__version__}")
-    raw = raw_embree_rate(scene, threads)
+    raw = raw_rates(scene, threads)
     tracemalloc.start()
     r = Renderer(scene, RenderSettings(samples=spp, seed=0, threads=threads), res, res)
     t0 = time.perf_counter()
@@ -80,10 +95,11 @@ def main():
     print(f"  samples/s          {paths / wall / 1e6:8.3f} M")
     print(f"  rays               {s['rays'] / 1e6:8.2f} M ({s['rays'] / paths:.2f} per path)")
     print(f"  Mrays/s            {s['rays'] / wall / 1e6:8.3f}")
-    print(f"  embreex time       {s['embree_seconds']:8.2f} s ({100 * s['embree_seconds'] / wall:.0f}% of wall)")
-    print(f"  overhead ratio     {wall / s['embree_seconds']:8.2f}  (total / embreex; target <= 1.6)")
-    print(f"  raw embreex rate   {raw:8.3f} Mrays/s (incoherent closest hit, same machine, same run)")
-    print(f"  ours / raw         {s['rays'] / wall / 1e6 / raw:8.3f}")
+    pure = embree_seconds(s, raw)
+    print(f"  shadow rays        {s['shadow_rays'] / 1e6:8.2f} M")
+    print(f"  raw Embree rates   {raw[0]:8.3f} / {raw[1]:.3f} Mrays/s (closest hit / occlusion, same run)")
+    print(f"  Embree time        {pure:8.2f} s at those rates ({100 * pure / wall:.0f}% of wall)")
+    print(f"  overhead ratio     {wall / pure:8.2f}  (total / Embree; target <= 1.5)")
     print(f"  peak memory        {peak / 2 ** 20:8.1f} MiB (tracemalloc; wave {r.settings.wave_size} paths)")
     r.close()
 

@@ -36,7 +36,7 @@ import numpy as np  # noqa: E402
 import ovtigre  # noqa: E402
 
 ovtigre.register()
-from bench_core import cpu_name, raw_embree_rate  # noqa: E402
+from bench_core import cpu_name, embree_seconds, raw_rates  # noqa: E402
 
 from ovtigre.addon import engine  # noqa: E402
 from ovtigre.addon.demo_scene import diffuse_material  # noqa: E402
@@ -133,8 +133,8 @@ def render(name, engine_name, spp, res, seed, tmp, time_limit=0.0):
     else:
         s = engine.last_result().stats
         sync = s["sync_seconds"] + s["build_seconds"]
-        extra = {"mrays_per_s": s["mrays_per_second"], "embree_share": s["embree_seconds"] / max(s["seconds"], 1e-9),
-                 "features": " ".join(s["features"])}
+        extra = {"mrays_per_s": s["mrays_per_second"], "rays": s["rays"], "shadow_rays": s["shadow_rays"],
+                 "render_s": s["seconds"], "features": " ".join(s["features"])}
     return img, wall, sync, extra
 
 
@@ -156,22 +156,21 @@ def scaling(counts):
         scene = grid_mesh_scene(n)
         scene.render.engine = "OVTIGRE"
         dg = bpy.context.evaluated_depsgraph_get()
-        from ovtigre.core.accel import Accelerator
+        from ovtigre.core.device import embree
         t0 = time.perf_counter()
         core_scene, _ = sync_scene(dg, 64, 64)
         sync = time.perf_counter() - t0
         t1 = time.perf_counter()
-        accel = Accelerator(core_scene.vertices - core_scene.camera.position, 0, core_scene.triangles)
-        accel.occluded(np.zeros((1, 3), np.float32), np.ones((1, 3), np.float32), np.ones(1))  # builds the BVH
+        bvh = embree.Scene(core_scene.vertices, core_scene.triangles, origin=core_scene.camera.position)
         build_s = time.perf_counter() - t1
-        accel.close()
-        del core_scene, accel
+        bvh.close()
+        del core_scene, bvh
         tracemalloc.start()                      # a second pass for memory: tracing slows allocation down
         core_scene, _ = sync_scene(dg, 64, 64)
-        accel = Accelerator(core_scene.vertices - core_scene.camera.position, 0, core_scene.triangles)
+        bvh = embree.Scene(core_scene.vertices, core_scene.triangles, origin=core_scene.camera.position)
         _, peak = tracemalloc.get_traced_memory()
         tracemalloc.stop()
-        accel.close()
+        bvh.close()
         rows.append({"triangles": core_scene.triangle_count, "sync_s": sync, "bvh_s": build_s,
                      "peak_mib": peak / 2 ** 20})
         print(f"  scaling: {core_scene.triangle_count:>9,} triangles: sync {sync:.2f} s, embree build "
@@ -221,7 +220,7 @@ def main():
         ref = reference(name, res, ref_spp, tmp)
         build(name, res)
         core_scene, _ = sync_scene(bpy.context.evaluated_depsgraph_get(), res, res)
-        raw = raw_embree_rate(core_scene, 0, n=1 << 18) if core_scene.triangle_count else float("nan")
+        raw = raw_rates(core_scene, 0, n=1 << 18) if core_scene.triangle_count else (float("nan"),) * 2
         rows = {"OVTIGRE": [], "CYCLES": []}
         for eng in rows:
             for spp in ladder:
@@ -250,7 +249,8 @@ def main():
                         "equal_time": eq,
                         "bias_ours": top_o["relmse"], "bias_cycles": top_c["relmse"],
                         "ours_sps": top_o["samples_per_s"], "cycles_sps": top_c["samples_per_s"],
-                        "mrays": top_o["mrays_per_s"], "embree_share": top_o["embree_share"], "raw": raw,
+                        "mrays": top_o["mrays_per_s"], "raw": raw[0],
+                        "overhead": top_o["render_s"] / embree_seconds(top_o, raw),
                         "sync_ours": top_o["sync_seconds"], "sync_cycles": top_c["sync_seconds"],
                         "cycles_mem": top_c.get("peak_mb", float("nan")),
                         "triangles": core_scene.triangle_count})
@@ -264,14 +264,14 @@ def main():
     lines = [f"Machine: {machine}. {res}x{res}, references: Cycles {ref_spp} spp. Ratios compare only within "
              "this run.", "",
              "| scene | triangles | efficiency ours/Cycles (spp) | relMSE Cycles/ours at our time "
-             "| relMSE at top spp ours / Cycles | samples/s ours / Cycles | Mrays/s ours | share in embreex "
-             "| raw embreex Mrays/s | sync s ours / Cycles | Cycles memory (MiB) |",
+             "| relMSE at top spp ours / Cycles | samples/s ours / Cycles | Mrays/s ours | overhead (total / Embree) "
+             "| raw Embree Mrays/s | sync s ours / Cycles | Cycles memory (MiB) |",
              "|---|---|---|---|---|---|---|---|---|---|---|"]
     for s in summary:
         lines.append(f"| {s['scene']} | {s['triangles']:,} | {s['efficiency']:.3f} ({s['spp_eff']}) | "
                      f"{s['equal_time']:.3f} | {s['bias_ours']:.2e} / {s['bias_cycles']:.2e} | "
                      f"{s['ours_sps']:,.0f} / {s['cycles_sps']:,.0f} | {s['mrays']:.2f} | "
-                     f"{100 * s['embree_share']:.0f}% | {s['raw']:.1f} | {s['sync_ours']:.2f} / "
+                     f"{s['overhead']:.2f} | {s['raw']:.1f} | {s['sync_ours']:.2f} / "
                      f"{s['sync_cycles']:.2f} | {s['cycles_mem']:.0f} |")
     if not args.quick:
         lines += ["", "Render time against resolution (Cornell box, 16 spp): time per pixel-sample should stay flat.",

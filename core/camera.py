@@ -40,7 +40,7 @@ class Camera:
         f = -self.matrix[:3, 2]
         return f / np.linalg.norm(f)
 
-    def _plane_scale(self, width, height):
+    def plane_scale(self, width, height):
         fit_horizontal = {"AUTO": width >= height, "HORIZONTAL": True, "VERTICAL": False}[self.sensor_fit]
         if fit_horizontal:
             return 1.0, height / width
@@ -52,7 +52,7 @@ class Camera:
         Returns origins, unit directions, and (t_start, t_end) from the clip range.
         ``origin_shift`` is subtracted from world positions (camera-relative rendering).
         """
-        ax, ay = self._plane_scale(width, height)
+        ax, ay = self.plane_scale(width, height)
         sx = (2.0 * film_xy[:, 0] / width - 1.0) * ax + 2.0 * self.shift[0]
         sy = (2.0 * film_xy[:, 1] / height - 1.0) * ay + 2.0 * self.shift[1]
         n = len(film_xy)

@@ -1,9 +1,8 @@
 """The renderer: a scene, settings and a film window, rendered progressively in waves."""
 import time
 
-import numpy as np
-
 from .accel import Accelerator
+from .device import embree
 from .film import Film
 from .integrators import PathTracer
 from .integrators.methods import method_for
@@ -38,7 +37,7 @@ class Renderer:
         self.radiosity = None
         self._should_stop, self._progress = should_stop, progress
         self._revision = None
-        self.accel = None
+        self.embree_scene = None
         self.seconds = 0.0
         self.build_seconds = 0.0
         try:
@@ -49,18 +48,22 @@ class Renderer:
 
     def _build(self):
         start = time.perf_counter()
-        if self.accel is not None:
-            self.accel.close()
+        self.close()
         shift = self.scene.camera.position
-        self.accel = Accelerator(self.scene.vertices - shift, self.settings.threads, self.scene.triangles)
         if self.settings.method == "RADIOSITY":
-            self.radiosity = solve_radiosity(self.scene, self.settings, self.accel, shift,
-                                             self._should_stop, self._progress)
+            # The form factors trace big batches: embreex's batch API is the natural tool there.
+            accel = Accelerator(self.scene.vertices - shift, self.settings.threads, self.scene.triangles)
+            try:
+                self.radiosity = solve_radiosity(self.scene, self.settings, accel, shift,
+                                                 self._should_stop, self._progress)
+            finally:
+                accel.close()
             if not self.radiosity.stats["converged"]:
                 self.warnings.append(f"radiosity stopped after {self.radiosity.stats['iterations']} sweeps at a "
                                      f"residual of {self.radiosity.stats['residual']:.2e}")
+        self.embree_scene = embree.Scene(self.scene.vertices, self.scene.triangles, origin=shift)
         method = method_for(self.settings, self.radiosity)
-        self.integrator = PathTracer(self.scene, self.settings, self.accel, shift, method)
+        self.integrator = PathTracer(self.scene, self.settings, self.embree_scene, shift, method)
         self._revision = self.scene.geometry_revision
         self.build_seconds += time.perf_counter() - start
 
@@ -89,24 +92,9 @@ class Renderer:
     def _trace_range(self, first_sample, count, film, should_stop):
         if self.scene.geometry_revision != self._revision:
             self._build()
-        x0, y0, w, h = self.window
-        n_pix = w * h
-        total = n_pix * count
-        wave = max(self.settings.wave_size, 1)
         start = time.perf_counter()
-        finished = True
-        for first in range(0, total, wave):
-            ids = np.arange(first, min(first + wave, total), dtype=np.int64)
-            local = ids // count
-            sample = (first_sample + ids % count).astype(np.uint32)
-            lx, ly = local % w, local // w
-            px, py = lx + x0, ly + y0
-            key = (py * self.width + px).astype(np.uint32)
-            xy = np.stack([px, py], -1).astype(np.float64)
-            self.integrator.trace(xy, key, sample, self.width, self.height, local, film)
-            if should_stop is not None and first + wave < total and should_stop():
-                finished = False
-                break
+        finished = self.integrator.trace(self.window, self.width, self.height, first_sample, count, film,
+                                         should_stop)
         self.seconds += time.perf_counter() - start
         return finished
 
@@ -116,19 +104,19 @@ class Renderer:
 
     @property
     def stats(self):
-        rays = self.accel.rays_cast
         return {"samples_per_pixel": self.film.samples_per_pixel,
-                "rays": rays,
+                "rays": self.integrator.rays_cast,
+                "shadow_rays": self.integrator.shadow_rays_cast,
                 "seconds": self.seconds,
                 "build_seconds": self.build_seconds,
-                "embree_seconds": self.accel.seconds,
-                "mrays_per_second": rays / self.seconds / 1e6 if self.seconds > 0 else 0.0,
+                "mrays_per_second": self.integrator.rays_cast / self.seconds / 1e6 if self.seconds > 0 else 0.0,
                 "features": list(self.features),
                 **({"radiosity": dict(self.radiosity.stats)} if self.radiosity is not None else {})}
 
     def close(self):
-        if self.accel is not None:
-            self.accel.close()
+        if self.embree_scene is not None:
+            self.embree_scene.close()
+            self.embree_scene = None
 
 
 def render(scene, settings=None, width=64, height=64):

@@ -175,17 +175,22 @@ def choose_threading_layer(numba):
     return layer
 
 
-def njit(*args, **options):
+def njit(*args, allocates=False, **options):
     """numba.njit with ``cache=True`` by default when a cache directory is usable; as ``@njit`` or
-    ``@njit(parallel=True, ...)``."""
-    if len(args) == 1 and callable(args[0]) and not options:
+    ``@njit(parallel=True, ...)``.
+
+    Kernels compile without numba's reference counting: it puts an atomic increment and decrement
+    around every array read from a table's named tuple and passed down a call chain, which cost the
+    megakernel 2.8x its speed. Kernels read arrays that the host owns and keeps alive for the
+    launch; a function that creates arrays (np.zeros) says ``allocates=True``."""
+    if len(args) == 1 and callable(args[0]) and not options and not allocates:
         return njit(**options)(args[0])
     numba = numba_module()
     caching = options.pop("cache", True)
     cache_dir()
 
     def decorate(fn):
-        dispatcher = numba.njit(*args, cache=False, **options)(fn)
+        dispatcher = numba.njit(*args, cache=False, _nrt=allocates, **options)(fn)
         if caching:
             _dispatchers.append(dispatcher)
             _set_caching(dispatcher)

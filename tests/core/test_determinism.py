@@ -18,9 +18,10 @@ def test_same_seed_is_bit_identical():
 
 
 def test_bit_identical_whatever_the_wave_size_and_threads():
-    a = film(5)
-    b = film(5, wave_size=1000, threads=1)
-    assert np.allclose(a.sum, b.sum, rtol=1e-12, atol=0)
+    a = film(5, threads=2)
+    for b in (film(5, wave_size=1000, threads=1), film(5, wave_size=37, threads=3)):
+        assert np.array_equal(a.sum, b.sum) and np.array_equal(a.sum_sq, b.sum_sq)
+        assert all(np.array_equal(a.aov_sum[k], b.aov_sum[k]) for k in a.aov_sum)
 
 
 def test_progressive_equals_one_go():

@@ -23,7 +23,7 @@ MATERIALS = [
 ]
 
 
-@njit(cache=False)
+@njit(cache=False, allocates=True)
 def one_point_at_a_time(c, mid, entering, wo, wi, u, lobes):
     n = mid.shape[0]
     f, pdf, f_lobes, albedo = np.zeros((n, 3)), np.zeros(n), np.zeros((n, 3)), np.zeros((n, 3))

@@ -55,7 +55,7 @@ def _points(rng, n):
     return p
 
 
-@jit.njit(cache=False)
+@jit.njit(cache=False, allocates=True)
 def _scalar_samples(tag, rows, tris, p, u_pick, u):
     n = p.shape[0]
     wi, point, normal, Le = np.zeros((n, 3)), np.zeros((n, 3)), np.zeros((n, 3)), np.zeros((n, 3))
@@ -69,7 +69,7 @@ def _scalar_samples(tag, rows, tris, p, u_pick, u):
     return wi, dist, point, normal, Le, pdf, delta
 
 
-@jit.njit(cache=False)
+@jit.njit(cache=False, allocates=True)
 def _scalar_hits(tag, rows, k, o, d, tmax):
     n = o.shape[0]
     Le, pdf = np.zeros((n, 3)), np.zeros(n)
@@ -79,7 +79,7 @@ def _scalar_hits(tag, rows, k, o, d, tmax):
     return Le, pdf
 
 
-@jit.njit(cache=False)
+@jit.njit(cache=False, allocates=True)
 def _scalar_escaped(tag, rows, k, d):
     n = d.shape[0]
     Le, pdf = np.zeros((n, 3)), np.zeros(n)

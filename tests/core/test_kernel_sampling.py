@@ -29,7 +29,7 @@ GOLDEN = [
 ]
 
 
-@njit(cache=False)
+@njit(cache=False, allocates=True)
 def _samples_scalar(kind, seed, dimension, pixel_key, sample_index):
     out = np.empty((len(pixel_key), 2))
     for i in range(len(pixel_key)):
@@ -59,7 +59,7 @@ def test_scalar_sampler_in_a_loop_is_the_batch(kind, dim):
     assert ((batch >= 0) & (batch < 1)).all()
 
 
-@njit(cache=False)
+@njit(cache=False, allocates=True)
 def _warps_scalar(u, one_minus_cos_max, n, blades, rotation):
     m = len(u)
     disk, polygon, bary = np.empty((m, 2)), np.empty((m, 2)), np.empty((m, 2))
@@ -113,7 +113,7 @@ def test_scalar_warps_in_a_loop_are_the_batch():
     assert np.allclose(np.linalg.norm(world, axis=1), 1.0, atol=1e-12)
 
 
-@njit(cache=False)
+@njit(cache=False, allocates=True)
 def _filter_scalar(u, cdf, x):
     out = np.empty_like(u)
     for i in range(len(u)):

@@ -25,7 +25,7 @@ def uniforms(n, seed):
     return np.concatenate([s.get2d(0, key, idx), s.get2d(1, key, idx)], axis=1)
 
 
-@njit(cache=False)
+@njit(cache=False, allocates=True)
 def vndf_quadrature(mu, alpha, eta, n=256):
     """Means over visible normals on an n x n midpoint grid, where wi = reflect(wo, h) is above the
     horizon (0 elsewhere): (G2/G1, F G2/G1, the Fresnel blend clip((F - F0) / (1 - F0), 0, 1))."""

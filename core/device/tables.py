@@ -1,0 +1,89 @@
+"""Scene -> the flat arrays the megakernel reads (core/kernel/integrator/megakernel.py), as named
+tuples: numba compiles attribute reads of a named tuple into plain loads.
+
+Everything is camera-relative (positions minus ``origin_shift``), like the Embree scene.
+"""
+from collections import namedtuple
+
+import numpy as np
+
+from ..kernel.integrator import params as P
+from ..kernel.light.layout import POINT, RADIUS, RECT, SPOT, SUN, SUN_ONE_MINUS_COS, WORLD
+
+Geometry = namedtuple("Geometry", "scene corners ng normals material_ids camera_visible")
+Lights = namedtuple("Lights", "tag rows tris prim_prob prim_area hit_rows escape_rows world")
+RadianceCache = namedtuple("RadianceCache", "m offset values vertex_offset vertex value")
+FilmTarget = namedtuple("FilmTarget", "sum sum_sq count bounce_sum depth normal albedo aov_count nonfinite rays")
+
+_I64 = np.zeros(0, np.int64)
+
+
+def _f64(a, shape=None):
+    a = np.ascontiguousarray(a, np.float64)
+    return a if shape is None else a.reshape(shape)
+
+
+def geometry(scene, embree_scene, origin_shift):
+    n = scene.triangle_count
+    corners = np.ascontiguousarray(scene.corners - origin_shift, np.float32).reshape(n, 3, 3)
+    normals = np.zeros((0, 3, 3)) if scene.normals is None else _f64(scene.normals, (n, 3, 3))
+    visible = np.zeros(0, np.bool_) if scene.camera_visible is None else np.ascontiguousarray(scene.camera_visible,
+                                                                                            np.bool_)
+    return Geometry(np.uint64(embree_scene.handle or 0), corners, _f64(scene.geometric_normals, (n, 3)), normals,
+                    np.ascontiguousarray(scene.material_ids, np.int64), visible)
+
+
+def lights(light_table, world):
+    """The light table with the rows a ray can hit (spheres, disks, rectangles) and the distant ones
+    it meets on leaving (the world, sun discs)."""
+    t = light_table
+    spheres = np.isin(t.tag, (POINT, SPOT)) & (t.rows[:, RADIUS] > 0)
+    hit_rows = np.flatnonzero(spheres | (t.tag == RECT)).astype(np.int64)
+    escape_rows = np.concatenate([np.flatnonzero(t.tag == WORLD),
+                                  np.flatnonzero((t.tag == SUN) & (t.rows[:, SUN_ONE_MINUS_COS] > 0))]).astype(np.int64)
+    return Lights(np.ascontiguousarray(t.tag, np.int64), _f64(t.rows), _f64(t.tris), _f64(t.prim_prob),
+                  _f64(t.prim_area), hit_rows, escape_rows, _f64(world, (3,)))
+
+
+def radiance_cache(lookup):
+    """A radiosity PatchLookup as flat arrays, and its kind (params.TERMINAL_*)."""
+    if lookup is None:
+        return RadianceCache(_I64, _I64, np.zeros((0, 3)), _I64, _I64, np.zeros((0, 2, 3))), P.TERMINAL_NONE
+    field = lookup.field
+    patches = field.patches
+    m, offset = np.ascontiguousarray(patches.m, np.int64), np.ascontiguousarray(patches.offset, np.int64)
+    if hasattr(field, "vertex"):         # interpolated (SMOOTH)
+        c = field.value.shape[2]
+        return (RadianceCache(m, offset, np.zeros((0, c)), np.ascontiguousarray(field.offset, np.int64),
+                              np.ascontiguousarray(field.vertex, np.int64), _f64(field.value)), P.TERMINAL_SMOOTH)
+    c = field.values.shape[1]
+    return (RadianceCache(m, offset, _f64(field.values), _I64, _I64, np.zeros((0, 2, c))), P.TERMINAL_FLAT)
+
+
+def camera(cam, width, height, origin_shift):
+    """The camera's parameters in params.CAM_* slots."""
+    out = np.zeros(P.N_CAMERA)
+    out[P.CAM_ROT:P.CAM_ROT + 9] = cam.matrix[:3, :3].ravel()
+    out[P.CAM_POS:P.CAM_POS + 3] = cam.matrix[:3, 3] - origin_shift
+    out[P.CAM_FORWARD:P.CAM_FORWARD + 3] = cam.forward
+    out[P.CAM_ORTHO] = 1.0 if cam.projection == "ORTHO" else 0.0
+    out[P.CAM_TAN_HALF_FOV] = np.tan(0.5 * cam.fov)
+    out[P.CAM_ORTHO_HALF] = 0.5 * cam.ortho_scale
+    out[P.CAM_PLANE:P.CAM_PLANE + 2] = cam.plane_scale(width, height)
+    out[P.CAM_SHIFT:P.CAM_SHIFT + 2] = cam.shift
+    out[P.CAM_CLIP:P.CAM_CLIP + 2] = cam.clip_start, cam.clip_end
+    out[P.CAM_APERTURE] = cam.aperture_radius
+    out[P.CAM_FOCUS] = cam.focus_distance
+    out[P.CAM_BLADES] = cam.blades
+    out[P.CAM_BLADE_ROTATION] = cam.blade_rotation
+    return out
+
+
+def film_target(film, nonfinite, rays):
+    """The film's arrays, written in place by the kernel; ``nonfinite`` (pixels,) and ``rays``
+    (pixels, 2) int64 count the samples dropped for not being finite and the closest-hit and shadow
+    rays cast."""
+    bounce = film.bounce_sum if film.bounce_sum is not None else np.zeros((0, film.pixel_count, 3))
+    a = film.aov_sum
+    return FilmTarget(film.sum, film.sum_sq, film.count, bounce, a["depth"], a["normal"], a["albedo"],
+                      film.aov_count, nonfinite, rays)

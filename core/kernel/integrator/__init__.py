@@ -1,0 +1,1 @@
+"""The path tracer as compiled kernels: one thread traces whole paths (megakernel.py)."""

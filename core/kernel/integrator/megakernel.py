@@ -1,0 +1,117 @@
+"""The path tracer, L = Le + T L, as one kernel: each thread traces whole paths, all the samples of
+one pixel after another, through the stages
+
+  init_from_camera -> [intersect -> lamps crossed -> shade_background | surface emission -> AOVs
+                       -> (radiance cache at the end) -> shade_surface] -> film
+
+``render_pixels`` is the launch: a loop over a batch of pixels that releases the GIL, so the host
+(core/integrators/path.py) runs one batch per thread, and honours Esc and updates the image between
+batches. The scene comes as named tuples of flat arrays (core/device/tables.py).
+"""
+import numpy as np
+
+from ..closure.bsdf import material_albedo
+from ..jit import njit
+from ..math import dot3
+from .film import add_aovs, add_sample, clear, pixel_block, write_pixel
+from .init_from_camera import init_from_camera
+from .intersect import intersect, surface
+from .params import (
+    CAM_FORWARD,
+    I_HAS_EMISSION,
+    I_MAX_BOUNCES,
+    I_RECURSE,
+    I_TERMINAL,
+    I_USE_BSDF_EMISSION,
+    I_WIDTH,
+    MISS_DEPTH,
+    RECURSE_ALL,
+    TERMINAL_NONE,
+)
+from .path_state import (
+    N_FIELDS,
+    PREV_DELTA,
+    RAY_DIRECTION,
+    RAY_ORIGIN,
+    RAY_TMAX,
+    RAYS,
+    SHADOW_RAYS,
+    THROUGHPUT,
+    THROUGHPUT_EMISSION,
+    get3,
+)
+from .radiance import add_terms, reset
+from .radiance_cache import lookup
+from .shade_background import shade_background, shade_lights_crossed
+from .shade_surface import shade_surface, surface_emission
+
+INF = float("inf")
+
+
+def scratch_rows(bounce_passes):
+    """The path state row, the radiance rows and a radiance-cache row for one launch."""
+    k = bounce_passes
+    rows = 1 + (k + 2 if k >= 0 else 0)
+    return np.zeros(N_FIELDS), np.zeros((rows, 3)), np.zeros(3 * (k + 2) if k >= 0 else 3), pixel_block(rows)
+
+
+@njit
+def trace_path(L, terms, s, scene, cam, filter_cdf, filter_x, iopt, fopt, block, key, sample, px, py):
+    """One path of sample ``sample`` in pixel (px, py), added to the pixel's block."""
+    geo, closures, emission, lights, cache = scene
+    reset(L)
+    init_from_camera(s, cam, filter_cdf, filter_x, iopt, key, sample, px, py)
+    max_bounces = iopt[I_MAX_BOUNCES]
+    has_emission = iopt[I_HAS_EMISSION] != 0
+    bsdf_emission = iopt[I_USE_BSDF_EMISSION] != 0
+    for bounce in range(max_bounces + 2):
+        o, d = get3(s, RAY_ORIGIN), get3(s, RAY_DIRECTION)
+        prim, t, u, v = intersect(geo, o, d, s[RAY_TMAX], bounce == 0)
+        s[RAYS] += 1.0
+        collect = bsdf_emission or s[PREV_DELTA] != 0.0
+        if bounce > 0 and collect and lights.hit_rows.shape[0] > 0:
+            shade_lights_crossed(L, lights, iopt, fopt, s, o, d, t if prim >= 0 else INF, bounce)
+        if prim < 0:
+            if collect:
+                shade_background(L, lights, iopt, fopt, s, d, bounce)
+            if bounce == 0:
+                w = lights.world
+                add_aovs(block, MISS_DEPTH, (0.0, 0.0, 0.0),
+                         (min(max(w[0], 0.0), 1.0), min(max(w[1], 0.0), 1.0), min(max(w[2], 0.0), 1.0)))
+            break
+        p, ng, ns, p_shadow, entering = surface(geo, prim, u, v, d)
+        mid = geo.material_ids[prim]
+        if has_emission and collect:
+            surface_emission(L, emission, lights, iopt, fopt, s, mid, prim, t, d, ng, bounce)
+        if bounce == 0:
+            add_aovs(block, dot3(p, (cam[CAM_FORWARD], cam[CAM_FORWARD + 1], cam[CAM_FORWARD + 2])), ns,
+                     material_albedo(closures, mid))
+        if bounce > max_bounces:
+            if iopt[I_TERMINAL] != TERMINAL_NONE:
+                lookup(cache, iopt[I_TERMINAL], prim, u, v, not entering, terms)
+                add_terms(L, fopt, get3(s, THROUGHPUT_EMISSION), terms, bounce, bounce + 1)
+            break
+        if iopt[I_RECURSE] != RECURSE_ALL:
+            beta = get3(s, THROUGHPUT)
+            if not max(beta[0], max(beta[1], beta[2])) > 0.0:
+                break
+        if not shade_surface(L, geo, closures, lights, iopt, fopt, s, p, ng, ns, p_shadow, entering, mid, key,
+                             sample, bounce):
+            break
+    add_sample(block, L, s[RAYS], s[SHADOW_RAYS])
+
+
+@njit(nogil=True)
+def render_pixels(scene, cam, filter_cdf, filter_x, iopt, fopt, pixels, first_sample, count, film, s, L, terms,
+                  block):
+    """Samples first_sample .. first_sample + count - 1 of each pixel of ``pixels`` (P, 3): film
+    index, x and y in the full frame. s, L, terms and block are the launch's scratch (scratch_rows)."""
+    width = iopt[I_WIDTH]
+    for j in range(pixels.shape[0]):
+        i, px, py = pixels[j, 0], pixels[j, 1], pixels[j, 2]
+        key = py * width + px
+        clear(block)
+        for n in range(count):
+            trace_path(L, terms, s, scene, cam, filter_cdf, filter_x, iopt, fopt, block, key,
+                       first_sample + n, px, py)
+        write_pixel(film, i, block)

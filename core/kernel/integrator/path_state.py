@@ -1,0 +1,31 @@
+"""The state of one path, declared once: a float64 row with named fields (Cycles' state template is
+the model). Integers (the bounce, flags) are stored exactly as floats. One row per thread, reused
+from path to path; ``radiance`` beside it holds what the path has gathered.
+
+Fields of three floats are 3-vectors (``get3``/``set3``).
+"""
+from ..jit import njit
+
+RAY_ORIGIN = 0           # float32 values, camera-relative
+RAY_DIRECTION = 3        # unit
+RAY_TMAX = 6
+THROUGHPUT = 7           # beta: what the walk continues with
+THROUGHPUT_EMISSION = 10  # beta_e: weights emission this ray finds (differs where a lobe may not recurse)
+PREV_PDF = 13            # the BSDF pdf that chose this ray, for MIS
+PREV_DELTA = 14          # 1 when that choice was a delta lobe (or the camera)
+BOUNCE = 15
+RAYS = 16                # closest-hit rays this path has cast, for the stats
+SHADOW_RAYS = 17
+N_FIELDS = 18
+
+
+@njit(inline="always")
+def get3(s, f):
+    return (s[f], s[f + 1], s[f + 2])
+
+
+@njit(inline="always")
+def set3(s, f, v):
+    s[f] = v[0]
+    s[f + 1] = v[1]
+    s[f + 2] = v[2]

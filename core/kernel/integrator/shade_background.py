@@ -1,0 +1,32 @@
+"""Emission that a ray finds off the triangles: the lamps it crosses (spheres, disks, rectangles are
+not geometry, as in Cycles) and, when it leaves the scene, the world and the sun discs. Camera rays
+see the world only; the others are weighted by MIS against next-event estimation."""
+from ..jit import njit
+from ..light import pick
+from ..math import mul3, scale3
+from . import radiance
+from .path_state import PREV_DELTA, PREV_PDF, THROUGHPUT_EMISSION, get3
+
+
+@njit
+def shade_lights_crossed(L, lights, iopt, fopt, s, o, d, t_surface, bounce):
+    beta_e = get3(s, THROUGHPUT_EMISSION)
+    for j in range(lights.hit_rows.shape[0]):
+        Le, pdf = pick.hit(lights.tag, lights.rows, lights.hit_rows[j], o, d, t_surface)
+        if Le[0] > 0.0 or Le[1] > 0.0 or Le[2] > 0.0:
+            w = radiance.emission_weight(iopt, s[PREV_PDF], s[PREV_DELTA] != 0.0, pdf)
+            radiance.add(L, fopt, scale3(mul3(beta_e, Le), w), bounce)
+
+
+@njit
+def shade_background(L, lights, iopt, fopt, s, d, bounce):
+    beta_e = get3(s, THROUGHPUT_EMISSION)
+    if bounce == 0:
+        w = lights.world
+        radiance.add(L, fopt, mul3(beta_e, (w[0], w[1], w[2])), 0)
+        return
+    for j in range(lights.escape_rows.shape[0]):
+        Le, pdf = pick.escaped(lights.tag, lights.rows, lights.escape_rows[j], d)
+        if Le[0] > 0.0 or Le[1] > 0.0 or Le[2] > 0.0:
+            w = radiance.emission_weight(iopt, s[PREV_PDF], s[PREV_DELTA] != 0.0, pdf)
+            radiance.add(L, fopt, scale3(mul3(beta_e, Le), w), bounce)
