@@ -5,6 +5,7 @@ from dataclasses import dataclass, field
 
 import bpy
 
+from ..core.device.embree import EmbreeLayoutError
 from ..core.radiosity import RadiosityTooLarge
 from .final_render import FinalRender
 from .passes import render_passes
@@ -48,6 +49,9 @@ class OvtigreRenderEngine(bpy.types.RenderEngine):
             FinalRender(self, depsgraph, self.result).run()
         except (SyncError, RadiosityTooLarge) as e:
             self.error(str(e))
+        except EmbreeLayoutError as e:      # refused before any kernel touched the library
+            self.error(f"the Embree library this extension ships does not match its kernels ({e}); "
+                       "reinstall the Ovtigre extension built for this platform")
         except Exception as e:  # never a traceback into Blender's UI
             traceback.print_exc()
             self.error(f"render failed: {type(e).__name__}: {e}")

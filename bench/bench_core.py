@@ -81,6 +81,16 @@ def main():
     threads = args.threads or os.cpu_count()
     print(f"machine: {cpu_name()}, {os.cpu_count()} cores; threads {threads}; numpy {np.__version__}")
     raw = raw_rates(scene, threads)
+    t0 = time.perf_counter()
+    Renderer(scene, RenderSettings(samples=1, threads=1), 8, 8).render()
+    print(f"kernels ready in {time.perf_counter() - t0:.2f} s (compiled, or loaded from the cache)")
+    scaling = {}
+    for t in sorted({1, threads}):
+        r = Renderer(scene, RenderSettings(samples=spp, seed=0, threads=t), res, res)
+        t0 = time.perf_counter()
+        r.render()
+        scaling[t] = time.perf_counter() - t0
+        r.close()
     tracemalloc.start()
     r = Renderer(scene, RenderSettings(samples=spp, seed=0, threads=threads), res, res)
     t0 = time.perf_counter()
@@ -100,6 +110,8 @@ def main():
     print(f"  raw Embree rates   {raw[0]:8.3f} / {raw[1]:.3f} Mrays/s (closest hit / occlusion, same run)")
     print(f"  Embree time        {pure:8.2f} s at those rates ({100 * pure / wall:.0f}% of wall)")
     print(f"  overhead ratio     {wall / pure:8.2f}  (total / Embree; target <= 1.5)")
+    if threads > 1:
+        print(f"  {threads} threads / 1     {scaling[1] / scaling[threads]:8.2f}x  (target >= 1.8 on 2 threads)")
     print(f"  peak memory        {peak / 2 ** 20:8.1f} MiB (tracemalloc; wave {r.settings.wave_size} paths)")
     r.close()
 

@@ -63,10 +63,10 @@ def filter_cdf(filter_type, x, width):
 
 class PixelFilter:
     """Cycles' pixel filter, separable as Cycles' table: x and y offsets are drawn independently
-    from the 1D filter by inverting its closed-form CDF, tabulated finely. Kernels take the table,
-    ``cdf`` at the offsets ``x``, to ``kernel.sample.filter.filter_offset``."""
+    from the 1D filter by inverting its closed-form CDF, tabulated finely. Kernels take ``table``,
+    ``cdf`` at the offsets ``x`` with its search guide, to ``kernel.sample.filter.filter_offset``."""
 
-    def __init__(self, filter_type, width, table_size=4097):
+    def __init__(self, filter_type, width, table_size=4097, guide_size=256):
         if filter_type not in FILTER_TYPES:
             raise ValueError(f"filter_type must be one of {FILTER_TYPES}, not {filter_type!r}")
         if not width > 0:
@@ -75,13 +75,16 @@ class PixelFilter:
         half = 0.5 * filter_support(filter_type, width)
         self.x = np.linspace(-half, half, table_size)
         self.cdf = filter_cdf(filter_type, self.x, width)
+        steps = np.arange(guide_size + 1) / guide_size
+        guide = np.clip(np.searchsorted(self.cdf, steps, side="right") - 1, 0, table_size - 2)
+        self.table = (self.cdf, self.x, guide.astype(np.int64))
 
     def sample(self, u):
         """Offsets from the pixel centre, shape (N, 2), for u of shape (N, 2) (any shape, elementwise)."""
         from .kernel.sample.filter import filter_sample_batch  # numba loads at the first render
         u = np.asarray(u, dtype=np.float64)
         out = np.empty(u.shape)
-        filter_sample_batch(np.ascontiguousarray(u).reshape(-1), self.cdf, self.x, out.reshape(-1))
+        filter_sample_batch(np.ascontiguousarray(u).reshape(-1), self.table, out.reshape(-1))
         return out
 
 

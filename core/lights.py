@@ -22,7 +22,7 @@ Lights are not geometry: they cast no shadows, and rays pass through them
 
 The math of each light lives in one kernel module of core/kernel/light/ (sample, hit and pdf
 together); core/device/light_table.py builds the table they read; this module runs them over
-batches of points for the wavefront integrator.
+batches of points for host code (radiosity's lamp term, tests); the megakernel calls them directly.
 """
 import numpy as np
 
@@ -71,9 +71,9 @@ class LightSet:
         self.kinds = sorted(set(t.names))
         radius = t.rows[:, RADIUS]
         spheres = np.isin(t.tag, (POINT, SPOT)) & (radius > 0)
-        self._hit_rows = np.flatnonzero(spheres | (t.tag == RECT))
+        self.hit_rows = np.flatnonzero(spheres | (t.tag == RECT))
         omc = t.rows[:, SUN_ONE_MINUS_COS]
-        self._escape_rows = np.concatenate([np.flatnonzero(t.tag == WORLD),
+        self.escape_rows = np.concatenate([np.flatnonzero(t.tag == WORLD),
                                             np.flatnonzero((t.tag == SUN) & (omc > 0))])
 
     @property
@@ -86,7 +86,7 @@ class LightSet:
 
     @property
     def has_analytic_area(self):
-        return len(self._hit_rows) > 0
+        return len(self.hit_rows) > 0
 
     @property
     def rect_normal(self):
@@ -119,12 +119,12 @@ class LightSet:
     def escaped(self, d):
         """Radiance and NEE pdf for rays leaving the scene, one (radiance, pdf) term per distant light
         seen there: the world, then each sun disc."""
-        return self._terms(_batch().escaped_batch, self._escape_rows, _f64(d, (-1, 3)))
+        return self._terms(_batch().escaped_batch, self.escape_rows, _f64(d, (-1, 3)))
 
     def analytic_hits(self, o, d, tmax):
         """Emission of sphere and rectangle lights crossed before tmax: [(radiance, pdf)]."""
         n = len(o)
-        return self._terms(_batch().hit_batch, self._hit_rows, _f64(o, (n, 3)), _f64(d, (n, 3)), _f64(tmax, n))
+        return self._terms(_batch().hit_batch, self.hit_rows, _f64(o, (n, 3)), _f64(d, (n, 3)), _f64(tmax, n))
 
     def _terms(self, kernel, lights, *rays):
         n = len(rays[0])

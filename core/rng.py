@@ -7,7 +7,7 @@ Two generators share one interface, ``Sampler.get2d(dim, pixel, sample)``:
 * ``random``: a counter-based hash, uniform and independent per dimension.
 
 The numbers come from the scalar kernels in ``kernel/sample`` (``sample_2d``), which a kernel calls
-directly; this class is their batch form for the wavefront. Both are pure functions of their key,
+directly; this class is their batch form for host code and tests. Both are pure functions of their key,
 so an image is bit-identical for a seed whatever the wave size or thread count.
 """
 import numpy as np

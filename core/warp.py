@@ -2,7 +2,7 @@
 
 Every function takes u of shape (N, 2) in [0, 1)^2. Each is one launch of a batch kernel over
 the scalar kernels of ``kernel/sample/warp.py`` (the one implementation, which kernels call
-directly) and keeps the numpy API the wavefront and its tests use. The kernel module (and numba)
+directly) with a numpy API for host code and tests. The kernel module (and numba)
 is imported at the first call, not with ovtigre.core.
 """
 import math

@@ -8,7 +8,6 @@ from collections import namedtuple
 import numpy as np
 
 from ..kernel.integrator import params as P
-from ..kernel.light.layout import POINT, RADIUS, RECT, SPOT, SUN, SUN_ONE_MINUS_COS, WORLD
 
 Geometry = namedtuple("Geometry", "scene corners ng normals material_ids camera_visible")
 Lights = namedtuple("Lights", "tag rows tris prim_prob prim_area hit_rows escape_rows world")
@@ -33,16 +32,13 @@ def geometry(scene, embree_scene, origin_shift):
                     np.ascontiguousarray(scene.material_ids, np.int64), visible)
 
 
-def lights(light_table, world):
-    """The light table with the rows a ray can hit (spheres, disks, rectangles) and the distant ones
-    it meets on leaving (the world, sun discs)."""
-    t = light_table
-    spheres = np.isin(t.tag, (POINT, SPOT)) & (t.rows[:, RADIUS] > 0)
-    hit_rows = np.flatnonzero(spheres | (t.tag == RECT)).astype(np.int64)
-    escape_rows = np.concatenate([np.flatnonzero(t.tag == WORLD),
-                                  np.flatnonzero((t.tag == SUN) & (t.rows[:, SUN_ONE_MINUS_COS] > 0))]).astype(np.int64)
+def lights(light_set, world):
+    """A LightSet's table with the rows a ray can hit (spheres, disks, rectangles) and the distant
+    ones it meets on leaving (the world, sun discs)."""
+    t = light_set.table
     return Lights(np.ascontiguousarray(t.tag, np.int64), _f64(t.rows), _f64(t.tris), _f64(t.prim_prob),
-                  _f64(t.prim_area), hit_rows, escape_rows, _f64(world, (3,)))
+                  _f64(t.prim_area), np.ascontiguousarray(light_set.hit_rows, np.int64),
+                  np.ascontiguousarray(light_set.escape_rows, np.int64), _f64(world, (3,)))
 
 
 def radiance_cache(lookup):

@@ -1,8 +1,8 @@
 """The seed's solution methods as settings of one estimator.
 
 Each method truncates or estimates the Neumann series L = sum_i T^i Le in its
-own way, and all of them run the same wavefront loop (path.py), which asks the
-method four things:
+own way, and all of them run the same megakernel (path.py launches it), which asks
+the method four things:
 
 * ``max_bounces``: the last vertex that shades (Cycles' convention: NEE at
   vertices 0..N, emission collected up to vertex N+1);

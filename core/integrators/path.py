@@ -69,7 +69,7 @@ class PathTracer:
         use_nee = mode != "BSDF" and self.lights.count > 0
         cache, terminal = tables.radiance_cache(self.method.terminal)
         self.tables = (tables.geometry(scene, embree_scene, self.shift), self.materials.closures,
-                       self.materials.emission, tables.lights(self.lights.table, scene.world), cache)
+                       self.materials.emission, tables.lights(self.lights, scene.world), cache)
         iopt = np.zeros(P.N_INT, np.int64)
         iopt[P.I_SAMPLER] = sampler.kind_id
         iopt[P.I_SEED] = sampler.seed
@@ -121,7 +121,7 @@ class PathTracer:
         target = tables.film_target(film, nonfinite, rays)
 
         def launch(pixels):
-            render_pixels(self.tables, cam, self.filter.cdf, self.filter.x, iopt, self.fopt, pixels, first_sample,
+            render_pixels(self.tables, cam, self.filter.table, iopt, self.fopt, pixels, first_sample,
                           count, target, *scratch_rows(film.bounce_passes))
 
         stopped = False

@@ -190,7 +190,7 @@ def njit(*args, allocates=False, **options):
     cache_dir()
 
     def decorate(fn):
-        dispatcher = numba.njit(*args, cache=False, _nrt=allocates, **options)(fn)
+        dispatcher = numba.njit(*args, cache=False, _nrt=allocates, **{"error_model": "numpy", **options})(fn)
         if caching:
             _dispatchers.append(dispatcher)
             _set_caching(dispatcher)

@@ -1,4 +1,4 @@
-"""The BSDF at N shading points, as the numpy wavefront sees it: a thin host object over the
+"""The BSDF at N shading points, for host code (radiosity's albedos, tests): a thin object over the
 closure kernels (core/kernel/closure/bsdf.py), which hold the lobe mixture and all the math.
 
 Directions are in the local shading frame (normal +z), wo.z > 0:

@@ -75,6 +75,21 @@ def test_cancel_keeps_the_average_of_samples_done(bpy_module, engine, tmp_path, 
     assert np.all(np.isfinite(img)) and 0.1 < img.mean() < 0.3       # an averaged, not a summed, image
 
 
+def test_an_embree_layout_mismatch_is_a_clear_error(bpy_module, engine, tmp_path, monkeypatch):
+    """The start-up check refusing the library reaches the user as one message, not a crash."""
+    from ovtigre.core.device import embree
+    from ovtigre.core.device.embree import EmbreeLayoutError
+    from ovtigre.testkit import blender_scenes as bs
+
+    def refuse(*args, **kwargs):
+        raise EmbreeLayoutError("rtcIntersect1 wrote outside the RTCRayHit it was given")
+    monkeypatch.setattr(embree, "Scene", refuse)
+    with pytest.raises(RuntimeError):            # bpy's render operator raises on a reported error
+        _render(bpy_module, bs.cornell(), tmp_path / "e.exr")
+    errors = engine.last_result().errors
+    assert len(errors) == 1 and "Embree library" in errors[0] and "reinstall" in errors[0], errors
+
+
 def test_time_limit_stops_the_render(bpy_module, engine, tmp_path):
     from ovtigre.testkit import blender_scenes as bs
     scene = bs.cornell()

@@ -1,5 +1,5 @@
 """The closure kernels called one shading point at a time from compiled code (as the megakernel
-will) give what the batch path the numpy wavefront uses gives, bit for bit."""
+does) give what the batch path gives, bit for bit."""
 import numpy as np
 
 from ovtigre.core.kernel.closure.bsdf import bsdf_eval, bsdf_eval_lobes, bsdf_sample, material_albedo

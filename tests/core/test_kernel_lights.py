@@ -105,13 +105,13 @@ def test_scalar_kernels_in_a_compiled_loop_match_the_batch_path():
     d /= np.linalg.norm(d, axis=1, keepdims=True)
     tmax = np.where(rng.random(n) < 0.5, np.inf, rng.uniform(0, 3, n))
     met = []
-    for (Le, pdf), k in zip(ls.analytic_hits(p, d, tmax), ls._hit_rows, strict=True):
+    for (Le, pdf), k in zip(ls.analytic_hits(p, d, tmax), ls.hit_rows, strict=True):
         Le_s, pdf_s = _scalar_hits(t.tag, t.rows, k, p, d, tmax)
         np.testing.assert_array_equal(Le, Le_s)
         np.testing.assert_array_equal(pdf, pdf_s)
         met.append((pdf > 0).sum())
     assert len(met) == 6 and np.count_nonzero(met) >= 5, met      # the tiny rectangle may be missed
-    for (Le, pdf), k in zip(ls.escaped(d), ls._escape_rows, strict=True):
+    for (Le, pdf), k in zip(ls.escaped(d), ls.escape_rows, strict=True):
         Le_s, pdf_s = _scalar_escaped(t.tag, t.rows, k, d)
         np.testing.assert_array_equal(Le, Le_s)
         np.testing.assert_array_equal(pdf, pdf_s)

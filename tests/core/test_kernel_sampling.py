@@ -1,7 +1,7 @@
-"""The sampling kernels as a megakernel will call them: scalar, from an @njit loop, with plain ints.
+"""The sampling kernels as the megakernel calls them: scalar, from an @njit loop, with plain ints.
 
 Each scalar kernel called per point from compiled code must give the numbers of the batch path
-the wavefront uses (the same bits), and the samplers must keep the numbers they had as numpy code,
+(the same bits), and the samplers must keep the numbers they had as numpy code,
 so that a seed renders the same image before and after the port.
 """
 import numpy as np
@@ -114,11 +114,11 @@ def test_scalar_warps_in_a_loop_are_the_batch():
 
 
 @njit(cache=False, allocates=True)
-def _filter_scalar(u, cdf, x):
+def _filter_scalar(u, table):
     out = np.empty_like(u)
     for i in range(len(u)):
-        out[i, 0] = filter_offset(u[i, 0], cdf, x)
-        out[i, 1] = filter_offset(u[i, 1], cdf, x)
+        out[i, 0] = filter_offset(u[i, 0], table)
+        out[i, 1] = filter_offset(u[i, 1], table)
     return out
 
 
@@ -128,8 +128,9 @@ def test_scalar_filter_in_a_loop_is_the_batch_and_inverts_the_table(filter_type,
     f = PixelFilter(filter_type, width)
     rng = np.random.default_rng(1)
     u = rng.random((20000, 2))
-    u[:3] = [(0.0, f.cdf[1]), (f.cdf[2048], f.cdf[-2]), (np.nextafter(1.0, 0.0), 0.5)]
-    scalar = _filter_scalar(u, f.cdf, f.x)
+    u[:5] = [(0.0, f.cdf[1]), (f.cdf[2048], f.cdf[-2]), (np.nextafter(1.0, 0.0), 0.5), (1 / 256, 255 / 256),
+             (np.nextafter(1 / 256, 0.0), np.nextafter(0.5, 1.0))]      # the guide's step boundaries
+    scalar = _filter_scalar(u, f.table)
     assert np.array_equal(scalar, f.sample(u))
     assert np.array_equal(scalar, np.interp(u, f.cdf, f.x))
     assert np.abs(scalar).max() <= f.x[-1]

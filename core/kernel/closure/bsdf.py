@@ -1,5 +1,5 @@
 """A material's BSDF at one shading point: the weighted sum of the lobes in its mask, read from the
-closure table (layout.py). Scalar kernels, and the batch kernel the numpy wavefront calls.
+closure table (layout.py). Scalar kernels, and a batch kernel for host code (core/materials/bsdf.py).
 
 Sampling picks one lobe in proportion to its albedo hint and returns the one-sample MIS estimate
 over all the material's lobes (the mixture pdf); a failed lobe sample (a direction the lobe cannot
@@ -161,6 +161,8 @@ def bsdf_eval(c, m, wo, wi, entering):
     f, pdf = ZERO3, 0.0
     if mask == 0:
         return f, pdf
+    if mask & (mask - 1) == 0:
+        return lobe_eval(c, m, mask, wo, wi, entering)
     p_sel = _selection(c, m, wo)
     for k in range(N_LOBES):
         if mask & (1 << k):

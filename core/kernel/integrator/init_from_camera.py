@@ -85,12 +85,12 @@ def camera_ray(cam, width, height, x, y, u_lens0, u_lens1):
 
 
 @njit
-def init_from_camera(s, cam, filter_cdf, filter_x, iopt, key, sample, px, py):
+def init_from_camera(s, cam, pixel_filter, iopt, key, sample, px, py):
     """Start the path of sample ``sample`` in pixel (px, py) (sampler key ``key``) in state row s."""
     kind, seed = iopt[I_SAMPLER], iopt[I_SEED]
     f0, f1 = sample_2d(kind, seed, key, sample, DIM_FILTER)
-    x = px + 0.5 + filter_offset(f0, filter_cdf, filter_x)
-    y = py + 0.5 + filter_offset(f1, filter_cdf, filter_x)
+    x = px + 0.5 + filter_offset(f0, pixel_filter)
+    y = py + 0.5 + filter_offset(f1, pixel_filter)
     u0, u1 = (sample_2d(kind, seed, key, sample, DIM_LENS) if cam[CAM_APERTURE] > 0.0 else (0.5, 0.5))
     o, d, t0, t1 = camera_ray(cam, iopt[I_WIDTH], iopt[I_HEIGHT], x, y, u0, u1)
     start = (o[0] + d[0] * t0, o[1] + d[1] * t0, o[2] + d[2] * t0)

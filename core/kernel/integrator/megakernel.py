@@ -56,11 +56,11 @@ def scratch_rows(bounce_passes):
 
 
 @njit
-def trace_path(L, terms, s, scene, cam, filter_cdf, filter_x, iopt, fopt, block, key, sample, px, py):
+def trace_path(L, terms, s, scene, cam, pixel_filter, iopt, fopt, block, key, sample, px, py):
     """One path of sample ``sample`` in pixel (px, py), added to the pixel's block."""
     geo, closures, emission, lights, cache = scene
     reset(L)
-    init_from_camera(s, cam, filter_cdf, filter_x, iopt, key, sample, px, py)
+    init_from_camera(s, cam, pixel_filter, iopt, key, sample, px, py)
     max_bounces = iopt[I_MAX_BOUNCES]
     has_emission = iopt[I_HAS_EMISSION] != 0
     bsdf_emission = iopt[I_USE_BSDF_EMISSION] != 0
@@ -102,7 +102,7 @@ def trace_path(L, terms, s, scene, cam, filter_cdf, filter_x, iopt, fopt, block,
 
 
 @njit(nogil=True)
-def render_pixels(scene, cam, filter_cdf, filter_x, iopt, fopt, pixels, first_sample, count, film, s, L, terms,
+def render_pixels(scene, cam, pixel_filter, iopt, fopt, pixels, first_sample, count, film, s, L, terms,
                   block):
     """Samples first_sample .. first_sample + count - 1 of each pixel of ``pixels`` (P, 3): film
     index, x and y in the full frame. s, L, terms and block are the launch's scratch (scratch_rows)."""
@@ -112,6 +112,6 @@ def render_pixels(scene, cam, filter_cdf, filter_x, iopt, fopt, pixels, first_sa
         key = py * width + px
         clear(block)
         for n in range(count):
-            trace_path(L, terms, s, scene, cam, filter_cdf, filter_x, iopt, fopt, block, key,
+            trace_path(L, terms, s, scene, cam, pixel_filter, iopt, fopt, block, key,
                        first_sample + n, px, py)
         write_pixel(film, i, block)

@@ -1,8 +1,7 @@
 """Batch kernels: the scalar light kernels over N points, outputs preallocated by the caller
-(core/lights.py). Serial loops: a light sample costs ~0.1-0.2 us, so a wave's worth is a few
-milliseconds next to the (single-threaded) numpy shading around it, and prange measured slower on
-a loaded 2-core machine while adding seconds of cold compile (parfors); each point is independent,
-so a parallel loop stays possible without changing results."""
+(core/lights.py, for radiosity's lamp term and tests). Serial loops: a light sample costs ~0.1-0.2
+us, and prange adds seconds of cold compile (parfors); each point is independent, so a parallel
+loop stays possible without changing results."""
 from ..jit import njit
 from ..math import load3, store3
 from . import pick

@@ -2,8 +2,8 @@
 
 A path draws pair DIM_FILTER for its pixel offset and DIM_LENS for its lens position, then at
 bounce b the four pairs from DIM_BOUNCE0 + DIMS_PER_BOUNCE b on: in this order, the light sample's position,
-the BSDF direction, (light pick, Russian roulette) and (lobe pick, lobe choice). The wavefront
-(core/integrators/path.py) and the kernels read them from here. Plain constants, no numba: importing
+the BSDF direction, (light pick, Russian roulette) and (lobe pick, lobe choice). The megakernel
+(core/kernel/integrator/) reads them from here. Plain constants, no numba: importing
 this module stays cheap.
 """
 DIM_FILTER, DIM_LENS, DIM_BOUNCE0 = 0, 1, 2

@@ -1,15 +1,18 @@
 """Pixel filter importance sampling: u -> offset from the pixel centre by inverting a tabulated CDF.
 
-The tables are built host-side (``film.PixelFilter``): ``cdf`` increasing from 0 to 1 at the
-offsets ``x``, the filter's 1D CDF (the 2D filter is separable, so x and y are drawn independently).
-Inverse CDF by linear interpolation, with np.interp's arithmetic, so the offsets are numpy's to the bit.
+The table is built host-side (``film.PixelFilter.table``): ``cdf`` increasing from 0 to 1 at the
+offsets ``x``, the filter's 1D CDF (the 2D filter is separable, so x and y are drawn independently),
+and ``guide``, for each of G equal steps of u the last entry whose CDF lies below the step's start,
+so that a lookup searches a few entries near u instead of the whole table. Inverse CDF by linear
+interpolation, with np.interp's arithmetic, so the offsets are numpy's to the bit.
 """
 from ..jit import njit
 
 
 @njit(inline="always")
-def filter_offset(u, cdf, x):
+def filter_offset(u, table):
     """The offset x with CDF(x) = u, linear between table entries; x[0] below cdf[0], x[-1] from cdf[-1] on."""
+    cdf, x, guide = table
     last = len(cdf) - 1
     if u != u:
         return u
@@ -17,7 +20,10 @@ def filter_offset(u, cdf, x):
         return x[0]
     if u >= cdf[last]:
         return x[last]
-    lo, n = 0, last                  # cdf[lo] <= u < cdf[lo + n]; a select, not a branch, per halving
+    g = len(guide) - 1
+    k = min(max(int(u * g), 0), g - 1)
+    lo = guide[k]                    # cdf[lo] <= u < cdf[lo + n]; a select, not a branch, per halving
+    n = min(guide[k + 1] + 1, last) - lo
     while n > 1:
         half = n >> 1
         lo = lo + half if cdf[lo + half] <= u else lo
@@ -28,7 +34,7 @@ def filter_offset(u, cdf, x):
 
 
 @njit
-def filter_sample_batch(u, cdf, x, out):
+def filter_sample_batch(u, table, out):
     """out[i] = filter_offset(u[i]) over flat arrays (both offsets of a pixel sample, interleaved)."""
     for i in range(len(u)):
-        out[i] = filter_offset(u[i], cdf, x)
+        out[i] = filter_offset(u[i], table)

@@ -78,7 +78,7 @@ def uniform_triangle(u0, u1):
     return su * (1.0 - u1), su * u1
 
 
-# -- batch forms for the numpy wavefront (core/warp.py): one launch per call, numpy's float semantics --
+# -- batch forms for host code (core/warp.py): one launch per call, numpy's float semantics --
 
 DISK, POLYGON, COSINE_HEMISPHERE, UNIFORM_SPHERE, UNIFORM_CONE, UNIFORM_TRIANGLE = range(6)
 COSINE_HEMISPHERE_PDF, UNIFORM_CONE_PDF = range(2)
