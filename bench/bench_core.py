@@ -69,6 +69,30 @@ def embree_seconds(stats, rates):
     return closest / (rates[0] * 1e6) + stats["shadow_rays"] / (rates[1] * 1e6)
 
 
+_READY = """
+import sys, time
+sys.path.insert(0, {tools!r})
+import checkout
+t0 = time.perf_counter()
+from ovtigre.core import Renderer, RenderSettings
+from ovtigre.core.demo_scenes import cornell_box
+Renderer(cornell_box(), RenderSettings(samples=1, threads=1), 8, 8).render()
+print(time.perf_counter() - t0)
+"""
+
+
+def compile_seconds():
+    """(cold compile, load from the cache) seconds of the megakernel, each in a fresh process with
+    an empty kernel cache of its own, then with the cache the first one filled."""
+    import subprocess
+    import tempfile
+    code = _READY.format(tools=str(ROOT / "tools"))
+    with tempfile.TemporaryDirectory() as cache:
+        env = dict(os.environ, NUMBA_CACHE_DIR=cache)
+        return tuple(float(subprocess.run([sys.executable, "-c", code], env=env, check=True, capture_output=True,
+                                          text=True).stdout.split()[-1]) for _ in range(2))
+
+
 def main():
     p = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawTextHelpFormatter)
     g = p.add_mutually_exclusive_group()
@@ -80,6 +104,8 @@ def main():
     scene = cornell_box()
     threads = args.threads or os.cpu_count()
     print(f"machine: {cpu_name()}, {os.cpu_count()} cores; threads {threads}; numpy {np.__version__}")
+    cold, cached = compile_seconds()
+    print(f"megakernel: cold compile {cold:.1f} s (target <= 30), load from the cache {cached:.2f} s (target <= 1)")
     raw = raw_rates(scene, threads)
     t0 = time.perf_counter()
     Renderer(scene, RenderSettings(samples=1, threads=1), 8, 8).render()
