@@ -9,7 +9,7 @@ from ..jit import njit
 from ..math import normalize3, scale3
 from ..sample.dimensions import DIM_FILTER, DIM_LENS
 from ..sample.filter import filter_offset
-from ..sample.sampler import sample_2d
+from ..sample.sampler import sample_2d_pixel
 from ..sample.warp import concentric_disk, regular_polygon
 from .params import (
     CAM_APERTURE,
@@ -26,7 +26,6 @@ from .params import (
     CAM_TAN_HALF_FOV,
     I_HEIGHT,
     I_SAMPLER,
-    I_SEED,
     I_WIDTH,
 )
 from .path_state import (
@@ -85,13 +84,13 @@ def camera_ray(cam, width, height, x, y, u_lens0, u_lens1):
 
 
 @njit
-def init_from_camera(s, cam, pixel_filter, iopt, key, sample, px, py):
-    """Start the path of sample ``sample`` in pixel (px, py) (sampler key ``key``) in state row s."""
-    kind, seed = iopt[I_SAMPLER], iopt[I_SEED]
-    f0, f1 = sample_2d(kind, seed, key, sample, DIM_FILTER)
+def init_from_camera(s, cam, pixel_filter, iopt, pixel, sample, px, py):
+    """Start the path of sample ``sample`` in pixel (px, py) (sampler hash ``pixel``) in state row s."""
+    kind = iopt[I_SAMPLER]
+    f0, f1 = sample_2d_pixel(kind, pixel, sample, DIM_FILTER)
     x = px + 0.5 + filter_offset(f0, pixel_filter)
     y = py + 0.5 + filter_offset(f1, pixel_filter)
-    u0, u1 = (sample_2d(kind, seed, key, sample, DIM_LENS) if cam[CAM_APERTURE] > 0.0 else (0.5, 0.5))
+    u0, u1 = (sample_2d_pixel(kind, pixel, sample, DIM_LENS) if cam[CAM_APERTURE] > 0.0 else (0.5, 0.5))
     o, d, t0, t1 = camera_ray(cam, iopt[I_WIDTH], iopt[I_HEIGHT], x, y, u0, u1)
     start = (o[0] + d[0] * t0, o[1] + d[1] * t0, o[2] + d[2] * t0)
     f32, f64 = np.float32, np.float64           # the origin is float32, as the scene

@@ -13,6 +13,7 @@ import numpy as np
 from ..closure.bsdf import material_albedo
 from ..jit import njit
 from ..math import dot3
+from ..sample.sampler import pixel_hash
 from .film import add_aovs, add_sample, clear, pixel_block, write_pixel
 from .init_from_camera import init_from_camera
 from .intersect import intersect, surface
@@ -21,6 +22,7 @@ from .params import (
     I_HAS_EMISSION,
     I_MAX_BOUNCES,
     I_RECURSE,
+    I_SEED,
     I_TERMINAL,
     I_USE_BSDF_EMISSION,
     I_WIDTH,
@@ -56,11 +58,11 @@ def scratch_rows(bounce_passes):
 
 
 @njit
-def trace_path(L, terms, s, scene, cam, pixel_filter, iopt, fopt, block, key, sample, px, py):
+def trace_path(L, terms, s, scene, cam, pixel_filter, iopt, fopt, block, pixel, sample, px, py):
     """One path of sample ``sample`` in pixel (px, py), added to the pixel's block."""
     geo, closures, emission, lights, cache = scene
     reset(L)
-    init_from_camera(s, cam, pixel_filter, iopt, key, sample, px, py)
+    init_from_camera(s, cam, pixel_filter, iopt, pixel, sample, px, py)
     max_bounces = iopt[I_MAX_BOUNCES]
     has_emission = iopt[I_HAS_EMISSION] != 0
     bsdf_emission = iopt[I_USE_BSDF_EMISSION] != 0
@@ -95,7 +97,7 @@ def trace_path(L, terms, s, scene, cam, pixel_filter, iopt, fopt, block, key, sa
             beta = get3(s, THROUGHPUT)
             if not max(beta[0], max(beta[1], beta[2])) > 0.0:
                 break
-        if not shade_surface(L, geo, closures, lights, iopt, fopt, s, p, ng, ns, p_shadow, entering, mid, key,
+        if not shade_surface(L, geo, closures, lights, iopt, fopt, s, p, ng, ns, p_shadow, entering, mid, pixel,
                              sample, bounce):
             break
     add_sample(block, L, s[RAYS], s[SHADOW_RAYS])
@@ -109,9 +111,9 @@ def render_pixels(scene, cam, pixel_filter, iopt, fopt, pixels, first_sample, co
     width = iopt[I_WIDTH]
     for j in range(pixels.shape[0]):
         i, px, py = pixels[j, 0], pixels[j, 1], pixels[j, 2]
-        key = py * width + px
+        pixel = pixel_hash(iopt[I_SEED], py * width + px)
         clear(block)
         for n in range(count):
-            trace_path(L, terms, s, scene, cam, pixel_filter, iopt, fopt, block, key,
+            trace_path(L, terms, s, scene, cam, pixel_filter, iopt, fopt, block, pixel,
                        first_sample + n, px, py)
         write_pixel(film, i, block)

@@ -24,9 +24,9 @@ from ..sample.dimensions import (
     DIM_LOBE,
     DIMS_PER_BOUNCE,
 )
-from ..sample.sampler import sample_2d
+from ..sample.sampler import sample_2d_pixel
 from . import radiance
-from .params import I_RECURSE, I_RR_MIN, I_SAMPLER, I_SEED, I_USE_BSDF_EMISSION, I_USE_NEE, RECURSE_ALL
+from .params import I_RECURSE, I_RR_MIN, I_SAMPLER, I_USE_BSDF_EMISSION, I_USE_NEE, RECURSE_ALL
 from .path_state import (
     PREV_DELTA,
     PREV_PDF,
@@ -97,12 +97,12 @@ def next_event(L, geo, closures, lights, iopt, fopt, beta, p, ng32, p_shadow, fr
 
 
 @njit
-def shade_surface(L, geo, closures, lights, iopt, fopt, s, p, ng, ns, p_shadow, entering, mid, key, sample,
+def shade_surface(L, geo, closures, lights, iopt, fopt, s, p, ng, ns, p_shadow, entering, mid, pixel, sample,
                   bounce):
     """NEE, then the BSDF sample that continues the path (written to s); False when the path ends."""
-    kind, seed = iopt[I_SAMPLER], iopt[I_SEED]
+    kind = iopt[I_SAMPLER]
     dim = DIM_BOUNCE0 + DIMS_PER_BOUNCE * bounce
-    u_pick, u_rr = sample_2d(kind, seed, key, sample, dim + DIM_LIGHT_PICK_RR)
+    u_pick, u_rr = sample_2d_pixel(kind, pixel, sample, dim + DIM_LIGHT_PICK_RR)
     d = get3(s, RAY_DIRECTION)
     t, b = orthonormal_basis(ns)
     frame = (t, b, ns)
@@ -113,13 +113,13 @@ def shade_surface(L, geo, closures, lights, iopt, fopt, s, p, ng, ns, p_shadow, 
     ng32 = (np.float64(f(ng[0])), np.float64(f(ng[1])), np.float64(f(ng[2])))
 
     if iopt[I_USE_NEE] != 0:
-        u0, u1 = sample_2d(kind, seed, key, sample, dim + DIM_LIGHT_POSITION)
+        u0, u1 = sample_2d_pixel(kind, pixel, sample, dim + DIM_LIGHT_POSITION)
         if next_event(L, geo, closures, lights, iopt, fopt, beta, p, ng32, p_shadow, frame, wo_l, entering, mid,
                       u_pick, u0, u1, bounce):
             s[SHADOW_RAYS] += 1.0
 
-    u0, u1 = sample_2d(kind, seed, key, sample, dim + DIM_BSDF_DIRECTION)
-    u2, u3 = sample_2d(kind, seed, key, sample, dim + DIM_LOBE)
+    u0, u1 = sample_2d_pixel(kind, pixel, sample, dim + DIM_BSDF_DIRECTION)
+    u2, u3 = sample_2d_pixel(kind, pixel, sample, dim + DIM_LOBE)
     wi_l, weight, pdf, delta = bsdf_sample(closures, mid, wo_l, entering, u0, u1, u2, u3)
     if not pdf > 0.0:
         return False

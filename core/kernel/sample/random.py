@@ -9,7 +9,13 @@ def random_1d(seed, pixel_key, sample_index, dimension):
 
 
 @njit
+def random_2d_pixel(pixel_hash, sample_index, dimension):
+    """Pair ``dimension`` is the 1D dimensions 2 dimension and 2 dimension + 1; ``pixel_hash`` the hash
+    of (seed, pixel key) (sampler.pixel_hash)."""
+    h = hash_step(pixel_hash, sample_index)
+    return to_unit(hash_step(h, 2 * dimension)), to_unit(hash_step(h, 2 * dimension + 1))
+
+
+@njit
 def random_2d(seed, pixel_key, sample_index, dimension):
-    """Pair ``dimension`` is the 1D dimensions 2 dimension and 2 dimension + 1."""
-    return (random_1d(seed, pixel_key, sample_index, 2 * dimension),
-            random_1d(seed, pixel_key, sample_index, 2 * dimension + 1))
+    return random_2d_pixel(hash_step(hash_step(GOLDEN, seed), pixel_key), sample_index, dimension)

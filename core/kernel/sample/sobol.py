@@ -72,7 +72,13 @@ def sobol_dim1(index):
 @njit
 def sobol_2d(seed, pixel_key, sample_index, dimension):
     """Sample ``sample_index`` of dimension pair ``dimension`` in pixel ``pixel_key``: (u0, u1) in [0, 1)."""
-    key = hash_step(hash_step(hash_step(GOLDEN, seed), pixel_key), dimension)
+    return sobol_2d_pixel(hash_step(hash_step(GOLDEN, seed), pixel_key), sample_index, dimension)
+
+
+@njit
+def sobol_2d_pixel(pixel_hash, sample_index, dimension):
+    """sobol_2d with the hash of (seed, pixel key) computed once per pixel (sampler.pixel_hash)."""
+    key = hash_step(pixel_hash, dimension)
     index = owen_scramble(u32(sample_index), hash_u32(key ^ _SHUFFLE_KEY))
     x = owen_scramble(reverse_bits(index), hash_u32(key ^ _X_KEY))
     y = owen_scramble(sobol_dim1(index), hash_u32(key ^ _Y_KEY))
