@@ -100,25 +100,16 @@ class Scene:
 
     # -- geometry -----------------------------------------------------------------
     def _set_geometry(self, verts, tris, mids, normals, uvs, camera_visible):
+        from .kernel import geometry as g  # numba loads with the first scene, not with core
         r = self.report
-        keep = np.ones(len(tris), bool)
-        in_range = (tris >= 0).all(1) & (tris < len(verts)).all(1)
-        r.bad_indices = int((~in_range).sum())
-        keep &= in_range
-        safe = np.where(in_range[:, None], tris, 0)
-        corners = verts[safe] if len(verts) else np.zeros((len(tris), 3, 3))
-        finite = _finite_rows(corners)
-        r.nonfinite_vertices = int((keep & ~finite).sum())
-        keep &= finite
-        with np.errstate(invalid="ignore", over="ignore"):
-            e1 = corners[:, 1] - corners[:, 0]
-            e2 = corners[:, 2] - corners[:, 0]
-            cross = np.cross(e1, e2)
-            area2 = np.linalg.norm(cross, axis=1)
-            scale2 = np.maximum((e1 * e1).sum(1), (e2 * e2).sum(1))
-        nondegenerate = np.isfinite(area2) & (area2 > 1e-12 * scale2) & (area2 > 0)
-        r.degenerate_triangles = int((keep & ~nondegenerate).sum())
-        keep &= nondegenerate
+        verts = np.ascontiguousarray(verts, np.float64)
+        tris = np.ascontiguousarray(tris, np.int64)
+        status, corners, cross, area2 = g.empty(len(tris))
+        g.check_triangles(verts, tris, status, corners, cross, area2)
+        r.bad_indices = int((status == g.TRI_BAD_INDEX).sum())
+        r.nonfinite_vertices = int((status == g.TRI_NONFINITE).sum())
+        r.degenerate_triangles = int((status == g.TRI_DEGENERATE).sum())
+        keep = status == g.TRI_OK
         # Faces on the same three vertices (either winding) z-fight; the first one is kept.
         kept = np.flatnonzero(keep)
         if len(kept):
@@ -161,14 +152,11 @@ class Scene:
 
         self.normals = None
         if normals is not None:
-            n = np.asarray(normals, np.float64).reshape(len(tris), 3, 3)[keep]
-            length = np.linalg.norm(n, axis=2, keepdims=True)
-            ok = np.isfinite(length) & (length > 1e-12)
-            r.bad_normals = int((~ok).sum())
+            n = np.empty((len(ng), 3, 3))
+            r.bad_normals = g.unit_corner_normals(np.ascontiguousarray(normals, np.float64).reshape(len(tris), 3, 3),
+                                                  keep, ng, n)
             if r.bad_normals:
                 r.messages.append(f"{r.bad_normals} shading normal(s) were invalid; using the face normal")
-            with np.errstate(invalid="ignore", divide="ignore"):
-                n = np.where(ok, n / np.where(ok, length, 1.0), ng[:, None, :])
             self.normals = n
         self.uvs = None
         if uvs is not None:

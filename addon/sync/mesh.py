@@ -79,23 +79,33 @@ class MeshCollector:
         for local, m, camera_visible in self._parts:
             cam.append(np.full(len(local.triangles), camera_visible))
             r, t = m[:3, :3], m[:3, 3]
-            verts.append(local.vertices @ r.T + t)
+            identity = np.array_equal(r, np.eye(3))          # 1M-triangle meshes: skip whole-array passes
+            verts.append(local.vertices + t if identity else local.vertices @ r.T + t)
             # A mirroring matrix (negative determinant) turns the winding inside out: reverse it, with
             # the corners' normals and uvs, so the geometric normal keeps facing out of the object.
-            corners = [0, 2, 1] if np.linalg.det(r) < 0 else [0, 1, 2]
+            mirrored = np.linalg.det(r) < 0
+            corners = [0, 2, 1] if mirrored else slice(None)
             tris.append(local.triangles[:, corners] + base)
             base += len(local.vertices)
             try:
                 normal_matrix = np.linalg.inv(r)        # n' = inv(R)^T n
             except np.linalg.LinAlgError:
                 normal_matrix = np.eye(3)
-            n = local.normals @ normal_matrix if local.normals is not None else np.zeros((len(local.triangles), 3, 3))
-            normals.append(n[:, corners])
-            uvs.append(local.uvs[:, corners] if local.uvs is not None else np.zeros((len(local.triangles), 3, 2)))
+            if local.normals is None:
+                n = np.zeros((len(local.triangles), 3, 3))
+            else:
+                n = local.normals if identity else local.normals @ normal_matrix
+            normals.append(n[:, corners] if mirrored else n)
+            if local.uvs is None:
+                uvs.append(np.zeros((len(local.triangles), 3, 2)) if any_uv else None)
+            else:
+                uvs.append(local.uvs[:, corners] if mirrored else local.uvs)
             mids.append(local.material_ids)
         if not self._parts:
             return {"vertices": None, "triangles": None, "material_ids": None, "normals": None, "uvs": None,
                     "camera_visible": None}
-        return {"vertices": np.concatenate(verts), "triangles": np.concatenate(tris),
-                "material_ids": np.concatenate(mids), "normals": np.concatenate(normals),
-                "uvs": np.concatenate(uvs) if any_uv else None, "camera_visible": np.concatenate(cam)}
+
+        def joined(parts):
+            return parts[0] if len(parts) == 1 else np.concatenate(parts)
+        return {"vertices": joined(verts), "triangles": joined(tris), "material_ids": joined(mids),
+                "normals": joined(normals), "uvs": joined(uvs) if any_uv else None, "camera_visible": joined(cam)}
