@@ -49,7 +49,7 @@ def test_progressive_updates_and_stats(bpy_module, engine, tmp_path, monkeypatch
     orig = engine.OvtigreRenderEngine.show
     monkeypatch.setattr(engine.OvtigreRenderEngine, "show",
                         lambda self, result: (updates.append(1), orig(self, result)))
-    monkeypatch.setattr(final_render, "UPDATE_SECONDS", 0.05)
+    monkeypatch.setattr(final_render, "UPDATE_SECONDS", 0.0)      # every wave but the last is shown
     engine.progress_hooks.append(lambda f, text: stats.append(text))
     try:
         _render(bpy_module, bs.cornell(), tmp_path / "p.exr", samples=64)
