@@ -101,3 +101,10 @@ def store3(array, i, v):
     array[i, 0] = v[0]
     array[i, 1] = v[1]
     array[i, 2] = v[2]
+
+
+@njit
+def zero_rows(array):
+    """Set every row of an (N, 3) array to the zero vector."""
+    for i in range(array.shape[0]):
+        store3(array, i, (0.0, 0.0, 0.0))

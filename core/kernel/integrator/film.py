@@ -24,14 +24,6 @@ def _rows(block):
 
 
 @njit
-def clear(block):
-    for r in range(block.shape[0]):
-        block[r, 0] = 0.0
-        block[r, 1] = 0.0
-        block[r, 2] = 0.0
-
-
-@njit
 def add_sample(block, L, rays, shadow_rays):
     n = _rows(block)
     block[n + 3, 1] += 1.0

@@ -12,9 +12,9 @@ import numpy as np
 
 from ..closure.bsdf import material_albedo
 from ..jit import njit
-from ..math import dot3
+from ..math import dot3, zero_rows
 from ..sample.sampler import pixel_hash
-from .film import add_aovs, add_sample, clear, pixel_block, write_pixel
+from .film import add_aovs, add_sample, pixel_block, write_pixel
 from .init_from_camera import init_from_camera
 from .intersect import intersect, surface
 from .params import (
@@ -42,7 +42,7 @@ from .path_state import (
     THROUGHPUT_EMISSION,
     get3,
 )
-from .radiance import add_terms, reset
+from .radiance import add_terms
 from .radiance_cache import lookup
 from .shade_background import shade_background, shade_lights_crossed
 from .shade_surface import shade_surface, surface_emission
@@ -61,7 +61,7 @@ def scratch_rows(bounce_passes):
 def trace_path(L, terms, s, scene, cam, pixel_filter, iopt, fopt, block, pixel, sample, px, py):
     """One path of sample ``sample`` in pixel (px, py), added to the pixel's block."""
     geo, closures, emission, lights, cache = scene
-    reset(L)
+    zero_rows(L)
     init_from_camera(s, cam, pixel_filter, iopt, pixel, sample, px, py)
     max_bounces = iopt[I_MAX_BOUNCES]
     has_emission = iopt[I_HAS_EMISSION] != 0
@@ -112,7 +112,7 @@ def render_pixels(scene, cam, pixel_filter, iopt, fopt, pixels, first_sample, co
     for j in range(pixels.shape[0]):
         i, px, py = pixels[j, 0], pixels[j, 1], pixels[j, 2]
         pixel = pixel_hash(iopt[I_SEED], py * width + px)
-        clear(block)
+        zero_rows(block)
         for n in range(count):
             trace_path(L, terms, s, scene, cam, pixel_filter, iopt, fopt, block, pixel,
                        first_sample + n, px, py)

@@ -35,14 +35,6 @@ def clamp_scale(fopt, c, scatterings):
 
 
 @njit
-def reset(L):
-    for i in range(L.shape[0]):
-        L[i, 0] = 0.0
-        L[i, 1] = 0.0
-        L[i, 2] = 0.0
-
-
-@njit
 def add(L, fopt, c, scatterings):
     """Add contribution c, which scattered ``scatterings`` times."""
     k = L.shape[0] - 1           # bounce rows (K + 2), or 0
