@@ -25,7 +25,7 @@ def write_passes(result, film, passes):
     """Copy the film's mean and AOVs into the passes of Blender's render ``result``."""
     layer = result.layers[0]
     mean = film.mean().reshape(-1, 3)
-    values = {"Combined": np.concatenate([mean, np.ones((len(mean), 1))], 1)}
+    values = {"Combined": np.concatenate([mean, film.alpha().reshape(-1, 1)], 1)}
     names = {p[0] for p in passes}
     if "Depth" in names:
         values["Depth"] = film.aov("depth").reshape(-1, 1)

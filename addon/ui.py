@@ -62,7 +62,9 @@ class OVTIGRE_PT_film(_RenderPanel, bpy.types.Panel):
     bl_label = "Film"
 
     def draw(self, context):
-        pass
+        layout = self.layout
+        layout.use_property_split = True
+        layout.prop(context.scene.render, "film_transparent", text="Transparent")   # Blender's own, as Cycles'
 
 
 class OVTIGRE_PT_film_pixel_filter(_RenderPanel, bpy.types.Panel):

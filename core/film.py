@@ -3,8 +3,9 @@
 Pixel (x, y) covers [x, x+1) x [y, y+1) with y = 0 the bottom row, Blender's
 order. Each sample is drawn from the pixel filter and lands whole in its pixel
 (filter importance sampling), so a pixel is a plain mean and its variance is
-estimated from the sum of squares. Sums are float64, so two films with
-different seeds merge exactly.
+estimated from the sum of squares. The megakernel's film stage
+(kernel/integrator/film.py) adds samples to the sums held here. Sums are
+float64, so two films with different seeds merge exactly.
 
 With bounce passes on (K >= 0) the film also keeps, per pixel, the sum of the
 light that scattered exactly i times, i = 0..K, and of the rest: the terms of
@@ -106,39 +107,13 @@ class Film:
         self.count = np.zeros(n)
         self.aov_sum = {k: np.zeros((n, c)) for k, c in self.AOVS.items()}
         self.aov_count = np.zeros(n)
+        self.alpha_sum = np.zeros(n)    # samples whose camera ray met the scene (Film > Transparent)
         self.nonfinite_samples = 0      # samples that needed the finite guard; 0 in a healthy render
+        self.negative_samples = 0       # samples with a negative component; 0 in a healthy render
 
     @property
     def pixel_count(self):
         return self.width * self.height
-
-    def add(self, pixel, radiance, bounces=None):
-        """Samples ``radiance`` (N, 3) of pixels ``pixel``; ``bounces`` (K+2, N, 3) their Neumann terms."""
-        bad = ~np.isfinite(radiance).all(axis=1)
-        if bounces is not None:
-            bad |= ~np.isfinite(bounces).all(axis=(0, 2))
-        if bad.any():                   # a NaN or Inf sample is dropped, never spread into the film
-            self.nonfinite_samples += int(bad.sum())
-            radiance = np.where(bad[:, None], 0.0, radiance)
-            if bounces is not None:
-                bounces = np.where(bad[None, :, None], 0.0, bounces)
-        n = self.pixel_count
-        self.count += np.bincount(pixel, minlength=n)
-        for c in range(3):
-            self.sum[:, c] += np.bincount(pixel, weights=radiance[:, c], minlength=n)
-            self.sum_sq[:, c] += np.bincount(pixel, weights=radiance[:, c] ** 2, minlength=n)
-        if self.bounce_sum is not None and bounces is not None:
-            for i in range(len(self.bounce_sum)):
-                for c in range(3):
-                    self.bounce_sum[i, :, c] += np.bincount(pixel, weights=bounces[i, :, c], minlength=n)
-
-    def add_aovs(self, pixel, values):
-        n = self.pixel_count
-        self.aov_count += np.bincount(pixel, minlength=n)
-        for k, v in values.items():
-            v = v.reshape(len(pixel), -1)
-            for c in range(v.shape[1]):
-                self.aov_sum[k][:, c] += np.bincount(pixel, weights=v[:, c], minlength=n)
 
     def merge(self, other):
         """Add another film's samples (e.g. rendered with another seed)."""
@@ -150,11 +125,13 @@ class Film:
         for k in self.aov_sum:
             self.aov_sum[k] += other.aov_sum[k]
         self.aov_count += other.aov_count
+        self.alpha_sum += other.alpha_sum
         if self.bounce_sum is not None:
             if other.bounce_sum is None or other.bounce_sum.shape != self.bounce_sum.shape:
                 raise ValueError("films with different bounce passes cannot be merged")
             self.bounce_sum += other.bounce_sum
         self.nonfinite_samples += other.nonfinite_samples
+        self.negative_samples += other.negative_samples
         return self
 
     def _image(self, flat):
@@ -177,6 +154,10 @@ class Film:
         var = np.maximum(self.sum_sq / n - mean ** 2, 0.0) * n / (n - 1)
         return self._image(var / n)
 
+    def alpha(self):
+        """(H, W) coverage: 1 where every sample's camera ray met the scene; 1 without Film > Transparent."""
+        return self._image(self.alpha_sum / np.maximum(self.count, 1))[..., 0]
+
     def aov(self, name):
         a = self.aov_sum[name] / np.maximum(self.aov_count, 1)[:, None]
         if name == "normal":
@@ -189,14 +170,15 @@ class Film:
         return float(self.count.mean()) if self.pixel_count else 0.0
 
     def write_exr(self, path):
-        """Multi-layer EXR: RGB, variance, depth, normal, albedo and any bounce passes (top row first)."""
+        """Multi-layer EXR: RGBA (alpha: Film > Transparent's coverage, 1 without it), variance, depth,
+        normal, albedo and any bounce passes (top row first)."""
         import OpenEXR
 
         def top_first(img):
             return np.ascontiguousarray(img[::-1].astype(np.float32))
 
-        rgb = top_first(self.mean())
-        channels = {"RGB": rgb,
+        rgba = top_first(np.concatenate([self.mean(), self.alpha()[..., None]], axis=-1))
+        channels = {"RGBA": rgba,
                     "variance.RGB": top_first(self.variance_of_mean()),
                     "depth.Z": top_first(self.aov("depth"))[..., 0],
                     "normal.XYZ": top_first(self.aov("normal")),

@@ -144,6 +144,10 @@ SETTINGS = (
     Setting("filter_width", 1.5, "Width", "Pixel filter width", min=0.01, max=10.0, subtype="PIXEL",
             from_blender=lambda props: 1.0 if props.filter_type == "BOX" else props.filter_width,
             panel=PIXEL_FILTER, text="Width", shown=lambda props: props.filter_type != "BOX"),
+    # Blender's Film > Transparent (scene.render.film_transparent, as Cycles reads it).
+    Setting("film_transparent", False, description="Camera rays that leave the scene give alpha 0 and no world "
+                                                   "colour (the world still lights the scene)",
+            blender=False, from_blender=lambda props: bool(props.id_data.render.film_transparent)),
     Setting("rr_min_bounces", 1, description="Russian roulette from this path vertex on (Cycles: after the "
                                              "first hit)", min=0, blender=False),
     Setting("wave_size", 1 << 17, description="Paths in flight; bounds memory", min=1, blender=False),

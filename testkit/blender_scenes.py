@@ -318,6 +318,24 @@ def principled_cube():
     return scene
 
 
+def transparent_film():
+    """Three spheres on a floor in a blue world under a key light, with Film > Transparent: the world
+    lights the scene and is hidden from the camera (alpha 0 beyond the floor)."""
+    scene = _empty()
+    _plane(scene, color=(0.5, 0.5, 0.5))
+    _light(scene, "Key", "AREA", (-1.0, -1.5, 2.5), (40, 0, -30), shape="RECTANGLE", size=1.5, size_y=0.8,
+           energy=150.0)
+    world = black_world(scene)
+    world.node_tree.nodes["Background"].inputs["Color"].default_value = (0.3, 0.5, 0.8, 1.0)
+    _camera(scene, (0.0, -3.6, 1.4), (75, 0, 0), lens=40)
+    _sphere_row(scene, [
+        node_material("Matte", "ShaderNodeBsdfDiffuse", Color=(0.8, 0.6, 0.4, 1)),
+        node_material("Shiny", "ShaderNodeBsdfGlossy", Color=(0.8, 0.8, 0.8, 1), Roughness=0.3),
+        node_material("Plastic", "ShaderNodeBsdfPrincipled", **{"Base Color": (0.2, 0.5, 0.3, 1), "Roughness": 0.4})])
+    scene.render.film_transparent = True
+    return scene
+
+
 def has_delta_lights(scene):
     """Lamps that only a light sample can reach: points and spots of radius 0, suns of angle 0."""
     for obj in scene.objects:
@@ -342,7 +360,8 @@ def mirror_x(scene):
 SCENES = {f.__name__: f for f in (cornell, cornell_emissive, sun_plane, uniform_world, depth_of_field,
                                   orthographic, instances, glossy_spheres, principled_spheres, glass_spheres,
                                   cornell_clamped, point_lights, spot_lights, cornell_direct,
-                                  emissive_sphere_wall, ceiling_panel, mirrored_glass_cylinder, principled_cube)}
+                                  emissive_sphere_wall, ceiling_panel, mirrored_glass_cylinder, principled_cube,
+                                  transparent_film)}
 CLAMPS = {"cornell_clamped": (3.0, 0.25)}        # scene -> (direct, indirect), on both engines
 BOUNCES = {"cornell_direct": 0}                  # scene -> max bounces, on both engines (default MAX_BOUNCES)
 
@@ -374,7 +393,6 @@ def configure_cycles(scene, samples, seed):
     c.caustics_reflective = c.caustics_refractive = True
     c.pixel_filter_type = "BLACKMAN_HARRIS"
     c.filter_width = 1.5
-    scene.render.film_transparent = False
 
 
 def configure_ovtigre(scene, samples, seed, sampler="random"):

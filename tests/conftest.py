@@ -7,7 +7,6 @@ import os
 import sys
 from pathlib import Path
 
-import numpy as np
 import pytest
 
 TESTS = Path(__file__).resolve().parent
@@ -43,15 +42,20 @@ def bpy_module():
 
 @pytest.fixture(autouse=True)
 def every_sample_is_finite_and_non_negative(monkeypatch):
-    """Sanity on every render in the suite: no NaN, Inf or negative sample reaches a film."""
-    from ovtigre.core import film
-    seen = {"nonfinite": 0, "negative": 0}
-    original = film.Film.add
+    """Sanity on every render in the suite: no NaN, Inf or negative sample reaches a film (the
+    megakernel's film stage counts both, per call of PathTracer.trace)."""
+    from ovtigre.core.integrators import path
+    seen = {"nonfinite": 0, "negative": 0, "traced": 0}
+    original = path.PathTracer.trace
 
-    def checked(self, pixel, radiance, bounces=None):
-        seen["nonfinite"] += int((~np.isfinite(radiance)).any(axis=1).sum())
-        seen["negative"] += int((radiance < 0).any(axis=1).sum())
-        return original(self, pixel, radiance, bounces)
-    monkeypatch.setattr(film.Film, "add", checked)
+    def checked(self, window, width, height, first_sample, count, film, should_stop=None):
+        before = film.nonfinite_samples, film.negative_samples
+        finished = original(self, window, width, height, first_sample, count, film, should_stop)
+        seen["nonfinite"] += film.nonfinite_samples - before[0]
+        seen["negative"] += film.negative_samples - before[1]
+        seen["traced"] += 1
+        return finished
+    monkeypatch.setattr(path.PathTracer, "trace", checked)
     yield
+    seen.pop("traced")
     assert seen == {"nonfinite": 0, "negative": 0}, f"bad samples reached the film: {seen}"

@@ -12,7 +12,8 @@ from ..kernel.integrator import params as P
 Geometry = namedtuple("Geometry", "scene corners ng normals material_ids camera_visible")
 Lights = namedtuple("Lights", "tag rows tris prim_prob prim_area hit_rows escape_rows world")
 RadianceCache = namedtuple("RadianceCache", "m offset values vertex_offset vertex value")
-FilmTarget = namedtuple("FilmTarget", "sum sum_sq count bounce_sum depth normal albedo aov_count nonfinite rays")
+FilmTarget = namedtuple("FilmTarget",
+                        "sum sum_sq count bounce_sum depth normal albedo aov_count alpha nonfinite negative rays")
 
 _I64 = np.zeros(0, np.int64)
 
@@ -75,11 +76,11 @@ def camera(cam, width, height, origin_shift):
     return out
 
 
-def film_target(film, nonfinite, rays):
-    """The film's arrays, written in place by the kernel; ``nonfinite`` (pixels,) and ``rays``
-    (pixels, 2) int64 count the samples dropped for not being finite and the closest-hit and shadow
-    rays cast."""
+def film_target(film, nonfinite, negative, rays):
+    """The film's arrays, written in place by the kernel; ``nonfinite`` and ``negative`` (pixels,)
+    and ``rays`` (pixels, 2) int64 count the samples dropped for not being finite, the samples with a
+    negative component, and the closest-hit and shadow rays cast."""
     bounce = film.bounce_sum if film.bounce_sum is not None else np.zeros((0, film.pixel_count, 3))
     a = film.aov_sum
     return FilmTarget(film.sum, film.sum_sq, film.count, bounce, a["depth"], a["normal"], a["albedo"],
-                      film.aov_count, nonfinite, rays)
+                      film.aov_count, film.alpha_sum, nonfinite, negative, rays)

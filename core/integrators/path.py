@@ -80,6 +80,7 @@ class PathTracer:
         iopt[P.I_RECURSE] = _recurse_mask(self.method.recursive)
         iopt[P.I_TERMINAL] = terminal
         iopt[P.I_HAS_EMISSION] = self.materials.has_emission
+        iopt[P.I_FILM_TRANSPARENT] = settings.film_transparent
         self.iopt = iopt
         self.fopt = np.array([settings.clamp_direct, settings.clamp_indirect], np.float64)
         self.rays_cast = 0
@@ -116,9 +117,9 @@ class PathTracer:
         iopt[P.I_WIDTH], iopt[P.I_HEIGHT] = width, height
         iopt[P.I_BOUNCE_PASSES] = film.bounce_passes
         cam = tables.camera(self.scene.camera, width, height, self.shift)
-        nonfinite = np.zeros(film.pixel_count, np.int64)
+        nonfinite, negative = np.zeros(film.pixel_count, np.int64), np.zeros(film.pixel_count, np.int64)
         rays = np.zeros((film.pixel_count, 2), np.int64)
-        target = tables.film_target(film, nonfinite, rays)
+        target = tables.film_target(film, nonfinite, negative, rays)
 
         def launch(pixels):
             render_pixels(self.tables, cam, self.filter.table, iopt, self.fopt, pixels, first_sample,
@@ -140,6 +141,7 @@ class PathTracer:
                 wait(pending)
         finally:
             film.nonfinite_samples += int(nonfinite.sum())
+            film.negative_samples += int(negative.sum())
             self.rays_cast += int(rays.sum())
             self.shadow_rays_cast += int(rays[:, 1].sum())
         return not stopped

@@ -160,6 +160,32 @@ def test_empty_scene_renders_the_world(bpy_module, engine, tmp_path):
     assert np.allclose(img, [0.2, 0.3, 0.4], rtol=1e-5)
 
 
+def test_film_transparent_writes_alpha(bpy_module, engine, tmp_path):
+    """Film > Transparent (Blender's own setting, as Cycles reads it): the background has alpha 0 and
+    no colour in Combined; geometry stays opaque; off, alpha is 1 everywhere."""
+    import OpenEXR
+
+    from ovtigre.testkit import blender_scenes as bs
+    scene = bs.cornell()
+    world = bpy_module.data.worlds.new("Sky")
+    world.use_nodes = True
+    world.node_tree.nodes["Background"].inputs["Color"].default_value = (0.2, 0.3, 0.4, 1)
+    scene.world = world
+    out = {}
+    for transparent in (True, False):
+        scene.render.film_transparent = transparent
+        with OpenEXR.File(str(_render(bpy_module, scene, tmp_path / f"t{transparent}.exr", samples=4))) as f:
+            out[transparent] = np.asarray(f.channels()["RGBA"].pixels, np.float64)
+    alpha = out[True][..., 3]
+    background = alpha == 0.0
+    assert 0 < background.sum() < alpha.size and np.all(alpha[~background] > 0)
+    assert np.all(out[True][background, :3] == 0.0)
+    # The same seed casts the same camera rays: where all of them left the scene, the opaque film
+    # shows the world's colour.
+    assert np.all(out[False][..., 3] == 1.0)
+    assert np.allclose(out[False][background, :3], [0.2, 0.3, 0.4], rtol=1e-5)
+
+
 def test_nan_and_degenerate_geometry_still_render(bpy_module, engine, tmp_path):
     from ovtigre.addon.demo_scene import add_mesh
     from ovtigre.core import read_exr_rgb
@@ -336,7 +362,7 @@ def test_cli_method_bounce_passes_and_layers(bpy_module, tmp_path):
     assert (tmp_path / "box_0001.exr").exists()                  # the default output, next to the .blend
     with OpenEXR.File(str(layers)) as f:
         ch = f.channels()
-        rgb = ch["RGB"].pixels.astype(np.float64)
+        rgb = ch["RGBA"].pixels[..., :3].astype(np.float64)
         bounces = [ch[f"{n}.RGB"].pixels.astype(np.float64) for n in ("Bounce 0", "Bounce 1", "Bounce >1")]
     assert np.allclose(sum(bounces), rgb, rtol=1e-5, atol=1e-6 * rgb.max())
     assert bounces[1].max() > 0 and bounces[2].max() == 0      # Whitted: diffuse surfaces do not recurse

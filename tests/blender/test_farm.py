@@ -275,7 +275,7 @@ def test_a_tls_cluster_renders_the_single_process_image_through_the_cli(bpy_modu
     single = tmp_path / "single.exr"
     _single_process_film(bpy_module, SceneSpec(str(blend), bounce_passes=1), blend, 4).write_exr(single)
     cluster_channels, single_channels = _exr_channels(out), _exr_channels(single)
-    assert set(cluster_channels) == set(single_channels) >= {"RGB", "variance.RGB", "depth.Z", "normal.XYZ",
+    assert set(cluster_channels) == set(single_channels) >= {"RGBA", "variance.RGB", "depth.Z", "normal.XYZ",
                                                             "albedo.RGB", "Bounce 0.RGB", "Bounce 1.RGB",
                                                             "Bounce >1.RGB"}
     for name, pixels in single_channels.items():
@@ -307,5 +307,5 @@ def test_cli_renders_over_a_local_cluster(blend, tmp_path):
     import OpenEXR
     with OpenEXR.File(str(out)) as f:
         channels = set(f.channels())
-    assert {"RGB", "variance.RGB", "depth.Z", "normal.XYZ", "albedo.RGB"} <= channels
+    assert {"RGBA", "variance.RGB", "depth.Z", "normal.XYZ", "albedo.RGB"} <= channels
     assert read_exr_rgb(out).shape == (RES, RES, 3)

@@ -1,5 +1,5 @@
-"""Pixel filters from Blender: the properties reach the core, the Film panel draws them, and compare copies
-Cycles' filter to Ovtigre."""
+"""Pixel filters and Film > Transparent from Blender: the properties reach the core, the Film panel
+draws them, and compare copies Cycles' filter to Ovtigre."""
 import pytest
 
 
@@ -65,3 +65,24 @@ def test_compare_renders_both_engines_with_the_cycles_filter(bpy_module, tmp_pat
             assert (o_type, o_width) == ("GAUSSIAN", pytest.approx(2.5))
     assert (scene.ovtigre.filter_type, scene.ovtigre.filter_width) == ("BOX", 1.0)
     assert (scene.cycles.pixel_filter_type, scene.cycles.filter_width) == ("GAUSSIAN", pytest.approx(2.5))
+
+
+@pytest.mark.blender
+def test_film_panel_draws_blenders_transparent_and_the_core_reads_it(bpy_module):
+    from types import SimpleNamespace
+
+    from test_engine import _Layout
+
+    from ovtigre.addon.properties import core_settings
+    from ovtigre.addon.ui import OVTIGRE_PT_film
+    scene = bpy_module.context.scene
+    seen = []
+    OVTIGRE_PT_film.draw(SimpleNamespace(layout=_Layout(seen)), SimpleNamespace(scene=scene))
+    assert seen == ["film_transparent"]
+    saved = scene.render.film_transparent
+    try:
+        for value in (True, False):
+            scene.render.film_transparent = value
+            assert core_settings(scene.ovtigre).film_transparent is value
+    finally:
+        scene.render.film_transparent = saved

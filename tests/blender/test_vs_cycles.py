@@ -55,7 +55,8 @@ def test_references_are_recorded():
 @pytest.mark.parametrize("name", ["cornell", "cornell_emissive", "sun_plane", "uniform_world",
                                   "depth_of_field", "orthographic", "instances", "glossy_spheres",
                                   "principled_spheres", "point_lights", "spot_lights", "emissive_sphere_wall",
-                                  "ceiling_panel", "mirrored_glass_cylinder", "principled_cube"])
+                                  "ceiling_panel", "mirrored_glass_cylinder", "principled_cube",
+                                  "transparent_film"])
 def test_matches_cycles(bpy_module, name, tmp_path):
     t = compare(bpy_module, name, tmp_path)
     assert t.passed(min_fraction=0.98, mean_tolerance=0.015), f"{name}: {t}"
@@ -77,6 +78,33 @@ def test_direct_method_matches_cycles_at_no_bounces(bpy_module, tmp_path):
 def test_glass_matches_cycles(bpy_module, tmp_path):
     t = compare(bpy_module, "glass_spheres", tmp_path)
     assert t.passed(min_fraction=0.98, mean_tolerance=0.015), f"glass_spheres: {t}"
+
+
+def _alpha(path):
+    import numpy as np
+    import OpenEXR
+    with OpenEXR.File(str(path)) as f:
+        return np.asarray(f.channels()["RGBA"].pixels, np.float64)[::-1, :, 3:].copy()
+
+
+def test_transparent_film_alpha_matches_cycles(bpy_module, tmp_path):
+    """Coverage is a Bernoulli mean per pixel: our variance of it is a (1 - a) / (n - 1), the
+    reference's comes from its two halves; the same block test as the colours."""
+    from ovtigre.addon import engine
+    from ovtigre.core.metrics import block_ztest, two_seed_variance
+    from ovtigre.testkit import blender_scenes as bs
+    ours = []
+    for seed in (1, 2):
+        scene = bs.transparent_film()
+        bs.configure_ovtigre(scene, SAMPLES, seed)
+        bs.render_exr(scene, tmp_path / f"alpha_{seed}.exr")
+        a = engine.last_result().film.alpha()[..., None]
+        ours.append((a, a * (1 - a) / (SAMPLES - 1)))
+    ra, rb = _alpha(REFS / "transparent_film_a.exr"), _alpha(REFS / "transparent_film_b.exr")
+    assert 0.2 < (ra == 0).mean() < 0.9                # the reference has a transparent background
+    a = 0.5 * (ours[0][0] + ours[1][0])
+    t = block_ztest(a, 0.25 * (ours[0][1] + ours[1][1]), 0.5 * (ra + rb), two_seed_variance(ra, rb))
+    assert t.passed(min_fraction=0.98, mean_tolerance=0.015), f"alpha: {t}"
 
 
 def test_clamps_match_cycles(bpy_module, tmp_path):

@@ -15,7 +15,8 @@ def test_exr_layers_round_trip(tmp_path):
     assert np.allclose(read_exr_rgb(path), film.mean(), rtol=1e-6, atol=1e-7)
     with OpenEXR.File(str(path)) as f:
         ch = f.channels()
-        assert {"RGB", "variance.RGB", "depth.Z", "normal.XYZ", "albedo.RGB"} <= set(ch)
+        assert {"RGBA", "variance.RGB", "depth.Z", "normal.XYZ", "albedo.RGB"} <= set(ch)
+        assert np.all(ch["RGBA"].pixels[..., 3] == 1.0)             # opaque without Film > Transparent
         depth = ch["depth.Z"].pixels
         assert depth.shape == (12, 16) and np.all(depth > 0)
 

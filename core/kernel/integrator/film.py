@@ -5,7 +5,8 @@ whatever the thread count or launch size, and films of consecutive sample ranges
 numbers. A sample that is not finite is counted and dropped, never spread into the film.
 
 The block (``pixel_block``) holds, by row: the radiance and its bounce terms (as ``L``), the sum of
-squares, the normal and albedo AOVs, (depth, samples, AOV samples) and (samples dropped, closest-hit rays, shadow rays).
+squares, the normal and albedo AOVs, (depth, samples, AOV samples), (samples dropped, closest-hit
+rays, shadow rays) and (alpha, samples with a negative component, 0).
 """
 import math
 
@@ -15,18 +16,19 @@ from ..jit import njit
 
 
 def pixel_block(radiance_rows):
-    return np.zeros((radiance_rows + 5, 3))
+    return np.zeros((radiance_rows + 6, 3))
 
 
 @njit(inline="always")
 def _rows(block):
-    return block.shape[0] - 5
+    return block.shape[0] - 6
 
 
 @njit
-def add_sample(block, L, rays, shadow_rays):
+def add_sample(block, L, alpha, rays, shadow_rays):
     n = _rows(block)
     block[n + 3, 1] += 1.0
+    block[n + 5, 0] += alpha
     block[n + 4, 1] += rays
     block[n + 4, 2] += shadow_rays
     for r in range(L.shape[0]):
@@ -34,6 +36,8 @@ def add_sample(block, L, rays, shadow_rays):
             if not math.isfinite(L[r, c]):
                 block[n + 4, 0] += 1.0
                 return
+    if L[0, 0] < 0.0 or L[0, 1] < 0.0 or L[0, 2] < 0.0:
+        block[n + 5, 1] += 1.0
     for r in range(L.shape[0]):
         for c in range(3):
             block[r, c] += L[r, c]
@@ -66,6 +70,8 @@ def write_pixel(film, i, block):
     film.depth[i, 0] += block[n + 3, 0]
     film.count[i] += block[n + 3, 1]
     film.aov_count[i] += block[n + 3, 2]
+    film.alpha[i] += block[n + 5, 0]
     film.nonfinite[i] += np.int64(block[n + 4, 0])
+    film.negative[i] += np.int64(block[n + 5, 1])
     film.rays[i, 0] += np.int64(block[n + 4, 1])
     film.rays[i, 1] += np.int64(block[n + 4, 2])

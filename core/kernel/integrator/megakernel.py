@@ -19,6 +19,7 @@ from .init_from_camera import init_from_camera
 from .intersect import intersect, surface
 from .params import (
     CAM_FORWARD,
+    I_FILM_TRANSPARENT,
     I_HAS_EMISSION,
     I_MAX_BOUNCES,
     I_RECURSE,
@@ -66,6 +67,7 @@ def trace_path(L, terms, s, scene, cam, pixel_filter, iopt, fopt, block, pixel, 
     max_bounces = iopt[I_MAX_BOUNCES]
     has_emission = iopt[I_HAS_EMISSION] != 0
     bsdf_emission = iopt[I_USE_BSDF_EMISSION] != 0
+    alpha = 1.0
     for bounce in range(max_bounces + 2):
         o, d = get3(s, RAY_ORIGIN), get3(s, RAY_DIRECTION)
         prim, t, u, v = intersect(geo, o, d, s[RAY_TMAX], bounce == 0)
@@ -74,7 +76,9 @@ def trace_path(L, terms, s, scene, cam, pixel_filter, iopt, fopt, block, pixel, 
         if bounce > 0 and collect and lights.hit_rows.shape[0] > 0:
             shade_lights_crossed(L, lights, iopt, fopt, s, o, d, t if prim >= 0 else INF, bounce)
         if prim < 0:
-            if collect:
+            if bounce == 0 and iopt[I_FILM_TRANSPARENT] != 0:
+                alpha = 0.0                      # the film shows no world: the background is transparent
+            elif collect:
                 shade_background(L, lights, iopt, fopt, s, d, bounce)
             if bounce == 0:
                 w = lights.world
@@ -100,7 +104,7 @@ def trace_path(L, terms, s, scene, cam, pixel_filter, iopt, fopt, block, pixel, 
         if not shade_surface(L, geo, closures, lights, iopt, fopt, s, p, ng, ns, p_shadow, entering, mid, pixel,
                              sample, bounce):
             break
-    add_sample(block, L, s[RAYS], s[SHADOW_RAYS])
+    add_sample(block, L, alpha, s[RAYS], s[SHADOW_RAYS])
 
 
 @njit(nogil=True)

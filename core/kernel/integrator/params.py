@@ -14,7 +14,8 @@ I_RECURSE = 8            # RECURSE_ALL, or the lobe mask a path may continue thr
 I_BOUNCE_PASSES = 9      # K; -1 for none
 I_TERMINAL = 10          # TERMINAL_*: the radiance cache read beyond the last vertex
 I_HAS_EMISSION = 11      # some material emits
-N_INT = 12
+I_FILM_TRANSPARENT = 12  # camera rays that escape give alpha 0 and no world colour
+N_INT = 13
 
 RECURSE_ALL = -1
 TERMINAL_NONE, TERMINAL_FLAT, TERMINAL_SMOOTH = 0, 1, 2
