@@ -27,7 +27,7 @@ batches of points for host code (radiosity's lamp term, tests); the megakernel c
 import numpy as np
 
 from .device import light_table
-from .kernel.light.layout import DIR, POINT, RADIUS, RECT, SPOT, SUN, SUN_ONE_MINUS_COS, WORLD
+from .kernel.light.layout import DIR, ELLIPSE, POINT, RADIUS, RECT, SPOT, SUN, SUN_ONE_MINUS_COS, WORLD
 
 INF = np.inf
 
@@ -71,7 +71,7 @@ class LightSet:
         self.kinds = sorted(set(t.names))
         radius = t.rows[:, RADIUS]
         spheres = np.isin(t.tag, (POINT, SPOT)) & (radius > 0)
-        self.hit_rows = np.flatnonzero(spheres | (t.tag == RECT))
+        self.hit_rows = np.flatnonzero(spheres | np.isin(t.tag, (RECT, ELLIPSE)))
         omc = t.rows[:, SUN_ONE_MINUS_COS]
         self.escape_rows = np.concatenate([np.flatnonzero(t.tag == WORLD),
                                             np.flatnonzero((t.tag == SUN) & (omc > 0))])
@@ -90,8 +90,8 @@ class LightSet:
 
     @property
     def rect_normal(self):
-        """Emitting normals of the rectangle lights, (R, 3)."""
-        return self.table.rows[self.table.tag == RECT, DIR:DIR + 3]
+        """Emitting normals of the area lights (rectangles and ellipses), (R, 3)."""
+        return self.table.rows[np.isin(self.table.tag, (RECT, ELLIPSE)), DIR:DIR + 3]
 
     # -- next-event estimation --------------------------------------------------------
     def sample(self, p, u_pick, u):

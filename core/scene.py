@@ -40,12 +40,14 @@ class SunLight:
 
 @dataclass
 class AreaLight:
-    """A one-sided rectangle emitting along the local -Z axis of ``matrix``."""
+    """A one-sided rectangle, or an ellipse with diameters size_x and size_y (``shape`` "ELLIPSE"; a
+    disk where they are equal), emitting along the local -Z axis of ``matrix``."""
     matrix: np.ndarray            # 4x4 light-to-world
     size_x: float
     size_y: float
     power: tuple                  # RGB watts
     name: str = "Area"
+    shape: str = "RECTANGLE"      # RECTANGLE | ELLIPSE
 
 
 @dataclass

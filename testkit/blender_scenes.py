@@ -244,6 +244,20 @@ def spot_lights():
     return scene
 
 
+def disk_lamps():
+    """A disk lamp and a tilted ellipse lamp, one of them scaled, over a plane with a cube."""
+    scene = _empty()
+    _plane(scene)
+    _cube(scene, "Cube", 0.8, (0.4, 0.5, 0.4), (0.6, 0.7, 0.8))
+    _light(scene, "Disk", "AREA", (-1.0, -0.3, 2.2), (15, -10, 0), shape="DISK", size=1.0, energy=120.0)
+    ellipse = _light(scene, "Ellipse", "AREA", (1.1, 0.4, 1.8), (-20, 35, 30), shape="ELLIPSE", size=1.2,
+                     size_y=0.4, energy=90.0, color=(1.0, 0.8, 0.6))
+    ellipse.scale = (1.0, 1.5, 1.0)
+    black_world(scene)
+    _camera(scene, (0.0, -4.5, 3.0), (58, 0, 0))
+    return scene
+
+
 def cornell_clamped():
     """The Cornell box with both sample clamps on (see CLAMPS): both engines must clamp alike."""
     scene = cornell()
@@ -361,7 +375,7 @@ SCENES = {f.__name__: f for f in (cornell, cornell_emissive, sun_plane, uniform_
                                   orthographic, instances, glossy_spheres, principled_spheres, glass_spheres,
                                   cornell_clamped, point_lights, spot_lights, cornell_direct,
                                   emissive_sphere_wall, ceiling_panel, mirrored_glass_cylinder, principled_cube,
-                                  transparent_film)}
+                                  transparent_film, disk_lamps)}
 CLAMPS = {"cornell_clamped": (3.0, 0.25)}        # scene -> (direct, indirect), on both engines
 BOUNCES = {"cornell_direct": 0}                  # scene -> max bounces, on both engines (default MAX_BOUNCES)
 

@@ -3,7 +3,7 @@ from the scene's lamps, its emissive triangles and the world, with Blender's uni
 radiance (or intensity) each light emits, as Cycles reads them (see core/lights.py).
 
 Rows, in this order: points and spots without soft falloff, soft points and spots, suns,
-rectangles, then one row for all emissive triangles and one for the world where they exist.
+rectangles, ellipses, then one row for all emissive triangles and one for the world where they exist.
 """
 from dataclasses import dataclass
 
@@ -21,7 +21,7 @@ class LightTable:
     tris: np.ndarray          # (T, TRI_WIDTH) float64 emissive triangles
     prim_prob: np.ndarray     # (F,) pick probability among emissive triangles, by scene triangle id
     prim_area: np.ndarray     # (F,) area, by scene triangle id
-    names: list               # feature name of each row: point, disk, sun, rect, triangles, world
+    names: list               # feature name of each row: point, disk, sun, rect, ellipse, triangles, world
 
     @property
     def count(self):
@@ -67,20 +67,22 @@ def _rect_edges(lamp):
     return _unit(ax) * lamp.size_x * np.linalg.norm(ax), _unit(ay) * lamp.size_y * np.linalg.norm(ay)
 
 
-def _rect_row(row, lamp, shift):
+def _area_row(row, lamp, shift):
+    """A rectangle's row (edges), or an ellipse's (diameters, area pi/4 of the rectangle's)."""
     m = np.asarray(lamp.matrix, np.float64)
     u, v = _rect_edges(lamp)
     # Along local -Z: -(u x v), turned round where the matrix mirrors (u x v is then +Z).
     n = -np.cross(u, v) * np.sign(np.linalg.det(m[:3, :3]))
-    area = np.linalg.norm(n)
+    spanned = np.linalg.norm(n)
+    area = spanned * (np.pi / 4 if lamp.shape == "ELLIPSE" else 1.0)
     row[L.POS:L.POS + 3] = m[:3, 3] - shift
-    row[L.DIR:L.DIR + 3] = n / max(area, 1e-300)
+    row[L.DIR:L.DIR + 3] = n / max(spanned, 1e-300)
     row[L.EDGE_U:L.EDGE_U + 3] = u
     row[L.EDGE_V:L.EDGE_V + 3] = v
     row[L.AREA] = area
     row[L.LE:L.LE + 3] = np.asarray(lamp.power, np.float64) / (np.pi * max(area, 1e-300))
     row[L.ORTHOGONAL] = float(abs(u @ v) <= 1e-6 * np.linalg.norm(u) * np.linalg.norm(v))
-    return L.RECT
+    return L.ELLIPSE if lamp.shape == "ELLIPSE" else L.RECT
 
 
 def _triangle_table(scene, shift, materials, emissive):
@@ -111,8 +113,10 @@ def build(scene, origin_shift, materials, lamps=None, triangles=True):
     ordered = ([(lamp, "point") for lamp in points if not (lamp.soft_falloff and lamp.radius > 0)]
                + [(lamp, "disk") for lamp in points if lamp.soft_falloff and lamp.radius > 0]
                + [(lamp, "sun") for lamp in lamps if isinstance(lamp, SunLight)]
-               + [(lamp, "rect") for lamp in lamps if isinstance(lamp, AreaLight)
-                  and np.linalg.norm(np.cross(*_rect_edges(lamp))) > 0])    # a transform scaled to 0: no light
+               + [(lamp, "rect") for lamp in lamps if isinstance(lamp, AreaLight) and lamp.shape != "ELLIPSE"
+                  and np.linalg.norm(np.cross(*_rect_edges(lamp))) > 0]    # a transform scaled to 0: no light
+               + [(lamp, "ellipse") for lamp in lamps if isinstance(lamp, AreaLight) and lamp.shape == "ELLIPSE"
+                  and np.linalg.norm(np.cross(*_rect_edges(lamp))) > 0])
     emissive = scene.emissive_triangles if triangles else np.zeros(0, np.int64)
     world = np.asarray(scene.world, np.float64)
     names = [name for _, name in ordered] + (["triangles"] if len(emissive) else []) \
@@ -123,8 +127,8 @@ def build(scene, origin_shift, materials, lamps=None, triangles=True):
     for k, (lamp, name) in enumerate(ordered):
         if name == "sun":
             tag[k] = _sun_row(rows[k], lamp)
-        elif name == "rect":
-            tag[k] = _rect_row(rows[k], lamp, shift)
+        elif name in ("rect", "ellipse"):
+            tag[k] = _area_row(rows[k], lamp, shift)
         else:
             tag[k] = _point_row(rows[k], lamp, shift)
     k = len(ordered)

@@ -17,7 +17,7 @@ SAMPLES = 64
 SCENE_NAMES = ["cornell", "cornell_emissive", "sun_plane", "uniform_world", "depth_of_field", "orthographic",
                "instances", "glossy_spheres", "principled_spheres", "glass_spheres", "point_lights",
                "spot_lights", "emissive_sphere_wall", "ceiling_panel", "mirrored_glass_cylinder",
-               "principled_cube", "transparent_film"]
+               "principled_cube", "transparent_film", "disk_lamps"]
 
 
 _RENDERS = {}

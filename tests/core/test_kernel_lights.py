@@ -21,6 +21,12 @@ def _rect(center, size_x, size_y, mirror=False):
     return AreaLight(m, size_x, size_y, (3.0, 2.0, 1.0))
 
 
+def _ellipse(center, size_x, size_y, mirror=False):
+    light = _rect(center, size_x, size_y, mirror)
+    light.shape = "ELLIPSE"
+    return light
+
+
 ALL_LAMPS = [
     PointLight((0.5, 0.2, 1.0), (5, 4, 3)),                                     # delta point
     PointLight((0.1, 0.2, 1.2), (5, 4, 3), radius=0.2),                         # sphere
@@ -34,6 +40,8 @@ ALL_LAMPS = [
     SunLight((0.3, 0.2, -1.0), (1, 2, 3), 0.0),
     _rect((0.3, -0.2, 1.5), 0.5, 1.0),                                          # by solid angle
     _rect((-1.0, 0.5, 1.0), 0.05, 0.05, mirror=True),                           # small: by area from afar
+    _ellipse((-0.2, 0.6, 1.4), 0.8, 0.4),
+    _ellipse((0.6, -0.7, 0.9), 0.3, 0.3, mirror=True),                          # a mirrored disk
 ]
 
 
@@ -99,7 +107,7 @@ def test_scalar_kernels_in_a_compiled_loop_match_the_batch_path():
     scalar = _scalar_samples(t.tag, t.rows, t.tris, p, u_pick, u)
     for name, value in zip(("wi", "dist", "point", "normal", "radiance", "pdf", "delta"), scalar, strict=True):
         np.testing.assert_array_equal(getattr(s, name), value, err_msg=name)
-    assert set(t.tag[np.minimum((u_pick * t.count).astype(int), t.count - 1)]) == set(range(6))
+    assert set(t.tag[np.minimum((u_pick * t.count).astype(int), t.count - 1)]) == set(range(7))   # every tag
 
     d = rng.normal(size=(n, 3))
     d /= np.linalg.norm(d, axis=1, keepdims=True)
@@ -110,7 +118,7 @@ def test_scalar_kernels_in_a_compiled_loop_match_the_batch_path():
         np.testing.assert_array_equal(Le, Le_s)
         np.testing.assert_array_equal(pdf, pdf_s)
         met.append((pdf > 0).sum())
-    assert len(met) == 6 and np.count_nonzero(met) >= 5, met      # the tiny rectangle may be missed
+    assert len(met) == 8 and np.count_nonzero(met) >= 7, met      # the tiny rectangle may be missed
     for (Le, pdf), k in zip(ls.escaped(d), ls.escape_rows, strict=True):
         Le_s, pdf_s = _scalar_escaped(t.tag, t.rows, k, d)
         np.testing.assert_array_equal(Le, Le_s)
@@ -122,8 +130,9 @@ def _single(lamp):
     return _light_set(Scene(lights=[lamp]), shift=(0, 0, 0))
 
 
-@pytest.mark.parametrize("lamp", [ALL_LAMPS[1], ALL_LAMPS[2], ALL_LAMPS[3], ALL_LAMPS[4], ALL_LAMPS[8], ALL_LAMPS[9]],
-                         ids=["sphere", "sphere-spot", "disk", "disk-spot", "rect", "rect-small"])
+@pytest.mark.parametrize("lamp", [ALL_LAMPS[i] for i in (1, 2, 3, 4, 8, 9, 10, 11)],
+                         ids=["sphere", "sphere-spot", "disk", "disk-spot", "rect", "rect-small", "ellipse",
+                              "disk-lamp-mirrored"])
 def test_bsdf_ray_density_of_an_analytic_light_is_its_sample_density(lamp):
     """A ray along a sampled direction meets the light at the sampled distance with the sample's pdf."""
     ls = _single(lamp)
@@ -210,6 +219,32 @@ def test_soft_point_light_samples_a_disk_facing_the_point_uniformly():
     assert pv > ALPHA
     cos_l = -(s.wi @ n)
     np.testing.assert_allclose(s.pdf, s.dist ** 2 / (np.pi * r * r * cos_l), rtol=1e-9)
+
+
+@pytest.mark.parametrize("size_x,size_y", [(0.8, 0.4), (0.5, 0.5)])
+def test_ellipse_lamp_is_sampled_uniformly_in_area_on_its_front_only(size_x, size_y):
+    """Points uniform over the ellipse (radius^2 and angle of the unit-disk coordinates in equal
+    bins), the area density in solid angle, radiance P / (pi A) with A = pi/4 size_x size_y, and no
+    sample from behind the one-sided lamp."""
+    c = np.array([0.1, -0.2, 1.5])
+    lamp = _ellipse(tuple(c), size_x, size_y)
+    ls = _single(lamp)
+    p = np.array([0.3, 0.2, 0.0])
+    s = ls.sample(np.tile(p, (N, 1)), np.zeros(N), np.random.default_rng(7).random((N, 2)))
+    q = s.point - c
+    assert np.allclose(q[:, 2], 0.0, atol=1e-12)
+    x, y = 2 * q[:, 0] / size_x, 2 * q[:, 1] / size_y
+    rho2, phi = x * x + y * y, np.arctan2(y, x) % (2 * np.pi)
+    assert rho2.max() <= 1 + 1e-12
+    hist, _, _ = np.histogram2d(rho2, phi, bins=[np.linspace(0, 1, 9), np.linspace(0, 2 * np.pi, 9)])
+    _, _, pv = chi2_test(hist, np.full(hist.shape, N / hist.size))
+    assert pv > ALPHA
+    area = np.pi / 4 * size_x * size_y
+    cos_l = s.wi[:, 2]                            # the lamp emits along -z, towards p below it
+    np.testing.assert_allclose(s.pdf, s.dist ** 2 / (area * cos_l), rtol=1e-9)
+    np.testing.assert_allclose(s.radiance, np.tile(np.array(lamp.power) / (np.pi * area), (N, 1)), rtol=1e-12)
+    behind = ls.sample(np.tile(c + (0, 0, 0.5), (100, 1)), np.zeros(100), np.random.default_rng(8).random((100, 2)))
+    assert np.all(behind.pdf == 0)
 
 
 def test_point_inside_a_sphere_light_sees_its_inner_surface_uniformly():

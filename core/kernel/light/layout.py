@@ -17,11 +17,12 @@ SUN = 2
 RECT = 3
 TRIANGLES = 4      # all emissive triangles: one row, the triangle picked by power from ``tris``
 WORLD = 5
+ELLIPSE = 6        # a disk or ellipse area light (ellipse.py)
 
 # Columns of ``rows``; three consecutive columns for a 3-vector.
 POS = 0            # point/spot centre, rectangle centre (camera-relative)
-DIR = 3            # spot: the cone axis (the direction light travels); sun: towards the sun; rect: emitting normal
-EDGE_U = 6         # rectangle edge vectors, full length
+DIR = 3            # spot: cone axis (the way light travels); sun: towards the sun; rect, ellipse: emitting normal
+EDGE_U = 6         # rectangle edge vectors, full length; an ellipse's diameters
 EDGE_V = 9
 LE = 12            # radiance (sphere, disk, rect, sun disc, world), intensity (delta point), irradiance (delta sun)
 RADIUS = 15
@@ -29,7 +30,7 @@ SOFT = 16          # 1: Cycles' soft point light (disk facing the point)
 SPOT_COS_HALF = 17
 SPOT_SMOOTH = 18   # blend x (1 - cos_half)
 SUN_ONE_MINUS_COS = 19   # 1 - cos(half angle), 0 for a delta sun
-AREA = 20          # rectangle or disk area
+AREA = 20          # rectangle, ellipse or (soft point) disk area
 ORTHOGONAL = 21    # 1 when the rectangle's edges are orthogonal (solid-angle sampling applies)
 ROW_WIDTH = 22
 

@@ -1,8 +1,8 @@
 """One light of the table picked uniformly for next-event estimation, and the dispatch on its tag.
 Densities returned here include the pick's 1 / L."""
 from ..jit import njit
-from . import point, rect, spot, sun, triangle, world
-from .layout import POINT, RECT, SPOT, SUN, TRIANGLES, ZERO3
+from . import ellipse, point, rect, spot, sun, triangle, world
+from .layout import ELLIPSE, POINT, RECT, SPOT, SUN, TRIANGLES, ZERO3
 from .row import no_sample
 
 
@@ -18,6 +18,8 @@ def sample_light(tag, rows, tris, k, p, u0, u1):
         return sun.sample(rows, k, p, u0, u1)
     if kind == RECT:
         return rect.sample(rows, k, p, u0, u1)
+    if kind == ELLIPSE:
+        return ellipse.sample(rows, k, p, u0, u1)
     if kind == TRIANGLES:
         return triangle.sample(tris, p, u0, u1)
     return world.sample(rows, k, p, u0, u1)
@@ -44,6 +46,8 @@ def hit(tag, rows, k, o, d, tmax):
         Le, pdf = spot.hit(rows, k, o, d, tmax)
     elif kind == RECT:
         Le, pdf = rect.hit(rows, k, o, d, tmax)
+    elif kind == ELLIPSE:
+        Le, pdf = ellipse.hit(rows, k, o, d, tmax)
     else:
         Le, pdf = ZERO3, 0.0
     return Le, pdf * (1.0 / tag.shape[0])

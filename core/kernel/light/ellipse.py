@@ -1,0 +1,40 @@
+"""Disk and ellipse (area) lights: one-sided, radiance P / (pi A) along the emitting normal, A = pi/4
+times the product of the two diameters (``EDGE_U`` and ``EDGE_V`` hold the diameters as vectors).
+
+Sampled uniformly by area (a concentric-disk point stretched onto the ellipse), density
+d^2 / (A cos) in solid angle; MIS with BSDF sampling does the rest where the lamp is near and large.
+"""
+from ..jit import njit
+from ..math import dot3, madd3
+from ..sample.warp import concentric_disk
+from .area import area_pdf, area_sample, front_hit
+from .layout import AREA, DIR, EDGE_U, EDGE_V, LE, POS, ZERO3
+from .row import col3, no_sample
+
+
+@njit
+def sample(rows, k, p, u0, u1):
+    c, n = col3(rows, k, POS), col3(rows, k, DIR)
+    x, y = concentric_disk(u0, u1)
+    q = madd3(madd3(c, col3(rows, k, EDGE_U), 0.5 * x), col3(rows, k, EDGE_V), 0.5 * y)
+    s = area_sample(p, q, n, rows[k, AREA], col3(rows, k, LE), False, 1.0)
+    return s if s[5] > 0.0 else no_sample()
+
+
+@njit
+def hit(rows, k, o, d, tmax):
+    """(Le, pdf) of the ellipse's front met by the ray (o, d) before tmax; pdf 0 on a miss."""
+    t, cos_l, q = front_hit(o, d, col3(rows, k, POS), col3(rows, k, DIR), tmax)
+    if t < 0.0:
+        return ZERO3, 0.0
+    u, v = col3(rows, k, EDGE_U), col3(rows, k, EDGE_V)
+    uu, uv, vv = dot3(u, u), dot3(u, v), dot3(v, v)
+    qu, qv = dot3(q, u), dot3(q, v)
+    det = uu * vv - uv * uv
+    if not det > 0.0:
+        return ZERO3, 0.0
+    a = (qu * vv - qv * uv) / det                 # q = a u + b v, in diameters
+    b = (qv * uu - qu * uv) / det
+    if 4.0 * (a * a + b * b) > 1.0:
+        return ZERO3, 0.0
+    return col3(rows, k, LE), area_pdf(rows[k, AREA], t, cos_l)
