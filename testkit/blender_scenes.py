@@ -166,12 +166,12 @@ def _sphere_row(scene, materials):
         obj.data.materials.append(mat)
 
 
-def _studio(scene):
+def _studio(scene, world_color=(0.15, 0.17, 0.2)):
     _plane(scene, color=(0.5, 0.5, 0.5))
     _light(scene, "Key", "AREA", (-1.0, -1.5, 2.5), (40, 0, -30), shape="RECTANGLE", size=1.5, size_y=0.8,
            energy=150.0)
     world = black_world(scene)
-    world.node_tree.nodes["Background"].inputs["Color"].default_value = (0.15, 0.17, 0.2, 1.0)
+    world.node_tree.nodes["Background"].inputs["Color"].default_value = (*world_color, 1.0)
     _camera(scene, (0.0, -3.6, 1.4), (75, 0, 0), lens=40)
 
 
@@ -336,12 +336,7 @@ def transparent_film():
     """Three spheres on a floor in a blue world under a key light, with Film > Transparent: the world
     lights the scene and is hidden from the camera (alpha 0 beyond the floor)."""
     scene = _empty()
-    _plane(scene, color=(0.5, 0.5, 0.5))
-    _light(scene, "Key", "AREA", (-1.0, -1.5, 2.5), (40, 0, -30), shape="RECTANGLE", size=1.5, size_y=0.8,
-           energy=150.0)
-    world = black_world(scene)
-    world.node_tree.nodes["Background"].inputs["Color"].default_value = (0.3, 0.5, 0.8, 1.0)
-    _camera(scene, (0.0, -3.6, 1.4), (75, 0, 0), lens=40)
+    _studio(scene, world_color=(0.3, 0.5, 0.8))
     _sphere_row(scene, [
         node_material("Matte", "ShaderNodeBsdfDiffuse", Color=(0.8, 0.6, 0.4, 1)),
         node_material("Shiny", "ShaderNodeBsdfGlossy", Color=(0.8, 0.8, 0.8, 1), Roughness=0.3),

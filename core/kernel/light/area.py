@@ -3,7 +3,8 @@ import math
 
 from ..jit import njit
 from ..math import dot3, madd3, scale3, sub3
-from .layout import ZERO3
+from .layout import DIR, POS, ZERO3
+from .row import col3
 
 
 @njit(inline="always")
@@ -28,6 +29,12 @@ def area_pdf(area, t, cos_l):
     """Solid-angle density of a uniform area sample met at distance t with cosine cos_l (> 0)."""
     denom = area * cos_l
     return t * t / denom if denom > 0.0 else 0.0
+
+
+@njit(inline="always")
+def lamp_front_hit(rows, k, o, d, tmax):
+    """front_hit on the plane of area lamp k (its centre POS, emitting normal DIR)."""
+    return front_hit(o, d, col3(rows, k, POS), col3(rows, k, DIR), tmax)
 
 
 @njit(inline="always")

@@ -7,7 +7,7 @@ d^2 / (A cos) in solid angle; MIS with BSDF sampling does the rest where the lam
 from ..jit import njit
 from ..math import dot3, madd3
 from ..sample.warp import concentric_disk
-from .area import area_pdf, area_sample, front_hit
+from .area import area_pdf, area_sample, lamp_front_hit
 from .layout import AREA, DIR, EDGE_U, EDGE_V, LE, POS, ZERO3
 from .row import col3, no_sample
 
@@ -24,7 +24,7 @@ def sample(rows, k, p, u0, u1):
 @njit
 def hit(rows, k, o, d, tmax):
     """(Le, pdf) of the ellipse's front met by the ray (o, d) before tmax; pdf 0 on a miss."""
-    t, cos_l, q = front_hit(o, d, col3(rows, k, POS), col3(rows, k, DIR), tmax)
+    t, cos_l, q = lamp_front_hit(rows, k, o, d, tmax)
     if t < 0.0:
         return ZERO3, 0.0
     u, v = col3(rows, k, EDGE_U), col3(rows, k, EDGE_V)

@@ -9,7 +9,7 @@ import math
 
 from ..jit import njit
 from ..math import TWO_PI, add3, cross3, dot3, length3, madd3, neg3, normalize3, scale3, sub3
-from .area import area_pdf, area_sample, front_hit
+from .area import area_pdf, area_sample, lamp_front_hit
 from .layout import AREA, DIR, EDGE_U, EDGE_V, LE, ORTHOGONAL, POS, ZERO3
 from .row import col3, no_sample
 
@@ -103,7 +103,7 @@ def sample(rows, k, p, u0, u1):
 @njit
 def hit(rows, k, o, d, tmax):
     """(Le, pdf) of the rectangle's front met by the ray (o, d) before tmax; pdf 0 on a miss."""
-    t, cos_l, q = front_hit(o, d, col3(rows, k, POS), col3(rows, k, DIR), tmax)
+    t, cos_l, q = lamp_front_hit(rows, k, o, d, tmax)
     if t < 0.0:
         return ZERO3, 0.0
     u, v = col3(rows, k, EDGE_U), col3(rows, k, EDGE_V)
