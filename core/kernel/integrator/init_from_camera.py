@@ -1,8 +1,6 @@
 """The camera stage: a film position and a lens sample -> the primary ray, in Blender's conventions
 (core/camera.py documents them). The pixel filter is importance-sampled: the sample lands whole in its
 pixel at an offset drawn from the filter."""
-
-
 import numpy as np
 
 from ..jit import njit
