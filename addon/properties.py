@@ -38,6 +38,12 @@ def unregister():
     bpy.utils.unregister_class(OvtigreSettings)
 
 
+def set_bounce_passes(props, k):
+    """Bounce passes 0..K (K >= 0) or none (K < 0) on scene.ovtigre: the inverse of the core's field."""
+    props.bounce_passes = k >= 0
+    props.bounce_pass_count = max(k, 0)
+
+
 def core_settings(props, table=SETTINGS, settings_class=RenderSettings, **overrides):
     """The core's settings from scene.ovtigre (``props``), ``overrides`` replacing any of them."""
     values = {s.name: s.from_blender(props) if s.from_blender else getattr(props, s.name)

@@ -117,11 +117,11 @@ def main():
         r.render()
         scaling[t] = time.perf_counter() - t0
         r.close()
+    # Timed above, untraced; traced again for memory only (tracing slows allocation down).
+    wall = scaling[threads]
     tracemalloc.start()
     r = Renderer(scene, RenderSettings(samples=spp, seed=0, threads=threads), res, res)
-    t0 = time.perf_counter()
     r.render()
-    wall = time.perf_counter() - t0
     _, peak = tracemalloc.get_traced_memory()
     tracemalloc.stop()
     s = r.stats

@@ -1,4 +1,5 @@
-"""Ovtigre's core: a Monte Carlo path tracer on numpy and embreex. No bpy here."""
+"""Ovtigre's core: a Monte Carlo path tracer, a numba megakernel on Embree's C API, with numpy host code.
+No bpy here."""
 from .camera import Camera
 from .film import Film
 from .imageio import read_exr_rgb, write_png

@@ -67,7 +67,6 @@ class LightSet:
         """``lamps`` replaces the scene's lamp list; ``triangles`` False leaves emissive triangles out."""
         self.table = t = light_table.build(scene, origin_shift, materials, lamps, triangles)
         self.world = np.asarray(scene.world, np.float64)
-        self.pick = 1.0 / t.count if t.count else 0.0
         self.kinds = sorted(set(t.names))
         radius = t.rows[:, RADIUS]
         spheres = np.isin(t.tag, (POINT, SPOT)) & (radius > 0)
@@ -83,10 +82,6 @@ class LightSet:
     @property
     def features(self):
         return [f"light:{k}" for k in self.kinds]
-
-    @property
-    def has_analytic_area(self):
-        return len(self.hit_rows) > 0
 
     @property
     def rect_normal(self):

@@ -65,7 +65,8 @@ def block_ztest(img, var, ref, ref_var=None, b=4, k=4.0, rel_floor=1e-4, image_f
     v = v + (rel_floor * np.abs(r)) ** 2 + (image_floor * image_mean) ** 2
     z = (m - r) / np.sqrt(np.maximum(v, 1e-30))
     within = (np.abs(z) <= k).all(axis=-1)
-    ratio = img.reshape(-1, 3).mean(0) / np.maximum(ref.reshape(-1, 3).mean(0), 1e-300)
+    c = ref.shape[-1]
+    ratio = img.reshape(-1, c).mean(0) / np.maximum(ref.reshape(-1, c).mean(0), 1e-300)
     worst = np.unravel_index(np.argmax(np.abs(z)), z.shape)
     return BlockTest(z, float(within.mean()), ratio, k, tuple(int(i) for i in worst))
 

@@ -15,8 +15,8 @@ class Renderer:
     """Renders ``scene`` at ``width`` x ``height``; ``window`` = (x0, y0, w, h) crops the film.
 
     ``add_samples(k)`` adds k samples to every pixel of the window; it can be
-    called repeatedly (progressive rendering) and stops early, between waves,
-    when ``should_stop()`` returns True. RADIOSITY solves its patches when the
+    called repeatedly (progressive rendering) and stops early, between kernel
+    launches, when ``should_stop()`` returns True. RADIOSITY solves its patches when the
     renderer is built: ``should_stop`` and ``progress(fraction, stage)`` given
     here reach that solve (it raises RadiosityCancelled when stopped).
     """
@@ -90,7 +90,7 @@ class Renderer:
         return film, self._trace_range(start, end - start, film, should_stop)
 
     def _trace_range(self, first_sample, count, film, should_stop):
-        if self.scene.geometry_revision != self._revision:
+        if self.embree_scene is None or self.scene.geometry_revision != self._revision:   # closed or edited
             self._build()
         start = time.perf_counter()
         finished = self.integrator.trace(self.window, self.width, self.height, first_sample, count, film,

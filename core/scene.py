@@ -69,10 +69,6 @@ class ValidationReport:
         return "; ".join(self.messages) if self.messages else "scene valid"
 
 
-def _finite_rows(a):
-    return np.isfinite(a).all(axis=tuple(range(1, a.ndim)))
-
-
 class Scene:
     """Triangles (with optional per-corner normals and UVs), materials, lights, world, camera.
 

@@ -190,6 +190,4 @@ def _choices(name):
 
 
 METHODS = _choices("method")
-LIGHT_SAMPLING = _choices("light_sampling")
-RADIOSITY_DISPLAY = _choices("radiosity_display")
 FILTER_TYPES = _choices("filter_type")

@@ -112,8 +112,8 @@ def _apply_overrides(props, spec):
     for name, value in spec.settings:
         setattr(props, name, value)
     if spec.bounce_passes is not None:
-        props.bounce_passes = spec.bounce_passes >= 0
-        props.bounce_pass_count = max(spec.bounce_passes, 0)
+        from ovtigre.addon.properties import set_bounce_passes
+        set_bounce_passes(props, spec.bounce_passes)
 
 
 def sync_renderer(bpy, spec, path):

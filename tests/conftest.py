@@ -45,7 +45,7 @@ def every_sample_is_finite_and_non_negative(monkeypatch):
     """Sanity on every render in the suite: no NaN, Inf or negative sample reaches a film (the
     megakernel's film stage counts both, per call of PathTracer.trace)."""
     from ovtigre.core.integrators import path
-    seen = {"nonfinite": 0, "negative": 0, "traced": 0}
+    seen = {"nonfinite": 0, "negative": 0}
     original = path.PathTracer.trace
 
     def checked(self, window, width, height, first_sample, count, film, should_stop=None):
@@ -53,9 +53,7 @@ def every_sample_is_finite_and_non_negative(monkeypatch):
         finished = original(self, window, width, height, first_sample, count, film, should_stop)
         seen["nonfinite"] += film.nonfinite_samples - before[0]
         seen["negative"] += film.negative_samples - before[1]
-        seen["traced"] += 1
         return finished
     monkeypatch.setattr(path.PathTracer, "trace", checked)
     yield
-    seen.pop("traced")
     assert seen == {"nonfinite": 0, "negative": 0}, f"bad samples reached the film: {seen}"

@@ -90,8 +90,8 @@ def render_scene(scene, output, settings=None, bounce_passes=None, layers=None):
         if value is not None:
             setattr(scene.ovtigre, name, value)
     if bounce_passes is not None:
-        scene.ovtigre.bounce_passes = bounce_passes >= 0
-        scene.ovtigre.bounce_pass_count = max(bounce_passes, 0)
+        from ovtigre.addon.properties import set_bounce_passes
+        set_bounce_passes(scene.ovtigre, bounce_passes)
     Path(output).parent.mkdir(parents=True, exist_ok=True)
     _set_output(scene, output)
     bar = ProgressBar()

@@ -33,13 +33,13 @@ def geometry(scene, embree_scene, origin_shift):
                     np.ascontiguousarray(scene.material_ids, np.int64), visible)
 
 
-def lights(light_set, world):
+def lights(light_set):
     """A LightSet's table with the rows a ray can hit (spheres, disks, rectangles) and the distant
     ones it meets on leaving (the world, sun discs)."""
     t = light_set.table
     return Lights(np.ascontiguousarray(t.tag, np.int64), _f64(t.rows), _f64(t.tris), _f64(t.prim_prob),
                   _f64(t.prim_area), np.ascontiguousarray(light_set.hit_rows, np.int64),
-                  np.ascontiguousarray(light_set.escape_rows, np.int64), _f64(world, (3,)))
+                  np.ascontiguousarray(light_set.escape_rows, np.int64), _f64(light_set.world, (3,)))
 
 
 def radiance_cache(lookup):

@@ -69,7 +69,7 @@ class PathTracer:
         use_nee = mode != "BSDF" and self.lights.count > 0
         cache, terminal = tables.radiance_cache(self.method.terminal)
         self.tables = (tables.geometry(scene, embree_scene, self.shift), self.materials.closures,
-                       self.materials.emission, tables.lights(self.lights, scene.world), cache)
+                       self.materials.emission, tables.lights(self.lights), cache)
         iopt = np.zeros(P.N_INT, np.int64)
         iopt[P.I_SAMPLER] = sampler.kind_id
         iopt[P.I_SEED] = sampler.seed
@@ -85,6 +85,7 @@ class PathTracer:
         self.fopt = np.array([settings.clamp_direct, settings.clamp_indirect], np.float64)
         self.rays_cast = 0
         self.shadow_rays_cast = 0
+        self._pixels = (None, None)      # (window, its pixels in scattered order): made once
         self.features = (["geometry"] if scene.triangle_count else []) + self.materials.features + self.lights.features
         if scene.camera.aperture_radius > 0:
             self.features.append("dof")
@@ -97,16 +98,19 @@ class PathTracer:
 
     def launches(self, window, count):
         """Pixel batches (P, 3): film index, x and y; each launch traces all ``count`` samples of its
-        batch, about wave_size / threads paths, and there are at least four batches per thread."""
+        batch, about wave_size / threads paths, and there are at least four batches per thread.
+        The batches are views of the window's pixels in scattered order, made once per window."""
         x0, y0, w, h = window
         n = w * h
         if n == 0 or count <= 0:
             return []
-        local = scattered_order(n)
-        pixels = np.stack([local, local % w + x0, local // w + y0], axis=1)
+        if self._pixels[0] != tuple(window):
+            local = scattered_order(n)
+            self._pixels = (tuple(window), np.stack([local, local % w + x0, local // w + y0], axis=1))
+        pixels = self._pixels[1]
         paths = max(int(self.settings.wave_size) // self.threads, 1)
         per_launch = max(min(paths // count, -(-n // (4 * self.threads))), 1)
-        return [np.ascontiguousarray(pixels[i:i + per_launch]) for i in range(0, n, per_launch)]
+        return [pixels[i:i + per_launch] for i in range(0, n, per_launch)]     # row slices: contiguous
 
     def trace(self, window, width, height, first_sample, count, film, should_stop=None):
         """Add samples first_sample .. first_sample + count - 1 of every pixel of ``window`` to ``film``;
@@ -125,6 +129,10 @@ class PathTracer:
             render_pixels(self.tables, cam, self.filter.table, iopt, self.fopt, pixels, first_sample,
                           count, target, *scratch_rows(film.bounce_passes))
 
+        # Every pixel gets a sample before a stop is honoured: a cancelled image has no holes. Launches
+        # cover disjoint pixels with all their samples, so that holds from the start of this call or
+        # only once all of it is done.
+        may_stop = should_stop is not None and film.count.min() > 0
         stopped = False
         try:
             with ThreadPoolExecutor(self.threads) as pool:
@@ -135,9 +143,7 @@ class PathTracer:
                     done, pending = wait(pending, return_when=FIRST_COMPLETED)
                     for f in done:
                         f.result()
-                    # Every pixel gets a sample before a stop is honoured: a cancelled image has no holes.
-                    stopped = (should_stop is not None and bool(queue or pending) and film.count.min() > 0
-                               and should_stop())
+                    stopped = may_stop and bool(queue or pending) and should_stop()
                 wait(pending)
         finally:
             film.nonfinite_samples += int(nonfinite.sum())

@@ -5,6 +5,8 @@ Tuples keep a kernel's vectors in registers: no allocation per shading point. Ar
 """
 import math
 
+import numpy as np
+
 from .jit import njit
 
 PI = math.pi
@@ -70,6 +72,18 @@ def normalize3(a):
 
 
 @njit(inline="always")
+def max3(a):
+    return max(a[0], max(a[1], a[2]))
+
+
+@njit(inline="always")
+def round_f32(a):
+    """a rounded to float32 precision, kept as float64 values (points stored as the scene stores them)."""
+    f, d = np.float32, np.float64
+    return (d(f(a[0])), d(f(a[1])), d(f(a[2])))
+
+
+@njit(inline="always")
 def luminance(c):
     return LUMINANCE[0] * c[0] + LUMINANCE[1] * c[1] + LUMINANCE[2] * c[2]
 
@@ -82,6 +96,11 @@ def orthonormal_basis(n):
     b = n[0] * n[1] * a
     return (1.0 + sign * n[0] * n[0] * a, sign * b, -sign * n[0]), (b, sign + n[1] * n[1] * a, -n[1])
 
+
+
+@njit(inline="always")
+def to_local(v, t, b, n):
+    return (dot3(v, t), dot3(v, b), dot3(v, n))
 
 
 @njit(inline="always")

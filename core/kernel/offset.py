@@ -10,7 +10,7 @@ from numba import types
 from numba.extending import intrinsic
 
 from .jit import njit
-from .math import dot3, scale3, sub3
+from .math import dot3, round_f32, scale3, sub3
 
 _INT_SCALE = 256.0
 _FLOAT_SCALE = np.float32(1.0 / 65536.0)
@@ -44,8 +44,8 @@ def _offset1(p, n):
 
 @njit(inline="always")
 def offset_origin(p, ng):
-    """p moved off its surface along the unit normal ng: a float32 3-tuple."""
-    return (_offset1(p[0], ng[0]), _offset1(p[1], ng[1]), _offset1(p[2], ng[2]))
+    """p moved off its surface along the unit normal ng: float32 values, as float64s."""
+    return round_f32((_offset1(p[0], ng[0]), _offset1(p[1], ng[1]), _offset1(p[2], ng[2])))
 
 
 @njit(inline="always")
@@ -65,8 +65,7 @@ def shadow_segment(origin, wi, dist, q, nq):
     if not dist < INF:
         return wi, INF
     side = -1.0 if dot3(nq, sub3(origin, q)) < 0.0 else 1.0
-    end = offset_origin(q, scale3(nq, side))
-    v = sub3((np.float64(end[0]), np.float64(end[1]), np.float64(end[2])), origin)
+    v = sub3(offset_origin(q, scale3(nq, side)), origin)
     length = np.sqrt(dot3(v, v))
     if not dot3(v, wi) > 0.0:
         return wi, 0.0

@@ -2,8 +2,9 @@
 
 ``Material`` is what a scene holds; ``MaterialTable`` turns a list of them into the closure table
 the kernels read (core/kernel/closure/layout.py: one row of lobe parameters and a lobe mask per
-material, the Fresnel-blend curve of each layered material, the microfacet albedo tables), and
-knows which lobes any material uses, so a scene only runs the lobe code it needs.
+material, the Fresnel-blend curve of each layered material, the microfacet albedo tables). The
+kernels dispatch on each material's lobe mask, so a scene runs only the lobe code its materials have;
+``features`` lists the lobes in use.
 """
 from dataclasses import dataclass, field
 

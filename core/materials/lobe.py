@@ -1,6 +1,6 @@
 """The lobes a material can carry, as data: each lobe's parameters with their defaults (in the
-closure table's column order, core/kernel/closure/layout.py), its bit in a material's lobe mask, and
-whether it scatters into the lower hemisphere. Their math is in core/kernel/closure/."""
+closure table's column order, core/kernel/closure/layout.py) and its bit in a material's lobe mask.
+Their math is in core/kernel/closure/."""
 from dataclasses import dataclass
 
 from ..kernel.closure.layout import LOBE_BITS, LOBE_PARAMS
@@ -11,7 +11,6 @@ class Lobe:
     name: str
     PARAMS: dict
     bit: int
-    transmits: bool = False
 
 
-LOBES = {name: Lobe(name, params, LOBE_BITS[name], transmits=name == "glass") for name, params in LOBE_PARAMS.items()}
+LOBES = {name: Lobe(name, params, LOBE_BITS[name]) for name, params in LOBE_PARAMS.items()}

@@ -4,7 +4,7 @@ from stats_util import chi2_test
 
 from ovtigre.core import RenderSettings, read_exr_rgb, render
 from ovtigre.core.demo_scenes import cornell_box
-from ovtigre.core.film import PixelFilter, blackman_harris
+from ovtigre.core.film import Film, PixelFilter, blackman_harris
 
 
 def test_exr_layers_round_trip(tmp_path):
@@ -33,3 +33,20 @@ def test_filter_samples_follow_blackman_harris():
     expected = np.diff(np.interp(edges, fine, cdf)) / cdf[-1] * len(x)
     _, _, p = chi2_test(hist, expected)
     assert p > 1e-3
+
+
+def test_the_film_stage_drops_and_counts_bad_samples():
+    """The counters the suite's sanity fixture reads: a NaN sample is counted and left out of the sums,
+    a negative one is counted (and kept, as any sample)."""
+    from ovtigre.core.device.tables import film_target
+    from ovtigre.core.kernel.integrator.film import add_sample, pixel_block, write_pixel
+    from ovtigre.core.kernel.math import zero_rows
+    film = Film(1, 1)
+    nonfinite, negative, rays = np.zeros(1, np.int64), np.zeros(1, np.int64), np.zeros((1, 2), np.int64)
+    block = pixel_block(1)
+    zero_rows(block)
+    for sample in ([[np.nan, 0.0, 0.0]], [[-1.0, 0.0, 0.0]], [[2.0, 1.0, 0.5]]):
+        add_sample(block, np.array(sample), 1.0, 1.0, 0.0)
+    write_pixel(film_target(film, nonfinite, negative, rays), 0, block)
+    assert nonfinite[0] == 1 and negative[0] == 1 and film.count[0] == 3
+    assert np.array_equal(film.sum[0], [1.0, 1.0, 0.5]) and rays[0, 0] == 3

@@ -130,9 +130,17 @@ def _single(lamp):
     return _light_set(Scene(lights=[lamp]), shift=(0, 0, 0))
 
 
-@pytest.mark.parametrize("lamp", [ALL_LAMPS[i] for i in (1, 2, 3, 4, 8, 9, 10, 11)],
+def _sheared_rect():
+    """A rectangle lamp under a shearing transform: a parallelogram (sampled by area)."""
+    m = np.eye(4)
+    m[:3, 1] = (0.6, 1.0, 0.0)
+    m[:3, 3] = (0.2, 0.1, 1.3)
+    return AreaLight(m, 0.6, 0.5, (3.0, 2.0, 1.0))
+
+
+@pytest.mark.parametrize("lamp", [ALL_LAMPS[i] for i in (1, 2, 3, 4, 8, 9, 10, 11)] + [_sheared_rect()],
                          ids=["sphere", "sphere-spot", "disk", "disk-spot", "rect", "rect-small", "ellipse",
-                              "disk-lamp-mirrored"])
+                              "disk-lamp-mirrored", "rect-sheared"])
 def test_bsdf_ray_density_of_an_analytic_light_is_its_sample_density(lamp):
     """A ray along a sampled direction meets the light at the sampled distance with the sample's pdf."""
     ls = _single(lamp)
@@ -159,7 +167,7 @@ def test_escaping_ray_density_of_sun_and_world_is_their_sample_density():
     np.testing.assert_allclose(world_term[1], 0.5 / (4 * np.pi))
     np.testing.assert_allclose(world_term[0][~from_sun], s.radiance[~from_sun])
     inside = sun_term[1] > 0
-    assert 0.45 < from_sun.mean() < 0.55 and np.all(inside[from_sun])
+    assert abs(from_sun.mean() - 0.5) <= 4 * np.sqrt(0.25 / N) and np.all(inside[from_sun])   # a fair pick of two
 
 
 def test_bsdf_ray_density_of_an_emissive_triangle_is_its_sample_density():

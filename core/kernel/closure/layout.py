@@ -9,7 +9,6 @@ from collections import namedtuple
 
 DIFFUSE, CONDUCTOR, SPECULAR, GLASS = 1, 2, 4, 8
 LOBE_BITS = {"diffuse": DIFFUSE, "conductor": CONDUCTOR, "specular": SPECULAR, "glass": GLASS}
-ALL_LOBES = DIFFUSE | CONDUCTOR | SPECULAR | GLASS
 
 LOBE_PARAMS = {
     "diffuse": {"weight": (0.0, 0.0, 0.0)},

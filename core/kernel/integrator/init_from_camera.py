@@ -1,10 +1,9 @@
 """The camera stage: a film position and a lens sample -> the primary ray, in Blender's conventions
 (core/camera.py documents them). The pixel filter is importance-sampled: the sample lands whole in its
 pixel at an offset drawn from the filter."""
-import numpy as np
 
 from ..jit import njit
-from ..math import normalize3, scale3
+from ..math import normalize3, round_f32, scale3
 from ..sample.dimensions import DIM_FILTER, DIM_LENS
 from ..sample.filter import filter_offset
 from ..sample.sampler import sample_2d_pixel
@@ -27,7 +26,6 @@ from .params import (
     I_WIDTH,
 )
 from .path_state import (
-    BOUNCE,
     PREV_DELTA,
     PREV_PDF,
     RAY_DIRECTION,
@@ -90,16 +88,13 @@ def init_from_camera(s, cam, pixel_filter, iopt, pixel, sample, px, py):
     y = py + 0.5 + filter_offset(f1, pixel_filter)
     u0, u1 = (sample_2d_pixel(kind, pixel, sample, DIM_LENS) if cam[CAM_APERTURE] > 0.0 else (0.5, 0.5))
     o, d, t0, t1 = camera_ray(cam, iopt[I_WIDTH], iopt[I_HEIGHT], x, y, u0, u1)
-    start = (o[0] + d[0] * t0, o[1] + d[1] * t0, o[2] + d[2] * t0)
-    f32, f64 = np.float32, np.float64           # the origin is float32, as the scene
-    set3(s, RAY_ORIGIN, (f64(f32(start[0])), f64(f32(start[1])), f64(f32(start[2]))))
+    set3(s, RAY_ORIGIN, round_f32((o[0] + d[0] * t0, o[1] + d[1] * t0, o[2] + d[2] * t0)))   # float32, as the scene
     set3(s, RAY_DIRECTION, d)
     s[RAY_TMAX] = t1 - t0
     set3(s, THROUGHPUT, (1.0, 1.0, 1.0))
     set3(s, THROUGHPUT_EMISSION, (1.0, 1.0, 1.0))
     s[PREV_PDF] = 0.0
     s[PREV_DELTA] = 1.0
-    s[BOUNCE] = 0.0
     s[RAYS] = 0.0
     s[SHADOW_RAYS] = 0.0
 

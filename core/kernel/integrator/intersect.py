@@ -3,7 +3,7 @@ geometry for shading. Geometry is camera-relative float32, as the Embree scene h
 import numpy as np
 
 from ..jit import njit
-from ..math import dot3, normalize3, scale3
+from ..math import dot3, normalize3, round_f32, scale3
 from ..offset import offset_origin
 from ..raycast import intersect1
 
@@ -28,9 +28,8 @@ def hit_point(corners, prim, u, v):
     """The float32 point at barycentrics (u, v) of prim, as float64 values."""
     w = 1.0 - u - v
     c0, c1, c2 = _corner(corners, prim, 0), _corner(corners, prim, 1), _corner(corners, prim, 2)
-    f = np.float32
-    return (np.float64(f(w * c0[0] + u * c1[0] + v * c2[0])), np.float64(f(w * c0[1] + u * c1[1] + v * c2[1])),
-            np.float64(f(w * c0[2] + u * c1[2] + v * c2[2])))
+    return round_f32((w * c0[0] + u * c1[0] + v * c2[0], w * c0[1] + u * c1[1] + v * c2[1],
+                      w * c0[2] + u * c1[2] + v * c2[2]))
 
 
 @njit
@@ -77,6 +76,4 @@ def surface(geo, prim, u, v, d):
     ns = normalize3(ns)
     if dot3(ns, d) >= 0.0:                  # a shading normal that hides the viewer: the face normal
         ns = ng
-    f = np.float32
-    p_shadow = (np.float64(f(p[0] - lift[0])), np.float64(f(p[1] - lift[1])), np.float64(f(p[2] - lift[2])))
-    return p, ng, ns, p_shadow, not back
+    return p, ng, ns, round_f32((p[0] - lift[0], p[1] - lift[1], p[2] - lift[2])), not back

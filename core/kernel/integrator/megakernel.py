@@ -12,7 +12,7 @@ import numpy as np
 
 from ..closure.bsdf import material_albedo
 from ..jit import njit
-from ..math import dot3, zero_rows
+from ..math import dot3, max3, zero_rows
 from ..sample.sampler import pixel_hash
 from .film import add_aovs, add_sample, pixel_block, write_pixel
 from .init_from_camera import init_from_camera
@@ -98,8 +98,7 @@ def trace_path(L, terms, s, scene, cam, pixel_filter, iopt, fopt, block, pixel, 
                 add_terms(L, fopt, get3(s, THROUGHPUT_EMISSION), terms, bounce, bounce + 1)
             break
         if iopt[I_RECURSE] != RECURSE_ALL:
-            beta = get3(s, THROUGHPUT)
-            if not max(beta[0], max(beta[1], beta[2])) > 0.0:
+            if not max3(get3(s, THROUGHPUT)) > 0.0:
                 break
         if not shade_surface(L, geo, closures, lights, iopt, fopt, s, p, ng, ns, p_shadow, entering, mid, pixel,
                              sample, bounce):

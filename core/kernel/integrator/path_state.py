@@ -13,10 +13,9 @@ THROUGHPUT = 7           # beta: what the walk continues with
 THROUGHPUT_EMISSION = 10  # beta_e: weights emission this ray finds (differs where a lobe may not recurse)
 PREV_PDF = 13            # the BSDF pdf that chose this ray, for MIS
 PREV_DELTA = 14          # 1 when that choice was a delta lobe (or the camera)
-BOUNCE = 15
-RAYS = 16                # closest-hit rays this path has cast, for the stats
-SHADOW_RAYS = 17
-N_FIELDS = 18
+RAYS = 15                # closest-hit rays this path has cast, for the stats
+SHADOW_RAYS = 16
+N_FIELDS = 17
 
 
 @njit(inline="always")

@@ -8,12 +8,10 @@ others give direct light only, through NEE and the BSDF ray that finds an emitte
 """
 import math
 
-import numpy as np
-
 from ..closure.bsdf import bsdf_eval, bsdf_eval_lobes, bsdf_sample
 from ..jit import njit
 from ..light import pick
-from ..math import dot3, mul3, normalize3, orthonormal_basis, scale3, to_world
+from ..math import dot3, max3, mul3, normalize3, orthonormal_basis, scale3, to_local, to_world
 from ..offset import shadow_segment, spawn
 from ..raycast import occluded1
 from ..sample.dimensions import (
@@ -43,17 +41,12 @@ from .path_state import (
 FAR = 1e30
 
 
-@njit(inline="always")
-def _max3(a):
-    return max(a[0], max(a[1], a[2]))
-
-
 @njit
 def surface_emission(L, emission, lights, iopt, fopt, s, mid, prim, t, d, ng, bounce):
     """Le of the emissive triangle hit (both sides), weighted by MIS against the light sample that
     could have chosen it."""
     Le = (emission[mid, 0], emission[mid, 1], emission[mid, 2])
-    if not _max3(Le) > 0.0:
+    if not max3(Le) > 0.0:
         return
     w = 1.0
     if bounce > 0:
@@ -63,13 +56,8 @@ def surface_emission(L, emission, lights, iopt, fopt, s, mid, prim, t, d, ng, bo
     radiance.add(L, fopt, scale3(mul3(get3(s, THROUGHPUT_EMISSION), Le), w), bounce)
 
 
-@njit(inline="always")
-def _to_local(v, t, b, n):
-    return (dot3(v, t), dot3(v, b), dot3(v, n))
-
-
 @njit
-def next_event(L, geo, closures, lights, iopt, fopt, beta, p, ng32, p_shadow, frame, wo_l, entering, mid,
+def next_event(L, geo, closures, lights, iopt, fopt, beta, p, ng, p_shadow, frame, wo_l, entering, mid,
                u_pick, u0, u1, bounce):
     """A light sample in the area form with its shadow ray: light that scatters once more at x.
     Returns whether a shadow ray was cast."""
@@ -77,19 +65,18 @@ def next_event(L, geo, closures, lights, iopt, fopt, beta, p, ng32, p_shadow, fr
     if not pdf > 0.0:
         return False
     t, b, n = frame
-    wi_l = _to_local(wi, t, b, n)
+    wi_l = to_local(wi, t, b, n)
     f, pdf_bsdf = bsdf_eval(closures, mid, wo_l, wi_l, entering)
     w = 1.0
     if iopt[I_USE_BSDF_EMISSION] != 0 and not delta:
         w = radiance.power_heuristic(pdf, pdf_bsdf)
     c = scale3(mul3(mul3(beta, f), Le), w / pdf)
-    if not _max3(c) > 0.0:
+    if not max3(c) > 0.0:
         return False
     # Light below the facet but above the smooth shading surface is accepted: the shadow ray from
     # the lifted point decides (no black facets at the terminator).
-    origin = spawn(p, p_shadow, ng32, wi_l[2] >= 0.0)
-    o = (np.float64(origin[0]), np.float64(origin[1]), np.float64(origin[2]))
-    direction, length = shadow_segment(o, wi, dist, q, nq)
+    origin = spawn(p, p_shadow, ng, wi_l[2] >= 0.0)
+    direction, length = shadow_segment(origin, wi, dist, q, nq)
     if length > 0.0 and occluded1(geo.scene, origin, direction, 0.0, length):
         return True
     radiance.add(L, fopt, c, bounce + 1)
@@ -106,15 +93,13 @@ def shade_surface(L, geo, closures, lights, iopt, fopt, s, p, ng, ns, p_shadow, 
     d = get3(s, RAY_DIRECTION)
     t, b = orthonormal_basis(ns)
     frame = (t, b, ns)
-    wo = scale3(d, -1.0)
-    wo_l = (dot3(wo, t), dot3(wo, b), max(dot3(wo, ns), 1e-9))     # ns faces the viewer (intersect.surface)
+    wo_l = to_local(scale3(d, -1.0), t, b, ns)
+    wo_l = (wo_l[0], wo_l[1], max(wo_l[2], 1e-9))     # ns faces the viewer (intersect.surface)
     beta = get3(s, THROUGHPUT)
-    f = np.float32
-    ng32 = (np.float64(f(ng[0])), np.float64(f(ng[1])), np.float64(f(ng[2])))
 
     if iopt[I_USE_NEE] != 0:
         u0, u1 = sample_2d_pixel(kind, pixel, sample, dim + DIM_LIGHT_POSITION)
-        if next_event(L, geo, closures, lights, iopt, fopt, beta, p, ng32, p_shadow, frame, wo_l, entering, mid,
+        if next_event(L, geo, closures, lights, iopt, fopt, beta, p, ng, p_shadow, frame, wo_l, entering, mid,
                       u_pick, u0, u1, bounce):
             s[SHADOW_RAYS] += 1.0
 
@@ -137,16 +122,15 @@ def shade_surface(L, geo, closures, lights, iopt, fopt, s, p, ng, ns, p_shadow, 
     above = dot3(wi, ng) > 0.0
     # Reflection must stay above the geometric surface; refraction is trusted, as in Cycles, and
     # leaves on whichever geometric side it points to.
-    if not (above or wi_l[2] < 0.0) or not _max3(beta_e) > 0.0:
+    if not (above or wi_l[2] < 0.0) or not max3(beta_e) > 0.0:
         return False
     if bounce >= iopt[I_RR_MIN]:
         # Cycles' rule: survive with sqrt of the throughput (terminates a bit later on average).
-        q = min(math.sqrt(_max3(beta_e)), 1.0)
+        q = min(math.sqrt(max3(beta_e)), 1.0)
         if not u_rr < q:
             return False
         beta, beta_e = scale3(beta, 1.0 / q), scale3(beta_e, 1.0 / q)
-    origin = spawn(p, p, ng32, above)
-    set3(s, RAY_ORIGIN, (np.float64(origin[0]), np.float64(origin[1]), np.float64(origin[2])))
+    set3(s, RAY_ORIGIN, spawn(p, p, ng, above))
     set3(s, RAY_DIRECTION, normalize3(wi))
     s[RAY_TMAX] = FAR
     set3(s, THROUGHPUT, beta)

@@ -3,7 +3,7 @@ import math
 
 from ..jit import njit
 from ..math import dot3, madd3, scale3, sub3
-from .layout import DIR, POS, ZERO3
+from .layout import DIR, EDGE_U, EDGE_V, POS, ZERO3
 from .row import col3
 
 
@@ -33,8 +33,17 @@ def area_pdf(area, t, cos_l):
 
 @njit(inline="always")
 def lamp_front_hit(rows, k, o, d, tmax):
-    """front_hit on the plane of area lamp k (its centre POS, emitting normal DIR)."""
-    return front_hit(o, d, col3(rows, k, POS), col3(rows, k, DIR), tmax)
+    """Where the ray meets the front of area lamp k's plane (centre POS, emitting normal DIR):
+    (t, cos_l, a, b) with the hit at POS + a EDGE_U + b EDGE_V, edges of any angle; t = -1 where it
+    does not."""
+    t, cos_l, q = front_hit(o, d, col3(rows, k, POS), col3(rows, k, DIR), tmax)
+    u, v = col3(rows, k, EDGE_U), col3(rows, k, EDGE_V)
+    uu, uv, vv = dot3(u, u), dot3(u, v), dot3(v, v)
+    det = uu * vv - uv * uv
+    if t < 0.0 or not det > 0.0:
+        return -1.0, 0.0, 0.0, 0.0
+    qu, qv = dot3(q, u), dot3(q, v)
+    return t, cos_l, (qu * vv - qv * uv) / det, (qv * uu - qu * uv) / det
 
 
 @njit(inline="always")

@@ -5,11 +5,11 @@ Sampled uniformly by area (a concentric-disk point stretched onto the ellipse), 
 d^2 / (A cos) in solid angle; MIS with BSDF sampling does the rest where the lamp is near and large.
 """
 from ..jit import njit
-from ..math import dot3, madd3
+from ..math import madd3
 from ..sample.warp import concentric_disk
 from .area import area_pdf, area_sample, lamp_front_hit
 from .layout import AREA, DIR, EDGE_U, EDGE_V, LE, POS, ZERO3
-from .row import col3, no_sample
+from .row import col3
 
 
 @njit
@@ -17,24 +17,13 @@ def sample(rows, k, p, u0, u1):
     c, n = col3(rows, k, POS), col3(rows, k, DIR)
     x, y = concentric_disk(u0, u1)
     q = madd3(madd3(c, col3(rows, k, EDGE_U), 0.5 * x), col3(rows, k, EDGE_V), 0.5 * y)
-    s = area_sample(p, q, n, rows[k, AREA], col3(rows, k, LE), False, 1.0)
-    return s if s[5] > 0.0 else no_sample()
+    return area_sample(p, q, n, rows[k, AREA], col3(rows, k, LE), False, 1.0)
 
 
 @njit
 def hit(rows, k, o, d, tmax):
     """(Le, pdf) of the ellipse's front met by the ray (o, d) before tmax; pdf 0 on a miss."""
-    t, cos_l, q = lamp_front_hit(rows, k, o, d, tmax)
-    if t < 0.0:
-        return ZERO3, 0.0
-    u, v = col3(rows, k, EDGE_U), col3(rows, k, EDGE_V)
-    uu, uv, vv = dot3(u, u), dot3(u, v), dot3(v, v)
-    qu, qv = dot3(q, u), dot3(q, v)
-    det = uu * vv - uv * uv
-    if not det > 0.0:
-        return ZERO3, 0.0
-    a = (qu * vv - qv * uv) / det                 # q = a u + b v, in diameters
-    b = (qv * uu - qu * uv) / det
-    if 4.0 * (a * a + b * b) > 1.0:
+    t, cos_l, a, b = lamp_front_hit(rows, k, o, d, tmax)      # a, b in diameters
+    if t < 0.0 or 4.0 * (a * a + b * b) > 1.0:
         return ZERO3, 0.0
     return col3(rows, k, LE), area_pdf(rows[k, AREA], t, cos_l)

@@ -4,8 +4,8 @@
 parameters in the columns below (unused columns are 0); ``tris`` (T, TRI_WIDTH) float64 the emissive
 triangles, one row each. A light sample is the tuple (wi, dist, point, normal, Le, pdf, delta):
 direction and distance to the sampled point (inf for distant lights), that point and the light's
-surface normal there (zeros where the light has none; core/accel.shadow_rays builds the shadow ray's
-far end from them), the radiance arriving (for delta lights the intensity over d^2, or the sun's
+surface normal there (zeros where the light has none; kernel/offset.shadow_segment builds the shadow
+ray's far end from them), the radiance arriving (for delta lights the intensity over d^2, or the sun's
 irradiance), the solid-angle density and whether the light is a delta one.
 
 Plain constants, no numba: the host (core/device/light_table.py) imports them at start-up.

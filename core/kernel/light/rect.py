@@ -103,11 +103,8 @@ def sample(rows, k, p, u0, u1):
 @njit
 def hit(rows, k, o, d, tmax):
     """(Le, pdf) of the rectangle's front met by the ray (o, d) before tmax; pdf 0 on a miss."""
-    t, cos_l, q = lamp_front_hit(rows, k, o, d, tmax)
-    if t < 0.0:
-        return ZERO3, 0.0
-    u, v = col3(rows, k, EDGE_U), col3(rows, k, EDGE_V)
-    if abs(dot3(q, u)) > 0.5 * dot3(u, u) or abs(dot3(q, v)) > 0.5 * dot3(v, v):
+    t, cos_l, a, b = lamp_front_hit(rows, k, o, d, tmax)
+    if t < 0.0 or abs(a) > 0.5 or abs(b) > 0.5:
         return ZERO3, 0.0
     _, S, use = _seen_from(rows, k, o)
     pdf = 1.0 / max(S, 1e-300) if use else area_pdf(rows[k, AREA], t, cos_l)

@@ -1,11 +1,6 @@
 """The random sampler: a counter-based hash, uniform and independent per dimension; a scalar kernel."""
 from ..jit import njit
-from .hash import GOLDEN, hash_step, to_unit
-
-
-@njit
-def random_1d(seed, pixel_key, sample_index, dimension):
-    return to_unit(hash_step(hash_step(hash_step(hash_step(GOLDEN, seed), pixel_key), sample_index), dimension))
+from .hash import hash_step, to_unit
 
 
 @njit
@@ -14,8 +9,3 @@ def random_2d_pixel(pixel_hash, sample_index, dimension):
     of (seed, pixel key) (sampler.pixel_hash)."""
     h = hash_step(pixel_hash, sample_index)
     return to_unit(hash_step(h, 2 * dimension)), to_unit(hash_step(h, 2 * dimension + 1))
-
-
-@njit
-def random_2d(seed, pixel_key, sample_index, dimension):
-    return random_2d_pixel(hash_step(hash_step(GOLDEN, seed), pixel_key), sample_index, dimension)

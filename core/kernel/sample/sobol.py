@@ -9,7 +9,7 @@ so the first 2^m samples of a pixel form a (0,m,2)-net.
 import numpy as np
 
 from ..jit import njit
-from .hash import GOLDEN, MASK32, hash_step, hash_u32, to_unit, u32
+from .hash import MASK32, hash_step, hash_u32, to_unit, u32
 
 _SHUFFLE_KEY = np.uint64(0x1B873593)
 _X_KEY = np.uint64(0xA511E9B3)
@@ -67,12 +67,6 @@ def sobol_dim1(index):
     """Sobol dimension 1 of ``index`` as a 32-bit fixed-point fraction (dimension 0 is reverse_bits)."""
     return (_DIM1[0, index & _BYTE] ^ _DIM1[1, (index >> _8) & _BYTE]
             ^ _DIM1[2, (index >> _16) & _BYTE] ^ _DIM1[3, index >> _24])
-
-
-@njit
-def sobol_2d(seed, pixel_key, sample_index, dimension):
-    """Sample ``sample_index`` of dimension pair ``dimension`` in pixel ``pixel_key``: (u0, u1) in [0, 1)."""
-    return sobol_2d_pixel(hash_step(hash_step(GOLDEN, seed), pixel_key), sample_index, dimension)
 
 
 @njit
