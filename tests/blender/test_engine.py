@@ -178,7 +178,7 @@ def test_film_transparent_writes_alpha(bpy_module, engine, tmp_path):
             out[transparent] = np.asarray(f.channels()["RGBA"].pixels, np.float64)
     alpha = out[True][..., 3]
     background = alpha == 0.0
-    assert 0 < background.sum() < alpha.size and (alpha == 1.0).mean() > 0.5     # the box is opaque
+    assert 0 < background.sum() < alpha.size and np.all(alpha[16:32, 16:32] == 1.0)   # the box (mid-frame) is opaque
     assert np.all(out[True][background, :3] == 0.0)
     # The same seed casts the same camera rays: where all of them left the scene, the opaque film
     # shows the world's colour.
