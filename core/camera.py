@@ -39,6 +39,14 @@ class Camera:
         f = -self.matrix[:3, 2]
         return f / np.linalg.norm(f)
 
+    def pixel_footprint(self, width, height):
+        """(width, angle): a pixel's footprint at distance t is width + t angle (metres)."""
+        fitted = max(width, height) if self.sensor_fit == "AUTO" else (width if self.sensor_fit == "HORIZONTAL"
+                                                                        else height)
+        if self.projection == "ORTHO":
+            return self.ortho_scale / fitted, 0.0
+        return 0.0, 2.0 * np.tan(0.5 * self.fov) / fitted
+
     def plane_scale(self, width, height):
         fit_horizontal = {"AUTO": width >= height, "HORIZONTAL": True, "VERTICAL": False}[self.sensor_fit]
         if fit_horizontal:

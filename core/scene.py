@@ -78,7 +78,7 @@ class Scene:
 
     def __init__(self, vertices=None, triangles=None, material_ids=None, materials=None,
                  normals=None, uvs=None, lights=(), world=(0.0, 0.0, 0.0), camera=None,
-                 camera_visible=None):
+                 camera_visible=None, attributes=None):
         self.report = ValidationReport()
         self.materials = list(materials) if materials else [DEFAULT_MATERIAL]
         verts = np.zeros((0, 3)) if vertices is None else np.asarray(vertices, dtype=np.float64).reshape(-1, 3)
@@ -87,7 +87,7 @@ class Scene:
         mids = np.zeros(n_tri, np.int64) if material_ids is None else np.asarray(material_ids, np.int64).reshape(-1)
         if len(mids) != n_tri:
             raise ValueError(f"material_ids has {len(mids)} entries for {n_tri} triangles")
-        self._set_geometry(verts, tris, mids, normals, uvs, camera_visible)
+        self._set_geometry(verts, tris, mids, normals, uvs, camera_visible, attributes)
         self.lights = self._validate_lights(lights)
         self.world = np.asarray(world, np.float64).reshape(3)
         if not np.all(np.isfinite(self.world)) or np.any(self.world < 0):
@@ -97,7 +97,7 @@ class Scene:
         self.geometry_revision = 0
 
     # -- geometry -----------------------------------------------------------------
-    def _set_geometry(self, verts, tris, mids, normals, uvs, camera_visible):
+    def _set_geometry(self, verts, tris, mids, normals, uvs, camera_visible, attributes=None):
         from .kernel import geometry as g  # numba loads with the first scene, not with core
         r = self.report
         verts = np.ascontiguousarray(verts, np.float64)
@@ -160,6 +160,13 @@ class Scene:
         if uvs is not None:
             uv = np.asarray(uvs, np.float64).reshape(len(tris), 3, 2)[keep]
             self.uvs = np.where(np.isfinite(uv), uv, 0.0)
+        # Per-corner attributes for shader programs: "generated" and "object" (F, 3, 3) texture
+        # coordinates, "tangent" (F, 3, 4) the UV map's tangent (world) and bitangent sign.
+        self.attributes = {}
+        for name, a in (attributes or {}).items():
+            a = np.asarray(a, np.float64)
+            a = a.reshape(len(tris), 3, -1)[keep]
+            self.attributes[name] = np.where(np.isfinite(a), a, 0.0)
 
     def set_geometry(self, vertices, triangles, material_ids=None, normals=None, uvs=None):
         """Replace the triangles; renderers rebuild their accelerator on the next render."""

@@ -371,6 +371,10 @@ SCENES = {f.__name__: f for f in (cornell, cornell_emissive, sun_plane, uniform_
                                   cornell_clamped, point_lights, spot_lights, cornell_direct,
                                   emissive_sphere_wall, ceiling_panel, mirrored_glass_cylinder, principled_cube,
                                   transparent_film, disk_lamps)}
+
+from . import shader_scenes  # noqa: E402  (its scenes use the helpers above)
+
+SCENES.update(shader_scenes.SCENES)
 CLAMPS = {"cornell_clamped": (3.0, 0.25)}        # scene -> (direct, indirect), on both engines
 BOUNCES = {"cornell_direct": 0}                  # scene -> max bounces, on both engines (default MAX_BOUNCES)
 

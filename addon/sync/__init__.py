@@ -31,7 +31,7 @@ def sync_scene(depsgraph, width, height, log=None):
     arrays = meshes.arrays()
     core_scene = Scene(arrays["vertices"], arrays["triangles"], arrays["material_ids"], materials.table,
                        normals=arrays["normals"], uvs=arrays["uvs"], lights=lights, world=world,
-                       camera=camera, camera_visible=arrays["camera_visible"])
+                       camera=camera, camera_visible=arrays["camera_visible"], attributes=arrays["attributes"])
     for message in core_scene.report.messages:
         log.warn("Scene", message)
     return core_scene, log

@@ -1,7 +1,8 @@
-"""Blender materials -> core.Material, walking from the active output's Surface.
+"""Blender materials -> core.Material, compiled to a shader program from the active output's Surface.
 
-One small translator per shader node, so unsupported nodes are easy to see.
-A shader evaluates to a ``Closure``: a diffuse albedo and an emitted radiance.
+One small translator per shader node, so unsupported nodes are easy to see. A shader node adds its
+lobes (and emission) to the program with the weight the Mix Shaders above it give it; the values
+that drive its inputs (textures, utility nodes) compile through shader_values.ValueCompiler.
 
 Nothing the translation drops is silent. The walker notes each input a
 translator reads or declares ignored; after each node it warns about every
@@ -12,230 +13,107 @@ Nodes are named as the node editor titles them (label, else the UI name).
 import numpy as np
 
 from ...core import Material
-from ...core.materials import LOBES
+from ...core.kernel.closure.layout import COLUMNS, LOBE_BITS, LOBE_PARAMS
 from ...core.materials.microfacet import f0_from_ior, ior_from_f0
+from ...core.shader import ProgramBuilder, ShaderLibrary
+from .node_graph import (  # noqa: F401 (node_title: the tests' name for a node)
+    GREY,
+    available,
+    describe_drivers,
+    enum_name,
+    link,
+    node_title,
+    shader_source,
+    show,
+    unsupported_link,
+)
+from .shader_values import ValueCompiler
 
 
-class Closure:
-    """A diffuse albedo, an emitted radiance and other lobes: name -> params (with a "weight")."""
-
-    def __init__(self, diffuse=(0.0, 0.0, 0.0), emission=(0.0, 0.0, 0.0), lobes=None):
-        self.diffuse = np.array(diffuse, np.float64)
-        self.emission = np.array(emission, np.float64)
-        self.lobes = lobes or {}
-
-    def __add__(self, other):
-        lobes = dict(self.lobes)
-        for name, p in other.lobes.items():
-            lobes[name] = _merge_lobe(name, lobes[name], p) if name in lobes else p
-        return Closure(self.diffuse + other.diffuse, self.emission + other.emission, lobes)
-
-    def __mul__(self, k):
-        lobes = {n: dict(p, weight=np.asarray(p["weight"], float) * k) for n, p in self.lobes.items()}
-        return Closure(self.diffuse * k, self.emission * k, lobes)
-
-
-def _merge_lobe(name, a, b):
-    """Two lobes of one kind in one material: weights add, parameters average by weight (one that
-    a lobe leaves out has the lobe's default: a Glossy and a Metallic BSDF set different ones)."""
-    wa, wb = float(np.sum(a["weight"])), float(np.sum(b["weight"]))
-    t = wb / (wa + wb) if wa + wb > 0 else 0.5
-    defaults = LOBES[name].PARAMS
-    out = {k: (1 - t) * np.asarray(a.get(k, defaults[k]), float) + t * np.asarray(b.get(k, defaults[k]), float)
-           for k in {**a, **b} if k != "weight"}
-    out["weight"] = np.asarray(a["weight"], float) + np.asarray(b["weight"], float)
-    return out
-
-
-GREY = Closure(diffuse=(0.8, 0.8, 0.8))
-
-# Nodes whose output is worked out from their inputs: a warning looks through them for
-# the textures (or other nodes) that really drive an input.
-_PASS_THROUGH = frozenset({
-    "ShaderNodeMix", "ShaderNodeMixRGB", "ShaderNodeMath", "ShaderNodeVectorMath", "ShaderNodeMapRange",
-    "ShaderNodeClamp", "ShaderNodeInvert", "ShaderNodeGamma", "ShaderNodeBrightContrast",
-    "ShaderNodeHueSaturation", "ShaderNodeRGBCurve", "ShaderNodeVectorCurve", "ShaderNodeFloatCurve",
-    "ShaderNodeValToRGB", "ShaderNodeRGBToBW", "ShaderNodeSeparateColor", "ShaderNodeCombineColor",
-    "ShaderNodeSeparateRGB", "ShaderNodeCombineRGB", "ShaderNodeSeparateHSV", "ShaderNodeCombineHSV",
-    "ShaderNodeSeparateXYZ", "ShaderNodeCombineXYZ", "ShaderNodeMapping", "ShaderNodeVectorRotate",
-})
-
-
-def _enum_name(node, prop):
-    return node.bl_rna.properties[prop].enum_items[getattr(node, prop)].name
-
-
-def _header(node):
-    """The node's title as the node editor draws it: its label, else its UI name (for math
-    and colour-mix nodes the operation, as Blender shows it; images and groups add their name)."""
-    if node.label:
-        return node.label
-    kind = node.bl_idname
-    if kind in ("ShaderNodeMath", "ShaderNodeVectorMath"):
-        return _enum_name(node, "operation")
-    if kind == "ShaderNodeMixRGB" or (kind == "ShaderNodeMix" and node.data_type == "RGBA"):
-        return _enum_name(node, "blend_type")
-    image = getattr(node, "image", None) if kind in ("ShaderNodeTexImage", "ShaderNodeTexEnvironment") else None
-    if image is not None:
-        return f"{node.bl_label} '{image.name}'"
-    if kind == "ShaderNodeGroup" and node.node_tree is not None:
-        return f"{node.bl_label} '{node.node_tree.name}'"
-    return node.bl_label
-
-
-def node_title(node):
-    """``_header``, with the node's (unique) name added where two nodes of its tree share that title."""
-    title = _header(node)
-    if sum(1 for other in node.id_data.nodes if _header(other) == title) > 1:
-        title += f" ({node.name})"
-    return title
-
-
-def _join(names):
-    return names[0] if len(names) == 1 else f"{', '.join(names[:-1])} and {names[-1]}"
-
-
-def _show(value):
-    if np.ndim(value) == 0:
-        return f"{float(value):.3g}"
-    return "(" + ", ".join(f"{float(v):.3g}" for v in value) + ")"
-
-
-def _link(sock):
-    """The link that drives input ``sock``, or None: muted and invalid links drive nothing."""
-    if not sock.is_linked:
-        return None
-    return next((link for link in sock.links if link.is_valid and not link.is_muted), None)
-
-
-def _by_identifier(sockets, identifier):
-    return next((s for s in sockets if s.identifier == identifier), None)
-
-
-def _available(sock):
-    """Whether the node editor shows ``sock``. An evaluated tree does not keep that (its Metallic
-    BSDF has IOR and Extinction available in F82 mode), so it is read from the original tree."""
-    tree = sock.node.id_data
-    original = getattr(tree, "original", None)
-    if original is not None and original != tree:
-        node = original.nodes.get(sock.node.name)
-        twin = _by_identifier(node.inputs, sock.identifier) if node is not None else None
-        if twin is not None:
-            return twin.enabled
-    return sock.enabled
-
-
-def _muted_input(node, output):
-    """The input a muted node passes to ``output`` (Blender's internal link), or None."""
-    return next((link.from_socket for link in node.internal_links if link.to_socket == output), None)
-
-
-def _shader_source(sock):
-    """The node driving shader input ``sock``, past reroutes and muted nodes, or None."""
-    link = _link(sock)
-    while link is not None:
-        node = link.from_node
-        if node.bl_idname == "NodeReroute":
-            link = _link(node.inputs[0])
-        elif node.mute:
-            through = _muted_input(node, link.from_socket)
-            link = _link(through) if through is not None else None
-        else:
-            return node
-    return None
-
-
-def drivers(sock):
-    """What drives input ``sock``: (sources, through), lists of node titles.
-
-    Sources are the textures and other nodes that make the value; ``through`` the
-    utility nodes between them and ``sock``. Node groups are followed in and out.
-    """
-    sources, through, seen = [], [], set()
-
-    def title(node, groups):
-        return node_title(node) + (f" in {node_title(groups[-1])}" if groups else "")
-
-    def visit(sock, groups):
-        link = _link(sock)
-        if link is None:
-            return
-        node, out = link.from_node, link.from_socket
-        key = (node.as_pointer(), out.identifier, tuple(g.as_pointer() for g in groups))
-        if key in seen:
-            return
-        seen.add(key)
-        kind = node.bl_idname
-        if kind == "NodeReroute":
-            visit(node.inputs[0], groups)
-        elif node.mute:
-            inner = _muted_input(node, out)
-            if inner is not None:
-                visit(inner, groups)
-        elif kind == "ShaderNodeGroup" and node.node_tree is not None:
-            outputs = [n for n in node.node_tree.nodes if n.bl_idname == "NodeGroupOutput"]
-            active = [n for n in outputs if n.is_active_output] or outputs
-            inner = _by_identifier(active[0].inputs, out.identifier) if active else None
-            if inner is not None:
-                visit(inner, groups + (node,))
-        elif kind == "NodeGroupInput":
-            outer = _by_identifier(groups[-1].inputs, out.identifier) if groups else None
-            if outer is not None:
-                visit(outer, groups[:-1])
-        elif kind in _PASS_THROUGH:
-            if title(node, groups) not in through:
-                through.append(title(node, groups))
-            for inp in node.inputs:
-                if _available(inp):
-                    visit(inp, groups)
-        elif title(node, groups) not in sources:
-            sources.append(title(node, groups))
-
-    visit(sock, ())
-    return sources, through
-
-
-def describe_drivers(sock):
-    """ "Image Texture 'wood.png' (through Mix)": what drives ``sock``, and how many sources that names."""
-    sources, through = drivers(sock)
-    if not sources:                     # utility nodes only, their inputs unlinked (or a muted node)
-        sources, through = through[:1] or [node_title(_link(sock).from_node)], []
-    text = _join(sources)
-    return text + (f" (through {_join(through)})" if through else ""), len(sources)
-
-
-def _unsupported_link(sock):
-    text, count = describe_drivers(sock)
-    return f"{sock.name} is driven by {text}, which {'are' if count > 1 else 'is'} not supported yet"
-
-
-class _Walker:
-    def __init__(self, material, log):
-        self.material, self.log = material, log
+class _Walker(ValueCompiler):
+    def __init__(self, material, log, library):
+        self.material, self.log, self.library = material, log, library
+        self.b = ProgramBuilder(library)
         self._read = {}          # node pointer -> identifiers of the inputs its translator accounted for
+        self._checked = set()
+        self._init_values()
 
-    def warn(self, node, message):
-        self.log.warn_material(self.material.name_full, self.material.name, message,
-                               node=None if node is None else node_title(node))
+    def warn(self, node, message, groups=()):
+        """A warning naming the material and ``node`` (inside ``groups``, node groups it was reached through)."""
+        title = None if node is None else node_title(node) + "".join(f" in {node_title(g)}" for g in reversed(groups))
+        self.log.warn_material(self.material.name_full, self.material.name, message, node=title)
 
     def _mark(self, sock):
         self._read.setdefault(sock.node.as_pointer(), set()).add(sock.identifier)
 
-    def value(self, node, name, *, color=True):
-        """An input's unlinked value; a linked input gives a warning."""
+    def constant(self, node, name, *, color=True):
+        """An input's unlinked value as a number; a linked input gives a warning (inputs the program
+        does not vary yet: IOR, emission)."""
         sock = node.inputs[name]
         self._mark(sock)
         v = sock.default_value
         v = np.array(v[:3], np.float64) if color else float(v)
-        if _link(sock) is not None:
-            self.warn(node, f"{_unsupported_link(sock)}; using the input's own value {_show(v)}")
+        if link(sock) is not None:
+            self.warn(node, f"{unsupported_link(sock)}; using the input's own value {show(v)}")
         return v
 
-    def shader(self, sock):
+    def value(self, node, name, *, color=True):
+        """The register of an input's value (a texture, a utility node or a constant)."""
+        return self.input_value(node, name, 3 if color else 1)
+
+    # -- arithmetic on registers, folded where both sides are constants ---------------------------
+    def _fold(self, name, fn, a, c=None):
+        ka = self.b.constant_value(a)
+        kc = None if c is None else self.b.constant_value(c)
+        if ka is not None and (c is None or kc is not None):
+            return self.b.const(fn(ka, kc))
+        return self.b.math(name, a, c)
+
+    def mul(self, a, c):
+        return self._fold("MULTIPLY", lambda x, y: x * y, a, c)
+
+    def one_minus(self, a):
+        return self._fold("SUBTRACT", lambda x, y: x - y, self.b.const(1.0), a)
+
+    def clamp01(self, a):
+        k = self.b.constant_value(a)
+        return self.b.const(min(max(k, 0.0), 1.0)) if k is not None else self.b.math("ADD", a, clamp=True)
+
+    def each(self, fn, v, *args):
+        """fn applied to each channel of the width-3 register v, as a new width-3 register."""
+        return self.b.block([(fn(v + k, *args), 1) for k in range(3)])
+
+    def grey(self, a):
+        return self.b.block([(a, 1)] * 3)
+
+    # -- closures ------------------------------------------------------------------------------
+    def lobe(self, name, mix_weight, **params):
+        """Add lobe ``name`` with the Mix Shaders' weight ``mix_weight``; ``params`` are registers (or
+        numbers) for its columns, its colour weight included; the rest take the lobe's defaults."""
+        parts = []
+        for key, default in LOBE_PARAMS[name].items():
+            reg = params.get(key)
+            if reg is None:
+                reg = self.b.const(*default)
+            elif np.ndim(reg) or isinstance(reg, float):
+                reg = self.b.const(*np.broadcast_to(np.asarray(reg, float), (len(default),)))
+            parts.append((reg, len(default)))
+        self.b.lobe(LOBE_BITS[name], COLUMNS[name]["weight"], parts, mix_weight)
+
+    def normal(self, node):
+        """The node's Normal input, where it is linked, sets the shading normal."""
+        if "Normal" not in node.inputs:
+            return
+        if self.is_linked(node, "Normal"):
+            self.b.set_normal(self.value(node, "Normal"))
+        else:
+            self._mark(node.inputs["Normal"])
+
+    def shader(self, sock, weight):
         self._mark(sock)
-        node = _shader_source(sock)
+        node = shader_source(sock)
         if node is None:
-            return Closure()
+            return
         fn = getattr(self, "node_" + node.bl_idname, None)
         if fn is None:
             if node.bl_idname == "ShaderNodeGroup":
@@ -243,20 +121,23 @@ class _Walker:
                                 "(Ungroup it to render the nodes inside)")
             else:
                 self.warn(node, "this node is not supported yet; rendering it as grey diffuse")
-            return GREY
-        closure = fn(node)
+            self.lobe("diffuse", weight, weight=self.b.const(*GREY))
+            return
+        fn(node, weight)
         self.check_inputs(node)
-        return closure
 
     def check_inputs(self, node):
         """Warn about each input of ``node`` its translator did not account for."""
+        if node.as_pointer() in self._checked:
+            return
+        self._checked.add(node.as_pointer())
         read = self._read.get(node.as_pointer(), set())
         for sock in node.inputs:
-            if sock.identifier in read or not _available(sock):
+            if sock.identifier in read or not available(sock):
                 continue
-            if _link(sock) is not None:
+            if link(sock) is not None:
                 effect = "using the mesh's shading normal" if sock.name.endswith("Normal") else "the link is ignored"
-                self.warn(node, f"{_unsupported_link(sock)}; {effect}")
+                self.warn(node, f"{unsupported_link(sock)}; {effect}")
             elif not sock.hide_value and hasattr(sock, "default_value"):
                 self.warn(node, f"{sock.name} is not supported yet; its value is ignored")
 
@@ -269,92 +150,99 @@ class _Walker:
                 continue
             sock = node.inputs[name]
             self._mark(sock)
-            linked = _link(sock) is not None
+            linked = link(sock) is not None
             if linked:
                 used.append(f"{sock.name} driven by {describe_drivers(sock)[0]}")
             elif sock.default_value != default:
-                used.append(f"{sock.name} = {_show(sock.default_value)}")
+                used.append(f"{sock.name} = {show(sock.default_value)}")
             active = linked or sock.default_value != default
             for dep in dependents:
                 # A linked dependent of a set input gets its own warning, naming what drives it.
-                if dep in node.inputs and not (active and _link(node.inputs[dep]) is not None):
+                if dep in node.inputs and not (active and link(node.inputs[dep]) is not None):
                     self._mark(node.inputs[dep])
         if used:
             self.warn(node, f"not supported yet, ignored: {', '.join(used)}")
 
-    def node_ShaderNodeBsdfDiffuse(self, node):
-        if "Roughness" in node.inputs and self.value(node, "Roughness", color=False) > 0:
+    def node_ShaderNodeBsdfDiffuse(self, node, weight):
+        if "Roughness" in node.inputs and self.constant(node, "Roughness", color=False) > 0:
             self.warn(node, "Diffuse roughness (Oren-Nayar) is not supported yet; using Lambertian")
-        return Closure(diffuse=self.value(node, "Color"))
+        self.lobe("diffuse", weight, weight=self.value(node, "Color"))
+        self.normal(node)
 
-    def node_ShaderNodeEmission(self, node):
-        return Closure(emission=self.value(node, "Color") * self.value(node, "Strength", color=False))
+    def emission(self, node, color, strength, weight):
+        if self.b.is_varying(weight):
+            self.warn(node, "emission whose weight varies over the surface (a Mix Shader driven by a "
+                            "texture) is not supported yet; using its value at the texture's origin")
+        self.b.emission(self.b.const(*color), self.b.const(strength), weight)
 
-    def node_ShaderNodeAddShader(self, node):
-        return self.shader(node.inputs[0]) + self.shader(node.inputs[1])
+    def node_ShaderNodeEmission(self, node, weight):
+        self.emission(node, self.constant(node, "Color"), self.constant(node, "Strength", color=False), weight)
 
-    def node_ShaderNodeMixShader(self, node):
-        f = float(np.clip(self.value(node, "Fac", color=False), 0.0, 1.0))
-        return self.shader(node.inputs[1]) * (1.0 - f) + self.shader(node.inputs[2]) * f
+    def node_ShaderNodeAddShader(self, node, weight):
+        self.shader(node.inputs[0], weight)
+        self.shader(node.inputs[1], weight)
+
+    def node_ShaderNodeMixShader(self, node, weight):
+        f = self.clamp01(self.value(node, "Fac", color=False))
+        self.shader(node.inputs[1], self.mul(weight, self.one_minus(f)))
+        self.shader(node.inputs[2], self.mul(weight, f))
 
     def _multiscatter(self, node):
         dist = getattr(node, "distribution", "MULTI_GGX")
         if dist not in ("GGX", "MULTI_GGX"):
-            self.warn(node, f"distribution {_enum_name(node, 'distribution')} is not supported; "
+            self.warn(node, f"distribution {enum_name(node, 'distribution')} is not supported; "
                             "using multiscatter GGX")
         return 0.0 if dist == "GGX" else 1.0
 
     _ANISOTROPY = ("Anisotropy", 0.0, "Rotation", "Tangent")
     _THIN_FILM = ("Thin Film Thickness", 0.0, "Thin Film IOR")
 
-    def node_ShaderNodeBsdfGlossy(self, node):
+    def node_ShaderNodeBsdfGlossy(self, node, weight):
         self.ignored(node, (self._ANISOTROPY,))
-        return Closure(lobes={"conductor": {"weight": np.ones(3), "f0": self.value(node, "Color"), "schlick": 0.0,
-                                            "roughness": self.value(node, "Roughness", color=False),
-                                            "multiscatter": self._multiscatter(node)}})
+        self.lobe("conductor", weight, weight=1.0, f0=self.value(node, "Color"), schlick=0.0,
+                  roughness=self.value(node, "Roughness", color=False), multiscatter=self._multiscatter(node))
+        self.normal(node)
 
     node_ShaderNodeBsdfAnisotropic = node_ShaderNodeBsdfGlossy       # the Glossy BSDF's legacy idname
 
-    def _glass(self, node, refract_only):
+    def _glass(self, node, weight, refract_only):
         dist = getattr(node, "distribution", "MULTI_GGX")
         if dist not in ("GGX", "MULTI_GGX", "SHARP"):
-            self.warn(node, f"distribution {_enum_name(node, 'distribution')} is not supported; using GGX")
+            self.warn(node, f"distribution {enum_name(node, 'distribution')} is not supported; using GGX")
         self.ignored(node, (self._ANISOTROPY, self._THIN_FILM))
         color = self.value(node, "Color")
-        return Closure(lobes={"glass": {"weight": color,
-                                        "roughness": self.value(node, "Roughness", color=False),
-                                        "eta": max(self.value(node, "IOR", color=False), 1e-3),
-                                        "refract_only": 1.0 if refract_only else 0.0,
-                                        "multiscatter": 1.0 if dist == "MULTI_GGX" else 0.0,
-                                        "multiscatter_color": np.clip(color, 0.0, 1.0)}})
+        self.lobe("glass", weight, weight=color, roughness=self.value(node, "Roughness", color=False),
+                  eta=max(self.constant(node, "IOR", color=False), 1e-3), refract_only=1.0 if refract_only else 0.0,
+                  multiscatter=1.0 if dist == "MULTI_GGX" else 0.0, multiscatter_color=self.each(self.clamp01, color))
+        self.normal(node)
 
-    def node_ShaderNodeBsdfGlass(self, node):
-        return self._glass(node, refract_only=False)
+    def node_ShaderNodeBsdfGlass(self, node, weight):
+        self._glass(node, weight, refract_only=False)
 
-    def node_ShaderNodeBsdfRefraction(self, node):
-        return self._glass(node, refract_only=True)
+    def node_ShaderNodeBsdfRefraction(self, node, weight):
+        self._glass(node, weight, refract_only=True)
 
-    def node_ShaderNodeBsdfMetallic(self, node):
+    def node_ShaderNodeBsdfMetallic(self, node, weight):
         if getattr(node, "fresnel_type", "F82") != "F82":
             self.warn(node, "physical conductor Fresnel is not supported yet; using Schlick with the base colour")
             for name in ("IOR", "Extinction"):      # what that Fresnel reads: the warning covers them
                 if name in node.inputs:
                     self._mark(node.inputs[name])
-        edge = self.value(node, "Edge Tint") if "Edge Tint" in node.inputs else np.ones(3)
+        edge = self.value(node, "Edge Tint") if "Edge Tint" in node.inputs else None
         self.ignored(node, (self._ANISOTROPY, self._THIN_FILM))
-        return Closure(lobes={"conductor": {"weight": np.ones(3), "f0": self.value(node, "Base Color"), "f82": edge,
-                                            "roughness": self.value(node, "Roughness", color=False),
-                                            "multiscatter": self._multiscatter(node)}})
+        self.lobe("conductor", weight, weight=1.0, f0=self.value(node, "Base Color"), f82=edge,
+                  roughness=self.value(node, "Roughness", color=False), multiscatter=self._multiscatter(node))
+        self.normal(node)
 
-    def node_ShaderNodeBsdfPrincipled(self, node):
+    def node_ShaderNodeBsdfPrincipled(self, node, weight):
         base = self.value(node, "Base Color")
-        metallic = float(np.clip(self.value(node, "Metallic", color=False), 0.0, 1.0))
+        metallic = self.clamp01(self.value(node, "Metallic", color=False))
         roughness = self.value(node, "Roughness", color=False)
-        ior = max(self.value(node, "IOR", color=False), 1.0)
-        level = self.value(node, "Specular IOR Level", color=False) if "Specular IOR Level" in node.inputs else 0.5
-        tint = self.value(node, "Specular Tint") if "Specular Tint" in node.inputs else np.ones(3)
-        emission = self.value(node, "Emission Color") * self.value(node, "Emission Strength", color=False)
-        transmission = float(np.clip(self.value(node, "Transmission Weight", color=False), 0.0, 1.0))
+        ior = max(self.constant(node, "IOR", color=False), 1.0)
+        level = self.constant(node, "Specular IOR Level", color=False) if "Specular IOR Level" in node.inputs else 0.5
+        tint = self.value(node, "Specular Tint") if "Specular Tint" in node.inputs else None
+        emission = self.constant(node, "Emission Color") * self.constant(node, "Emission Strength", color=False)
+        transmission = self.clamp01(self.value(node, "Transmission Weight", color=False))
         self.ignored(node, (("Coat Weight", 0.0, "Coat Roughness", "Coat IOR", "Coat Tint", "Coat Normal"),
                             ("Sheen Weight", 0.0, "Sheen Roughness", "Sheen Tint"),
                             ("Subsurface Weight", 0.0, "Subsurface Radius", "Subsurface Scale", "Subsurface IOR",
@@ -365,30 +253,29 @@ class _Walker:
                             self._THIN_FILM))
         ms = self._multiscatter(node)
         eta = float(ior_from_f0(f0_from_ior(ior) * 2.0 * level)) if level != 0.5 else ior
-        lobes = {}
-        if metallic > 0:
-            lobes["conductor"] = {"weight": np.full(3, metallic), "f0": base, "roughness": roughness,
-                                  "multiscatter": ms}
-        dielectric = (1.0 - metallic) * (1.0 - transmission)
-        if dielectric > 0 and level > 0 and eta > 1.0:
-            lobes["specular"] = {"weight": np.full(3, dielectric), "eta": eta, "tint": tint,
-                                 "roughness": roughness, "multiscatter": ms}
-        if transmission > 0 and metallic < 1:
-            # The refracted light is tinted by the square root of the base colour at each crossing, so a
-            # pass in and out gives the base colour (Cycles' transmission tint); reflection is untinted.
-            t = np.sqrt(np.clip(base, 0.0, 1.0))
-            lobes["glass"] = {"weight": t * (1.0 - metallic) * transmission, "roughness": roughness,
-                              "eta": ior, "refract_only": 0.0, "tint_reflection": 0.0,
-                              "multiscatter": ms, "multiscatter_color": t}
-        return Closure(diffuse=base * dielectric, emission=emission, lobes=lobes)
+        self.lobe("conductor", weight, weight=self.grey(metallic), f0=base, roughness=roughness, multiscatter=ms)
+        not_metal = self.one_minus(metallic)
+        dielectric = self.mul(not_metal, self.one_minus(transmission))
+        if level > 0 and eta > 1.0:
+            self.lobe("specular", weight, weight=self.grey(dielectric), eta=eta, tint=tint, roughness=roughness,
+                      multiscatter=ms)
+        # The refracted light is tinted by the square root of the base colour at each crossing, so a
+        # pass in and out gives the base colour (Cycles' transmission tint); reflection is untinted.
+        t = self.each(lambda r: self._fold("SQRT", lambda x, _: max(x, 0.0) ** 0.5, self.clamp01(r)), base)
+        glass_weight = self.mul(not_metal, transmission)
+        self.lobe("glass", weight, weight=self.each(self.mul, t, glass_weight), roughness=roughness, eta=ior,
+                  refract_only=0.0, tint_reflection=0.0, multiscatter=ms, multiscatter_color=t)
+        self.lobe("diffuse", weight, weight=self.each(self.mul, base, dielectric))
+        if np.max(emission) > 0:
+            self.emission(node, emission, 1.0, weight)
+        self.normal(node)
 
     def output(self, node):
         """The Material Output: its Surface, and a warning for a linked Volume or Displacement."""
-        closure = self.shader(node.inputs["Surface"])
+        self.shader(node.inputs["Surface"], self.b.const(1.0))
         if "Thickness" in node.inputs:          # read by EEVEE only, not by Cycles
             self._mark(node.inputs["Thickness"])
         self.check_inputs(node)
-        return closure
 
 
 def _output_node(tree):
@@ -397,30 +284,35 @@ def _output_node(tree):
     return active[0] if active else None
 
 
-def translate(material, log):
+def translate(material, log, library=None):
     if material is None:
-        return Material("Default", diffuse=tuple(GREY.diffuse))
+        return Material("Default", diffuse=GREY)
     tree = material.node_tree
     if tree is None:
         return Material(material.name, diffuse=tuple(material.diffuse_color[:3]))
-    walker = _Walker(material, log)
+    walker = _Walker(material, log, library or ShaderLibrary())
     out = _output_node(tree)
     if out is None:
         walker.warn(None, "no Material Output node; rendering black")
         return Material(material.name, diffuse=(0.0, 0.0, 0.0))
-    c = walker.output(out)
-    lobes = {n: {k: np.asarray(v, float) for k, v in p.items()} for n, p in c.lobes.items()}
-    return Material(material.name, diffuse=tuple(np.clip(c.diffuse, 0.0, 1.0)),
-                    emission=tuple(np.maximum(c.emission, 0.0)), lobes=lobes)
+    walker.output(out)
+    return Material.from_program(material.name, walker.b.build())
 
 
 class MaterialCache:
-    """Materials translated once each; ``index`` gives a material's table slot."""
+    """Materials translated once each; ``index`` gives a material's table slot. Their programs
+    share one ShaderLibrary (``library``: the scene's textures)."""
 
     def __init__(self, log):
         self.log = log
         self.table = []
         self._index = {}
+        self.library = ShaderLibrary()
+
+    def needs(self, slots):
+        """The per-corner attributes the materials in these table slots read."""
+        programs = [self.table[i].program for i in slots]
+        return frozenset().union(*(p.needs for p in programs if p is not None))
 
     def index(self, material, user=None):
         """The table slot of ``material``; ``user``, the object that uses it, is named in its warnings."""
@@ -429,5 +321,5 @@ class MaterialCache:
             self.log.add_material_user(key, user.name)
         if key not in self._index:
             self._index[key] = len(self.table)
-            self.table.append(translate(material, self.log))
+            self.table.append(translate(material, self.log, self.library))
         return self._index[key]

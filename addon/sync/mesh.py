@@ -13,8 +13,19 @@ def _get(collection, attr, count, width, dtype):
     return out.reshape(count, width) if width > 1 else out
 
 
+def _texspace(mesh, vertices):
+    """(location, half size) of the mesh's texture space (Generated coordinates span it as 0..1)."""
+    if getattr(mesh, "use_auto_texspace", True) or not hasattr(mesh, "texspace_location"):
+        lo, hi = (vertices.min(axis=0), vertices.max(axis=0)) if len(vertices) else (np.zeros(3), np.zeros(3))
+        loc, size = (lo + hi) / 2, (hi - lo) / 2
+    else:
+        loc, size = np.array(mesh.texspace_location, float), np.array(mesh.texspace_size, float)
+    size = np.where(size == 0.0, 1.0, np.where(np.abs(size) < 1e-5, 1e-5, size))    # as Blender's flat axes
+    return loc, size
+
+
 class _LocalMesh:
-    def __init__(self, mesh, slots):
+    def __init__(self, mesh, slots, needs=frozenset()):
         mesh.calc_loop_triangles()
         tris = mesh.loop_triangles
         n_t = len(tris)
@@ -31,6 +42,22 @@ class _LocalMesh:
             self.uvs = uv[loops].astype(np.float64)
         self.material_ids = np.asarray(slots, np.int64)[np.clip(slot, 0, len(slots) - 1)] if n_t else \
             np.zeros(0, np.int64)
+        # Per-corner attributes for shader programs, only those its materials read (object space).
+        self.attributes = {}
+        corners = self.vertices[self.triangles] if n_t else np.zeros((0, 3, 3))
+        if "object" in needs:
+            self.attributes["object"] = corners
+        if "generated" in needs:
+            loc, size = _texspace(mesh, self.vertices)
+            self.attributes["generated"] = (corners - loc) / size * 0.5 + 0.5
+        if "tangent" in needs and uv_layer is not None and n_t:
+            try:
+                mesh.calc_tangents(uvmap=uv_layer.name)
+                t = _get(mesh.loops, "tangent", len(mesh.loops), 3, np.float32).astype(np.float64)
+                sign = _get(mesh.loops, "bitangent_sign", len(mesh.loops), 1, np.float32).astype(np.float64)
+                self.attributes["tangent"] = np.concatenate([t[loops], sign[loops][..., None]], axis=2)
+            except RuntimeError:
+                pass                   # n-gons MikkTSpace refuses: the normal map reads zero tangents
 
 
 class MeshCollector:
@@ -55,7 +82,7 @@ class MeshCollector:
         if mesh is not None:
             mats = [s.material for s in obj.material_slots] or list(mesh.materials) or [None]
             slots = [self.materials.index(m, obj) for m in mats]
-            local = _LocalMesh(mesh, slots)
+            local = _LocalMesh(mesh, slots, self.materials.needs(slots))
             obj.to_mesh_clear()
             if len(local.triangles) == 0:
                 local = None
@@ -103,9 +130,33 @@ class MeshCollector:
             mids.append(local.material_ids)
         if not self._parts:
             return {"vertices": None, "triangles": None, "material_ids": None, "normals": None, "uvs": None,
-                    "camera_visible": None}
+                    "camera_visible": None, "attributes": {}}
 
         def joined(parts):
             return parts[0] if len(parts) == 1 else np.concatenate(parts)
         return {"vertices": joined(verts), "triangles": joined(tris), "material_ids": joined(mids),
-                "normals": joined(normals), "uvs": joined(uvs) if any_uv else None, "camera_visible": joined(cam)}
+                "normals": joined(normals), "uvs": joined(uvs) if any_uv else None, "camera_visible": joined(cam),
+                "attributes": self._attributes()}
+
+    def _attributes(self):
+        """The per-corner attributes in world space where they are directions (tangents), zeros
+        for the objects that lack one another object has."""
+        names = {name for local, _, _ in self._parts for name in local.attributes}
+        out = {}
+        for name in sorted(names):
+            parts = []
+            for local, m, _ in self._parts:
+                a = local.attributes.get(name)
+                if a is None:
+                    a = np.zeros((len(local.triangles), 3, 4 if name == "tangent" else 3))
+                elif name == "tangent":
+                    r = m[:3, :3]
+                    t = a[..., :3] @ r.T
+                    length = np.linalg.norm(t, axis=2, keepdims=True)
+                    sign = a[..., 3:] * (-1.0 if np.linalg.det(r) < 0 else 1.0)
+                    a = np.concatenate([np.divide(t, length, out=np.zeros_like(t), where=length > 0), sign], axis=2)
+                if np.linalg.det(m[:3, :3]) < 0:
+                    a = a[:, [0, 2, 1]]
+                parts.append(a)
+            out[name] = np.concatenate(parts) if len(parts) > 1 else parts[0]
+        return out

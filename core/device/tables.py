@@ -9,7 +9,9 @@ import numpy as np
 
 from ..kernel.integrator import params as P
 
-Geometry = namedtuple("Geometry", "scene corners ng normals material_ids camera_visible")
+# The per-corner attributes shader programs read are empty (0, 3, k) where no program needs them.
+Geometry = namedtuple("Geometry", "scene corners ng normals material_ids camera_visible uvs generated "
+                                  "object_position tangents")
 Lights = namedtuple("Lights", "tag rows tris prim_prob prim_area hit_rows escape_rows world")
 RadianceCache = namedtuple("RadianceCache", "m offset values vertex_offset vertex value")
 FilmTarget = namedtuple("FilmTarget",
@@ -23,14 +25,26 @@ def _f64(a, shape=None):
     return a if shape is None else a.reshape(shape)
 
 
-def geometry(scene, embree_scene, origin_shift):
+def _attribute(scene, name, needs, width, dtype):
+    a = scene.uvs if name == "uv" else scene.attributes.get(name)
+    if name not in needs or a is None:
+        return np.zeros((0, 3, width), dtype)
+    return np.ascontiguousarray(a, dtype).reshape(scene.triangle_count, 3, width)
+
+
+def geometry(scene, embree_scene, origin_shift, needs=frozenset()):
+    """``needs``: the per-corner attributes the shader programs read (uv, generated, object, tangent)."""
     n = scene.triangle_count
     corners = np.ascontiguousarray(scene.corners - origin_shift, np.float32).reshape(n, 3, 3)
     normals = np.zeros((0, 3, 3)) if scene.normals is None else _f64(scene.normals, (n, 3, 3))
     visible = np.zeros(0, np.bool_) if scene.camera_visible is None else np.ascontiguousarray(scene.camera_visible,
                                                                                             np.bool_)
     return Geometry(np.uint64(embree_scene.handle or 0), corners, _f64(scene.geometric_normals, (n, 3)), normals,
-                    np.ascontiguousarray(scene.material_ids, np.int64), visible)
+                    np.ascontiguousarray(scene.material_ids, np.int64), visible,
+                    _attribute(scene, "uv", needs, 2, np.float64),
+                    _attribute(scene, "generated", needs, 3, np.float32),
+                    _attribute(scene, "object", needs, 3, np.float32),
+                    _attribute(scene, "tangent", needs, 4, np.float32))
 
 
 def lights(light_set):

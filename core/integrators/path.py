@@ -68,8 +68,9 @@ class PathTracer:
         mode = settings.light_sampling
         use_nee = mode != "BSDF" and self.lights.count > 0
         cache, terminal = tables.radiance_cache(self.method.terminal)
-        self.tables = (tables.geometry(scene, embree_scene, self.shift), self.materials.closures,
-                       self.materials.emission, tables.lights(self.lights), cache)
+        self.shaders = self.materials.shaders(self.shift)
+        self.tables = (tables.geometry(scene, embree_scene, self.shift, self.materials.needs), self.materials.closures,
+                       self.materials.emission, tables.lights(self.lights), cache, self.shaders)
         iopt = np.zeros(P.N_INT, np.int64)
         iopt[P.I_SAMPLER] = sampler.kind_id
         iopt[P.I_SEED] = sampler.seed
@@ -82,7 +83,8 @@ class PathTracer:
         iopt[P.I_HAS_EMISSION] = self.materials.has_emission
         iopt[P.I_FILM_TRANSPARENT] = settings.film_transparent
         self.iopt = iopt
-        self.fopt = np.array([settings.clamp_direct, settings.clamp_indirect], np.float64)
+        self.fopt = np.zeros(P.N_FLOAT)
+        self.fopt[P.F_CLAMP_DIRECT], self.fopt[P.F_CLAMP_INDIRECT] = settings.clamp_direct, settings.clamp_indirect
         self.rays_cast = 0
         self.shadow_rays_cast = 0
         self._pixels = (None, None)      # (window, its pixels in scattered order): made once
@@ -116,18 +118,22 @@ class PathTracer:
         """Add samples first_sample .. first_sample + count - 1 of every pixel of ``window`` to ``film``;
         returns False when ``should_stop()`` ended it early (between launches)."""
         from ..kernel.integrator.megakernel import render_pixels, scratch_rows  # numba loads at the first render
+        from ..shader import tables as shader_tables
 
         iopt = self.iopt.copy()
         iopt[P.I_WIDTH], iopt[P.I_HEIGHT] = width, height
         iopt[P.I_BOUNCE_PASSES] = film.bounce_passes
         cam = tables.camera(self.scene.camera, width, height, self.shift)
+        fopt = self.fopt.copy()
+        fopt[P.F_PIXEL_WIDTH], fopt[P.F_PIXEL_ANGLE] = self.scene.camera.pixel_footprint(width, height)
         nonfinite, negative = np.zeros(film.pixel_count, np.int64), np.zeros(film.pixel_count, np.int64)
         rays = np.zeros((film.pixel_count, 2), np.int64)
         target = tables.film_target(film, nonfinite, negative, rays)
 
         def launch(pixels):
-            render_pixels(self.tables, cam, self.filter.table, iopt, self.fopt, pixels, first_sample,
-                          count, target, *scratch_rows(film.bounce_passes))
+            render_pixels(self.tables, cam, self.filter.table, iopt, fopt, pixels, first_sample,
+                          count, target, *scratch_rows(film.bounce_passes),
+                          shader_tables.scratch(self.shaders, self.materials.closures))
 
         # Every pixel gets a sample before a stop is honoured: a cancelled image has no holes. Launches
         # cover disjoint pixels with all their samples, so that holds from the start of this call or

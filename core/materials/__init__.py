@@ -28,11 +28,22 @@ class Material:
     diffuse: tuple = (0.8, 0.8, 0.8)
     emission: tuple = (0.0, 0.0, 0.0)     # emitted radiance, W/(m^2 sr), both sides
     lobes: dict = field(default_factory=dict)
+    program: object = None                # a core.shader.ShaderProgram evaluated at each hit
+
+    @classmethod
+    def from_program(cls, name, program):
+        """A node-graph material: its closures where nothing varies (all of it, for a constant
+        program), and the program kept for per-hit evaluation where something does."""
+        from ..shader.tables import evaluate, row_to_lobes
+        row, mask, emission = evaluate(program)
+        diffuse, lobes = row_to_lobes(row, mask)
+        return cls(name, diffuse=diffuse, emission=tuple(np.maximum(emission, 0.0)), lobes=lobes,
+                   program=program if program.varying else None)
 
     @property
     def is_lambertian(self):
-        """No lobe beyond the diffuse one carries weight."""
-        return not any(np.max(p.get("weight", 0.0)) > 0 for p in self.lobes.values())
+        """No lobe beyond the diffuse one carries weight (and no texture varies it)."""
+        return self.program is None and not any(np.max(p.get("weight", 0.0)) > 0 for p in self.lobes.values())
 
     def lobe_params(self):
         out = {"diffuse": {"weight": self.diffuse}}
@@ -62,6 +73,7 @@ def _closure_rows(materials):
 
 class MaterialTable:
     def __init__(self, materials, threads=0):
+        self.materials = list(materials)
         self.emission = np.array([m.emission for m in materials], np.float64).reshape(-1, 3)
         params, masks = _closure_rows(materials)
         used = np.bitwise_or.reduce(masks) if len(masks) else 0
@@ -71,6 +83,20 @@ class MaterialTable:
         glass_e, glass_e_avg = GlassAlbedoTable.tables()
         self.closures = Closures(params, masks, self._layer_blend(params, masks), AlbedoTable.table(),
                                  AlbedoTable.average(), glass_e, glass_e_avg)
+        programs = [m.program for m in materials]
+        self.programs = [p for p in programs if p is not None]
+        self.library = self.programs[0].library if self.programs else None
+
+    def shaders(self, shift=(0.0, 0.0, 0.0)):
+        """The kernels' Shaders table (positions relative to ``shift``)."""
+        from ..shader import tables
+        programs = [m.program for m in self.materials]
+        return tables.table(programs, self.library, shift)
+
+    @property
+    def needs(self):
+        """The per-corner attributes the programs read (uv, generated, object, tangent)."""
+        return frozenset().union(*(p.needs for p in self.programs))
 
     @staticmethod
     def _layer_blend(params, masks):
@@ -97,6 +123,8 @@ class MaterialTable:
     @property
     def features(self):
         f = [f"lobe:{n}" for n in self.lobes]
+        if self.programs:
+            f.append("shader-programs")
         if self.has_emission:
             f.append("emission")
         return f

@@ -56,7 +56,8 @@ def test_references_are_recorded():
                                   "depth_of_field", "orthographic", "instances", "glossy_spheres",
                                   "principled_spheres", "point_lights", "spot_lights", "emissive_sphere_wall",
                                   "ceiling_panel", "mirrored_glass_cylinder", "principled_cube",
-                                  "transparent_film", "disk_lamps"])
+                                  "transparent_film", "disk_lamps", "image_textures", "procedural_textures",
+                                  "bumped_spheres"])
 def test_matches_cycles(bpy_module, name, tmp_path):
     t = compare(bpy_module, name, tmp_path)
     assert t.passed(min_fraction=0.98, mean_tolerance=0.015), f"{name}: {t}"

@@ -1,6 +1,7 @@
 """Sync warnings a Blender user can act on: nodes named as the node editor titles them, the
 material and the objects that use it, textures found through utility nodes and groups, every
 dropped input mentioned, and each warning printed once."""
+import numpy as np
 import pytest
 
 pytestmark = pytest.mark.blender
@@ -47,7 +48,9 @@ def _warnings(bpy, scene, *materials, objects=("Table",)):
     return log.warnings
 
 
-def test_texture_through_a_mix_is_named_with_its_image(bpy_module, scene):
+def test_missing_image_renders_magenta_and_is_named(bpy_module, scene):
+    """An image that cannot be loaded renders magenta, as in Cycles, here through a Mix node."""
+    from ovtigre.addon.sync import sync_scene
     bpy = bpy_module
     mat, tree, bsdf, _ = _material(bpy)
     tex = tree.nodes.new("ShaderNodeTexImage")
@@ -57,21 +60,33 @@ def test_texture_through_a_mix_is_named_with_its_image(bpy_module, scene):
     tree.links.new(tex.outputs["Color"], mix.inputs["A"])
     tree.links.new(mix.outputs["Result"], bsdf.inputs["Base Color"])
     assert _warnings(bpy, scene, mat) == [
-        f"{WHERE}, Principled BSDF: Base Color is driven by Image Texture 'wood.png' (through Mix), "
-        "which is not supported yet; using the input's own value (0.8, 0.8, 0.8)"]
+        f"{WHERE}, Image Texture 'wood.png': image 'wood.png' could not be loaded (//no/such/dir/wood.png); "
+        "rendering magenta"]
+    core_scene, _ = sync_scene(bpy.context.evaluated_depsgraph_get(), 8, 8)
+    wood = next(m for m in core_scene.materials if m.name == "Wood")
+    t = mix.inputs["Factor"].default_value
+    expected = (1 - t) * np.array([1.0, 0.0, 1.0]) + t * np.array(mix.inputs["B"].default_value[:3])
+    assert np.allclose(wood.diffuse, expected)
 
 
-def test_checker_on_a_diffuse_colour(bpy_module, scene):
+def test_supported_textures_compile_and_unsupported_ones_are_named(bpy_module, scene):
+    """A Checker on a Diffuse colour is evaluated per hit, without a warning; a Brick texture is
+    named with the input it would drive, which keeps its own value."""
+    from ovtigre.addon.sync import sync_scene
     bpy = bpy_module
     mat, tree, bsdf, _ = _material(bpy, shader="ShaderNodeBsdfDiffuse")
-    checker = tree.nodes.new("ShaderNodeTexChecker")
-    tree.links.new(checker.outputs["Color"], bsdf.inputs["Color"])
-    assert _warnings(bpy, scene, mat) == [
-        f"{WHERE}, Diffuse BSDF: Color is driven by Checker Texture, which is not supported yet; "
-        "using the input's own value (0.8, 0.8, 0.8)"]
+    tree.links.new(tree.nodes.new("ShaderNodeTexChecker").outputs["Color"], bsdf.inputs["Color"])
+    brick_mat, brick_tree, brick_bsdf, _ = _material(bpy, "Bricks", shader="ShaderNodeBsdfDiffuse")
+    brick_tree.links.new(brick_tree.nodes.new("ShaderNodeTexBrick").outputs["Color"], brick_bsdf.inputs["Color"])
+    assert _warnings(bpy, scene, mat, brick_mat) == [
+        "Material 'Bricks' (used by Table), Diffuse BSDF: Color is driven by Brick Texture, which is not "
+        "supported yet; using the input's own value (0.8, 0.8, 0.8)"]
+    core_scene, _ = sync_scene(bpy.context.evaluated_depsgraph_get(), 8, 8)
+    by_name = {m.name: m for m in core_scene.materials}
+    assert by_name["Wood"].program is not None and by_name["Bricks"].program is None
 
 
-def test_bump_and_normal_map_on_normals_are_not_dropped_silently(bpy_module, scene):
+def test_bump_and_normal_map_compile_and_name_what_they_drop(bpy_module, scene):
     bpy = bpy_module
     mat, tree, bsdf, _ = _material(bpy)
     bump = tree.nodes.new("ShaderNodeBump")
@@ -82,10 +97,8 @@ def test_bump_and_normal_map_on_normals_are_not_dropped_silently(bpy_module, sce
     normal_map = glossy_tree.nodes.new("ShaderNodeNormalMap")
     glossy_tree.links.new(normal_map.outputs["Normal"], glossy.inputs["Normal"])
     assert _warnings(bpy, scene, mat, glossy_mat) == [
-        f"{WHERE}, Principled BSDF: Normal is driven by Bump, which is not supported yet; "
-        "using the mesh's shading normal",
-        "Material 'Tiles' (used by Table), Glossy BSDF: Normal is driven by Normal Map, which is not "
-        "supported yet; using the mesh's shading normal"]
+        f"{WHERE}, Bump: Height is driven by Noise Texture, which is not supported yet; using the input's "
+        "own value 1"]
 
 
 def test_mix_shader_with_a_transparent_bsdf(bpy_module, scene):
@@ -146,8 +159,8 @@ def test_group_input_leads_back_out_of_the_group(bpy_module, scene):
     tree.links.new(reroute.outputs[0], node.inputs["In"])
     tree.links.new(node.outputs["Out"], bsdf.inputs["Color"])
     assert _warnings(bpy, scene, mat) == [
-        f"{WHERE}, Diffuse BSDF: Color is driven by Brick Texture (through Invert Color in Group 'Tint'), "
-        "which is not supported yet; using the input's own value (0.8, 0.8, 0.8)"]
+        f"{WHERE}, Invert Color in Group 'Tint': Color is driven by Brick Texture, which is not supported yet; "
+        "using the input's own value (0, 0, 0)"]
 
 
 def test_labels_and_duplicate_titles(bpy_module, scene):
@@ -166,8 +179,8 @@ def test_labels_and_duplicate_titles(bpy_module, scene):
     assert _warnings(bpy, scene, mat, mat2) == [
         f"{WHERE}, Toon BSDF (Toon BSDF): this node is not supported yet; rendering it as grey diffuse",
         f"{WHERE}, Toon BSDF (Toon BSDF.001): this node is not supported yet; rendering it as grey diffuse",
-        "Material 'Plank' (used by Table), Principled BSDF: Roughness is driven by Wood grain (through "
-        "Multiply), which is not supported yet; using the input's own value 0.5"]
+        "Material 'Plank' (used by Table), Multiply: Value is driven by Wood grain, which is not supported yet; "
+        "using the input's own value 0.5"]
 
 
 def test_shared_material_names_its_objects(bpy_module, scene):
@@ -245,7 +258,7 @@ def test_every_linked_input_is_mentioned(bpy_module, scene):
     for node in [mix, out] + shaders:
         for sock in node.inputs:
             if sock.enabled and sock.bl_idname != "NodeSocketShader" and not sock.is_linked:
-                source = tree.nodes.new("ShaderNodeValue")
+                source = tree.nodes.new("ShaderNodeTexBrick")          # not supported: each link is named
                 source.label = f"src {node.name}/{sock.identifier}"
                 tree.links.new(source.outputs[0], sock)
                 expected[source.label] = (node, sock)
@@ -266,14 +279,14 @@ def test_each_warning_is_printed_once(bpy_module, scene, capfd, tmp_path):
     from ovtigre.testkit import blender_scenes as bs
     bpy = bpy_module
     mat, tree, bsdf, _ = _material(bpy, shader="ShaderNodeBsdfDiffuse")
-    tree.links.new(tree.nodes.new("ShaderNodeTexChecker").outputs["Color"], bsdf.inputs["Color"])
+    tree.links.new(tree.nodes.new("ShaderNodeTexBrick").outputs["Color"], bsdf.inputs["Color"])
     add_mesh(scene, "Table", SQUARE, [(0, 1, 2, 3)], mat)
     bs.configure_ovtigre(scene, 1, 0)
     scene.render.resolution_x = scene.render.resolution_y = 4
     capfd.readouterr()
     bs.render_exr(scene, tmp_path / "once.exr")
     console = "".join(capfd.readouterr())
-    text = ("Material 'Wood' (used by Table), Diffuse BSDF: Color is driven by Checker Texture, which is not "
+    text = ("Material 'Wood' (used by Table), Diffuse BSDF: Color is driven by Brick Texture, which is not "
             "supported yet; using the input's own value (0.8, 0.8, 0.8)")
     (warning,) = engine.last_result().warnings
     assert console.count(warning) == 1, console

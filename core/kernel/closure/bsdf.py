@@ -7,12 +7,14 @@ produce) scores 0. A lobe that is a delta at the point (a mirror) is returned as
 A material of one lobe returns that lobe's own sample. The diffuse under a specular layer is weighted
 by 1 - the layer's albedo from wo (Cycles' Principled layering).
 
-``entering`` tells the glass which side the path arrives from (eta or 1/eta).
+``entering`` tells the glass which side the path arrives from (eta or 1/eta). ``nd`` is the
+diffuse lobe's normal in the local frame: (0, 0, 1), except where a bump lifts the frame of the
+glossy lobes and leaves the diffuse on the bumped normal (closure/bump.py).
 """
 from numba import prange
 
 from ..jit import njit
-from ..math import add3, luminance, scale3
+from ..math import add3, dot3, luminance, orthonormal_basis, scale3, to_world
 from .conductor import conductor_albedo_hint, conductor_eval, conductor_sample
 from .dielectric import specular_albedo_hint, specular_eval, specular_layer_albedo, specular_sample
 from .diffuse import diffuse_eval, diffuse_sample
@@ -49,6 +51,7 @@ from .layout import (
 
 N_LOBES = 4
 ZERO3 = (0.0, 0.0, 0.0)
+UP = (0.0, 0.0, 1.0)
 
 
 @njit(inline="always")
@@ -91,11 +94,11 @@ def _glass_eta(p, m, entering):
 
 
 @njit
-def lobe_eval(c, m, bit, wo, wi, entering):
+def lobe_eval(c, m, bit, wo, wi, nd, entering):
     """(f_r |cos theta_i|, pdf) of one lobe of material m."""
     p = c.params
     if bit == DIFFUSE:
-        return diffuse_eval(lobe_weight(c, m, DIFFUSE, wo), wi)
+        return diffuse_eval(lobe_weight(c, m, DIFFUSE, wo), (0.0, 0.0, dot3(wi, nd)))
     if bit == CONDUCTOR:
         return conductor_eval(_row3(p, m, C_WEIGHT), p[m, C_ROUGHNESS], _row3(p, m, C_F0), _row3(p, m, C_F82),
                               p[m, C_SCHLICK], p[m, C_MULTISCATTER], c.ggx_e, c.ggx_e_avg, wo, wi)
@@ -108,11 +111,15 @@ def lobe_eval(c, m, bit, wo, wi, entering):
 
 
 @njit
-def lobe_sample(c, m, bit, wo, entering, u0, u1, u3):
+def lobe_sample(c, m, bit, wo, nd, entering, u0, u1, u3):
     """(wi, f cos / pdf, pdf, delta) of one lobe; u3 is the lobe's own discrete choice."""
     p = c.params
     if bit == DIFFUSE:
-        return diffuse_sample(lobe_weight(c, m, DIFFUSE, wo), u0, u1)
+        wi, w, pdf, delta = diffuse_sample(lobe_weight(c, m, DIFFUSE, wo), u0, u1)
+        if nd[2] != 1.0:
+            t, b = orthonormal_basis(nd)
+            wi = to_world(wi, t, b, nd)
+        return wi, w, pdf, delta
     if bit == CONDUCTOR:
         return conductor_sample(_row3(p, m, C_WEIGHT), p[m, C_ROUGHNESS], _row3(p, m, C_F0), _row3(p, m, C_F82),
                                 p[m, C_SCHLICK], p[m, C_MULTISCATTER], c.ggx_e, c.ggx_e_avg, wo, u0, u1)
@@ -155,43 +162,43 @@ def _selection(c, m, wo):
 
 
 @njit
-def bsdf_eval(c, m, wo, wi, entering):
+def bsdf_eval(c, m, wo, wi, entering, nd):
     """f_r |cos theta_i| summed over the material's lobes and the mixture pdf (0 and 0 for none)."""
     mask = c.lobes[m]
     f, pdf = ZERO3, 0.0
     if mask == 0:
         return f, pdf
     if mask & (mask - 1) == 0:
-        return lobe_eval(c, m, mask, wo, wi, entering)
+        return lobe_eval(c, m, mask, wo, wi, nd, entering)
     p_sel = _selection(c, m, wo)
     for k in range(N_LOBES):
         if mask & (1 << k):
-            f_k, pdf_k = lobe_eval(c, m, 1 << k, wo, wi, entering)
+            f_k, pdf_k = lobe_eval(c, m, 1 << k, wo, wi, nd, entering)
             f = add3(f, f_k)
             pdf += p_sel[k] * pdf_k
     return f, pdf
 
 
 @njit
-def bsdf_eval_lobes(c, m, wo, wi, entering, lobes):
+def bsdf_eval_lobes(c, m, wo, wi, entering, lobes, nd):
     """f_r |cos theta_i| of the lobes in the bit mask ``lobes`` only."""
     mask = c.lobes[m] & lobes
     f = ZERO3
     for k in range(N_LOBES):
         if mask & (1 << k):
-            f = add3(f, lobe_eval(c, m, 1 << k, wo, wi, entering)[0])
+            f = add3(f, lobe_eval(c, m, 1 << k, wo, wi, nd, entering)[0])
     return f
 
 
 @njit
-def bsdf_sample(c, m, wo, entering, u0, u1, u2, u3):
+def bsdf_sample(c, m, wo, entering, u0, u1, u2, u3, nd):
     """(wi, weight f cos / pdf, pdf, delta); u0, u1 the direction, u2 the lobe choice, u3 a lobe's
     own discrete choice. pdf 0 marks a failed sample (also where the material has no lobe)."""
     mask = c.lobes[m]
     if mask == 0:
         return ZERO3, ZERO3, 0.0, False
     if mask & (mask - 1) == 0:
-        return lobe_sample(c, m, mask, wo, entering, u0, u1, u3)
+        return lobe_sample(c, m, mask, wo, nd, entering, u0, u1, u3)
     p_sel = _selection(c, m, wo)
     chosen, last, cdf = -1, 0, 0.0
     for k in range(N_LOBES):
@@ -203,12 +210,12 @@ def bsdf_sample(c, m, wo, entering, u0, u1, u2, u3):
     if chosen < 0:
         chosen = last
     width = p_sel[chosen]
-    wi, w, lobe_pdf, delta = lobe_sample(c, m, 1 << chosen, wo, entering, u0, u1, u3)
+    wi, w, lobe_pdf, delta = lobe_sample(c, m, 1 << chosen, wo, nd, entering, u0, u1, u3)
     if delta:
         return wi, scale3(w, 1.0 / max(width, 1e-12)), width, True
     # A failed lobe sample is no sample of the mixture density: it scores 0, not the other lobes'
     # f at its direction. A valid one of weight 0 (a Fresnel term clipped to 0) still scores.
-    f, pdf = bsdf_eval(c, m, wo, wi, entering)
+    f, pdf = bsdf_eval(c, m, wo, wi, entering, nd)
     if pdf > 0.0 and lobe_pdf > 0.0:
         return wi, scale3(f, 1.0 / pdf), pdf, False
     return wi, ZERO3, pdf, False
@@ -236,7 +243,7 @@ def bsdf_batch(op, c, mid, entering, wo, wi, u, lobes, out_f, out_pdf, out_wi, o
             continue
         wo_i = (wo[i, 0], wo[i, 1], wo[i, 2])
         if op == OP_SAMPLE:
-            wi_s, w, pdf, delta = bsdf_sample(c, m, wo_i, entering[i], u[i, 0], u[i, 1], u[i, 2], u[i, 3])
+            wi_s, w, pdf, delta = bsdf_sample(c, m, wo_i, entering[i], u[i, 0], u[i, 1], u[i, 2], u[i, 3], UP)
             out_wi[i, 0], out_wi[i, 1], out_wi[i, 2] = wi_s[0], wi_s[1], wi_s[2]
             out_f[i, 0], out_f[i, 1], out_f[i, 2] = w[0], w[1], w[2]
             out_pdf[i] = pdf
@@ -247,8 +254,8 @@ def bsdf_batch(op, c, mid, entering, wo, wi, u, lobes, out_f, out_pdf, out_wi, o
         else:
             wi_i = (wi[i, 0], wi[i, 1], wi[i, 2])
             if op == OP_EVAL:
-                f, pdf = bsdf_eval(c, m, wo_i, wi_i, entering[i])
+                f, pdf = bsdf_eval(c, m, wo_i, wi_i, entering[i], UP)
                 out_pdf[i] = pdf
             else:
-                f = bsdf_eval_lobes(c, m, wo_i, wi_i, entering[i], lobes)
+                f = bsdf_eval_lobes(c, m, wo_i, wi_i, entering[i], lobes, UP)
             out_f[i, 0], out_f[i, 1], out_f[i, 2] = f[0], f[1], f[2]

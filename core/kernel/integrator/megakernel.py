@@ -14,11 +14,14 @@ from ..closure.bsdf import material_albedo
 from ..jit import njit
 from ..math import dot3, max3, zero_rows
 from ..sample.sampler import pixel_hash
+from ..shader.svm import shade_point
 from .film import add_aovs, add_sample, pixel_block, write_pixel
 from .init_from_camera import init_from_camera
 from .intersect import intersect, surface
 from .params import (
     CAM_FORWARD,
+    F_PIXEL_ANGLE,
+    F_PIXEL_WIDTH,
     I_FILM_TRANSPARENT,
     I_HAS_EMISSION,
     I_MAX_BOUNCES,
@@ -59,9 +62,9 @@ def scratch_rows(bounce_passes):
 
 
 @njit
-def trace_path(L, terms, s, scene, cam, pixel_filter, iopt, fopt, block, pixel, sample, px, py):
+def trace_path(L, terms, s, shading, scene, cam, pixel_filter, iopt, fopt, block, pixel, sample, px, py):
     """One path of sample ``sample`` in pixel (px, py), added to the pixel's block."""
-    geo, closures, emission, lights, cache = scene
+    geo, closures, emission, lights, cache, shaders = scene
     zero_rows(L)
     init_from_camera(s, cam, pixel_filter, iopt, pixel, sample, px, py)
     max_bounces = iopt[I_MAX_BOUNCES]
@@ -87,11 +90,16 @@ def trace_path(L, terms, s, scene, cam, pixel_filter, iopt, fopt, block, pixel, 
             break
         p, ng, ns, p_shadow, entering = surface(geo, prim, u, v, d)
         mid = geo.material_ids[prim]
+        c, m, n0, nd = closures, mid, ns, ns
+        if shaders.programmed[mid]:
+            ns, nd = shade_point(shading, shaders, geo, mid, prim, u, v, p, ng, ns, d, not entering, t,
+                                 fopt[F_PIXEL_WIDTH], fopt[F_PIXEL_ANGLE])
+            c, m = shading.closures, 0
         if has_emission and collect:
             surface_emission(L, emission, lights, iopt, fopt, s, mid, prim, t, d, ng, bounce)
         if bounce == 0:
             add_aovs(block, dot3(p, (cam[CAM_FORWARD], cam[CAM_FORWARD + 1], cam[CAM_FORWARD + 2])), ns,
-                     material_albedo(closures, mid))
+                     material_albedo(c, m))
         if bounce > max_bounces:
             if iopt[I_TERMINAL] != TERMINAL_NONE:
                 lookup(cache, iopt[I_TERMINAL], prim, u, v, not entering, terms)
@@ -100,7 +108,7 @@ def trace_path(L, terms, s, scene, cam, pixel_filter, iopt, fopt, block, pixel, 
         if iopt[I_RECURSE] != RECURSE_ALL:
             if not max3(get3(s, THROUGHPUT)) > 0.0:
                 break
-        if not shade_surface(L, geo, closures, lights, iopt, fopt, s, p, ng, ns, p_shadow, entering, mid, pixel,
+        if not shade_surface(L, geo, c, lights, iopt, fopt, s, p, ng, ns, nd, n0, p_shadow, entering, m, pixel,
                              sample, bounce):
             break
     add_sample(block, L, alpha, s[RAYS], s[SHADOW_RAYS])
@@ -108,15 +116,16 @@ def trace_path(L, terms, s, scene, cam, pixel_filter, iopt, fopt, block, pixel, 
 
 @njit(nogil=True)
 def render_pixels(scene, cam, pixel_filter, iopt, fopt, pixels, first_sample, count, film, s, L, terms,
-                  block):
+                  block, shading):
     """Samples first_sample .. first_sample + count - 1 of each pixel of ``pixels`` (P, 3): film
-    index, x and y in the full frame. s, L, terms and block are the launch's scratch (scratch_rows)."""
+    index, x and y in the full frame. s, L, terms and block are the launch's scratch (scratch_rows),
+    shading the shader programs' (core/shader/tables.scratch)."""
     width = iopt[I_WIDTH]
     for j in range(pixels.shape[0]):
         i, px, py = pixels[j, 0], pixels[j, 1], pixels[j, 2]
         pixel = pixel_hash(iopt[I_SEED], py * width + px)
         zero_rows(block)
         for n in range(count):
-            trace_path(L, terms, s, scene, cam, pixel_filter, iopt, fopt, block, pixel,
+            trace_path(L, terms, s, shading, scene, cam, pixel_filter, iopt, fopt, block, pixel,
                        first_sample + n, px, py)
         write_pixel(film, i, block)

@@ -23,7 +23,10 @@ TERMINAL_NONE, TERMINAL_FLAT, TERMINAL_SMOOTH = 0, 1, 2
 # Float parameters.
 F_CLAMP_DIRECT = 0
 F_CLAMP_INDIRECT = 1
-N_FLOAT = 2
+# A pixel's footprint at distance t is F_PIXEL_WIDTH + t F_PIXEL_ANGLE (where bump taps sit).
+F_PIXEL_WIDTH = 2
+F_PIXEL_ANGLE = 3
+N_FLOAT = 4
 
 # The camera (float64): its rotation row-major, its position relative to the scene's origin shift.
 CAM_ROT = 0

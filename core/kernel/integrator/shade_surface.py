@@ -8,7 +8,9 @@ others give direct light only, through NEE and the BSDF ray that finds an emitte
 """
 import math
 
+from ..closure import bump
 from ..closure.bsdf import bsdf_eval, bsdf_eval_lobes, bsdf_sample
+from ..closure.layout import DIFFUSE
 from ..jit import njit
 from ..light import pick
 from ..math import dot3, max3, mul3, normalize3, orthonormal_basis, scale3, to_local, to_world
@@ -57,16 +59,20 @@ def surface_emission(L, emission, lights, iopt, fopt, s, mid, prim, t, d, ng, bo
 
 
 @njit
-def next_event(L, geo, closures, lights, iopt, fopt, beta, p, ng, p_shadow, frame, wo_l, entering, mid,
-               u_pick, u0, u1, bounce):
+def next_event(L, geo, closures, lights, iopt, fopt, beta, p, ng, p_shadow, frame, bump_normals, bumped, wo_l,
+               entering, mid, u_pick, u0, u1, bounce):
     """A light sample in the area form with its shadow ray: light that scatters once more at x.
-    Returns whether a shadow ray was cast."""
+    Returns whether a shadow ray was cast. ``bump_normals``: (the shading normal before a bump, the
+    diffuse lobe's normal (world), the same in the frame), read where ``bumped``."""
     wi, dist, q, nq, Le, pdf, delta = pick.sample(lights.tag, lights.rows, lights.tris, p, u_pick, u0, u1)
     if not pdf > 0.0:
         return False
     t, b, n = frame
     wi_l = to_local(wi, t, b, n)
-    f, pdf_bsdf = bsdf_eval(closures, mid, wo_l, wi_l, entering)
+    n0, nd, nd_l = bump_normals
+    f, pdf_bsdf = bsdf_eval(closures, mid, wo_l, wi_l, entering, nd_l)
+    if bumped:
+        f = bump.corrected(f, bsdf_eval_lobes(closures, mid, wo_l, wi_l, entering, DIFFUSE, nd_l), n0, nd, n, wi)
     w = 1.0
     if iopt[I_USE_BSDF_EMISSION] != 0 and not delta:
         w = radiance.power_heuristic(pdf, pdf_bsdf)
@@ -84,9 +90,11 @@ def next_event(L, geo, closures, lights, iopt, fopt, beta, p, ng, p_shadow, fram
 
 
 @njit
-def shade_surface(L, geo, closures, lights, iopt, fopt, s, p, ng, ns, p_shadow, entering, mid, pixel, sample,
+def shade_surface(L, geo, closures, lights, iopt, fopt, s, p, ng, ns, nd, n0, p_shadow, entering, mid, pixel, sample,
                   bounce):
-    """NEE, then the BSDF sample that continues the path (written to s); False when the path ends."""
+    """NEE, then the BSDF sample that continues the path (written to s); False when the path ends.
+    ``ns`` is the shading frame's normal, ``nd`` the diffuse lobe's and ``n0`` the shading normal
+    before a shader's bump or normal map (all three ns where it has none)."""
     kind = iopt[I_SAMPLER]
     dim = DIM_BOUNCE0 + DIMS_PER_BOUNCE * bounce
     u_pick, u_rr = sample_2d_pixel(kind, pixel, sample, dim + DIM_LIGHT_PICK_RR)
@@ -96,19 +104,26 @@ def shade_surface(L, geo, closures, lights, iopt, fopt, s, p, ng, ns, p_shadow, 
     wo_l = to_local(scale3(d, -1.0), t, b, ns)
     wo_l = (wo_l[0], wo_l[1], max(wo_l[2], 1e-9))     # ns faces the viewer (intersect.surface)
     beta = get3(s, THROUGHPUT)
+    bumped = n0[0] != ns[0] or n0[1] != ns[1] or n0[2] != ns[2] or nd[0] != ns[0] or nd[1] != ns[1] or nd[2] != ns[2]
+    nd_l = to_local(nd, t, b, ns) if bumped else (0.0, 0.0, 1.0)
+    bump_normals = (n0, nd, nd_l)
 
     if iopt[I_USE_NEE] != 0:
         u0, u1 = sample_2d_pixel(kind, pixel, sample, dim + DIM_LIGHT_POSITION)
-        if next_event(L, geo, closures, lights, iopt, fopt, beta, p, ng, p_shadow, frame, wo_l, entering, mid,
-                      u_pick, u0, u1, bounce):
+        if next_event(L, geo, closures, lights, iopt, fopt, beta, p, ng, p_shadow, frame, bump_normals, bumped, wo_l,
+                      entering, mid, u_pick, u0, u1, bounce):
             s[SHADOW_RAYS] += 1.0
 
     u0, u1 = sample_2d_pixel(kind, pixel, sample, dim + DIM_BSDF_DIRECTION)
     u2, u3 = sample_2d_pixel(kind, pixel, sample, dim + DIM_LOBE)
-    wi_l, weight, pdf, delta = bsdf_sample(closures, mid, wo_l, entering, u0, u1, u2, u3)
+    wi_l, weight, pdf, delta = bsdf_sample(closures, mid, wo_l, entering, u0, u1, u2, u3, nd_l)
     if not pdf > 0.0:
         return False
     wi = to_world(wi_l, t, b, ns)
+    if bumped and not delta:
+        f = bump.corrected(scale3(weight, pdf), bsdf_eval_lobes(closures, mid, wo_l, wi_l, entering, DIFFUSE, nd_l),
+                           n0, nd, ns, wi)
+        weight = scale3(f, 1.0 / pdf)
     recurse = iopt[I_RECURSE]
     beta_e = mul3(beta, weight)
     if recurse == RECURSE_ALL or delta:          # delta lobes are glossy in the limit
@@ -116,7 +131,7 @@ def shade_surface(L, geo, closures, lights, iopt, fopt, s, p, ng, ns, p_shadow, 
     elif recurse == 0:
         beta = (0.0, 0.0, 0.0)
     else:
-        beta = mul3(beta, scale3(bsdf_eval_lobes(closures, mid, wo_l, wi_l, entering, recurse), 1.0 / pdf))
+        beta = mul3(beta, scale3(bsdf_eval_lobes(closures, mid, wo_l, wi_l, entering, recurse, nd_l), 1.0 / pdf))
     if iopt[I_USE_BSDF_EMISSION] == 0:
         beta_e = beta               # emission found by a non-recursing ray would get MIS weight 0
     above = dot3(wi, ng) > 0.0

@@ -1,0 +1,474 @@
+"""Texture, input, colour, vector and converter nodes -> values in a shader program.
+
+``ValueCompiler`` is mixed into the material walker (materials.py): ``input_value(node, name, width)``
+gives the register of an input's value, compiling what drives it once per output (and per bump tap).
+Each node type has a ``val_<bl_idname>`` method returning its outputs by identifier; a node without
+one is named in a warning and the input keeps its own value. Links convert between widths as in
+Cycles: a colour becomes a float by its luminance, a vector by its average, a float a grey triple.
+"""
+import numpy as np
+
+from ...core.kernel.shader import ops as O
+from .node_graph import link, muted_input, node_title, show
+
+# Cycles' luminance for colour -> float links (Rec. 709, the scene's working space).
+_LUMINANCE = (0.2126, 0.7152, 0.0722)
+_LINEAR_SPACES = {"Linear Rec.709", "Non-Color", "Working Space", "Linear", "Raw", "scene_linear"}
+
+
+def _width(sock):
+    return 3 if sock.type in ("RGBA", "VECTOR") else 1
+
+
+def _default(sock, width):
+    v = getattr(sock, "default_value", 0.0)
+    if np.ndim(v) == 0:
+        v = float(v)
+        return (v, v, v) if width == 3 else (v,)
+    v = tuple(float(x) for x in v[:3])
+    if width == 3:
+        return v
+    return (float(np.dot(v, _LUMINANCE)) if sock.type == "RGBA" else float(np.mean(v)),)
+
+
+class ValueCompiler:
+    """Needs: self.b (ProgramBuilder), self.library, self.warn(node, text, groups), self._mark(sock)
+    and self.check_inputs(node)."""
+
+    def _init_values(self):
+        self._outputs = {}                  # (node, groups, tap) -> {identifier: (register, width)}
+        self._tap = 0
+
+    # -- inputs ------------------------------------------------------------------------------
+    def input_value(self, node, name, width=None, groups=(), default=None):
+        """The register holding input ``name`` of ``node`` (an index, a name or an identifier)."""
+        sock = self._socket(node, name)
+        self._mark(sock)
+        width = _width(sock) if width is None else width
+        src = self._source(sock, groups)
+        if src is not None:
+            reg = self._output(*src, sock, groups)
+            if reg is not None:
+                return self._convert(reg, src[1], width)
+        if default is not None and not src:
+            return default()
+        return self.b.const(*_default(sock, width))
+
+    @staticmethod
+    def _socket(node, name):
+        if not isinstance(name, str):
+            return node.inputs[name]
+        for sock in node.inputs:
+            if sock.identifier == name and sock.enabled:
+                return sock
+        return next((s for s in node.inputs if s.name == name and s.enabled), node.inputs[name])
+
+    def is_linked(self, node, name, groups=()):
+        return self._source(self._socket(node, name), groups) is not None
+
+    def _source(self, sock, groups):
+        """(node, output socket, groups) that drives ``sock``, past reroutes, muted nodes and group
+        boundaries; None where nothing does."""
+        lk = link(sock)
+        while lk is not None:
+            node, out = lk.from_node, lk.from_socket
+            if node.bl_idname == "NodeReroute":
+                lk = link(node.inputs[0])
+            elif node.mute:
+                inner = muted_input(node, out)
+                lk = link(inner) if inner is not None else None
+            elif node.bl_idname == "ShaderNodeGroup" and node.node_tree is not None:
+                outputs = [n for n in node.node_tree.nodes if n.bl_idname == "NodeGroupOutput"]
+                active = [n for n in outputs if n.is_active_output] or outputs
+                inner = next((s for s in active[0].inputs if s.identifier == out.identifier), None) if active else None
+                if inner is None:
+                    return None
+                groups = groups + (node,)
+                lk = link(inner)
+            elif node.bl_idname == "NodeGroupInput":
+                if not groups:
+                    return None
+                outer = next((s for s in groups[-1].inputs if s.identifier == out.identifier), None)
+                groups = groups[:-1]
+                lk = link(outer) if outer is not None else None
+            else:
+                return node, out, groups
+        return None
+
+    def _output(self, node, out, groups, sock, consumer_groups):
+        """The (register, width) of output ``out`` of ``node`` (inside ``groups``), which drives
+        ``sock``; None, with a warning naming both, where it is not supported."""
+        key = (node.as_pointer(), tuple(g.as_pointer() for g in groups), self._tap)
+        if key not in self._outputs:
+            fn = getattr(self, "val_" + node.bl_idname, None)
+            if fn is None:
+                self._outputs[key] = None
+            else:
+                self._outputs[key] = fn(node, groups)
+                self.check_inputs(node)
+        outs = self._outputs[key]
+        if outs is not None and callable(outs.get(out.identifier)):
+            outs[out.identifier] = outs[out.identifier]()
+        if outs is None or out.identifier not in outs:
+            v = _default(sock, _width(sock))
+            source = node_title(node) + "".join(f" in {node_title(g)}" for g in reversed(groups))
+            if outs is not None:
+                source = f"{out.name} of {source}"
+            self.warn(sock.node, f"{sock.name} is driven by {source}, which is not supported yet; using the "
+                                 f"input's own value {show(v if len(v) > 1 else v[0])}",
+                      groups=consumer_groups)
+            return None
+        return outs[out.identifier]
+
+    def _convert(self, reg_width, out_sock, width):
+        reg, w = reg_width
+        if w == width:
+            return reg
+        b = self.b
+        if w == 1:
+            return b.block([(reg, 1)] * 3)
+        if out_sock.type == "RGBA":
+            return b.scalar_op(O.OP_RGB_TO_BW, (reg,), ins=[(reg, 3)], out_width=1)
+        s = b.math("ADD", reg, reg + 1)
+        s = b.math("ADD", s, reg + 2)
+        return b.math("MULTIPLY", s, b.const(1.0 / 3.0))
+
+    # -- helpers -----------------------------------------------------------------------------
+    def _in(self, node, groups, name, width=None, default=None):
+        return self.input_value(node, name, width, groups, default)
+
+    def _vector_or(self, node, groups, slot, name="Vector"):
+        """A texture's Vector input, or the context coordinate Cycles uses when it is unlinked."""
+        return self._in(node, groups, name, 3, default=lambda: self.b.context(slot, 3))
+
+    def _normal_in(self, node, groups, name="Normal"):
+        return self._in(node, groups, name, 3, default=lambda: self.b.context(O.CTX_N, 3))
+
+    # -- input nodes -------------------------------------------------------------------------
+    def val_ShaderNodeValue(self, node, groups):
+        return {node.outputs[0].identifier: (self.b.const(float(node.outputs[0].default_value)), 1)}
+
+    def val_ShaderNodeRGB(self, node, groups):
+        return {node.outputs[0].identifier: (self.b.const(*node.outputs[0].default_value[:3]), 3)}
+
+    def _context(self, slot, width=3):
+        return lambda: (self.b.context(slot, width), width)
+
+    def val_ShaderNodeTexCoord(self, node, groups):
+        """Outputs are compiled when first read (a dict of callables)."""
+        out = {"Generated": self._context(O.CTX_GENERATED), "UV": self._context(O.CTX_UV),
+               "Reflection": self._reflection}
+        if getattr(node, "object", None) is None:
+            out["Object"] = self._context(O.CTX_OBJECT)
+        return out
+
+    def _reflection(self):
+        """The view direction mirrored about the shading normal (world space)."""
+        b = self.b
+        i, n = b.context(O.CTX_I, 3), b.context(O.CTX_N, 3)
+        minus_i = b.scalar_op(O.OP_VECTOR_MATH, (O.VMATH["SCALE"], i, i, i, b.const(-1.0)),
+                              ins=[(i, 3)], n_out=2)[0]
+        return b.scalar_op(O.OP_VECTOR_MATH, (O.VMATH["REFLECT"], minus_i, n, n, b.const(0.0)),
+                           ins=[(minus_i, 3), (n, 3)], n_out=2)[0], 3
+
+    def val_ShaderNodeUVMap(self, node, groups):
+        if getattr(node, "uv_map", ""):
+            self.warn(node, f"UV map '{node.uv_map}': only the active UV map is exported; using it")
+        return {"UV": self._context(O.CTX_UV)}
+
+    def val_ShaderNodeNewGeometry(self, node, groups):
+        return {"Position": self._context(O.CTX_P), "Normal": self._context(O.CTX_N),
+                "True Normal": self._context(O.CTX_NG), "Incoming": self._context(O.CTX_I),
+                "Backfacing": self._context(O.CTX_BACKFACING, 1)}
+
+    # -- textures ----------------------------------------------------------------------------
+    def val_ShaderNodeTexImage(self, node, groups):
+        b = self.b
+        vec = self._vector_or(node, groups, O.CTX_UV)
+        if node.projection != "FLAT":
+            self.warn(node, f"projection {node.projection.title()} is not supported yet; using Flat")
+        tex = self.image_texture(node)
+        if tex is None:
+            return {"Color": (b.const(1.0, 0.0, 1.0), 3), "Alpha": (b.const(1.0), 1)}
+        color, alpha = b.scalar_op(O.OP_IMAGE, (tex, vec), ins=[(vec, 3)], n_out=2)
+        # The instruction's interpolation and extension follow its outputs.
+        b._code[-1][5], b._code[-1][6] = O.INTERP.get(node.interpolation, 1), O.EXTEND.get(node.extension, 0)
+        return {"Color": (color, 3), "Alpha": (alpha, 1)}
+
+    def image_texture(self, node):
+        """The library id of the node's image, or None (magenta, as Cycles renders a missing image)."""
+        image = node.image
+        if image is None:
+            self.warn(node, "no image is set; rendering magenta")
+            return None
+        space = image.colorspace_settings.name
+        key = (image.name_full, space)
+        if key in self.library._keys:
+            return self.library._keys[key]
+        w, h = image.size[:]
+        if w == 0 or h == 0 or not image.has_data and not image.pixels:
+            self.warn(node, f"image '{image.name}' could not be loaded ({image.filepath or 'no file'}); "
+                            "rendering magenta")
+            return None
+        pixels = np.empty(w * h * 4, np.float32)
+        image.pixels.foreach_get(pixels)
+        pixels = pixels.reshape(h, w, 4)
+        srgb = space == "sRGB"
+        if space not in _LINEAR_SPACES and not srgb:
+            self.warn(node, f"colour space '{space}' of image '{image.name}' is not supported yet; "
+                            "reading it as linear")
+        if not image.is_float:
+            pixels = np.clip(np.rint(pixels * 255.0), 0, 255).astype(np.uint8)
+        return self.library.image(key, pixels, srgb=srgb and not image.is_float, name=image.name)
+
+    def val_ShaderNodeTexChecker(self, node, groups):
+        vec = self._vector_or(node, groups, O.CTX_GENERATED)
+        c1, c2 = self._in(node, groups, "Color1", 3), self._in(node, groups, "Color2", 3)
+        scale = self._in(node, groups, "Scale", 1)
+        color, fac = self.b.scalar_op(O.OP_CHECKER, (vec, c1, c2, scale),
+                                      ins=[(vec, 3), (c1, 3), (c2, 3), (scale, 1)], n_out=2)
+        return {"Color": (color, 3), "Fac": (fac, 1)}
+
+    # -- colour ------------------------------------------------------------------------------
+    def val_ShaderNodeMix(self, node, groups):
+        b = self.b
+        kind = node.data_type
+        if kind == "RGBA":
+            fac = self._in(node, groups, "Factor_Float", 1)
+            a, c = self._in(node, groups, "A_Color", 3), self._in(node, groups, "B_Color", 3)
+            return {"Result_Color": (self._blend(node.blend_type, fac, a, c, node.clamp_factor, node.clamp_result),
+                                     3)}
+        if kind == "VECTOR":
+            uniform = node.factor_mode == "UNIFORM"
+            fac = self._in(node, groups, "Factor_Float" if uniform else "Factor_Vector", 1 if uniform else 3)
+            if node.clamp_factor:
+                fac = b.block([(b.math("ADD", fac + k, clamp=True), 1) for k in range(1 if uniform else 3)])
+            a, c = self._in(node, groups, "A_Vector", 3), self._in(node, groups, "B_Vector", 3)
+            out = b.scalar_op(O.OP_MIX_VECTOR, (fac, a, c), ins=[(fac, 1 if uniform else 3), (a, 3), (c, 3)])
+            b._code[-1][5] = 1 if uniform else 3
+            return {"Result_Vector": (out, 3)}
+        if kind == "FLOAT":
+            fac = self._in(node, groups, "Factor_Float", 1)
+            if node.clamp_factor:
+                fac = b.math("ADD", fac, clamp=True)
+            a, c = self._in(node, groups, "A_Float", 1), self._in(node, groups, "B_Float", 1)
+            return {"Result_Float": (b.math("MULTIPLY_ADD", b.math("SUBTRACT", c, a), fac, a), 1)}
+        self.warn(node, f"data type {kind.title()} is not supported")
+        return {}
+
+    def val_ShaderNodeMixRGB(self, node, groups):
+        fac = self._in(node, groups, "Fac", 1)
+        a, c = self._in(node, groups, "Color1", 3), self._in(node, groups, "Color2", 3)
+        return {"Color": (self._blend(node.blend_type, fac, a, c, True, node.use_clamp), 3)}
+
+    def _blend(self, mode, fac, a, c, clamp_factor, clamp_result):
+        out = self.b.scalar_op(O.OP_MIX_COLOR, (O.BLEND[mode], fac, a, c), ins=[(fac, 1), (a, 3), (c, 3)])
+        self.b._code[-1][6] = 1 if clamp_result else 0
+        if not clamp_factor:
+            self.b._code[-1][6] = -1 if not clamp_result else 1
+        return out
+
+    def val_ShaderNodeInvert(self, node, groups):
+        fac, col = self._in(node, groups, "Fac", 1), self._in(node, groups, "Color", 3)
+        return {"Color": (self.b.scalar_op(O.OP_INVERT, (fac, col), ins=[(fac, 1), (col, 3)]), 3)}
+
+    def val_ShaderNodeGamma(self, node, groups):
+        col, g = self._in(node, groups, "Color", 3), self._in(node, groups, "Gamma", 1)
+        return {"Color": (self.b.scalar_op(O.OP_GAMMA, (col, g), ins=[(col, 3), (g, 1)]), 3)}
+
+    def val_ShaderNodeBrightContrast(self, node, groups):
+        col = self._in(node, groups, "Color", 3)
+        br, co = self._in(node, groups, "Bright", 1), self._in(node, groups, "Contrast", 1)
+        return {"Color": (self.b.scalar_op(O.OP_BRIGHT_CONTRAST, (col, br, co),
+                                           ins=[(col, 3), (br, 1), (co, 1)]), 3)}
+
+    def val_ShaderNodeHueSaturation(self, node, groups):
+        block = self.b.block([(self._in(node, groups, n, 1), 1) for n in ("Hue", "Saturation", "Value", "Fac")])
+        col = self._in(node, groups, "Color", 3)
+        return {"Color": (self.b.scalar_op(O.OP_HUE_SAT, (block, col), ins=[(block, 4), (col, 3)]), 3)}
+
+    def val_ShaderNodeRGBToBW(self, node, groups):
+        col = self._in(node, groups, "Color", 3)
+        return {"Val": (self.b.scalar_op(O.OP_RGB_TO_BW, (col,), ins=[(col, 3)], out_width=1), 1)}
+
+    def val_ShaderNodeValToRGB(self, node, groups):
+        ramp = node.color_ramp
+        if ramp.color_mode != "RGB":
+            self.warn(node, f"colour mode {ramp.color_mode} is not supported yet; blending in RGB")
+        xs = np.linspace(0.0, 1.0, O.TABLE_SIZE)
+        offset = self.library.ramp([ramp.evaluate(float(x))[:] for x in xs])
+        fac = self._in(node, groups, "Fac", 1)
+        kind = O.TABLE_RAMP_CONSTANT if ramp.interpolation == "CONSTANT" else O.TABLE_RAMP
+        color, alpha = self.b.scalar_op(O.OP_TABLE, (offset, fac), ins=[(fac, 1)], n_out=2)
+        self.b._code[-1][5] = kind
+        return {"Color": (color, 3), "Alpha": (alpha, 1)}
+
+    def _curve_block(self, mapping, count):
+        """The curves block (ops.CURVE_BLOCK_*): the mapping's first ``count`` curves baked over the
+        range of their points and [0, 1], the others the identity; past the range a curve goes on
+        along its end segments where the mapping extrapolates, else flat."""
+        mapping.initialize()
+        xs_all = [p.location[0] for c in list(mapping.curves)[:count] for p in c.points] + [0.0, 1.0]
+        lo, hi = min(xs_all), max(xs_all)
+        xs = np.linspace(lo, hi, O.TABLE_SIZE)
+        tables = [[mapping.evaluate(mapping.curves[k], float(x)) for x in xs] if k < count else xs
+                  for k in range(4)]
+        header = [lo, hi, 1.0 if mapping.extend == "EXTRAPOLATED" else 0.0]
+        return self.library.table(np.concatenate([header] + [np.asarray(t, float) for t in tables]))
+
+    def val_ShaderNodeRGBCurve(self, node, groups):
+        block = self._curve_block(node.mapping, 4)       # R, G, B, then the combined curve C
+        fac, col = self._in(node, groups, "Fac", 1), self._in(node, groups, "Color", 3)
+        out = self.b.scalar_op(O.OP_CURVES, (block, fac, col), ins=[(fac, 1), (col, 3)])
+        self.b._code[-1][5] = O.CURVE_RGB
+        return {"Color": (out, 3)}
+
+    def val_ShaderNodeVectorCurve(self, node, groups):
+        block = self._curve_block(node.mapping, 3)
+        fac, vec = self._in(node, groups, "Fac", 1), self._in(node, groups, "Vector", 3)
+        out = self.b.scalar_op(O.OP_CURVES, (block, fac, vec), ins=[(fac, 1), (vec, 3)])
+        self.b._code[-1][5] = O.CURVE_VECTOR
+        return {"Vector": (out, 3)}
+
+    def val_ShaderNodeFloatCurve(self, node, groups):
+        block = self._curve_block(node.mapping, 1)
+        fac, x = self._in(node, groups, "Factor", 1), self._in(node, groups, "Value", 1)
+        vec = self.b.block([(x, 1)] * 3)
+        out = self.b.scalar_op(O.OP_CURVES, (block, fac, vec), ins=[(fac, 1), (vec, 3)])
+        self.b._code[-1][5] = O.CURVE_FLOAT
+        return {"Value": (out, 1)}
+
+    # -- vector ------------------------------------------------------------------------------
+    def val_ShaderNodeMapping(self, node, groups):
+        kind = node.vector_type
+        vec = self._in(node, groups, "Vector", 3)
+        loc = self._in(node, groups, "Location", 3) if kind in ("POINT", "TEXTURE") else self.b.const(0, 0, 0)
+        rot, size = self._in(node, groups, "Rotation", 3), self._in(node, groups, "Scale", 3)
+        out = self.b.scalar_op(O.OP_MAPPING, (O.MAPPING[kind], vec, loc, rot, size),
+                               ins=[(vec, 3), (loc, 3), (rot, 3), (size, 3)])
+        return {"Vector": (out, 3)}
+
+    def val_ShaderNodeVectorMath(self, node, groups):
+        b = self.b
+        ins = [s for s in node.inputs]
+        a, c, d = (self.input_value(node, k, 3, groups) if ins[k].enabled else b.const(0, 0, 0) for k in range(3))
+        s = self.input_value(node, 3, 1, groups) if ins[3].enabled else b.const(1.0)
+        vec, val = b.scalar_op(O.OP_VECTOR_MATH, (O.VMATH[node.operation], a, c, d, s),
+                               ins=[(a, 3), (c, 3), (d, 3), (s, 1)], n_out=2)
+        return {"Vector": (vec, 3), "Value": (val, 1)}
+
+    def val_ShaderNodeBump(self, node, groups):
+        b = self.b
+        strength, distance = self._in(node, groups, "Strength", 1), self._in(node, groups, "Distance", 1)
+        width = self._in(node, groups, "Filter Width", 1) if "Filter Width" in node.inputs else b.const(1.0)
+        normal = self._normal_in(node, groups)
+        heights = []
+        outer = self._tap
+        for tap in (0, 1, 2):
+            if tap:
+                b.emit(O.OP_OFFSET, (tap, width), ins=[(width, 1)])
+            self._tap = tap
+            heights.append(self._in(node, groups, "Height", 1))
+        self._tap = outer
+        b.emit(O.OP_OFFSET, (outer, width), ins=[(width, 1)])
+        block = b.block([(strength, 1), (distance, 1)] + [(h, 1) for h in heights] + [(width, 1)])
+        out = b.scalar_op(O.OP_BUMP, (block, normal), ins=[(block, 6), (normal, 3)], reads_context=True)
+        b._code[-1][4] = 1 if node.invert else 0
+        return {"Normal": (out, 3)}
+
+    def val_ShaderNodeNormalMap(self, node, groups):
+        b = self.b
+        if node.space not in ("TANGENT", "WORLD"):
+            self.warn(node, f"space {node.space.title()} is not supported yet; reading the map as world space")
+        if node.space == "TANGENT" and node.uv_map:
+            self.warn(node, f"UV map '{node.uv_map}': only the active UV map's tangents are exported; using them")
+        strength, color = self._in(node, groups, "Strength", 1), self._in(node, groups, "Color", 3)
+        if node.space == "TANGENT":
+            b.needs.add("tangent")
+        out = b.scalar_op(O.OP_NORMAL_MAP, (O.NMAP.get(node.space, 2), strength, color),
+                          ins=[(strength, 1), (color, 3)], reads_context=True)
+        return {"Normal": (out, 3)}
+
+    # -- converter ---------------------------------------------------------------------------
+    def val_ShaderNodeMath(self, node, groups):
+        ins = node.inputs
+        a = self.input_value(node, 0, 1, groups)
+        c = self.input_value(node, 1, 1, groups) if ins[1].enabled else None
+        d = self.input_value(node, 2, 1, groups) if ins[2].enabled else None
+        return {"Value": (self.b.math(node.operation, a, c, d, clamp=node.use_clamp), 1)}
+
+    def val_ShaderNodeMapRange(self, node, groups):
+        if node.data_type != "FLOAT":
+            self.warn(node, "vector map range is not supported yet")
+            return {}
+        b = self.b
+        value, lo = self.input_value(node, 0, 1, groups), self.input_value(node, 1, 1, groups)
+        rest = [(self.input_value(node, k, 1, groups), 1) for k in (2, 3, 4)]
+        steps = self.input_value(node, 5, 1, groups) if node.inputs[5].enabled else b.const(4.0)
+        block = b.block(rest + [(steps, 1)])
+        out = b.scalar_op(O.OP_MAP_RANGE, (O.RANGE[node.interpolation_type], value, lo, block),
+                          ins=[(value, 1), (lo, 1), (block, 4)], out_width=1)
+        b._code[-1][6] = 1 if node.clamp else 0
+        return {"Result": (out, 1)}
+
+    def val_ShaderNodeClamp(self, node, groups):
+        b = self.b
+        v, lo, hi = (self._in(node, groups, n, 1) for n in ("Value", "Min", "Max"))
+        if node.clamp_type == "RANGE":
+            lo, hi = b.math("MINIMUM", lo, hi), b.math("MAXIMUM", lo, hi)
+        return {"Result": (b.math("MINIMUM", b.math("MAXIMUM", v, lo), hi), 1)}
+
+    def _separate(self, vec, names):
+        return {n: (vec + k, 1) for k, n in enumerate(names)}
+
+    def _combine(self, node, groups, names):
+        return self.b.block([(self._in(node, groups, n, 1), 1) for n in names])
+
+    def val_ShaderNodeSeparateXYZ(self, node, groups):
+        return self._separate(self._in(node, groups, "Vector", 3), ("X", "Y", "Z"))
+
+    def val_ShaderNodeCombineXYZ(self, node, groups):
+        return {"Vector": (self._combine(node, groups, ("X", "Y", "Z")), 3)}
+
+    def _color_mode(self, node):
+        mode = getattr(node, "mode", "RGB")
+        if mode == "HSL":
+            self.warn(node, "mode HSL is not supported yet; using HSV")
+        return mode
+
+    def val_ShaderNodeSeparateColor(self, node, groups):
+        col = self._in(node, groups, "Color", 3)
+        if self._color_mode(node) != "RGB":
+            col = self.b.scalar_op(O.OP_SEPARATE_HSV, (col,), ins=[(col, 3)])
+        return self._separate(col, ("Red", "Green", "Blue"))
+
+    def val_ShaderNodeCombineColor(self, node, groups):
+        col = self._combine(node, groups, ("Red", "Green", "Blue"))
+        if self._color_mode(node) != "RGB":
+            col = self.b.scalar_op(O.OP_COMBINE_HSV, (col,), ins=[(col, 3)])
+        return {"Color": (col, 3)}
+
+    def val_ShaderNodeSeparateRGB(self, node, groups):
+        return self._separate(self._in(node, groups, "Image", 3), ("R", "G", "B"))
+
+    def val_ShaderNodeCombineRGB(self, node, groups):
+        return {"Image": (self._combine(node, groups, ("R", "G", "B")), 3)}
+
+    def val_ShaderNodeSeparateHSV(self, node, groups):
+        col = self._in(node, groups, "Color", 3)
+        return self._separate(self.b.scalar_op(O.OP_SEPARATE_HSV, (col,), ins=[(col, 3)]), ("H", "S", "V"))
+
+    def val_ShaderNodeCombineHSV(self, node, groups):
+        hsv = self._combine(node, groups, ("H", "S", "V"))
+        return {"Color": (self.b.scalar_op(O.OP_COMBINE_HSV, (hsv,), ins=[(hsv, 3)]), 3)}
+
+    def val_ShaderNodeFresnel(self, node, groups):
+        ior, n = self._in(node, groups, "IOR", 1), self._normal_in(node, groups)
+        out = self.b.scalar_op(O.OP_FRESNEL, (ior, n), ins=[(ior, 1), (n, 3)], out_width=1, reads_context=True)
+        return {"Fac": (out, 1)}
+
+    def val_ShaderNodeLayerWeight(self, node, groups):
+        blend, n = self._in(node, groups, "Blend", 1), self._normal_in(node, groups)
+        fres, facing = self.b.scalar_op(O.OP_LAYER_WEIGHT, (blend, n), ins=[(blend, 1), (n, 3)],
+                                        out_width=1, n_out=2, reads_context=True)
+        return {"Fresnel": (fres, 1), "Facing": (facing, 1)}

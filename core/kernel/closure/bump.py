@@ -1,0 +1,68 @@
+"""Shading with a bumped or normal-mapped normal n, as Cycles shades it (its default Bump Map
+Correction), against the unbumped shading normal n0 and the facet normal ng:
+
+- the BSDF is 0 for light directions on the other side of n0 than n says (wi and n on opposite
+  sides of the unbumped surface), for every lobe;
+- diffuse lobes are softened at the terminator by the Smith G1 of GGX with alpha^2 = tan^2(n0, n) / 8
+  at cos = |n0 . wi| (Conty Estevez et al. 2019, "A microfacet-based shadowing function to solve the
+  bump terminator problem");
+- glossy lobes see n lifted towards ng just enough that the mirror direction of the viewer stays above
+  the facet (threshold min(0.9 cos, 0.01)); the diffuse lobe keeps n.
+
+One integrand for light samples and BSDF samples alike, so the MIS estimators stay consistent."""
+import math
+
+from ..jit import njit
+from ..math import dot3, madd3, normalize3, scale3
+
+
+@njit
+def lift_for_reflection(ng, wo, n):
+    """n turned towards ng in their plane until the reflection of wo about it clears the facet."""
+    cz = dot3(wo, ng)
+    if cz <= 0.0:
+        return n
+    r = madd3(scale3(wo, -1.0), n, 2.0 * dot3(n, wo))
+    threshold = min(0.9 * cz, 0.01)
+    if dot3(ng, r) >= threshold:
+        return n
+    x = normalize3(madd3(n, ng, -dot3(n, ng)))
+    if x[0] == 0.0 and x[1] == 0.0 and x[2] == 0.0:
+        return n
+    cx = dot3(wo, x)
+    a = cx * cx + cz * cz
+    if not a > 0.0:
+        return n
+    b = 2.0 * (a + cz * threshold)
+    c = (threshold + cz) * (threshold + cz)
+    root = math.sqrt(max(b * b - 4.0 * a * c, 0.0))
+    nz2 = 0.25 * (b + root) / a if cx < 0.0 else 0.25 * (b - root) / a
+    nz2 = min(max(nz2, 0.0), 1.0)
+    return madd3(scale3(x, math.sqrt(1.0 - nz2)), ng, math.sqrt(nz2))
+
+
+@njit
+def shadowing(n0, n, wi):
+    """(visible, diffuse softening) of light from wi at a point shaded with n instead of n0."""
+    c0i, c0n, cni = dot3(n0, wi), dot3(n0, n), dot3(n, wi)
+    if c0i * c0n * cni < 0.0:
+        return 0.0, 0.0
+    cos_d, cos_i = abs(c0n), abs(c0i)
+    if cos_d >= 1.0 or cos_i >= 1.0:
+        return 1.0, 1.0
+    if cos_i < 1e-6:
+        return 1.0, 0.0
+    alpha2 = min(max(0.125 * (1.0 / (cos_d * cos_d) - 1.0), 0.0), 1.0)
+    tan2_i = max(1.0 / (cos_i * cos_i) - 1.0, 0.0)
+    return 1.0, 1.0 / (1.0 + 0.5 * (math.sqrt(1.0 + alpha2 * tan2_i) - 1.0))
+
+
+@njit
+def corrected(f, f_diffuse, n0, nd, ng_lobes, wi):
+    """f_r cos of all lobes with the correction, from f (all lobes) and f_diffuse (the diffuse one):
+    the diffuse lobe shaded on nd, the others on ng_lobes (nd lifted)."""
+    visible_d, g = shadowing(n0, nd, wi)
+    visible_g = shadowing(n0, ng_lobes, wi)[0]
+    kd, kg = visible_d * g, visible_g
+    return (kg * (f[0] - f_diffuse[0]) + kd * f_diffuse[0], kg * (f[1] - f_diffuse[1]) + kd * f_diffuse[1],
+            kg * (f[2] - f_diffuse[2]) + kd * f_diffuse[2])

@@ -1,0 +1,80 @@
+"""The shading point's context for a shader program (ops.CTX_*): position, normals, the direction
+to the viewer, the per-corner attributes interpolated at the hit, and the bump taps' offsets.
+
+The taps sit a pixel footprint away along the triangle's two edges, (spread_base + t spread_angle)
+with t the ray's length, as Cycles' ray differentials put them; every coordinate that moves with P
+(UV, generated, object) moves by the same barycentric step."""
+import math
+
+import numpy as np
+
+from ..jit import njit
+from ..math import scale3, sub3
+from .ops import (
+    CTX_BACKFACING,
+    CTX_DGEN_DX,
+    CTX_DGEN_DY,
+    CTX_DOBJ_DX,
+    CTX_DOBJ_DY,
+    CTX_DPDX,
+    CTX_DPDY,
+    CTX_DUV_DX,
+    CTX_DUV_DY,
+    CTX_GENERATED,
+    CTX_I,
+    CTX_N,
+    CTX_NG,
+    CTX_OBJECT,
+    CTX_P,
+    CTX_RAY_LENGTH,
+    CTX_TANGENT,
+    CTX_TANGENT_SIGN,
+    CTX_UV,
+)
+
+
+@njit(inline="always")
+def _put(ctx, slot, v):
+    ctx[slot], ctx[slot + 1], ctx[slot + 2] = v[0], v[1], v[2]
+
+
+@njit
+def _attribute(ctx, table, prim, u, v, width, slot, dx_slot, dy_slot, du, dv):
+    """Interpolate a per-corner attribute (F, 3, >= width) at (u, v), and its steps for the taps."""
+    w = 1.0 - u - v
+    for k in range(width):
+        a0, a1, a2 = np.float64(table[prim, 0, k]), np.float64(table[prim, 1, k]), np.float64(table[prim, 2, k])
+        ctx[slot + k] = w * a0 + u * a1 + v * a2
+        if dx_slot >= 0:
+            ctx[dx_slot + k] = (a1 - a0) * du
+            ctx[dy_slot + k] = (a2 - a0) * dv
+
+
+@njit
+def fill_context(ctx, geo, prim, u, v, p, ng, ns, d, back, t, spread_base, spread_angle, shift):
+    _put(ctx, CTX_P, (p[0] + shift[0], p[1] + shift[1], p[2] + shift[2]))
+    _put(ctx, CTX_N, ns)
+    _put(ctx, CTX_NG, ng)
+    _put(ctx, CTX_I, scale3(d, -1.0))
+    ctx[CTX_BACKFACING] = 1.0 if back else 0.0
+    ctx[CTX_RAY_LENGTH] = t
+    c = geo.corners
+    c0 = (np.float64(c[prim, 0, 0]), np.float64(c[prim, 0, 1]), np.float64(c[prim, 0, 2]))
+    e1 = sub3((np.float64(c[prim, 1, 0]), np.float64(c[prim, 1, 1]), np.float64(c[prim, 1, 2])), c0)
+    e2 = sub3((np.float64(c[prim, 2, 0]), np.float64(c[prim, 2, 1]), np.float64(c[prim, 2, 2])), c0)
+    step = spread_base + t * spread_angle
+    l1, l2 = math.sqrt(e1[0] ** 2 + e1[1] ** 2 + e1[2] ** 2), math.sqrt(e2[0] ** 2 + e2[1] ** 2 + e2[2] ** 2)
+    du, dv = step / l1 if l1 > 0.0 else 0.0, step / l2 if l2 > 0.0 else 0.0
+    _put(ctx, CTX_DPDX, scale3(e1, du))
+    _put(ctx, CTX_DPDY, scale3(e2, dv))
+    if geo.uvs.shape[0] > 0:
+        _attribute(ctx, geo.uvs, prim, u, v, 2, CTX_UV, CTX_DUV_DX, CTX_DUV_DY, du, dv)
+    if geo.generated.shape[0] > 0:
+        _attribute(ctx, geo.generated, prim, u, v, 3, CTX_GENERATED, CTX_DGEN_DX, CTX_DGEN_DY, du, dv)
+    if geo.object_position.shape[0] > 0:
+        _attribute(ctx, geo.object_position, prim, u, v, 3, CTX_OBJECT, CTX_DOBJ_DX, CTX_DOBJ_DY, du, dv)
+    if geo.tangents.shape[0] > 0:
+        _attribute(ctx, geo.tangents, prim, u, v, 3, CTX_TANGENT, -1, -1, 0.0, 0.0)
+        w = 1.0 - u - v
+        ctx[CTX_TANGENT_SIGN] = (w * geo.tangents[prim, 0, 3] + u * geo.tangents[prim, 1, 3]
+                                 + v * geo.tangents[prim, 2, 3])

@@ -1,0 +1,104 @@
+"""The shader program's instruction set and the shading point's context slots. Plain constants, no
+numba: the host compiler (core/shader/program.py) and the evaluator (svm.py) both read them.
+
+A program is a run of instructions of WIDTH int64 each, [op, a, b, c, d, e, f, g]; arguments are
+register indices (a value of width 1 or 3 in consecutive registers), enum values or table offsets.
+A material's registers start as its constants; the instructions then fill the rest.
+"""
+WIDTH = 8
+
+# Opcodes.
+OP_CONTEXT = 1       # a: ctx slot, b: width, c: out              (a texture coordinate, a normal...)
+OP_COPY = 2          # a: src, b: width, c: out
+OP_MATH = 3          # a: MATH_*, b, c, d: inputs, e: out, f: clamp to [0, 1]
+OP_VECTOR_MATH = 4   # a: VMATH_*, b, c, d: vector inputs, e: scale input, f: out (vector), g: out (value)
+OP_MIX_COLOR = 5     # a: BLEND_*, b: factor, c: colour A, d: colour B, e: out, f: clamp result
+OP_MIX_VECTOR = 6    # a: factor (width 1 or 3: f), b: A, c: B, d: out, e: factor width
+OP_IMAGE = 7         # a: texture, b: vector, c: out colour, d: out alpha, e: INTERP_*, f: EXTEND_*
+OP_CHECKER = 8       # a: vector, b: colour 1, c: colour 2, d: scale, e: out colour, f: out factor
+OP_MAPPING = 9       # a: MAPPING_*, b: vector, c: location, d: rotation, e: scale, f: out
+OP_TABLE = 10        # a: table offset, b: input, c: out colour, d: out alpha, e: TABLE_*
+OP_RGB_TO_BW = 11    # a: colour, b: out
+OP_INVERT = 12       # a: factor, b: colour, c: out
+OP_MAP_RANGE = 13    # a: RANGE_*, b: value, c: from min, d: block (from max, to min, to max, steps), e: out, f: clamp
+OP_BUMP = 14         # a: block (strength, distance, h_center, h_x, h_y, filter width), b: normal in, c: out, d: invert
+OP_NORMAL_MAP = 15   # a: NMAP_*, b: strength, c: colour, d: out
+OP_OFFSET = 16       # a: 0 centre, 1 x, 2 y: where the next instructions read coordinates (bump's taps), b: scale
+OP_LOBE = 17         # a: lobe bit, b: first column, c: parameter block, d: column count, e: mix weight
+OP_EMIT = 18         # a: colour, b: strength, c: mix weight
+OP_SET_NORMAL = 19   # a: normal
+OP_CURVES = 20       # a: table offset, b: factor, c: input (vector or colour), d: out, e: TABLE_* (RGB or vector)
+OP_SEPARATE_HSV = 21  # a: colour, b: out (h, s, v)
+OP_COMBINE_HSV = 22   # a: (h, s, v), b: out colour
+OP_HUE_SAT = 23      # a: block (hue, saturation, value, factor), b: colour, c: out
+OP_BRIGHT_CONTRAST = 24  # a: colour, b: bright, c: contrast, d: out
+OP_GAMMA = 25        # a: colour, b: gamma, c: out
+OP_LAYER_WEIGHT = 26  # a: blend, b: normal, c: out fresnel, d: out facing
+OP_FRESNEL = 27      # a: ior, b: normal, c: out
+
+# The shading point's context: what OP_CONTEXT reads (world space, camera-relative).
+CTX_P = 0            # position
+CTX_N = 3            # shading normal (facing the viewer)
+CTX_NG = 6           # geometric normal (facing the viewer)
+CTX_I = 9            # towards the viewer
+CTX_UV = 12          # (u, v, 0) of the active UV map
+CTX_GENERATED = 15   # the object's texture space, (0..1)^3 over its bounds
+CTX_OBJECT = 18      # object-space position
+CTX_TANGENT = 21     # the UV map's tangent (world), for normal maps
+CTX_TANGENT_SIGN = 24
+CTX_BACKFACING = 25
+CTX_RAY_LENGTH = 26
+CTX_IS_CAMERA_RAY = 27
+CTX_DPDX = 28        # the bump taps' offsets of P (and what they move UV, generated, object coordinates by)
+CTX_DPDY = 31
+CTX_DUV_DX = 34
+CTX_DUV_DY = 37
+CTX_DGEN_DX = 40
+CTX_DGEN_DY = 43
+CTX_DOBJ_DX = 46
+CTX_DOBJ_DY = 49
+CTX_OBJ_N = 52       # object-space shading normal (Texture Coordinate > Normal)
+N_CTX = 55
+
+# Math node operations (Blender's order of its enum is not relied on: the compiler maps names).
+MATH_NAMES = ("ADD", "SUBTRACT", "MULTIPLY", "DIVIDE", "MULTIPLY_ADD", "POWER", "LOGARITHM", "SQRT",
+              "INVERSE_SQRT", "ABSOLUTE", "EXPONENT", "MINIMUM", "MAXIMUM", "LESS_THAN", "GREATER_THAN",
+              "SIGN", "COMPARE", "SMOOTH_MIN", "SMOOTH_MAX", "ROUND", "FLOOR", "CEIL", "TRUNC", "FRACT",
+              "MODULO", "FLOORED_MODULO", "WRAP", "SNAP", "PINGPONG", "SINE", "COSINE", "TANGENT",
+              "ARCSINE", "ARCCOSINE", "ARCTANGENT", "ARCTAN2", "SINH", "COSH", "TANH", "RADIANS", "DEGREES")
+MATH = {name: i for i, name in enumerate(MATH_NAMES)}
+
+VMATH_NAMES = ("ADD", "SUBTRACT", "MULTIPLY", "DIVIDE", "MULTIPLY_ADD", "CROSS_PRODUCT", "PROJECT", "REFLECT",
+               "REFRACT", "FACEFORWARD", "DOT_PRODUCT", "DISTANCE", "LENGTH", "SCALE", "NORMALIZE", "ABSOLUTE",
+               "POWER", "SIGN", "MINIMUM", "MAXIMUM", "FLOOR", "CEIL", "FRACTION", "MODULO", "WRAP", "SNAP",
+               "SINE", "COSINE", "TANGENT")
+VMATH = {name: i for i, name in enumerate(VMATH_NAMES)}
+
+BLEND_NAMES = ("MIX", "DARKEN", "MULTIPLY", "BURN", "LIGHTEN", "SCREEN", "DODGE", "ADD", "OVERLAY",
+               "SOFT_LIGHT", "LINEAR_LIGHT", "DIFFERENCE", "EXCLUSION", "SUBTRACT", "DIVIDE", "HUE",
+               "SATURATION", "COLOR", "VALUE")
+BLEND = {name: i for i, name in enumerate(BLEND_NAMES)}
+
+INTERP = {"Closest": 0, "Linear": 1, "Cubic": 2, "Smart": 2}
+EXTEND = {"REPEAT": 0, "EXTEND": 1, "CLIP": 2, "MIRROR": 3}
+MAPPING = {"POINT": 0, "TEXTURE": 1, "VECTOR": 2, "NORMAL": 3}
+RANGE = {"LINEAR": 0, "STEPPED": 1, "SMOOTHSTEP": 2, "SMOOTHERSTEP": 3}
+NMAP = {"TANGENT": 0, "OBJECT": 1, "WORLD": 2}
+
+# Baked curves and ramps: TABLE_SIZE entries of 4 floats (colour and alpha), over [0, 1].
+TABLE_SIZE = 256
+TABLE_RAMP, TABLE_RAMP_CONSTANT = 0, 1
+# Curves: a table per channel (R, G, B / X, Y, Z) and the combined one (C), TABLE_SIZE entries each
+# over [lo, hi]: a block is (lo, hi, extrapolate) then the four tables.
+CURVE_RGB, CURVE_VECTOR, CURVE_FLOAT = 0, 1, 2
+CURVE_HEADER = 3
+
+# Texture table rows: pool (0 bytes, 1 float), offset, width, height, sRGB (bytes decoded on lookup).
+TEX_POOL, TEX_OFFSET, TEX_WIDTH, TEX_HEIGHT, TEX_SRGB = 0, 1, 2, 3, 4
+N_TEX = 5
+
+# Each operation also as a module constant, MATH_ADD, VMATH_DOT_PRODUCT, BLEND_SCREEN...: numba
+# folds module-level ints into kernels, not dict lookups.
+for _prefix, _names in (("MATH", MATH_NAMES), ("VMATH", VMATH_NAMES), ("BLEND", BLEND_NAMES)):
+    for _i, _name in enumerate(_names):
+        globals()[f"{_prefix}_{_name}"] = _i

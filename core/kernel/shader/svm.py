@@ -1,0 +1,426 @@
+"""The shader program's evaluator: at a shading point, run a material's instructions over its
+register file and leave the BSDF's closure row (closure/layout.py), the emission and the shading
+normal in a scratch table. The BSDF kernels then read that row as they read a material's constant
+row. Each instruction is one node (or one step of a node) of the material's graph, compiled on the
+host by core/shader/program.py."""
+import math
+
+from ..closure.bump import lift_for_reflection
+from ..closure.layout import DIFFUSE, N_COLUMNS, S_ROUGHNESS, SPECULAR
+from ..closure.microfacet import fresnel_dielectric
+from ..jit import njit
+from ..math import add3, cross3, dot3, normalize3, scale3
+from .context import fill_context
+from .node_math import blend, hsv_to_rgb, math_op, rgb_to_hsv, vector_math
+from .ops import (
+    CTX_BACKFACING,
+    CTX_DGEN_DX,
+    CTX_DGEN_DY,
+    CTX_DOBJ_DX,
+    CTX_DOBJ_DY,
+    CTX_DPDX,
+    CTX_DPDY,
+    CTX_DUV_DX,
+    CTX_DUV_DY,
+    CTX_GENERATED,
+    CTX_I,
+    CTX_N,
+    CTX_OBJECT,
+    CTX_P,
+    CTX_TANGENT,
+    CTX_TANGENT_SIGN,
+    CTX_UV,
+    CURVE_HEADER,
+    OP_BRIGHT_CONTRAST,
+    OP_BUMP,
+    OP_CHECKER,
+    OP_COMBINE_HSV,
+    OP_CONTEXT,
+    OP_COPY,
+    OP_CURVES,
+    OP_EMIT,
+    OP_FRESNEL,
+    OP_GAMMA,
+    OP_HUE_SAT,
+    OP_IMAGE,
+    OP_INVERT,
+    OP_LAYER_WEIGHT,
+    OP_LOBE,
+    OP_MAP_RANGE,
+    OP_MAPPING,
+    OP_MATH,
+    OP_MIX_COLOR,
+    OP_MIX_VECTOR,
+    OP_NORMAL_MAP,
+    OP_OFFSET,
+    OP_RGB_TO_BW,
+    OP_SEPARATE_HSV,
+    OP_SET_NORMAL,
+    OP_TABLE,
+    OP_VECTOR_MATH,
+    TABLE_RAMP_CONSTANT,
+    TABLE_SIZE,
+    WIDTH,
+)
+from .texture import checker, image_lookup
+
+# The evaluation's state row: each lobe's summed weight (parameters of two lobes of one kind
+# average by weight), the emission, the shading normal and whether one was set, the bump tap.
+ST_LOBE_WEIGHT = 0
+ST_EMISSION = 4
+ST_NORMAL = 7
+ST_HAS_NORMAL = 10
+ST_TAP = 11
+N_STATE = 12
+
+
+@njit(inline="always")
+def _v3(r, i):
+    return (r[i], r[i + 1], r[i + 2])
+
+
+@njit(inline="always")
+def _put3(r, i, v):
+    r[i], r[i + 1], r[i + 2] = v[0], v[1], v[2]
+
+
+@njit(inline="always")
+def _clamp01(x):
+    return min(max(x, 0.0), 1.0)
+
+
+@njit
+def _context(ctx, slot, width, tap, scale, reg, out):
+    """A context value, moved to the bump tap's offset point for the coordinates that move."""
+    for k in range(width):
+        x = ctx[slot + k]
+        if tap != 0:
+            dx = -1
+            if slot == CTX_P:
+                dx = CTX_DPDX if tap == 1 else CTX_DPDY
+            elif slot == CTX_UV:
+                dx = CTX_DUV_DX if tap == 1 else CTX_DUV_DY
+            elif slot == CTX_GENERATED:
+                dx = CTX_DGEN_DX if tap == 1 else CTX_DGEN_DY
+            elif slot == CTX_OBJECT:
+                dx = CTX_DOBJ_DX if tap == 1 else CTX_DOBJ_DY
+            if dx >= 0:
+                x += scale * ctx[dx + k]
+        reg[out + k] = x
+
+
+@njit
+def _euler(rot):
+    """Blender's XYZ Euler rotation matrix, rows."""
+    cx, cy, cz = math.cos(rot[0]), math.cos(rot[1]), math.cos(rot[2])
+    sx, sy, sz = math.sin(rot[0]), math.sin(rot[1]), math.sin(rot[2])
+    return ((cy * cz, sy * sx * cz - cx * sz, sy * cx * cz + sx * sz),
+            (cy * sz, sy * sx * sz + cx * cz, sy * cx * sz - sx * cz),
+            (-sy, cy * sx, cy * cx))
+
+
+@njit(inline="always")
+def _rotate(m, v):
+    return (dot3(m[0], v), dot3(m[1], v), dot3(m[2], v))
+
+
+@njit(inline="always")
+def _rotate_inverse(m, v):
+    return (m[0][0] * v[0] + m[1][0] * v[1] + m[2][0] * v[2], m[0][1] * v[0] + m[1][1] * v[1] + m[2][1] * v[2],
+            m[0][2] * v[0] + m[1][2] * v[1] + m[2][2] * v[2])
+
+
+@njit
+def _mapping(kind, v, loc, rot, size):
+    m = _euler(rot)
+    if kind == 0:                                            # Point: T R S v
+        return add3(_rotate(m, (v[0] * size[0], v[1] * size[1], v[2] * size[2])), loc)
+    if kind == 1:                                            # Texture: the inverse of Point
+        w = _rotate_inverse(m, (v[0] - loc[0], v[1] - loc[1], v[2] - loc[2]))
+        return (w[0] / size[0] if size[0] != 0.0 else 0.0, w[1] / size[1] if size[1] != 0.0 else 0.0,
+                w[2] / size[2] if size[2] != 0.0 else 0.0)
+    if kind == 2:                                            # Vector: R S v
+        return _rotate(m, (v[0] * size[0], v[1] * size[1], v[2] * size[2]))
+    return normalize3(_rotate(m, (v[0] / size[0] if size[0] != 0.0 else 0.0,
+                                  v[1] / size[1] if size[1] != 0.0 else 0.0,
+                                  v[2] / size[2] if size[2] != 0.0 else 0.0)))
+
+
+@njit
+def _table(tables, offset, x, constant):
+    """A baked ramp (TABLE_SIZE RGBA entries over [0, 1]) at x: (r, g, b, a)."""
+    f = _clamp01(x) * (TABLE_SIZE - 1) if math.isfinite(x) else 0.0
+    i = min(int(f), TABLE_SIZE - 1)
+    t = 0.0 if constant else f - i
+    j = min(i + 1, TABLE_SIZE - 1)
+    a, b = offset + 4 * i, offset + 4 * j
+    return ((1 - t) * tables[a] + t * tables[b], (1 - t) * tables[a + 1] + t * tables[b + 1],
+            (1 - t) * tables[a + 2] + t * tables[b + 2], (1 - t) * tables[a + 3] + t * tables[b + 3])
+
+
+@njit
+def _curve(tables, block, channel, x):
+    """Curve ``channel`` (0..3) of a curves block at x; past its range along the end segments where
+    the block extrapolates, else flat."""
+    lo, hi, extrapolate = tables[block], tables[block + 1], tables[block + 2] != 0.0
+    base = block + CURVE_HEADER + channel * TABLE_SIZE
+    if not math.isfinite(x):
+        return 0.0
+    f = (x - lo) / (hi - lo) * (TABLE_SIZE - 1) if hi > lo else 0.0
+    if f < 0.0:
+        return tables[base] + (f * (tables[base + 1] - tables[base]) if extrapolate else 0.0)
+    if f >= TABLE_SIZE - 1:
+        last = base + TABLE_SIZE - 1
+        return tables[last] + ((f - (TABLE_SIZE - 1)) * (tables[last] - tables[last - 1]) if extrapolate else 0.0)
+    i = int(f)
+    t = f - i
+    return (1 - t) * tables[base + i] + t * tables[base + i + 1]
+
+
+@njit
+def _map_range(kind, x, from_min, from_max, to_min, to_max, steps, clamp):
+    if from_max == from_min:
+        return to_min
+    f = (x - from_min) / (from_max - from_min)
+    if kind == 1:
+        f = math.floor(f * (steps + 1.0)) / steps if steps > 0.0 else 0.0
+    elif kind == 2:
+        f = _clamp01(f)
+        f = f * f * (3.0 - 2.0 * f)
+    elif kind == 3:
+        f = _clamp01(f)
+        f = f * f * f * (f * (f * 6.0 - 15.0) + 10.0)
+    out = to_min + f * (to_max - to_min)
+    if clamp and kind <= 1:
+        out = min(max(out, min(to_min, to_max)), max(to_min, to_max))
+    return out
+
+
+@njit
+def _bump(reg, block, normal_in, invert, ctx):
+    """Cycles' bump: the height's surface gradient from its taps at P + w dPdx and P + w dPdy, w the
+    filter width (block: strength, distance, h_c, h_x, h_y, w)."""
+    strength, distance = max(reg[block], 0.0), reg[block + 1]
+    h_c, h_x, h_y = reg[block + 2], reg[block + 3], reg[block + 4]
+    w = max(reg[block + 5], 1e-6)
+    n = normal_in
+    dpdx, dpdy = scale3(_v3(ctx, CTX_DPDX), w), scale3(_v3(ctx, CTX_DPDY), w)
+    rx, ry = cross3(dpdy, n), cross3(n, dpdx)
+    det = dot3(dpdx, rx)
+    grad = add3(scale3(rx, h_x - h_c), scale3(ry, h_y - h_c))
+    if invert:
+        distance = -distance
+    sign = 1.0 if det > 0.0 else (-1.0 if det < 0.0 else 0.0)
+    out = normalize3(add3(scale3(n, abs(det)), scale3(grad, -distance * sign)))
+    if out[0] == 0.0 and out[1] == 0.0 and out[2] == 0.0:
+        out = n
+    return normalize3(add3(scale3(out, strength), scale3(n, 1.0 - strength)))
+
+
+@njit
+def _normal_map(space, strength, color, ctx):
+    n_shade = _v3(ctx, CTX_N)
+    back = ctx[CTX_BACKFACING] != 0.0
+    c = (2.0 * color[0] - 1.0, 2.0 * color[1] - 1.0, 2.0 * color[2] - 1.0)
+    if space == 0:
+        n = scale3(n_shade, -1.0) if back else n_shade         # the front side's frame
+        t = _v3(ctx, CTX_TANGENT)
+        b = scale3(cross3(n, t), ctx[CTX_TANGENT_SIGN])
+        out = normalize3(add3(add3(scale3(t, c[0]), scale3(b, c[1])), scale3(n, c[2])))
+    else:
+        out = normalize3(color)                                 # world space (object: the host converts)
+    if back:
+        out = scale3(out, -1.0)
+    if strength != 1.0:
+        s = max(strength, 0.0)
+        out = normalize3(add3(n_shade, scale3((out[0] - n_shade[0], out[1] - n_shade[1], out[2] - n_shade[2]), s)))
+    if out[0] == 0.0 and out[1] == 0.0 and out[2] == 0.0:
+        out = n_shade
+    return out
+
+
+@njit
+def _layer_weight(blend_in, n, ctx):
+    i = _v3(ctx, CTX_I)
+    cos = dot3(i, n)
+    b = min(max(blend_in, 0.0), 1.0 - 1e-5)
+    eta = max(1.0 - b, 1e-5)
+    eta = eta if ctx[CTX_BACKFACING] != 0.0 else 1.0 / eta
+    fres = fresnel_dielectric(abs(cos), eta)
+    f = abs(cos)
+    if b != 0.5:
+        e = 2.0 * b if b < 0.5 else 0.5 / (1.0 - b)
+        f = f ** e
+    return fres, 1.0 - f
+
+
+@njit
+def _fresnel(ior, n, ctx):
+    eta = max(ior, 1e-5)
+    eta = 1.0 / eta if ctx[CTX_BACKFACING] != 0.0 else eta
+    cos = dot3(_v3(ctx, CTX_I), n)
+    return fresnel_dielectric(abs(cos), eta)
+
+
+@njit
+def _lobe(row, state, bit, col, reg, block, ncols, w):
+    """Add a lobe: weight block[0:3] x w to the row's weight, and its parameters averaged into the
+    row's by weight (a lobe's first parameters replace the defaults)."""
+    k = 0 if bit == 1 else (1 if bit == 2 else (2 if bit == 4 else 3))
+    weight = (max(reg[block] * w, 0.0), max(reg[block + 1] * w, 0.0), max(reg[block + 2] * w, 0.0))
+    wb = weight[0] + weight[1] + weight[2]
+    if not wb > 0.0:
+        return
+    wa = state[ST_LOBE_WEIGHT + k]
+    t = wb / (wa + wb)
+    for j in range(3):
+        row[0, col + j] += weight[j]
+    for j in range(3, ncols):
+        row[0, col + j] = (1.0 - t) * row[0, col + j] + t * reg[block + j]
+    state[ST_LOBE_WEIGHT + k] = wa + wb
+
+
+@njit
+def evaluate(sh, m, ctx, reg, state, row):
+    """Run material m's program; the closure row is ``row[0]`` (1, N_COLUMNS), the emission and normal go to
+    ``state`` (ST_*). Returns the lobe mask of the lobes that carry weight."""
+    for j in range(N_COLUMNS):
+        row[0, j] = sh.defaults[j]
+    for j in range(N_STATE):
+        state[j] = 0.0
+    c0 = sh.register_start[m]
+    for j in range(sh.register_count[m]):
+        reg[j] = sh.registers[c0 + j]
+    code = sh.code
+    tables = sh.tables
+    tap, tap_scale = 0, 1.0
+    pc = sh.code_start[m]
+    for _ in range(sh.code_count[m]):
+        op, a, b, c, d, e, f, g = (code[pc], code[pc + 1], code[pc + 2], code[pc + 3], code[pc + 4],
+                                   code[pc + 5], code[pc + 6], code[pc + 7])
+        pc += WIDTH
+        if op == OP_CONTEXT:
+            _context(ctx, a, b, tap, tap_scale, reg, c)
+        elif op == OP_COPY:
+            for k in range(b):
+                reg[c + k] = reg[a + k]
+        elif op == OP_MATH:
+            x = math_op(a, reg[b], reg[c], reg[d])
+            reg[e] = _clamp01(x) if f else x
+        elif op == OP_VECTOR_MATH:
+            vec, val = vector_math(a, _v3(reg, b), _v3(reg, c), _v3(reg, d), reg[e])
+            _put3(reg, f, vec)
+            reg[g] = val
+        elif op == OP_MIX_COLOR:
+            col = blend(a, _clamp01(reg[b]) if f >= 0 else reg[b], _v3(reg, c), _v3(reg, d))
+            if f == 1:
+                col = (_clamp01(col[0]), _clamp01(col[1]), _clamp01(col[2]))
+            _put3(reg, e, col)
+        elif op == OP_MIX_VECTOR:
+            for k in range(3):
+                t = reg[a + k] if e == 3 else reg[a]
+                reg[d + k] = (1.0 - t) * reg[b + k] + t * reg[c + k]
+        elif op == OP_IMAGE:
+            r, gg, bb, al = image_lookup(sh.tex_info, sh.tex_bytes, sh.tex_floats, a, reg[b], reg[b + 1], e, f)
+            _put3(reg, c, (r, gg, bb))
+            reg[d] = al
+        elif op == OP_CHECKER:
+            t = checker(_v3(reg, a), reg[d])
+            _put3(reg, e, _v3(reg, b) if t > 0.5 else _v3(reg, c))
+            reg[f] = t
+        elif op == OP_MAPPING:
+            _put3(reg, f, _mapping(a, _v3(reg, b), _v3(reg, c), _v3(reg, d), _v3(reg, e)))
+        elif op == OP_TABLE:
+            r, gg, bb, al = _table(tables, a, reg[b], e == TABLE_RAMP_CONSTANT)
+            _put3(reg, c, (r, gg, bb))
+            reg[d] = al
+        elif op == OP_CURVES:
+            t = _clamp01(reg[b])
+            for k in range(3):
+                x = reg[c + k]
+                y = _curve(tables, a, k, _curve(tables, a, 3, x) if e == 0 else x)
+                reg[d + k] = (1.0 - t) * x + t * y
+        elif op == OP_RGB_TO_BW:
+            reg[b] = 0.2126 * reg[a] + 0.7152 * reg[a + 1] + 0.0722 * reg[a + 2]
+        elif op == OP_INVERT:
+            t = reg[a]
+            for k in range(3):
+                reg[c + k] = (1.0 - t) * reg[b + k] + t * (1.0 - reg[b + k])
+        elif op == OP_MAP_RANGE:
+            reg[e] = _map_range(a, reg[b], reg[c], reg[d], reg[d + 1], reg[d + 2], reg[d + 3], f != 0)
+        elif op == OP_OFFSET:
+            tap, tap_scale = a, max(reg[b], 1e-6)
+        elif op == OP_BUMP:
+            n_in = _v3(reg, b)
+            _put3(reg, c, _bump(reg, a, n_in, d != 0, ctx))
+        elif op == OP_NORMAL_MAP:
+            _put3(reg, d, _normal_map(a, reg[b], _v3(reg, c), ctx))
+        elif op == OP_SEPARATE_HSV:
+            _put3(reg, b, rgb_to_hsv(_v3(reg, a)))
+        elif op == OP_COMBINE_HSV:
+            _put3(reg, b, hsv_to_rgb(_v3(reg, a)))
+        elif op == OP_HUE_SAT:
+            col = _v3(reg, b)
+            h, s, v = rgb_to_hsv(col)
+            h = h + reg[a] + 0.5
+            h -= math.floor(h)
+            out = hsv_to_rgb((h, _clamp01(s * reg[a + 1]), v * reg[a + 2]))
+            t = reg[a + 3]
+            _put3(reg, c, (max(t * out[0] + (1 - t) * col[0], 0.0), max(t * out[1] + (1 - t) * col[1], 0.0),
+                           max(t * out[2] + (1 - t) * col[2], 0.0)))
+        elif op == OP_BRIGHT_CONTRAST:
+            k1 = 1.0 + reg[c]
+            k0 = reg[b] - reg[c] * 0.5
+            for k in range(3):
+                reg[d + k] = max(k1 * reg[a + k] + k0, 0.0)
+        elif op == OP_GAMMA:
+            for k in range(3):
+                x = reg[a + k]
+                reg[c + k] = x ** reg[b] if x > 0.0 else x
+        elif op == OP_LAYER_WEIGHT:
+            fr, facing = _layer_weight(reg[a], _v3(reg, b), ctx)
+            reg[c], reg[d] = fr, facing
+        elif op == OP_FRESNEL:
+            reg[c] = _fresnel(reg[a], _v3(reg, b), ctx)
+        elif op == OP_LOBE:
+            _lobe(row, state, a, b, reg, c, d, reg[e])
+        elif op == OP_EMIT:
+            s = reg[b] * reg[c]
+            for k in range(3):
+                state[ST_EMISSION + k] += reg[a + k] * s
+        elif op == OP_SET_NORMAL:
+            n = normalize3(_v3(reg, a))
+            if n[0] != 0.0 or n[1] != 0.0 or n[2] != 0.0:
+                _put3(state, ST_NORMAL, n)
+                state[ST_HAS_NORMAL] = 1.0
+    mask = 0
+    for k in range(4):
+        if state[ST_LOBE_WEIGHT + k] > 0.0:
+            mask |= 1 << k
+    return mask
+
+
+@njit
+def shade_point(shading, sh, geo, m, prim, u, v, p, ng, ns, d, back, t, spread_base, spread_angle):
+    """Evaluate material m's program at a hit into ``shading.closures`` row 0; returns the shading
+    frame's normal and the diffuse lobe's: where the program set a normal n, n lifted so that the
+    viewer's mirror direction clears the facet (the glossy lobes' normal, closure/bump.py) and n;
+    else ns for both."""
+    ctx, sc = shading.ctx, shading.closures
+    fill_context(ctx, geo, prim, u, v, p, ng, ns, d, back, t, spread_base, spread_angle, sh.shift)
+    mask = evaluate(sh, m, ctx, shading.reg, shading.state, sc.params)
+    sc.lobes[0] = mask
+    if mask & SPECULAR and mask & DIFFUSE:
+        curves = sh.layer_blend[m]
+        x = min(max(sc.params[0, S_ROUGHNESS], 0.0), 1.0) * (curves.shape[0] - 1)
+        i = min(int(x), curves.shape[0] - 2)
+        f = x - i
+        for k in range(curves.shape[1]):
+            sc.layer_blend[0, k] = (1.0 - f) * curves[i, k] + f * curves[i + 1, k]
+    state = shading.state
+    if state[ST_HAS_NORMAL] != 0.0:
+        n = (state[ST_NORMAL], state[ST_NORMAL + 1], state[ST_NORMAL + 2])
+        n_lobes = lift_for_reflection(ng, scale3(d, -1.0), n)
+        if dot3(n_lobes, d) < 0.0:
+            return n_lobes, n
+    return ns, ns

@@ -1,0 +1,106 @@
+"""Image and procedural textures as Cycles evaluates them.
+
+Images are RGBA rows from the bottom (Blender's pixel order), bytes or float32 in two pools. Pixel
+centres sit at (i + 0.5) / width. Interpolation is Closest, Linear or Cubic (a uniform cubic
+B-spline, Cycles' "Cubic"); extension is Repeat, Extend, Clip (transparent black outside [0, 1])
+or Mirror. Bytes of an sRGB image are filtered as stored and decoded to linear after filtering,
+as Cycles does for images it keeps compressed as sRGB."""
+import math
+
+from ..jit import njit
+from .ops import N_TEX, TEX_HEIGHT, TEX_OFFSET, TEX_POOL, TEX_SRGB, TEX_WIDTH  # noqa: F401
+
+
+@njit(inline="always")
+def _wrap(i, n, extension):
+    """The texel index for integer coordinate i, or -1 for none (Clip outside)."""
+    if extension == 0:                       # Repeat
+        i %= n
+        return i + n if i < 0 else i
+    if extension == 1:                       # Extend
+        return min(max(i, 0), n - 1)
+    if extension == 2:                       # Clip
+        return i if 0 <= i < n else -1
+    period = 2 * n                           # Mirror
+    i %= period
+    if i < 0:
+        i += period
+    return i if i < n else period - 1 - i
+
+
+@njit(inline="always")
+def _texel(tex_bytes, tex_floats, pool, offset, width, x, y):
+    if x < 0 or y < 0:
+        return 0.0, 0.0, 0.0, 0.0
+    k = offset + 4 * (y * width + x)
+    if pool == 0:
+        s = 1.0 / 255.0
+        return tex_bytes[k] * s, tex_bytes[k + 1] * s, tex_bytes[k + 2] * s, tex_bytes[k + 3] * s
+    return (float(tex_floats[k]), float(tex_floats[k + 1]), float(tex_floats[k + 2]),
+            float(tex_floats[k + 3]))
+
+
+@njit(inline="always")
+def _bspline(t):
+    t2, t3 = t * t, t * t * t
+    return ((1.0 - t) ** 3 / 6.0, (3.0 * t3 - 6.0 * t2 + 4.0) / 6.0,
+            (-3.0 * t3 + 3.0 * t2 + 3.0 * t + 1.0) / 6.0, t3 / 6.0)
+
+
+@njit(inline="always")
+def srgb_to_linear(c):
+    if c < 0.04045:
+        return max(c, 0.0) * (1.0 / 12.92)
+    return ((c + 0.055) * (1.0 / 1.055)) ** 2.4
+
+
+@njit
+def image_lookup(tex_info, tex_bytes, tex_floats, tex, u, v, interpolation, extension):
+    """(r, g, b, a) of texture ``tex`` at (u, v)."""
+    pool, offset = tex_info[tex, TEX_POOL], tex_info[tex, TEX_OFFSET]
+    w, h = tex_info[tex, TEX_WIDTH], tex_info[tex, TEX_HEIGHT]
+    if not (math.isfinite(u) and math.isfinite(v)):
+        return 0.0, 0.0, 0.0, 0.0
+    if extension == 2 and (u < 0.0 or u > 1.0 or v < 0.0 or v > 1.0):
+        return 0.0, 0.0, 0.0, 0.0
+    r = g = b = a = 0.0
+    if interpolation == 0:
+        x, y = _wrap(int(math.floor(u * w)), w, extension), _wrap(int(math.floor(v * h)), h, extension)
+        r, g, b, a = _texel(tex_bytes, tex_floats, pool, offset, w, x, y if x >= 0 else -1)
+    elif interpolation == 1:
+        fx, fy = u * w - 0.5, v * h - 0.5
+        ix, iy = int(math.floor(fx)), int(math.floor(fy))
+        tx, ty = fx - ix, fy - iy
+        for j in range(2):
+            yj = _wrap(iy + j, h, extension)
+            wy = ty if j else 1.0 - ty
+            for i in range(2):
+                xi = _wrap(ix + i, w, extension)
+                wgt = wy * (tx if i else 1.0 - tx)
+                t = _texel(tex_bytes, tex_floats, pool, offset, w, xi, yj if xi >= 0 else -1)
+                r, g, b, a = r + wgt * t[0], g + wgt * t[1], b + wgt * t[2], a + wgt * t[3]
+    else:
+        fx, fy = u * w - 0.5, v * h - 0.5
+        ix, iy = int(math.floor(fx)), int(math.floor(fy))
+        wx, wy = _bspline(fx - ix), _bspline(fy - iy)
+        for j in range(4):
+            yj = _wrap(iy + j - 1, h, extension)
+            for i in range(4):
+                xi = _wrap(ix + i - 1, w, extension)
+                wgt = wy[j] * wx[i]
+                t = _texel(tex_bytes, tex_floats, pool, offset, w, xi, yj if xi >= 0 else -1)
+                r, g, b, a = r + wgt * t[0], g + wgt * t[1], b + wgt * t[2], a + wgt * t[3]
+    if tex_info[tex, TEX_SRGB] != 0:
+        r, g, b = srgb_to_linear(r), srgb_to_linear(g), srgb_to_linear(b)
+    return r, g, b, a
+
+
+@njit
+def checker(p, scale):
+    """1 where the Checker texture shows Color1, else 0 (Cycles' cell test, nudged off the cell
+    borders of integer coordinates)."""
+    x = (p[0] * scale + 1e-6) * 0.999999
+    y = (p[1] * scale + 1e-6) * 0.999999
+    z = (p[2] * scale + 1e-6) * 0.999999
+    xi, yi, zi = abs(int(math.floor(x))), abs(int(math.floor(y))), abs(int(math.floor(z)))
+    return 1.0 if ((xi % 2 == yi % 2) == (zi % 2 != 0)) else 0.0

@@ -1,0 +1,67 @@
+"""A scene's textures and baked tables (ramps, curves), shared by its shader programs.
+
+Images keep their bit depth: 8-bit images stay bytes (sRGB ones decoded on lookup, after filtering,
+as Cycles does), float images are float32. Pixels are RGBA rows from the bottom row up."""
+import numpy as np
+
+from ..kernel.shader.ops import N_TEX, TABLE_SIZE, TEX_HEIGHT, TEX_OFFSET, TEX_POOL, TEX_SRGB, TEX_WIDTH
+
+
+class ShaderLibrary:
+    def __init__(self):
+        self._bytes, self._floats, self._tables = [], [], []
+        self._byte_size = self._float_size = self._table_size = 0
+        self._tex_rows = []
+        self._keys = {}
+        self.names = []
+
+    def image(self, key, pixels, srgb=False, name=None):
+        """The texture id of ``pixels`` (H, W, 4) uint8 or float; ``key`` identifies the image (one
+        image used by many nodes is stored once)."""
+        if key in self._keys:
+            return self._keys[key]
+        pixels = np.asarray(pixels)
+        h, w = pixels.shape[:2]
+        if pixels.dtype == np.uint8:
+            flat = np.ascontiguousarray(pixels, np.uint8).reshape(-1)
+            row = (0, self._byte_size, w, h, 1 if srgb else 0)
+            self._bytes.append(flat)
+            self._byte_size += flat.size
+        else:
+            flat = np.ascontiguousarray(pixels, np.float32).reshape(-1)
+            row = (1, self._float_size, w, h, 0)
+            self._floats.append(flat)
+            self._float_size += flat.size
+        self._tex_rows.append(row)
+        self.names.append(name or str(key))
+        self._keys[key] = len(self._tex_rows) - 1
+        return self._keys[key]
+
+    def table(self, values):
+        """The offset of a baked table (floats) in the table pool."""
+        values = np.ascontiguousarray(values, np.float64).reshape(-1)
+        offset = self._table_size
+        self._tables.append(values)
+        self._table_size += values.size
+        return offset
+
+    def ramp(self, rgba):
+        """A colour ramp baked at TABLE_SIZE positions over [0, 1]: (TABLE_SIZE, 4)."""
+        rgba = np.asarray(rgba, np.float64)
+        if rgba.shape != (TABLE_SIZE, 4):
+            raise ValueError(f"a ramp table is ({TABLE_SIZE}, 4), not {rgba.shape}")
+        return self.table(rgba)
+
+    @property
+    def texture_bytes(self):
+        """Memory held by textures."""
+        return self._byte_size + 4 * self._float_size
+
+    def arrays(self):
+        """(tex_info, tex_bytes, tex_floats, tables) for the kernels."""
+        info = np.array(self._tex_rows, np.int64).reshape(-1, N_TEX)
+        assert (TEX_POOL, TEX_OFFSET, TEX_WIDTH, TEX_HEIGHT, TEX_SRGB) == (0, 1, 2, 3, 4)
+        tex_bytes = np.concatenate(self._bytes) if self._bytes else np.zeros(1, np.uint8)
+        tex_floats = np.concatenate(self._floats) if self._floats else np.zeros(1, np.float32)
+        tables = np.concatenate(self._tables) if self._tables else np.zeros(1)
+        return info, tex_bytes, tex_floats, tables

@@ -1,0 +1,111 @@
+"""Shader programs -> the kernels' Shaders table, and a program's value where nothing varies.
+
+A program is evaluated once on the host at a neutral shading point (the kernel's own evaluator):
+that gives the material's constant closure row, its emission, and for a programmed material the row
+that host code (radiosity, the albedo of a material) reads in place of a per-hit evaluation."""
+import numpy as np
+
+from ..kernel.closure.layout import COLUMNS, LOBE_BITS, LOBE_PARAMS, N_COLUMNS, S_ETA, SPECULAR
+from ..kernel.shader import ops as O
+from ..kernel.shader.layout import Shaders, Shading
+from .library import ShaderLibrary
+
+LAYER_ROUGHNESS_NODES = 17          # the layer's blend curves at roughness i / 16
+
+
+def defaults_row():
+    row = np.zeros(N_COLUMNS)
+    for lobe, params in LOBE_PARAMS.items():
+        for key, default in params.items():
+            row[COLUMNS[lobe][key]:COLUMNS[lobe][key] + len(default)] = default
+    return row
+
+
+def neutral_context():
+    ctx = np.zeros(O.N_CTX)
+    for slot in (O.CTX_N, O.CTX_NG, O.CTX_I):
+        ctx[slot + 2] = 1.0
+    ctx[O.CTX_TANGENT] = 1.0
+    ctx[O.CTX_TANGENT_SIGN] = 1.0
+    return ctx
+
+
+def empty(library=None, shift=(0.0, 0.0, 0.0)):
+    return table([], library, shift)
+
+
+def table(programs, library=None, shift=(0.0, 0.0, 0.0), layer_blend=True):
+    """The Shaders tuple of a scene's materials: ``programs`` has one entry per material, the
+    program of those evaluated per hit and None for the others."""
+    library = library or ShaderLibrary()
+    m = len(programs)
+    programmed = np.array([p is not None for p in programs], np.bool_).reshape(m)
+    code, registers = [np.zeros(0, np.int64)], [np.zeros(0)]
+    code_start, code_count = np.zeros(m, np.int64), np.zeros(m, np.int64)
+    reg_start, reg_count = np.zeros(m, np.int64), np.zeros(m, np.int64)
+    n_code = n_reg = 0
+    for i, p in enumerate(programs):
+        if p is None:
+            continue
+        if p.library is not library:
+            raise ValueError("a scene's shader programs must share one ShaderLibrary")
+        code_start[i], code_count[i] = n_code, len(p.code)
+        reg_start[i], reg_count[i] = n_reg, len(p.registers)
+        code.append(p.code.reshape(-1))
+        registers.append(p.registers)
+        n_code += p.code.size
+        n_reg += len(p.registers)
+    info, tex_bytes, tex_floats, tables = library.arrays()
+    blend = _layer_blend(programs) if layer_blend else np.zeros((m, 1, 1))
+    return Shaders(programmed, np.concatenate(code), code_start, code_count, np.concatenate(registers), reg_start,
+                   reg_count, tables, info, tex_bytes, tex_floats, defaults_row(), blend,
+                   np.asarray(shift, np.float64).reshape(3))
+
+
+def scratch(shaders, closures):
+    """One launch's Shading scratch, its one-row closure table sharing ``closures``' albedo tables."""
+    size = max(int(shaders.register_count.max()) if len(shaders.register_count) else 0, 1)
+    from ..kernel.shader.svm import N_STATE
+    row = closures._replace(params=np.zeros((1, N_COLUMNS)), lobes=np.zeros(1, np.int64),
+                            layer_blend=np.zeros((1, closures.layer_blend.shape[1])))
+    return Shading(neutral_context(), np.zeros(size), np.zeros(N_STATE), row)
+
+
+def _layer_blend(programs):
+    """Per programmed material that can have a specular layer, the layer's Fresnel-blend curve at
+    each roughness node, for its IOR where nothing varies."""
+    from ..materials.microfacet import fresnel_blend_curve
+    n_mu = len(fresnel_blend_curve(0.5, 1.5)[0])
+    out = np.zeros((len(programs), LAYER_ROUGHNESS_NODES if any(programs) else 1, n_mu))
+    for i, p in enumerate(programs):
+        if p is None or not np.any((p.code[:, 0] == O.OP_LOBE) & (p.code[:, 1] == SPECULAR)):
+            continue
+        row, _, _ = evaluate(p)
+        eta = float(row[S_ETA])
+        for k, r in enumerate(np.linspace(0.0, 1.0, LAYER_ROUGHNESS_NODES)):
+            out[i, k] = fresnel_blend_curve(float(r), eta)[1]
+    return out
+
+
+def evaluate(program, ctx=None):
+    """(closure row, lobe mask, emission) of ``program`` at ``ctx`` (a neutral point by default)."""
+    from ..kernel.shader.svm import N_STATE, ST_EMISSION
+    from ..kernel.shader.svm import evaluate as run
+    sh = table([program], program.library, layer_blend=False)
+    row = np.zeros((1, N_COLUMNS))
+    state = np.zeros(N_STATE)
+    reg = np.zeros(max(len(program.registers), 1))
+    mask = run(sh, 0, neutral_context() if ctx is None else np.asarray(ctx, np.float64), reg, state, row)
+    return row[0], int(mask), state[ST_EMISSION:ST_EMISSION + 3].copy()
+
+
+def row_to_lobes(row, mask):
+    """(diffuse, lobes dict) of a closure row: what core.Material holds."""
+    lobes = {}
+    for name, bit in LOBE_BITS.items():
+        if name == "diffuse" or not mask & bit:
+            continue
+        lobes[name] = {key: row[COLUMNS[name][key]:COLUMNS[name][key] + len(d)].copy()
+                       for key, d in LOBE_PARAMS[name].items()}
+    d = COLUMNS["diffuse"]["weight"]
+    return tuple(row[d:d + 3]), lobes
