@@ -85,8 +85,9 @@ def mesh_1m():
 
 
 SCENES = {"cornell": bs.cornell, "glossy": bs.glossy_spheres, "principled": bs.principled_spheres,
-          "glass": bs.glass_spheres, "mesh_1m": mesh_1m}
-QUICK = ("cornell", "glossy", "glass")
+          "glass": bs.glass_spheres, "textured": bs.SCENES["image_textures"], "bumped": bs.SCENES["bumped_spheres"],
+          "mesh_1m": mesh_1m}
+QUICK = ("cornell", "glossy", "glass", "textured")
 
 
 class CyclesStats:

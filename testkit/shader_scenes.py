@@ -220,3 +220,232 @@ def bumped_spheres():
 
 
 SCENES = {f.__name__: f for f in (image_textures, procedural_textures, bumped_spheres)}
+
+
+def _sock(sockets, identifier):
+    """A socket by identifier (the Mix node has an A, B and Result of each type)."""
+    return next(x for x in sockets if x.identifier == identifier)
+
+
+def _link(tree, a, b):
+    tree.links.new(a, b)
+
+
+def _node(tree, kind, **props):
+    node = tree.nodes.new(kind)
+    for key, value in props.items():
+        if key.startswith("in_"):
+            node.inputs[int(key[3:])].default_value = value
+        else:
+            setattr(node, key, value)
+    return node
+
+
+def node_zoo():
+    """A 3 x 3 grid of spheres in the studio, each Principled BSDF driven by a different chain of the
+    utility nodes the translator compiles, so each is held against Cycles once: colour adjustments,
+    curves and ramps, vector math on the view and the normal, Fresnel and Layer Weight, HSV
+    round trips, Map Range and Clamp, the Mix node's float and vector modes."""
+    scene = bs._empty()
+    bs._studio(scene)
+    scene.camera.location, scene.camera.rotation_euler = (0.0, -2.3, 2.5), (math.radians(45), 0, 0)
+    scene.camera.data.lens = 40
+    materials = []
+
+    # 1: Gamma and Bright/Contrast of a UV checker, through Hue/Saturation/Value; a Refraction BSDF
+    # added to it.
+    mat, tree, out = _material("Zoo1")
+    bsdf = _principled(tree, out, Roughness=0.5)
+    coord = _node(tree, "ShaderNodeTexCoord")
+    checker = _node(tree, "ShaderNodeTexChecker", in_3=8.0)
+    checker.inputs["Color1"].default_value = (0.9, 0.3, 0.1, 1)
+    checker.inputs["Color2"].default_value = (0.1, 0.4, 0.8, 1)
+    _link(tree, coord.outputs["UV"], checker.inputs["Vector"])
+    gamma = _node(tree, "ShaderNodeGamma", in_1=1.8)
+    _link(tree, checker.outputs["Color"], gamma.inputs["Color"])
+    bright = _node(tree, "ShaderNodeBrightContrast", in_1=0.1, in_2=0.3)
+    _link(tree, gamma.outputs[0], bright.inputs["Color"])
+    hsv = _node(tree, "ShaderNodeHueSaturation", in_0=0.6, in_1=1.3, in_2=0.9, in_3=0.8)
+    _link(tree, bright.outputs[0], hsv.inputs["Color"])
+    _link(tree, hsv.outputs[0], bsdf.inputs["Base Color"])
+    refraction = _node(tree, "ShaderNodeBsdfRefraction", distribution="GGX")
+    refraction.inputs["Color"].default_value = (0.3, 0.3, 0.3, 1)
+    refraction.inputs["Roughness"].default_value = 0.25
+    add = _node(tree, "ShaderNodeAddShader")
+    _link(tree, bsdf.outputs[0], add.inputs[0])
+    _link(tree, refraction.outputs[0], add.inputs[1])
+    _link(tree, add.outputs[0], out.inputs["Surface"])
+    materials.append(mat)
+
+    # 2: an RGB Curves and an Invert over a gradient made of the object's height (Separate XYZ,
+    # Combine Color in HSV).
+    mat, tree, out = _material("Zoo2")
+    bsdf = _principled(tree, out, Roughness=0.4)
+    coord = _node(tree, "ShaderNodeTexCoord")
+    sep = _node(tree, "ShaderNodeSeparateXYZ")
+    _link(tree, coord.outputs["Generated"], sep.inputs[0])
+    comb = _node(tree, "ShaderNodeCombineColor", mode="HSV", in_1=0.7, in_2=0.8)
+    _link(tree, sep.outputs["Z"], comb.inputs[0])
+    curves = _node(tree, "ShaderNodeRGBCurve")
+    red = curves.mapping.curves[0]
+    red.points.new(0.4, 0.8)
+    curves.mapping.curves[3].points.new(0.5, 0.3)
+    curves.mapping.update()
+    _link(tree, comb.outputs[0], curves.inputs["Color"])
+    invert = _node(tree, "ShaderNodeInvert", in_0=0.3)
+    _link(tree, curves.outputs[0], invert.inputs["Color"])
+    _link(tree, invert.outputs[0], bsdf.inputs["Base Color"])
+    materials.append(mat)
+
+    # 3: Fresnel into a float Mix of two roughnesses; Layer Weight's Facing as a MixRGB factor.
+    mat, tree, out = _material("Zoo3")
+    bsdf = _principled(tree, out)
+    fresnel = _node(tree, "ShaderNodeFresnel", in_0=1.6)
+    mix = _node(tree, "ShaderNodeMix", data_type="FLOAT")
+    mix.inputs["A"].default_value, mix.inputs["B"].default_value = 0.7, 0.1
+    _link(tree, fresnel.outputs[0], mix.inputs["Factor"])
+    _link(tree, mix.outputs["Result"], bsdf.inputs["Roughness"])
+    weight = _node(tree, "ShaderNodeLayerWeight", in_0=0.3)
+    mixrgb = _node(tree, "ShaderNodeMixRGB", blend_type="SCREEN")
+    mixrgb.inputs["Color1"].default_value = (0.1, 0.5, 0.2, 1)
+    mixrgb.inputs["Color2"].default_value = (0.9, 0.8, 0.2, 1)
+    _link(tree, weight.outputs["Facing"], mixrgb.inputs["Fac"])
+    _link(tree, mixrgb.outputs[0], bsdf.inputs["Base Color"])
+    materials.append(mat)
+
+    # 4: Vector Math on the Geometry node (normal . incoming, a cross product's length) into Map Range
+    # and a Color Ramp with constant interpolation.
+    mat, tree, out = _material("Zoo4")
+    bsdf = _principled(tree, out, Roughness=0.6)
+    geo = _node(tree, "ShaderNodeNewGeometry")
+    dot = _node(tree, "ShaderNodeVectorMath", operation="DOT_PRODUCT")
+    _link(tree, geo.outputs["Normal"], dot.inputs[0])
+    _link(tree, geo.outputs["Incoming"], dot.inputs[1])
+    rng = _node(tree, "ShaderNodeMapRange", interpolation_type="SMOOTHSTEP", in_1=0.2, in_2=0.9)
+    _link(tree, dot.outputs["Value"], rng.inputs[0])
+    ramp = _node(tree, "ShaderNodeValToRGB")
+    ramp.color_ramp.interpolation = "CONSTANT"
+    ramp.color_ramp.elements.new(0.5).color = (0.8, 0.2, 0.6, 1)
+    _link(tree, rng.outputs[0], ramp.inputs["Fac"])
+    _link(tree, ramp.outputs["Color"], bsdf.inputs["Base Color"])
+    cross = _node(tree, "ShaderNodeVectorMath", operation="CROSS_PRODUCT")
+    _link(tree, geo.outputs["Normal"], cross.inputs[0])
+    _link(tree, geo.outputs["True Normal"], cross.inputs[1])
+    length = _node(tree, "ShaderNodeVectorMath", operation="LENGTH")
+    _link(tree, cross.outputs[0], length.inputs[0])
+    add = _node(tree, "ShaderNodeMath", operation="ADD", in_1=0.1)
+    _link(tree, length.outputs["Value"], add.inputs[0])
+    materials.append(mat)
+
+    # 5: a Float Curve of the object's x, clamped (range mode), as metallic.
+    mat, tree, out = _material("Zoo5")
+    bsdf = _principled(tree, out, **{"Base Color": (0.9, 0.6, 0.3, 1), "Roughness": 0.3})
+    coord = _node(tree, "ShaderNodeTexCoord")
+    sep = _node(tree, "ShaderNodeSeparateXYZ")
+    _link(tree, coord.outputs["Object"], sep.inputs[0])
+    fcurve = _node(tree, "ShaderNodeFloatCurve")
+    fcurve.mapping.curves[0].points.new(0.5, 0.9)
+    fcurve.mapping.update()
+    scale = _node(tree, "ShaderNodeMath", operation="MULTIPLY_ADD", in_1=1.2, in_2=0.5)
+    _link(tree, sep.outputs["X"], scale.inputs[0])
+    _link(tree, scale.outputs[0], fcurve.inputs["Value"])
+    clamp = _node(tree, "ShaderNodeClamp", clamp_type="RANGE", in_1=0.9, in_2=0.1)
+    _link(tree, fcurve.outputs[0], clamp.inputs[0])
+    _link(tree, clamp.outputs[0], bsdf.inputs["Metallic"])
+    materials.append(mat)
+
+    # 6: Vector Curves of the Reflection vector as the base colour (it changes with the view).
+    mat, tree, out = _material("Zoo6")
+    bsdf = _principled(tree, out, Roughness=0.5)
+    coord = _node(tree, "ShaderNodeTexCoord")
+    absolute = _node(tree, "ShaderNodeVectorMath", operation="ABSOLUTE")
+    _link(tree, coord.outputs["Reflection"], absolute.inputs[0])
+    vcurves = _node(tree, "ShaderNodeVectorCurve")
+    vcurves.mapping.curves[2].points.new(0.3, 0.8)
+    vcurves.mapping.update()
+    _link(tree, absolute.outputs[0], vcurves.inputs["Vector"])
+    _link(tree, vcurves.outputs[0], bsdf.inputs["Base Color"])
+    materials.append(mat)
+
+    # 7: Separate Color (HSV) of an image, recombined with Combine XYZ, through a Vector Mapping into
+    # a checker.
+    mat, tree, out = _material("Zoo7")
+    bsdf = _principled(tree, out, Roughness=0.45)
+    tex = _node(tree, "ShaderNodeTexImage")
+    tex.image = _image("zoo", _pattern(5, 4, 7))
+    sep = _node(tree, "ShaderNodeSeparateColor", mode="HSV")
+    _link(tree, tex.outputs["Color"], sep.inputs[0])
+    comb = _node(tree, "ShaderNodeCombineXYZ")
+    _link(tree, sep.outputs[0], comb.inputs[0])
+    _link(tree, sep.outputs[2], comb.inputs[1])
+    mapping = _node(tree, "ShaderNodeMapping", vector_type="VECTOR")
+    mapping.inputs["Rotation"].default_value = (0.0, 0.0, 0.5)
+    mapping.inputs["Scale"].default_value = (3.0, 3.0, 3.0)
+    _link(tree, comb.outputs[0], mapping.inputs["Vector"])
+    checker = _node(tree, "ShaderNodeTexChecker", in_3=2.0)
+    _link(tree, mapping.outputs[0], checker.inputs["Vector"])
+    _link(tree, checker.outputs["Color"], bsdf.inputs["Base Color"])
+    materials.append(mat)
+
+    # 8: RGB to BW and a non-uniform vector Mix: a grey level blends two vectors per axis, its Z the
+    # roughness; MULTIPLY blend of the image with an RGB node.
+    mat, tree, out = _material("Zoo8")
+    bsdf = _principled(tree, out)
+    tex = _node(tree, "ShaderNodeTexImage", interpolation="Closest")
+    tex.image = bpy.data.images["zoo"]
+    bw = _node(tree, "ShaderNodeRGBToBW")
+    _link(tree, tex.outputs["Color"], bw.inputs[0])
+    vmix = _node(tree, "ShaderNodeMix", data_type="VECTOR", factor_mode="NON_UNIFORM")
+    _sock(vmix.inputs, "A_Vector").default_value = (0.2, 0.2, 0.2)
+    _sock(vmix.inputs, "B_Vector").default_value = (0.9, 0.1, 0.8)
+    _link(tree, bw.outputs[0], _sock(vmix.inputs, "Factor_Vector"))
+    sep = _node(tree, "ShaderNodeSeparateXYZ")
+    _link(tree, _sock(vmix.outputs, "Result_Vector"), sep.inputs[0])
+    _link(tree, sep.outputs["Z"], bsdf.inputs["Roughness"])
+    rgb = _node(tree, "ShaderNodeRGB")
+    rgb.outputs[0].default_value = (0.9, 0.7, 0.4, 1)
+    mul = _node(tree, "ShaderNodeMix", data_type="RGBA", blend_type="MULTIPLY", clamp_result=True)
+    mul.inputs["Factor"].default_value = 0.9
+    _link(tree, tex.outputs["Color"], _sock(mul.inputs, "A_Color"))
+    _link(tree, rgb.outputs[0], _sock(mul.inputs, "B_Color"))
+    _link(tree, _sock(mul.outputs, "Result_Color"), bsdf.inputs["Base Color"])
+    materials.append(mat)
+
+    # 9: a UV Map node into an Image Texture through Mapping (Texture type); its hue shifted by a
+    # Value and wrapped (Math), through Separate and Combine Color in HSV.
+    mat, tree, out = _material("Zoo9")
+    bsdf = _principled(tree, out, Roughness=0.5)
+    uv = _node(tree, "ShaderNodeUVMap")
+    mapping = _node(tree, "ShaderNodeMapping", vector_type="TEXTURE")
+    mapping.inputs["Location"].default_value = (0.2, 0.1, 0.0)
+    mapping.inputs["Scale"].default_value = (0.5, 0.5, 1.0)
+    _link(tree, uv.outputs[0], mapping.inputs["Vector"])
+    tex = _node(tree, "ShaderNodeTexImage", extension="MIRROR")
+    tex.image = bpy.data.images["zoo"]
+    _link(tree, mapping.outputs[0], tex.inputs["Vector"])
+    sep_hsv = _node(tree, "ShaderNodeSeparateColor", mode="HSV")
+    _link(tree, tex.outputs["Color"], sep_hsv.inputs[0])
+    value = _node(tree, "ShaderNodeValue")
+    value.outputs[0].default_value = 0.35
+    hue = _node(tree, "ShaderNodeMath", operation="WRAP", in_1=1.0, in_2=0.0)
+    shift = _node(tree, "ShaderNodeMath", operation="ADD")
+    _link(tree, sep_hsv.outputs[0], shift.inputs[0])
+    _link(tree, value.outputs[0], shift.inputs[1])
+    _link(tree, shift.outputs[0], hue.inputs[0])
+    comb_hsv = _node(tree, "ShaderNodeCombineColor", mode="HSV")
+    _link(tree, hue.outputs[0], comb_hsv.inputs[0])
+    _link(tree, sep_hsv.outputs[1], comb_hsv.inputs[1])
+    _link(tree, sep_hsv.outputs[2], comb_hsv.inputs[2])
+    _link(tree, comb_hsv.outputs[0], bsdf.inputs["Base Color"])
+    materials.append(mat)
+
+    for i, m in enumerate(materials):
+        row, col = divmod(i, 3)
+        bpy.ops.mesh.primitive_uv_sphere_add(segments=32, ring_count=16, radius=0.33,
+                                             location=(0.75 * (col - 1), 0.75 * (row - 1), 0.33))
+        bpy.ops.object.shade_smooth()
+        bpy.context.active_object.data.materials.append(m)
+    return scene
+
+
+SCENES["node_zoo"] = node_zoo

@@ -124,7 +124,9 @@ class MaterialTable:
     def features(self):
         f = [f"lobe:{n}" for n in self.lobes]
         if self.programs:
-            f.append("shader-programs")
+            f.append(f"shader programs: {len(self.programs)}")
+            if self.library.names:
+                f.append(f"textures: {len(self.library.names)} ({self.library.texture_bytes / 2**20:.2f} MiB)")
         if self.has_emission:
             f.append("emission")
         return f

@@ -52,12 +52,13 @@ def test_references_are_recorded():
         assert (REFS / f"{name}_a.exr").exists() and (REFS / f"{name}_b.exr").exists()
 
 
-@pytest.mark.parametrize("name", ["cornell", "cornell_emissive", "sun_plane", "uniform_world",
-                                  "depth_of_field", "orthographic", "instances", "glossy_spheres",
-                                  "principled_spheres", "point_lights", "spot_lights", "emissive_sphere_wall",
-                                  "ceiling_panel", "mirrored_glass_cylinder", "principled_cube",
-                                  "transparent_film", "disk_lamps", "image_textures", "procedural_textures",
-                                  "bumped_spheres"])
+COMPARED = ["cornell", "cornell_emissive", "sun_plane", "uniform_world", "depth_of_field", "orthographic",
+            "instances", "glossy_spheres", "principled_spheres", "point_lights", "spot_lights",
+            "emissive_sphere_wall", "ceiling_panel", "mirrored_glass_cylinder", "principled_cube",
+            "transparent_film", "disk_lamps", "image_textures", "procedural_textures", "bumped_spheres", "node_zoo"]
+
+
+@pytest.mark.parametrize("name", COMPARED)
 def test_matches_cycles(bpy_module, name, tmp_path):
     t = compare(bpy_module, name, tmp_path)
     assert t.passed(min_fraction=0.98, mean_tolerance=0.015), f"{name}: {t}"
@@ -119,3 +120,27 @@ def test_a_ten_percent_brighter_light_fails(bpy_module, tmp_path):
         scene.objects["Light"].data.energy *= 1.1
     t = compare(bpy_module, "cornell", tmp_path, brighter)
     assert not t.passed(min_fraction=0.98, mean_tolerance=0.015), str(t)
+
+
+def _node_types(tree, seen):
+    for node in tree.nodes:
+        seen.add(node.bl_idname)
+        if node.bl_idname == "ShaderNodeGroup" and node.node_tree is not None:
+            _node_types(node.node_tree, seen)
+
+
+def test_every_compiled_node_type_is_held_against_cycles(bpy_module):
+    """Each node type the translator compiles (that this Blender has) is in a scene of the Cycles
+    comparison above, or in glass_spheres (held against Cycles in test_glass_vs_cycles)."""
+    from ovtigre.addon.sync.materials import _Walker
+    from ovtigre.testkit import blender_scenes as bs
+    compiled = {n.split("_", 1)[1] for n in dir(_Walker) if n.startswith(("val_Shader", "node_Shader"))}
+    compiled = {kind for kind in compiled if hasattr(bpy_module.types, kind)}
+    seen = set()
+    for name in COMPARED + ["glass_spheres"]:
+        bs.SCENES[name]()
+        for mat in bpy_module.data.materials:
+            if mat.node_tree is not None:
+                _node_types(mat.node_tree, seen)
+    assert len(compiled) >= 40
+    assert compiled <= seen, sorted(compiled - seen)

@@ -1,0 +1,61 @@
+"""What the shader translation exports: programs only where something varies, textures at their own
+bit depth and reported in the stats, per-corner attributes only where a program reads them, and
+tangents that follow the mesh (mirrored objects included, checked against Cycles in the invariants)."""
+import numpy as np
+import pytest
+
+pytestmark = pytest.mark.blender
+
+
+def _sync(bpy):
+    from ovtigre.addon.sync import sync_scene
+    return sync_scene(bpy.context.evaluated_depsgraph_get(), 48, 48)
+
+
+def test_texture_scene_exports_bytes_floats_and_the_attributes_it_reads(bpy_module):
+    from ovtigre.core import Renderer, RenderSettings
+    from ovtigre.testkit import blender_scenes as bs
+    bs.SCENES["image_textures"]()
+    scene, log = _sync(bpy_module)
+    assert log.warnings == []
+    textured = [m for m in scene.materials if m.name.startswith("Tex")]
+    assert len(textured) == 4 and all(m.program is not None for m in textured)
+    library = textured[0].program.library
+    info, tex_bytes, tex_floats, _ = library.arrays()
+    assert list(info[:, 0]) == [0, 0, 1, 0]              # three 8-bit images stay bytes, the float one float32
+    assert list(info[:, 4]) == [1, 0, 0, 1]              # sRGB decoded on lookup; Non-Color and linear as stored
+    sizes = [(6 + i) * (5 + i) * 4 for i in range(4)]
+    assert library.texture_bytes == sizes[0] + sizes[1] + sizes[3] + 4 * sizes[2]
+    assert set(scene.attributes) == set()                 # UVs only: they are exported anyway
+    renderer = Renderer(scene, RenderSettings(samples=1), 8, 8)
+    assert "textures: 4 (0.00 MiB)" in renderer.features and "shader programs: 4" in renderer.features
+    renderer.close()
+
+
+def test_a_scene_without_textures_has_no_program(bpy_module):
+    from ovtigre.testkit import blender_scenes as bs
+    bs.SCENES["principled_spheres"]()
+    scene, _ = _sync(bpy_module)
+    assert all(m.program is None for m in scene.materials)
+    assert scene.attributes == {}
+
+
+def test_generated_object_and_tangents_are_exported_for_the_programs_that_read_them(bpy_module):
+    from ovtigre.testkit import blender_scenes as bs
+    bs.SCENES["bumped_spheres"]()
+    scene, _ = _sync(bpy_module)
+    assert set(scene.attributes) == {"object", "tangent"}
+    t = scene.attributes["tangent"]
+    mapped = np.flatnonzero(np.abs(t[:, 0, :3]).sum(axis=1) > 0)
+    assert len(mapped) > 0
+    # The tangent of the normal-mapped sphere is a unit vector orthogonal to its normal, sign +-1.
+    n = scene.normals[mapped]
+    assert np.allclose(np.linalg.norm(t[mapped, :, :3], axis=2), 1.0, atol=1e-5)
+    assert np.abs((t[mapped, :, :3] * n).sum(axis=2)).max() < 1e-3
+    assert set(np.unique(t[mapped, :, 3])) <= {-1.0, 1.0}
+    bs.SCENES["procedural_textures"]()
+    scene, _ = _sync(bpy_module)
+    assert set(scene.attributes) == {"generated", "object"}
+    g = scene.attributes["generated"]
+    floor = np.flatnonzero(np.abs(scene.geometric_normals[:, 2]) > 0.99)
+    assert g[floor].min() == pytest.approx(0.0) and g[floor].max() == pytest.approx(1.0)   # the floor's texture space
