@@ -89,14 +89,15 @@ class LightSet:
         return self.table.rows[np.isin(self.table.tag, (RECT, ELLIPSE)), DIR:DIR + 3]
 
     # -- next-event estimation --------------------------------------------------------
-    def sample(self, p, u_pick, u):
-        """One light sample per shading point p (camera-relative)."""
+    def sample(self, p, u):
+        """One light sample per shading point p (camera-relative); u (N, 2) picks the light (its first
+        coordinate, rescaled after the pick) and the point on it."""
         n = len(p)
         s = LightSample(n)
         if self.count == 0 or n == 0:
             return s
         t = self.table
-        _batch().sample_batch(t.tag, t.rows, t.tris, _f64(p, (n, 3)), _f64(u_pick, n), _f64(u, (n, 2)),
+        _batch().sample_batch(t.tag, t.rows, t.tris, _f64(p, (n, 3)), _f64(u, (n, 2)),
                            s.wi, s.dist, s.point, s.normal, s.radiance, s.pdf, s.delta)
         return s
 

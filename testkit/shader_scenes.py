@@ -449,3 +449,32 @@ def node_zoo():
 
 
 SCENES["node_zoo"] = node_zoo
+
+
+def rough_diffuse():
+    """Oren-Nayar in the studio: Diffuse BSDFs at roughness 0.5 and 1 (one of them textured by a
+    checker), a Principled BSDF with Diffuse Roughness 0.8, and a smooth Diffuse beside them."""
+    scene = bs._empty()
+    bs._studio(scene)
+    half, tree, out = _material("Rough05")
+    d = _node(tree, "ShaderNodeBsdfDiffuse", in_1=0.5)
+    d.inputs["Color"].default_value = (0.8, 0.5, 0.3, 1)
+    _link(tree, d.outputs[0], out.inputs["Surface"])
+    full, tree, out = _material("Rough1")
+    d = _node(tree, "ShaderNodeBsdfDiffuse", in_1=1.0)
+    checker = _node(tree, "ShaderNodeTexChecker", in_3=6.0)
+    checker.inputs["Color1"].default_value = (0.9, 0.9, 0.9, 1)
+    checker.inputs["Color2"].default_value = (0.3, 0.6, 0.9, 1)
+    _link(tree, checker.outputs["Color"], d.inputs["Color"])
+    _link(tree, d.outputs[0], out.inputs["Surface"])
+    principled, tree, out = _material("RoughPrincipled")
+    _principled(tree, out, **{"Base Color": (0.3, 0.7, 0.4, 1), "Roughness": 0.4, "Diffuse Roughness": 0.8})
+    smooth, tree, out = _material("Smooth")
+    d = _node(tree, "ShaderNodeBsdfDiffuse")
+    d.inputs["Color"].default_value = (0.8, 0.5, 0.3, 1)
+    _link(tree, d.outputs[0], out.inputs["Surface"])
+    bs._sphere_row(scene, [half, full, principled, smooth])
+    return scene
+
+
+SCENES["rough_diffuse"] = rough_diffuse

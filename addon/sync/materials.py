@@ -164,9 +164,9 @@ class _Walker(ValueCompiler):
             self.warn(node, f"not supported yet, ignored: {', '.join(used)}")
 
     def node_ShaderNodeBsdfDiffuse(self, node, weight):
-        if "Roughness" in node.inputs and self.constant(node, "Roughness", color=False) > 0:
-            self.warn(node, "Diffuse roughness (Oren-Nayar) is not supported yet; using Lambertian")
-        self.lobe("diffuse", weight, weight=self.value(node, "Color"))
+        color = self.value(node, "Color")
+        roughness = self.value(node, "Roughness", color=False) if "Roughness" in node.inputs else 0.0
+        self.lobe("diffuse", weight, weight=color, roughness=roughness, color=color)
         self.normal(node)
 
     def emission(self, node, color, strength, weight):
@@ -248,7 +248,7 @@ class _Walker(ValueCompiler):
                             ("Subsurface Weight", 0.0, "Subsurface Radius", "Subsurface Scale", "Subsurface IOR",
                              "Subsurface Anisotropy"),
                             ("Anisotropic", 0.0, "Anisotropic Rotation", "Tangent"),
-                            ("Alpha", 1.0), ("Diffuse Roughness", 0.0), ("Thin Wall", False),
+                            ("Alpha", 1.0), ("Thin Wall", False),
                             ("Transmission Dispersion Scale", 0.0, "Transmission Dispersion Abbe Number"),
                             self._THIN_FILM))
         ms = self._multiscatter(node)
@@ -265,7 +265,8 @@ class _Walker(ValueCompiler):
         glass_weight = self.mul(not_metal, transmission)
         self.lobe("glass", weight, weight=self.each(self.mul, t, glass_weight), roughness=roughness, eta=ior,
                   refract_only=0.0, tint_reflection=0.0, multiscatter=ms, multiscatter_color=t)
-        self.lobe("diffuse", weight, weight=self.each(self.mul, base, dielectric))
+        roughness_d = self.value(node, "Diffuse Roughness", color=False) if "Diffuse Roughness" in node.inputs else 0.0
+        self.lobe("diffuse", weight, weight=self.each(self.mul, base, dielectric), roughness=roughness_d, color=base)
         if np.max(emission) > 0:
             self.emission(node, emission, 1.0, weight)
         self.normal(node)

@@ -42,12 +42,14 @@ class Material:
 
     @property
     def is_lambertian(self):
-        """No lobe beyond the diffuse one carries weight (and no texture varies it)."""
-        return self.program is None and not any(np.max(p.get("weight", 0.0)) > 0 for p in self.lobes.values())
+        """No lobe beyond a smooth diffuse one carries weight (and no texture varies it)."""
+        rough = float(np.max(self.lobes.get("diffuse", {}).get("roughness", 0.0))) >= 1e-5
+        others = any(np.max(p.get("weight", 0.0)) > 0 for n, p in self.lobes.items() if n != "diffuse")
+        return self.program is None and not rough and not others
 
     def lobe_params(self):
-        out = {"diffuse": {"weight": self.diffuse}}
-        out.update(self.lobes)
+        out = dict(self.lobes)
+        out["diffuse"] = {**self.lobes.get("diffuse", {}), "weight": self.diffuse}
         return out
 
 
@@ -148,7 +150,7 @@ def hemispherical_albedo(materials, samples=_ALBEDO_SAMPLES, seed=0):
         mid = np.repeat(np.array(layered), samples)
         wo = warp.cosine_hemisphere(rng.random((len(mid), 2)))
         bsdf = table.bsdf(mid, wo, np.ones(len(mid), bool))
-        _, weight, _, _ = bsdf.sample(wo, rng.random((len(mid), 4)))
+        _, weight, _, _ = bsdf.sample(wo, rng.random((len(mid), 3)))
         out[layered] = weight.reshape(len(layered), samples, 3).mean(axis=1)
     return np.clip(out, 0.0, 1.0)
 

@@ -3,8 +3,8 @@ closure kernels (core/kernel/closure/bsdf.py), which hold the lobe mixture and a
 
 Directions are in the local shading frame (normal +z), wo.z > 0:
 * ``eval(wo, wi)`` -> (f_r(wi -> wo) |cos theta_i| (N, 3), mixture pdf (N,)); 0 for delta lobes
-* ``sample(wo, u)`` -> (wi, f cos / pdf, pdf, delta); u is (N, 4): u[:, :2] the direction, u[:, 2]
-  the lobe choice, u[:, 3] a lobe's own discrete choice; pdf 0 marks a failed sample
+* ``sample(wo, u)`` -> (wi, f cos / pdf, pdf, delta); u is (N, 3): u[:, :2] the direction (u[:, 0]
+  also picks the lobe), u[:, 2] a lobe's own discrete choice; pdf 0 marks a failed sample
 * ``eval_lobes(wo, wi, names)`` -> f_r |cos theta_i| of the named lobes only
 """
 import numpy as np
@@ -13,7 +13,7 @@ from ..kernel import jit
 from ..kernel.closure.layout import LOBE_BITS, OP_EVAL, OP_EVAL_LOBES, OP_LOBE_WEIGHT, OP_SAMPLE
 
 _NO_DIRECTIONS = np.zeros((0, 3))
-_NO_U = np.zeros((0, 4))
+_NO_U = np.zeros((0, 3))
 
 
 def launch(op, closures, mid, entering, wo=_NO_DIRECTIONS, wi=_NO_DIRECTIONS, u=_NO_U, lobes=0, threads=0):

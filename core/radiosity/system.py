@@ -143,7 +143,7 @@ def lamp_irradiance(patches, lights, accel, rays, rng, tick=None):
         ray = np.arange(first, min(first + _DIRECT_CHUNK, total))
         src = ray // rays
         p, n = form_factors.side_points(patches, src, rng.random((len(ray), 2)))
-        ls = lights.sample(p, rng.random(len(ray)), rng.random((len(ray), 2)))
+        ls = lights.sample(p, rng.random((len(ray), 2)))
         cos = dot(ls.wi, n)
         ok = (ls.pdf > 0) & (cos > 0)
         with np.errstate(divide="ignore", invalid="ignore"):

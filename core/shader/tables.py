@@ -100,12 +100,13 @@ def evaluate(program, ctx=None):
 
 
 def row_to_lobes(row, mask):
-    """(diffuse, lobes dict) of a closure row: what core.Material holds."""
+    """(diffuse, lobes dict) of a closure row: what core.Material holds (the diffuse lobe's
+    parameters other than its weight, where it has any, under lobes["diffuse"])."""
     lobes = {}
     for name, bit in LOBE_BITS.items():
-        if name == "diffuse" or not mask & bit:
+        if not mask & bit:
             continue
         lobes[name] = {key: row[COLUMNS[name][key]:COLUMNS[name][key] + len(d)].copy()
-                       for key, d in LOBE_PARAMS[name].items()}
+                       for key, d in LOBE_PARAMS[name].items() if not (name == "diffuse" and key == "weight")}
     d = COLUMNS["diffuse"]["weight"]
     return tuple(row[d:d + 3]), lobes

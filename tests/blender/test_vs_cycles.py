@@ -55,7 +55,8 @@ def test_references_are_recorded():
 COMPARED = ["cornell", "cornell_emissive", "sun_plane", "uniform_world", "depth_of_field", "orthographic",
             "instances", "glossy_spheres", "principled_spheres", "point_lights", "spot_lights",
             "emissive_sphere_wall", "ceiling_panel", "mirrored_glass_cylinder", "principled_cube",
-            "transparent_film", "disk_lamps", "image_textures", "procedural_textures", "bumped_spheres", "node_zoo"]
+            "transparent_film", "disk_lamps", "image_textures", "procedural_textures", "bumped_spheres", "node_zoo",
+            "rough_diffuse"]
 
 
 @pytest.mark.parametrize("name", COMPARED)

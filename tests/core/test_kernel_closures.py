@@ -34,8 +34,7 @@ def one_point_at_a_time(c, mid, entering, wo, wi, u, lobes):
         f_i, pdf[i] = bsdf_eval(c, mid[i], wo_i, wi_i, entering[i], UP)
         fl_i = bsdf_eval_lobes(c, mid[i], wo_i, wi_i, entering[i], lobes, UP)
         a_i = material_albedo(c, mid[i])
-        d_i, w_i, pdf_s[i], delta_s[i] = bsdf_sample(c, mid[i], wo_i, entering[i], u[i, 0], u[i, 1], u[i, 2],
-                                                     u[i, 3], UP)
+        d_i, w_i, pdf_s[i], delta_s[i] = bsdf_sample(c, mid[i], wo_i, entering[i], u[i, 0], u[i, 1], u[i, 2], UP)
         for k in range(3):
             f[i, k], f_lobes[i, k], albedo[i, k] = f_i[k], fl_i[k], a_i[k]
             wi_s[i, k], w_s[i, k] = d_i[k], w_i[k]
@@ -53,7 +52,7 @@ def test_scalar_kernels_match_the_batch_path():
     wo /= np.linalg.norm(wo, axis=1, keepdims=True)
     wi = rng.normal(size=(n, 3))
     wi /= np.linalg.norm(wi, axis=1, keepdims=True)
-    u = rng.random((n, 4))
+    u = rng.random((n, 3))
     bsdf = table.bsdf(mid, wo, entering)
     f, pdf = bsdf.eval(wo, wi)
     batch = (f, pdf, bsdf.eval_lobes(wo, wi, {"conductor", "glass"}), table.albedo(mid), *bsdf.sample(wo, u))

@@ -64,13 +64,12 @@ def _points(rng, n):
 
 
 @jit.njit(cache=False, allocates=True)
-def _scalar_samples(tag, rows, tris, p, u_pick, u):
+def _scalar_samples(tag, rows, tris, p, u):
     n = p.shape[0]
     wi, point, normal, Le = np.zeros((n, 3)), np.zeros((n, 3)), np.zeros((n, 3)), np.zeros((n, 3))
     dist, pdf, delta = np.zeros(n), np.zeros(n), np.zeros(n, np.bool_)
     for i in range(n):
-        w, d, q, ng, e, f, is_delta = pick.sample(tag, rows, tris, (p[i, 0], p[i, 1], p[i, 2]),
-                                                  u_pick[i], u[i, 0], u[i, 1])
+        w, d, q, ng, e, f, is_delta = pick.sample(tag, rows, tris, (p[i, 0], p[i, 1], p[i, 2]), u[i, 0], u[i, 1])
         for c in range(3):
             wi[i, c], point[i, c], normal[i, c], Le[i, c] = w[c], q[c], ng[c], e[c]
         dist[i], pdf[i], delta[i] = d, f, is_delta
@@ -101,13 +100,13 @@ def test_scalar_kernels_in_a_compiled_loop_match_the_batch_path():
     ls = _light_set(_emissive_scene(ALL_LAMPS, world=(0.1, 0.2, 0.3)))
     rng = np.random.default_rng(1)
     n = 20_000
-    p, u_pick, u = _points(rng, n), rng.random(n), rng.random((n, 2))
-    s = ls.sample(p, u_pick, u)
+    p, u = _points(rng, n), rng.random((n, 2))
+    s = ls.sample(p, u)
     t = ls.table
-    scalar = _scalar_samples(t.tag, t.rows, t.tris, p, u_pick, u)
+    scalar = _scalar_samples(t.tag, t.rows, t.tris, p, u)
     for name, value in zip(("wi", "dist", "point", "normal", "radiance", "pdf", "delta"), scalar, strict=True):
         np.testing.assert_array_equal(getattr(s, name), value, err_msg=name)
-    assert set(t.tag[np.minimum((u_pick * t.count).astype(int), t.count - 1)]) == set(range(7))   # every tag
+    assert set(t.tag[np.minimum((u[:, 0] * t.count).astype(int), t.count - 1)]) == set(range(7))   # every tag
 
     d = rng.normal(size=(n, 3))
     d /= np.linalg.norm(d, axis=1, keepdims=True)
@@ -147,7 +146,7 @@ def test_bsdf_ray_density_of_an_analytic_light_is_its_sample_density(lamp):
     rng = np.random.default_rng(2)
     n = 20_000
     p = rng.uniform(-1, 1, (n, 3)) * (1, 1, 0.3)
-    s = ls.sample(p, rng.random(n), rng.random((n, 2)))
+    s = ls.sample(p, rng.random((n, 2)))
     ok = s.pdf > 0
     assert ok.mean() > 0.3
     (Le, pdf), = ls.analytic_hits(p[ok], s.wi[ok], s.dist[ok] * (1 + 1e-9))
@@ -160,7 +159,7 @@ def test_bsdf_ray_density_of_an_analytic_light_is_its_sample_density(lamp):
 def test_escaping_ray_density_of_sun_and_world_is_their_sample_density():
     ls = _light_set(Scene(lights=[ALL_LAMPS[6]], world=(0.1, 0.2, 0.3)))
     rng = np.random.default_rng(3)
-    s = ls.sample(np.zeros((N, 3)), rng.random(N), rng.random((N, 2)))
+    s = ls.sample(np.zeros((N, 3)), rng.random((N, 2)))
     world_term, sun_term = ls.escaped(s.wi)
     from_sun = s.pdf > 1.0                               # the sun's cone pdf is far above the world's
     np.testing.assert_allclose(sun_term[1][from_sun], s.pdf[from_sun], rtol=1e-12)
@@ -176,7 +175,7 @@ def test_bsdf_ray_density_of_an_emissive_triangle_is_its_sample_density():
     rng = np.random.default_rng(4)
     n = 20_000
     p = rng.uniform(-1, 1, (n, 3))
-    s = ls.sample(p, rng.random(n), rng.random((n, 2)))
+    s = ls.sample(p, rng.random((n, 2)))
     prim = (s.point[:, 0] > 1.5).astype(np.int64)        # triangle B lies at x >= 2
     pdf = ls.triangle_pdf(prim, s.dist, s.wi, scene.geometric_normals[prim])
     ok = s.pdf > 0
@@ -187,7 +186,7 @@ def test_emissive_triangles_are_picked_by_power_and_sampled_uniformly():
     scene = _emissive_scene()
     ls = _light_set(scene, shift=(0, 0, 0))
     rng = np.random.default_rng(5)
-    s = ls.sample(np.zeros((N, 3)), rng.random(N), rng.random((N, 2)))
+    s = ls.sample(np.zeros((N, 3)), rng.random((N, 2)))
     power = scene.areas * (np.array([[1, 2, 3], [6, 1, 1]]) @ [0.2126, 0.7152, 0.0722])
     prob = power / power.sum()
     which = (s.point[:, 0] > 1.5).astype(int)
@@ -212,7 +211,7 @@ def test_soft_point_light_samples_a_disk_facing_the_point_uniformly():
     c, r = np.array([0.2, -0.1, 2.0]), 0.3
     ls = _single(PointLight(tuple(c), (1, 1, 1), radius=r, soft_falloff=True))
     p = np.array([0.5, 0.4, 0.0])
-    s = ls.sample(np.tile(p, (N, 1)), np.zeros(N), np.random.default_rng(6).random((N, 2)))
+    s = ls.sample(np.tile(p, (N, 1)), np.random.default_rng(6).random((N, 2)))
     n = (p - c) / np.linalg.norm(p - c)
     q = s.point - c
     assert np.allclose(q @ n, 0, atol=1e-12) and np.all(np.linalg.norm(q, axis=1) <= r * (1 + 1e-12))
@@ -238,7 +237,7 @@ def test_ellipse_lamp_is_sampled_uniformly_in_area_on_its_front_only(size_x, siz
     lamp = _ellipse(tuple(c), size_x, size_y)
     ls = _single(lamp)
     p = np.array([0.3, 0.2, 0.0])
-    s = ls.sample(np.tile(p, (N, 1)), np.zeros(N), np.random.default_rng(7).random((N, 2)))
+    s = ls.sample(np.tile(p, (N, 1)), np.random.default_rng(7).random((N, 2)))
     q = s.point - c
     assert np.allclose(q[:, 2], 0.0, atol=1e-12)
     x, y = 2 * q[:, 0] / size_x, 2 * q[:, 1] / size_y
@@ -251,7 +250,7 @@ def test_ellipse_lamp_is_sampled_uniformly_in_area_on_its_front_only(size_x, siz
     cos_l = s.wi[:, 2]                            # the lamp emits along -z, towards p below it
     np.testing.assert_allclose(s.pdf, s.dist ** 2 / (area * cos_l), rtol=1e-9)
     np.testing.assert_allclose(s.radiance, np.tile(np.array(lamp.power) / (np.pi * area), (N, 1)), rtol=1e-12)
-    behind = ls.sample(np.tile(c + (0, 0, 0.5), (100, 1)), np.zeros(100), np.random.default_rng(8).random((100, 2)))
+    behind = ls.sample(np.tile(c + (0, 0, 0.5), (100, 1)), np.random.default_rng(8).random((100, 2)))
     assert np.all(behind.pdf == 0)
 
 
@@ -259,7 +258,7 @@ def test_point_inside_a_sphere_light_sees_its_inner_surface_uniformly():
     c, r = np.array([0.0, 0.0, 1.0]), 0.5
     ls = _single(PointLight(tuple(c), (1, 1, 1), radius=r))
     p = c + np.array([0.1, -0.2, 0.15])
-    s = ls.sample(np.tile(p, (N, 1)), np.zeros(N), np.random.default_rng(7).random((N, 2)))
+    s = ls.sample(np.tile(p, (N, 1)), np.random.default_rng(7).random((N, 2)))
     np.testing.assert_allclose(np.linalg.norm(s.point - c, axis=1), r, rtol=1e-12)
     np.testing.assert_allclose(s.pdf, 1 / (4 * np.pi))
     z = s.wi[:, 2]
@@ -276,7 +275,7 @@ def test_spot_cone_is_a_smoothstep_of_the_angle(blend):
                             spot_blend=blend))
     theta = np.linspace(0, 1.0, 501)
     p = np.stack([np.sin(theta), np.zeros_like(theta), -np.cos(theta)], 1) * 2.0
-    s = ls.sample(p, np.zeros(len(p)), np.zeros((len(p), 2)))
+    s = ls.sample(p, np.zeros((len(p), 2)))
     cos_half = np.cos(half)
     if blend > 0:
         t = np.clip((np.cos(theta) - cos_half) / (blend * (1 - cos_half)), 0, 1)
@@ -290,8 +289,7 @@ def test_spot_cone_is_a_smoothstep_of_the_angle(blend):
 def test_degenerate_inputs_give_no_light_rather_than_an_error_or_nan():
     """A shading point at a point light's centre, a rectangle scaled to zero, a point on the line of
     a rectangle's edge (where the spherical rectangle's b0 is 0)."""
-    s = _single(PointLight((0.0, 0.0, 1.0), (1, 1, 1))).sample(np.array([[0.0, 0.0, 1.0]]), np.zeros(1),
-                                                                np.full((1, 2), 0.5))
+    s = _single(PointLight((0.0, 0.0, 1.0), (1, 1, 1))).sample(np.array([[0.0, 0.0, 1.0]]), np.full((1, 2), 0.5))
     assert s.pdf[0] == 0 and np.all(s.radiance == 0)
     flat = np.eye(4)
     flat[1, 1] = 0.0
@@ -299,6 +297,6 @@ def test_degenerate_inputs_give_no_light_rather_than_an_error_or_nan():
     ls = _single(_rect((0.0, 0.0, 1.0), 1.0, 1.0))
     p = np.array([[0.7, -0.5, 0.0], [-0.5, 0.3, 0.0]])          # y or x on an edge's line
     u = np.array([[0.0, 0.0], [0.5, 0.5]])
-    s = ls.sample(p, np.zeros(2), u)
+    s = ls.sample(p, u)
     assert np.all(np.isfinite(s.point)) and np.all(s.pdf > 0) and np.all(np.isfinite(s.pdf))
     np.testing.assert_allclose(s.point[:, 2], 1.0)

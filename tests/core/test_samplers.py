@@ -61,7 +61,7 @@ def light_set(lights):
 @pytest.mark.parametrize("radius,dist", [(0.3, 2.0), (1e-3, 5.0)])
 def test_sphere_light_cone(radius, dist):
     ls = light_set([PointLight((0, 0, dist), (1, 1, 1), radius)])
-    s = ls.sample(np.zeros((N, 3)), np.zeros(N), uniforms(seed=7))
+    s = ls.sample(np.zeros((N, 3)), uniforms(seed=7))
     omc = 1 - np.sqrt(1 - (radius / dist) ** 2)
     hist, edges, n_phi = direction_histogram(s.wi, np.array([0, 0, 1.0]), cos_min=1 - omc)
     pdf = np.unique(np.round(s.pdf / s.pdf[0], 9))
@@ -76,7 +76,7 @@ def test_sphere_light_cone(radius, dist):
 def test_sun_cone(angle_deg):
     d = np.array([0.3, -0.2, -1.0])
     ls = light_set([SunLight(tuple(d), (1, 1, 1), np.radians(angle_deg))])
-    s = ls.sample(np.zeros((N, 3)), np.zeros(N), uniforms(seed=8))
+    s = ls.sample(np.zeros((N, 3)), uniforms(seed=8))
     axis = -d / np.linalg.norm(d)
     omc = 2 * np.sin(np.radians(angle_deg) / 4) ** 2          # 1 - cos(half angle), stable
     assert np.all(s.wi @ axis >= 1 - omc * (1 + 1e-6))
@@ -113,7 +113,7 @@ def _rect_light(size_x, size_y, height):
 def test_rectangle_light_solid_angle_sampler():
     """Points on the rectangle distributed as cos(theta_l) / d^2 dA (uniform in solid angle), pdf 1/S."""
     ls = _rect_light(2.0, 0.5, 1.0)
-    s = ls.sample(np.zeros((N, 3)), np.zeros(N), uniforms(seed=10))
+    s = ls.sample(np.zeros((N, 3)), uniforms(seed=10))
     q = s.wi * s.dist[:, None]
     assert np.allclose(q[:, 2], 1.0)
     ex, ey = np.linspace(-0.7, 1.3, 11), np.linspace(-0.45, 0.05, 6)
@@ -131,7 +131,7 @@ def test_rectangle_light_solid_angle_sampler():
 
 def test_rectangle_light_falls_back_to_area_sampling_when_tiny():
     ls = _rect_light(0.01, 0.01, 5.0)                        # subtends ~4e-6 sr
-    s = ls.sample(np.zeros((N, 3)), np.zeros(N), uniforms(seed=11))
+    s = ls.sample(np.zeros((N, 3)), uniforms(seed=11))
     q = s.wi * s.dist[:, None]
     hist, _, _ = np.histogram2d(q[:, 0], q[:, 1], bins=[np.linspace(0.295, 0.305, 6), np.linspace(-0.205, -0.195, 6)])
     _, _, p = chi2_test(hist, np.full(hist.shape, N / hist.size))

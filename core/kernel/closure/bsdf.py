@@ -3,9 +3,11 @@ closure table (layout.py). Scalar kernels, and a batch kernel for host code (cor
 
 Sampling picks one lobe in proportion to its albedo hint and returns the one-sample MIS estimate
 over all the material's lobes (the mixture pdf); a failed lobe sample (a direction the lobe cannot
-produce) scores 0. A lobe that is a delta at the point (a mirror) is returned as such, without MIS.
-A material of one lobe returns that lobe's own sample. The diffuse under a specular layer is weighted
-by 1 - the layer's albedo from wo (Cycles' Principled layering).
+produce) scores 0. The pick spends the direction's first random number and rescales it, so the
+samples each lobe gets keep their 2-D stratification. A lobe that is a delta at the point (a
+mirror) is returned as such, without MIS. A material of one lobe returns that lobe's own sample.
+The diffuse under a specular layer is weighted by 1 - the layer's albedo from wo (Cycles'
+Principled layering).
 
 ``entering`` tells the glass which side the path arrives from (eta or 1/eta). ``nd`` is the
 diffuse lobe's normal in the local frame: (0, 0, 1), except where a bump lifts the frame of the
@@ -17,7 +19,7 @@ from ..jit import njit
 from ..math import add3, dot3, luminance, orthonormal_basis, scale3, to_world
 from .conductor import conductor_albedo_hint, conductor_eval, conductor_sample
 from .dielectric import specular_albedo_hint, specular_eval, specular_layer_albedo, specular_sample
-from .diffuse import diffuse_eval, diffuse_sample
+from .diffuse import diffuse_eval, diffuse_sample, is_rough
 from .glass import glass_eval, glass_sample
 from .layout import (
     C_F0,
@@ -27,6 +29,8 @@ from .layout import (
     C_SCHLICK,
     C_WEIGHT,
     CONDUCTOR,
+    D_COLOR,
+    D_ROUGHNESS,
     D_WEIGHT,
     DIFFUSE,
     G_ETA,
@@ -98,7 +102,8 @@ def lobe_eval(c, m, bit, wo, wi, nd, entering):
     """(f_r |cos theta_i|, pdf) of one lobe of material m."""
     p = c.params
     if bit == DIFFUSE:
-        return diffuse_eval(lobe_weight(c, m, DIFFUSE, wo), (0.0, 0.0, dot3(wi, nd)))
+        return diffuse_eval(lobe_weight(c, m, DIFFUSE, wo), p[m, D_ROUGHNESS], _row3(p, m, D_COLOR), dot3(wi, nd),
+                            dot3(wo, nd), dot3(wi, wo))
     if bit == CONDUCTOR:
         return conductor_eval(_row3(p, m, C_WEIGHT), p[m, C_ROUGHNESS], _row3(p, m, C_F0), _row3(p, m, C_F82),
                               p[m, C_SCHLICK], p[m, C_MULTISCATTER], c.ggx_e, c.ggx_e_avg, wo, wi)
@@ -115,10 +120,15 @@ def lobe_sample(c, m, bit, wo, nd, entering, u0, u1, u3):
     """(wi, f cos / pdf, pdf, delta) of one lobe; u3 is the lobe's own discrete choice."""
     p = c.params
     if bit == DIFFUSE:
-        wi, w, pdf, delta = diffuse_sample(lobe_weight(c, m, DIFFUSE, wo), u0, u1)
+        weight = lobe_weight(c, m, DIFFUSE, wo)
+        wi, w, pdf, delta = diffuse_sample(weight, u0, u1)
         if nd[2] != 1.0:
             t, b = orthonormal_basis(nd)
             wi = to_world(wi, t, b, nd)
+        if is_rough(p[m, D_ROUGHNESS]) and pdf > 0.0:
+            f, pdf = diffuse_eval(weight, p[m, D_ROUGHNESS], _row3(p, m, D_COLOR), dot3(wi, nd), dot3(wo, nd),
+                                  dot3(wi, wo))
+            w = scale3(f, 1.0 / pdf) if pdf > 0.0 else ZERO3
         return wi, w, pdf, delta
     if bit == CONDUCTOR:
         return conductor_sample(_row3(p, m, C_WEIGHT), p[m, C_ROUGHNESS], _row3(p, m, C_F0), _row3(p, m, C_F82),
@@ -191,25 +201,28 @@ def bsdf_eval_lobes(c, m, wo, wi, entering, lobes, nd):
 
 
 @njit
-def bsdf_sample(c, m, wo, entering, u0, u1, u2, u3, nd):
-    """(wi, weight f cos / pdf, pdf, delta); u0, u1 the direction, u2 the lobe choice, u3 a lobe's
-    own discrete choice. pdf 0 marks a failed sample (also where the material has no lobe)."""
+def bsdf_sample(c, m, wo, entering, u0, u1, u3, nd):
+    """(wi, weight f cos / pdf, pdf, delta); u0, u1 the direction (u0 also picks the lobe), u3 a
+    lobe's own discrete choice. pdf 0 marks a failed sample (also where the material has no lobe)."""
     mask = c.lobes[m]
     if mask == 0:
         return ZERO3, ZERO3, 0.0, False
     if mask & (mask - 1) == 0:
         return lobe_sample(c, m, mask, wo, nd, entering, u0, u1, u3)
     p_sel = _selection(c, m, wo)
-    chosen, last, cdf = -1, 0, 0.0
+    chosen, last, cdf, lo = -1, 0, 0.0, 0.0
     for k in range(N_LOBES):
         if mask & (1 << k):
             last = k
+            if chosen < 0:
+                lo = cdf
             cdf += p_sel[k]
-            if chosen < 0 and not u2 >= cdf:
+            if chosen < 0 and not u0 >= cdf:
                 chosen = k
     if chosen < 0:
         chosen = last
     width = p_sel[chosen]
+    u0 = min(max((u0 - lo) / width, 0.0), 1.0 - 1e-16) if width > 0.0 else u0
     wi, w, lobe_pdf, delta = lobe_sample(c, m, 1 << chosen, wo, nd, entering, u0, u1, u3)
     if delta:
         return wi, scale3(w, 1.0 / max(width, 1e-12)), width, True
@@ -233,8 +246,8 @@ def material_albedo(c, m):
 def bsdf_batch(op, c, mid, entering, wo, wi, u, lobes, out_f, out_pdf, out_wi, out_delta):
     """One of the scalar kernels over N points (outputs preallocated by the caller; an op writes
     only its own): OP_EVAL f and pdf at (wo, wi); OP_EVAL_LOBES f of the lobes in ``lobes``;
-    OP_SAMPLE wi, weight (in out_f), pdf, delta from u (N, 4); OP_LOBE_WEIGHT the weight of lobe
-    ``lobes``; OP_ALBEDO the albedo."""
+    OP_SAMPLE wi, weight (in out_f), pdf, delta from u (N, 3: the direction, a lobe's own choice);
+    OP_LOBE_WEIGHT the weight of lobe ``lobes``; OP_ALBEDO the albedo."""
     for i in prange(mid.shape[0]):
         m = mid[i]
         if op == OP_ALBEDO:
@@ -243,7 +256,7 @@ def bsdf_batch(op, c, mid, entering, wo, wi, u, lobes, out_f, out_pdf, out_wi, o
             continue
         wo_i = (wo[i, 0], wo[i, 1], wo[i, 2])
         if op == OP_SAMPLE:
-            wi_s, w, pdf, delta = bsdf_sample(c, m, wo_i, entering[i], u[i, 0], u[i, 1], u[i, 2], u[i, 3], UP)
+            wi_s, w, pdf, delta = bsdf_sample(c, m, wo_i, entering[i], u[i, 0], u[i, 1], u[i, 2], UP)
             out_wi[i, 0], out_wi[i, 1], out_wi[i, 2] = wi_s[0], wi_s[1], wi_s[2]
             out_f[i, 0], out_f[i, 1], out_f[i, 2] = w[0], w[1], w[2]
             out_pdf[i] = pdf

@@ -11,7 +11,8 @@ DIFFUSE, CONDUCTOR, SPECULAR, GLASS = 1, 2, 4, 8
 LOBE_BITS = {"diffuse": DIFFUSE, "conductor": CONDUCTOR, "specular": SPECULAR, "glass": GLASS}
 
 LOBE_PARAMS = {
-    "diffuse": {"weight": (0.0, 0.0, 0.0)},
+    "diffuse": {"weight": (0.0, 0.0, 0.0), "roughness": (0.0,),     # Oren-Nayar above 1e-5
+                "color": (0.0, 0.0, 0.0)},                          # its multiple-scattering albedo
     "conductor": {"weight": (0.0, 0.0, 0.0), "roughness": (0.5,), "f0": (1.0, 1.0, 1.0), "f82": (1.0, 1.0, 1.0),
                   "schlick": (1.0,), "multiscatter": (1.0,)},
     "specular": {"weight": (0.0, 0.0, 0.0), "roughness": (0.5,), "eta": (1.5,), "tint": (1.0, 1.0, 1.0),
@@ -35,6 +36,8 @@ def _columns():
 COLUMNS, N_COLUMNS = _columns()
 
 D_WEIGHT = COLUMNS["diffuse"]["weight"]
+D_ROUGHNESS = COLUMNS["diffuse"]["roughness"]
+D_COLOR = COLUMNS["diffuse"]["color"]
 C_WEIGHT = COLUMNS["conductor"]["weight"]
 C_ROUGHNESS = COLUMNS["conductor"]["roughness"]
 C_F0 = COLUMNS["conductor"]["f0"]

@@ -18,10 +18,9 @@ from ..offset import shadow_segment, spawn
 from ..raycast import occluded1
 from ..sample.dimensions import (
     DIM_BOUNCE0,
-    DIM_BSDF_DIRECTION,
-    DIM_LIGHT_PICK_RR,
-    DIM_LIGHT_POSITION,
-    DIM_LOBE,
+    DIM_BSDF,
+    DIM_LIGHT,
+    DIM_RR_CHOICE,
     DIMS_PER_BOUNCE,
 )
 from ..sample.sampler import sample_2d_pixel
@@ -60,11 +59,11 @@ def surface_emission(L, emission, lights, iopt, fopt, s, mid, prim, t, d, ng, bo
 
 @njit
 def next_event(L, geo, closures, lights, iopt, fopt, beta, p, ng, p_shadow, frame, bump_normals, bumped, wo_l,
-               entering, mid, u_pick, u0, u1, bounce):
+               entering, mid, u0, u1, bounce):
     """A light sample in the area form with its shadow ray: light that scatters once more at x.
     Returns whether a shadow ray was cast. ``bump_normals``: (the shading normal before a bump, the
     diffuse lobe's normal (world), the same in the frame), read where ``bumped``."""
-    wi, dist, q, nq, Le, pdf, delta = pick.sample(lights.tag, lights.rows, lights.tris, p, u_pick, u0, u1)
+    wi, dist, q, nq, Le, pdf, delta = pick.sample(lights.tag, lights.rows, lights.tris, p, u0, u1)
     if not pdf > 0.0:
         return False
     t, b, n = frame
@@ -97,7 +96,7 @@ def shade_surface(L, geo, closures, lights, iopt, fopt, s, p, ng, ns, nd, n0, p_
     before a shader's bump or normal map (all three ns where it has none)."""
     kind = iopt[I_SAMPLER]
     dim = DIM_BOUNCE0 + DIMS_PER_BOUNCE * bounce
-    u_pick, u_rr = sample_2d_pixel(kind, pixel, sample, dim + DIM_LIGHT_PICK_RR)
+    u_rr, u3 = sample_2d_pixel(kind, pixel, sample, dim + DIM_RR_CHOICE)
     d = get3(s, RAY_DIRECTION)
     t, b = orthonormal_basis(ns)
     frame = (t, b, ns)
@@ -109,14 +108,13 @@ def shade_surface(L, geo, closures, lights, iopt, fopt, s, p, ng, ns, nd, n0, p_
     bump_normals = (n0, nd, nd_l)
 
     if iopt[I_USE_NEE] != 0:
-        u0, u1 = sample_2d_pixel(kind, pixel, sample, dim + DIM_LIGHT_POSITION)
+        u0, u1 = sample_2d_pixel(kind, pixel, sample, dim + DIM_LIGHT)
         if next_event(L, geo, closures, lights, iopt, fopt, beta, p, ng, p_shadow, frame, bump_normals, bumped, wo_l,
-                      entering, mid, u_pick, u0, u1, bounce):
+                      entering, mid, u0, u1, bounce):
             s[SHADOW_RAYS] += 1.0
 
-    u0, u1 = sample_2d_pixel(kind, pixel, sample, dim + DIM_BSDF_DIRECTION)
-    u2, u3 = sample_2d_pixel(kind, pixel, sample, dim + DIM_LOBE)
-    wi_l, weight, pdf, delta = bsdf_sample(closures, mid, wo_l, entering, u0, u1, u2, u3, nd_l)
+    u0, u1 = sample_2d_pixel(kind, pixel, sample, dim + DIM_BSDF)
+    wi_l, weight, pdf, delta = bsdf_sample(closures, mid, wo_l, entering, u0, u1, u3, nd_l)
     if not pdf > 0.0:
         return False
     wi = to_world(wi_l, t, b, ns)

@@ -8,9 +8,9 @@ from . import pick
 
 
 @njit(nogil=True)
-def sample_batch(tag, rows, tris, p, u_pick, u, wi, dist, point, normal, Le, pdf, delta):
+def sample_batch(tag, rows, tris, p, u, wi, dist, point, normal, Le, pdf, delta):
     for i in range(p.shape[0]):
-        s = pick.sample(tag, rows, tris, load3(p, i), u_pick[i], u[i, 0], u[i, 1])
+        s = pick.sample(tag, rows, tris, load3(p, i), u[i, 0], u[i, 1])
         store3(wi, i, s[0])
         dist[i] = s[1]
         store3(point, i, s[2])

@@ -1,5 +1,9 @@
 """One light of the table picked uniformly for next-event estimation, and the dispatch on its tag.
-Densities returned here include the pick's 1 / L."""
+Densities returned here include the pick's 1 / L.
+
+The pick spends the first coordinate of the light sample's 2-D point and rescales it: the pixel's
+points that land on one light are then still a stratified 2-D set over it (Sobol's stratification
+survives), where an independent pick number would leave each light a random subset of them."""
 from ..jit import njit
 from . import ellipse, point, rect, spot, sun, triangle, world
 from .layout import ELLIPSE, POINT, RECT, SPOT, SUN, TRIANGLES, ZERO3
@@ -26,12 +30,14 @@ def sample_light(tag, rows, tris, k, p, u0, u1):
 
 
 @njit
-def sample(tag, rows, tris, p, u_pick, u0, u1):
-    """Next-event sample at p: a light picked uniformly with u_pick, sampled with (u0, u1)."""
+def sample(tag, rows, tris, p, u0, u1):
+    """Next-event sample at p: a light picked uniformly with u0, sampled with (u0 rescaled, u1)."""
     count = tag.shape[0]
     if count == 0:
         return no_sample()
-    k = min(int(u_pick * count), count - 1)
+    x = u0 * count
+    k = min(int(x), count - 1)
+    u0 = min(max(x - k, 0.0), 1.0 - 1e-16)
     wi, dist, q, n, Le, pdf, delta = sample_light(tag, rows, tris, k, p, u0, u1)
     return wi, dist, q, n, Le, pdf * (1.0 / count), delta
 
