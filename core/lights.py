@@ -102,20 +102,23 @@ class LightSet:
         return s
 
     # -- emission found by BSDF sampling ------------------------------------------------
-    def triangle_pdf(self, prim, t, d, ng):
-        """Solid-angle NEE density of reaching emissive triangle ``prim`` along ray (d, t)."""
+    def triangle_pdf(self, prim, o, t, d, ng):
+        """Solid-angle NEE density, for rays (o, d), of reaching emissive triangle ``prim`` at t (the
+        light pick's probability taken at o)."""
         n = len(prim)
         pdf = np.zeros(n)
         if n and self.count:
             tab = self.table
-            _batch().triangle_pdf_batch(tab.count, tab.prim_prob, tab.prim_area, np.ascontiguousarray(prim, np.int64),
-                                     _f64(t, n), _f64(d, (n, 3)), _f64(ng, (n, 3)), pdf)
+            _batch().triangle_pdf_batch(tab.tag, tab.rows, tab.prim_prob, tab.prim_area,
+                                        np.ascontiguousarray(prim, np.int64), _f64(o, (n, 3)), _f64(t, n),
+                                        _f64(d, (n, 3)), _f64(ng, (n, 3)), pdf)
         return pdf
 
-    def escaped(self, d):
-        """Radiance and NEE pdf for rays leaving the scene, one (radiance, pdf) term per distant light
-        seen there: the world, then each sun disc."""
-        return self._terms(_batch().escaped_batch, self.escape_rows, _f64(d, (-1, 3)))
+    def escaped(self, o, d):
+        """Radiance and NEE pdf for rays (o, d) leaving the scene, one (radiance, pdf) term per distant
+        light seen there: the world, then each sun disc."""
+        n = len(d)
+        return self._terms(_batch().escaped_batch, self.escape_rows, _f64(o, (n, 3)), _f64(d, (n, 3)))
 
     def analytic_hits(self, o, d, tmax):
         """Emission of sphere and rectangle lights crossed before tmax: [(radiance, pdf)]."""

@@ -104,6 +104,18 @@ def _triangle_table(scene, shift, materials, emissive):
     return tris, prim_prob
 
 
+def _triangles_row(row, scene, shift, materials, emissive):
+    """What the light pick's importance reads of the emissive triangles as one light: their
+    power-weighted centre, their mean radiance and their total area."""
+    Le = materials.emission[scene.material_ids[emissive]]
+    area = scene.areas[emissive]
+    w = area * (Le @ LUMINANCE)
+    centre = scene.corners[emissive].mean(axis=1)
+    row[L.POS:L.POS + 3] = (w[:, None] * centre).sum(axis=0) / w.sum() - shift
+    row[L.LE:L.LE + 3] = (area[:, None] * Le).sum(axis=0) / area.sum()
+    row[L.AREA] = area.sum()
+
+
 def build(scene, origin_shift, materials, lamps=None, triangles=True):
     """The table of ``lamps`` (default the scene's), the emissive triangles (unless ``triangles`` is
     False) and the world, positions relative to ``origin_shift``."""
@@ -134,6 +146,7 @@ def build(scene, origin_shift, materials, lamps=None, triangles=True):
     k = len(ordered)
     if len(emissive):
         tag[k] = L.TRIANGLES
+        _triangles_row(rows[k], scene, shift, materials, emissive)
         k += 1
     if world.max() > 0:
         tag[k] = L.WORLD

@@ -90,8 +90,10 @@ def test_the_invariants_cover_every_scene():
 
 @pytest.mark.parametrize("name", SCENE_NAMES)
 def test_estimators_agree(bpy_module, name):
+    """Each single strategy is heavy-tailed where the other one is needed (lights only: highlights of
+    glossy lobes and light through glass; BSDF only: small lamps), so each takes 4 x the samples."""
     mis = _render(name, 11, "MIS")
-    lights = _render(name, 12, "LIGHTS")
+    lights = _render(name, 12, "LIGHTS", samples=4 * SAMPLES)
     t = Agreement(lights, mis)
     assert t.passed, f"{name}, lights only vs MIS: {t}"
     if not mis[2]:

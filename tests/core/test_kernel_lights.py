@@ -7,7 +7,7 @@ from stats_util import chi2_test
 
 from ovtigre.core import AreaLight, Material, PointLight, Scene, SunLight
 from ovtigre.core.kernel import jit
-from ovtigre.core.kernel.light import pick
+from ovtigre.core.kernel.light import importance, pick
 from ovtigre.core.lights import LightSet
 from ovtigre.core.materials import MaterialTable
 
@@ -87,11 +87,11 @@ def _scalar_hits(tag, rows, k, o, d, tmax):
 
 
 @jit.njit(cache=False, allocates=True)
-def _scalar_escaped(tag, rows, k, d):
+def _scalar_escaped(tag, rows, k, o, d):
     n = d.shape[0]
     Le, pdf = np.zeros((n, 3)), np.zeros(n)
     for i in range(n):
-        e, pdf[i] = pick.escaped(tag, rows, k, (d[i, 0], d[i, 1], d[i, 2]))
+        e, pdf[i] = pick.escaped(tag, rows, k, (o[i, 0], o[i, 1], o[i, 2]), (d[i, 0], d[i, 1], d[i, 2]))
         Le[i, 0], Le[i, 1], Le[i, 2] = e
     return Le, pdf
 
@@ -106,7 +106,9 @@ def test_scalar_kernels_in_a_compiled_loop_match_the_batch_path():
     scalar = _scalar_samples(t.tag, t.rows, t.tris, p, u)
     for name, value in zip(("wi", "dist", "point", "normal", "radiance", "pdf", "delta"), scalar, strict=True):
         np.testing.assert_array_equal(getattr(s, name), value, err_msg=name)
-    assert set(t.tag[np.minimum((u[:, 0] * t.count).astype(int), t.count - 1)]) == set(range(7))   # every tag
+    chosen = [importance.choose(t.tag, t.rows, (x[0], x[1], x[2]), v)[0]
+              for x, v in zip(p[:4000], u[:4000, 0], strict=True)]
+    assert set(t.tag[chosen]) == set(range(7))                       # every tag
 
     d = rng.normal(size=(n, 3))
     d /= np.linalg.norm(d, axis=1, keepdims=True)
@@ -118,8 +120,8 @@ def test_scalar_kernels_in_a_compiled_loop_match_the_batch_path():
         np.testing.assert_array_equal(pdf, pdf_s)
         met.append((pdf > 0).sum())
     assert len(met) == 8 and np.count_nonzero(met) >= 7, met      # the tiny rectangle may be missed
-    for (Le, pdf), k in zip(ls.escaped(d), ls.escape_rows, strict=True):
-        Le_s, pdf_s = _scalar_escaped(t.tag, t.rows, k, d)
+    for (Le, pdf), k in zip(ls.escaped(p, d), ls.escape_rows, strict=True):
+        Le_s, pdf_s = _scalar_escaped(t.tag, t.rows, k, p, d)
         np.testing.assert_array_equal(Le, Le_s)
         np.testing.assert_array_equal(pdf, pdf_s)
         assert (pdf > 0).any()
@@ -159,14 +161,18 @@ def test_bsdf_ray_density_of_an_analytic_light_is_its_sample_density(lamp):
 def test_escaping_ray_density_of_sun_and_world_is_their_sample_density():
     ls = _light_set(Scene(lights=[ALL_LAMPS[6]], world=(0.1, 0.2, 0.3)))
     rng = np.random.default_rng(3)
-    s = ls.sample(np.zeros((N, 3)), rng.random((N, 2)))
-    world_term, sun_term = ls.escaped(s.wi)
+    origin = np.zeros((N, 3))
+    s = ls.sample(origin, rng.random((N, 2)))
+    world_term, sun_term = ls.escaped(origin, s.wi)
+    t = ls.table
+    p_world = importance.probability(t.tag, t.rows, ls.escape_rows[0], (0.0, 0.0, 0.0))
     from_sun = s.pdf > 1.0                               # the sun's cone pdf is far above the world's
     np.testing.assert_allclose(sun_term[1][from_sun], s.pdf[from_sun], rtol=1e-12)
-    np.testing.assert_allclose(world_term[1], 0.5 / (4 * np.pi))
+    np.testing.assert_allclose(world_term[1], p_world / (4 * np.pi))
     np.testing.assert_allclose(world_term[0][~from_sun], s.radiance[~from_sun])
     inside = sun_term[1] > 0
-    assert abs(from_sun.mean() - 0.5) <= 4 * np.sqrt(0.25 / N) and np.all(inside[from_sun])   # a fair pick of two
+    p_sun = 1 - p_world                                  # the pick's probabilities, drawn as stated
+    assert abs(from_sun.mean() - p_sun) <= 4 * np.sqrt(p_sun * (1 - p_sun) / N) and np.all(inside[from_sun])
 
 
 def test_bsdf_ray_density_of_an_emissive_triangle_is_its_sample_density():
@@ -177,7 +183,7 @@ def test_bsdf_ray_density_of_an_emissive_triangle_is_its_sample_density():
     p = rng.uniform(-1, 1, (n, 3))
     s = ls.sample(p, rng.random((n, 2)))
     prim = (s.point[:, 0] > 1.5).astype(np.int64)        # triangle B lies at x >= 2
-    pdf = ls.triangle_pdf(prim, s.dist, s.wi, scene.geometric_normals[prim])
+    pdf = ls.triangle_pdf(prim, p, s.dist, s.wi, scene.geometric_normals[prim])
     ok = s.pdf > 0
     np.testing.assert_allclose(pdf[ok], s.pdf[ok], rtol=1e-9)
 
@@ -300,3 +306,29 @@ def test_degenerate_inputs_give_no_light_rather_than_an_error_or_nan():
     s = ls.sample(p, u)
     assert np.all(np.isfinite(s.point)) and np.all(s.pdf > 0) and np.all(np.isfinite(s.pdf))
     np.testing.assert_allclose(s.point[:, 2], 1.0)
+
+
+@jit.njit(cache=False, allocates=True)
+def _picks(tag, rows, p, u):
+    out = np.zeros(u.shape[0], np.int64)
+    for i in range(u.shape[0]):
+        out[i] = importance.choose(tag, rows, p, u[i])[0]
+    return out
+
+
+@pytest.mark.parametrize("where", [(0.0, 0.0, 0.0), (0.2, -0.4, 0.9), (1.5, 1.0, -0.5)])
+def test_light_pick_frequencies_match_its_probabilities(where):
+    """chi^2 of the picks against importance.probability, which sums to 1 and leaves every light at
+    least DEFENSIVE / n; a lamp's plane hides it from the points behind it (only the floor remains)."""
+    t = _light_set(_emissive_scene(ALL_LAMPS, world=(0.1, 0.2, 0.3))).table
+    prob = np.array([importance.probability(t.tag, t.rows, k, where) for k in range(t.count)])
+    assert prob.sum() == pytest.approx(1.0, abs=1e-12)
+    assert prob.min() >= importance.DEFENSIVE / t.count - 1e-15
+    u = np.random.default_rng(9).random(N)
+    counts = np.bincount(_picks(t.tag, t.rows, where, u), minlength=t.count)
+    _, _, pval = chi2_test(counts, prob * N)
+    assert pval > 1e-4, (counts, prob * N)
+    # The rescaled number is uniform within the picked interval: (u - cdf_k) / p_k of the picks.
+    k, pk, rescaled = importance.choose(t.tag, t.rows, where, 0.5)
+    cdf = np.concatenate([[0.0], np.cumsum(prob)])
+    assert cdf[k] <= 0.5 < cdf[k + 1] and rescaled == pytest.approx((0.5 - cdf[k]) / pk)

@@ -1,8 +1,10 @@
 """Diffuse reflection: Lambertian, f_r = rho / pi, or above a roughness of 1e-5 the Oren-Nayar model
-Cycles uses: Fujii's improved Oren-Nayar, f_r = rho (a + b t), with the energy-preserving
-multiple-scattering term of OpenPBR, rho (1 - E(mu_o)) (1 - E(mu_i)) E_avg rho_c^2 / (pi (1 - E_avg)
-(1 - rho_c (1 - E_avg))), rho_c the clamped colour. Cosine-sampled either way; scalar kernels on
-the cosines to the diffuse normal (nl to the light, nv to the viewer) and between the directions (lv)."""
+Cycles uses: Fujii's improved Oren-Nayar, f_r = rho (a + b t), with OpenPBR's energy-preserving
+multiple-scattering term (1 - E(mu_o)) (1 - E(mu_i)) rho_ms / (pi (1 - E_avg)), rho_ms =
+rho^2 E_avg / (1 - rho (1 - E_avg)). (Matched to Cycles 5.3's renders: its multiple scattering goes
+as rho^2; a rho^3 form, one colour factor too many, left a rough sphere 2-4% darker.) Cosine-sampled
+either way; scalar kernels on the cosines to the diffuse normal (nl to the light, nv to the viewer)
+and between the directions (lv)."""
 import math
 
 from ..jit import njit
@@ -49,8 +51,9 @@ def diffuse_eval(weight, roughness, color, nl, nv, lv):
 
 @njit(inline="always")
 def _albedo_ms(c, e_avg):
+    """rho_ms / (rho E_avg): the closure weight supplies the other factor of rho."""
     c = min(max(c, 0.0), 1.0)
-    return c * c / (1.0 - c * (1.0 - e_avg))
+    return c / (1.0 - c * (1.0 - e_avg))
 
 
 @njit(inline="always")

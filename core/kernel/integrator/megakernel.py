@@ -82,7 +82,7 @@ def trace_path(L, terms, s, shading, scene, cam, pixel_filter, iopt, fopt, block
             if bounce == 0 and iopt[I_FILM_TRANSPARENT] != 0:
                 alpha = 0.0                      # the film shows no world: the background is transparent
             elif collect:
-                shade_background(L, lights, iopt, fopt, s, d, bounce)
+                shade_background(L, lights, iopt, fopt, s, o, d, bounce)
             if bounce == 0:
                 w = lights.world
                 add_aovs(block, MISS_DEPTH, (0.0, 0.0, 0.0),
@@ -96,7 +96,7 @@ def trace_path(L, terms, s, shading, scene, cam, pixel_filter, iopt, fopt, block
                                  fopt[F_PIXEL_WIDTH], fopt[F_PIXEL_ANGLE])
             c, m = shading.closures, 0
         if has_emission and collect:
-            surface_emission(L, emission, lights, iopt, fopt, s, mid, prim, t, d, ng, bounce)
+            surface_emission(L, emission, lights, iopt, fopt, s, mid, prim, o, t, d, ng, bounce)
         if bounce == 0:
             add_aovs(block, dot3(p, (cam[CAM_FORWARD], cam[CAM_FORWARD + 1], cam[CAM_FORWARD + 2])), ns,
                      material_albedo(c, m))

@@ -19,14 +19,14 @@ def shade_lights_crossed(L, lights, iopt, fopt, s, o, d, t_surface, bounce):
 
 
 @njit
-def shade_background(L, lights, iopt, fopt, s, d, bounce):
+def shade_background(L, lights, iopt, fopt, s, o, d, bounce):
     beta_e = get3(s, THROUGHPUT_EMISSION)
     if bounce == 0:
         w = lights.world
         radiance.add(L, fopt, mul3(beta_e, (w[0], w[1], w[2])), 0)
         return
     for j in range(lights.escape_rows.shape[0]):
-        Le, pdf = pick.escaped(lights.tag, lights.rows, lights.escape_rows[j], d)
+        Le, pdf = pick.escaped(lights.tag, lights.rows, lights.escape_rows[j], o, d)
         if Le[0] > 0.0 or Le[1] > 0.0 or Le[2] > 0.0:
             w = radiance.emission_weight(iopt, s[PREV_PDF], s[PREV_DELTA] != 0.0, pdf)
             radiance.add(L, fopt, scale3(mul3(beta_e, Le), w), bounce)

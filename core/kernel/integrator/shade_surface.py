@@ -43,7 +43,7 @@ FAR = 1e30
 
 
 @njit
-def surface_emission(L, emission, lights, iopt, fopt, s, mid, prim, t, d, ng, bounce):
+def surface_emission(L, emission, lights, iopt, fopt, s, mid, prim, o, t, d, ng, bounce):
     """Le of the emissive triangle hit (both sides), weighted by MIS against the light sample that
     could have chosen it."""
     Le = (emission[mid, 0], emission[mid, 1], emission[mid, 2])
@@ -52,7 +52,8 @@ def surface_emission(L, emission, lights, iopt, fopt, s, mid, prim, t, d, ng, bo
     w = 1.0
     if bounce > 0:
         count = lights.tag.shape[0]
-        pdf = pick.triangle_pdf(count, lights.prim_prob[prim], lights.prim_area[prim], t, d, ng) if count else 0.0
+        pdf = pick.triangle_pdf(lights.tag, lights.rows, o, lights.prim_prob[prim], lights.prim_area[prim], t, d,
+                                ng) if count else 0.0
         w = radiance.emission_weight(iopt, s[PREV_PDF], s[PREV_DELTA] != 0.0, pdf)
     radiance.add(L, fopt, scale3(mul3(get3(s, THROUGHPUT_EMISSION), Le), w), bounce)
 

@@ -31,17 +31,18 @@ def hit_batch(tag, rows, lights, o, d, tmax, Le, pdf):
 
 
 @njit(nogil=True)
-def escaped_batch(tag, rows, lights, d, Le, pdf):
-    """Term j of ray i: distant light lights[j] (a sun or the world) seen along d[i]."""
+def escaped_batch(tag, rows, lights, o, d, Le, pdf):
+    """Term j of ray i: distant light lights[j] (a sun or the world) seen along d[i] from o[i]."""
     for i in range(d.shape[0]):
-        di = load3(d, i)
+        oi, di = load3(o, i), load3(d, i)
         for j in range(lights.shape[0]):
-            e, pdf[j, i] = pick.escaped(tag, rows, lights[j], di)
+            e, pdf[j, i] = pick.escaped(tag, rows, lights[j], oi, di)
             Le[j, i, 0], Le[j, i, 1], Le[j, i, 2] = e
 
 
 @njit(nogil=True)
-def triangle_pdf_batch(count, prim_prob, prim_area, prim, t, d, ng, pdf):
+def triangle_pdf_batch(tag, rows, prim_prob, prim_area, prim, o, t, d, ng, pdf):
     for i in range(prim.shape[0]):
         k = prim[i]
-        pdf[i] = pick.triangle_pdf(count, prim_prob[k], prim_area[k], t[i], load3(d, i), load3(ng, i))
+        pdf[i] = pick.triangle_pdf(tag, rows, load3(o, i), prim_prob[k], prim_area[k], t[i], load3(d, i),
+                                   load3(ng, i))

@@ -1,11 +1,12 @@
-"""One light of the table picked uniformly for next-event estimation, and the dispatch on its tag.
-Densities returned here include the pick's 1 / L.
+"""One light of the table picked for next-event estimation (importance.py: by its estimated
+irradiance at the shading point), and the dispatch on its tag. Densities returned here include the
+pick's probability, at the point the ray left where a ray found the light.
 
 The pick spends the first coordinate of the light sample's 2-D point and rescales it: the pixel's
 points that land on one light are then still a stratified 2-D set over it (Sobol's stratification
 survives), where an independent pick number would leave each light a random subset of them."""
 from ..jit import njit
-from . import ellipse, point, rect, spot, sun, triangle, world
+from . import ellipse, importance, point, rect, spot, sun, triangle, world
 from .layout import ELLIPSE, POINT, RECT, SPOT, SUN, TRIANGLES, ZERO3
 from .row import no_sample
 
@@ -31,15 +32,12 @@ def sample_light(tag, rows, tris, k, p, u0, u1):
 
 @njit
 def sample(tag, rows, tris, p, u0, u1):
-    """Next-event sample at p: a light picked uniformly with u0, sampled with (u0 rescaled, u1)."""
-    count = tag.shape[0]
-    if count == 0:
+    """Next-event sample at p: a light picked with u0, sampled with (u0 rescaled, u1)."""
+    if tag.shape[0] == 0:
         return no_sample()
-    x = u0 * count
-    k = min(int(x), count - 1)
-    u0 = min(max(x - k, 0.0), 1.0 - 1e-16)
+    k, prob, u0 = importance.choose(tag, rows, p, u0)
     wi, dist, q, n, Le, pdf, delta = sample_light(tag, rows, tris, k, p, u0, u1)
-    return wi, dist, q, n, Le, pdf * (1.0 / count), delta
+    return wi, dist, q, n, Le, pdf * prob, delta
 
 
 @njit
@@ -56,21 +54,29 @@ def hit(tag, rows, k, o, d, tmax):
         Le, pdf = ellipse.hit(rows, k, o, d, tmax)
     else:
         Le, pdf = ZERO3, 0.0
-    return Le, pdf * (1.0 / tag.shape[0])
+    if not pdf > 0.0:
+        return Le, 0.0
+    return Le, pdf * importance.probability(tag, rows, k, o)
 
 
 @njit
-def escaped(tag, rows, k, d):
-    """(Le, pdf) that light k (a sun or the world) sends along d to a ray leaving the scene."""
+def escaped(tag, rows, k, o, d):
+    """(Le, pdf) that light k (a sun or the world) sends along d to a ray from o leaving the scene."""
     kind = tag[k]
     if kind == SUN:
         Le, pdf = sun.escaped(rows, k, d)
     else:
         Le, pdf = world.escaped(rows, k, d)
-    return Le, pdf * (1.0 / tag.shape[0])
+    if not pdf > 0.0:
+        return Le, 0.0
+    return Le, pdf * importance.probability(tag, rows, k, o)
 
 
-@njit(inline="always")
-def triangle_pdf(count, prob, area, t, d, ng):
-    """NEE density of the point at distance t along d on an emissive triangle (with the pick)."""
-    return triangle.pdf(prob, area, t, d, ng) * (1.0 / count)
+@njit
+def triangle_pdf(tag, rows, o, prob, area, t, d, ng):
+    """NEE density, for a ray from o, of the point at distance t along d on an emissive triangle
+    (with the pick)."""
+    for k in range(tag.shape[0]):
+        if tag[k] == TRIANGLES:
+            return triangle.pdf(prob, area, t, d, ng) * importance.probability(tag, rows, k, o)
+    return 0.0

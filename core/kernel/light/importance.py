@@ -1,0 +1,84 @@
+"""Which light next-event estimation picks at a shading point p: in proportion to an estimate of the
+irradiance each light can send to p, mixed with a uniform pick (DEFENSIVE of the probability), so a
+light the estimate undervalues is still found. The estimate ignores occlusion and the surface's
+orientation; it is 0 only where the light cannot reach p at all (behind a one-sided area lamp).
+Above MAX_LIGHTS lights the pick is uniform (the light tree is what scales past that).
+
+The same probability is recomputed where a BSDF ray finds a light (its origin is the point it left),
+so the MIS weights of the two strategies use one density."""
+import math
+
+from ..jit import njit
+from ..math import LUMINANCE
+from .layout import AREA, DIR, ELLIPSE, LE, POINT, POS, RADIUS, RECT, SPOT, SUN, SUN_ONE_MINUS_COS, TRIANGLES
+
+DEFENSIVE = 0.1
+MAX_LIGHTS = 64
+
+
+@njit(inline="always")
+def _lum(rows, k):
+    return LUMINANCE[0] * rows[k, LE] + LUMINANCE[1] * rows[k, LE + 1] + LUMINANCE[2] * rows[k, LE + 2]
+
+
+@njit
+def irradiance_estimate(tag, rows, k, p):
+    kind = tag[k]
+    if kind == SUN:
+        cone = rows[k, SUN_ONE_MINUS_COS]
+        return _lum(rows, k) * (2.0 * math.pi * cone if cone > 0.0 else 1.0)
+    if kind != POINT and kind != SPOT and kind != RECT and kind != ELLIPSE and kind != TRIANGLES:
+        return math.pi * _lum(rows, k)                        # the world, over a hemisphere
+    dx, dy, dz = p[0] - rows[k, POS], p[1] - rows[k, POS + 1], p[2] - rows[k, POS + 2]
+    d2 = dx * dx + dy * dy + dz * dz
+    if kind == POINT or kind == SPOT:
+        r = rows[k, RADIUS]
+        if r <= 0.0:
+            return _lum(rows, k) / max(d2, 1e-12)             # intensity / d^2
+        return _lum(rows, k) * math.pi * r * r / max(d2, r * r)
+    area = rows[k, AREA]
+    if kind == TRIANGLES:
+        return _lum(rows, k) * area / max(d2, area)
+    front = dx * rows[k, DIR] + dy * rows[k, DIR + 1] + dz * rows[k, DIR + 2]
+    if not front > 0.0:
+        return 0.0                                            # behind the lamp's plane: no light at all
+    cos = front / math.sqrt(d2)
+    return _lum(rows, k) * area * max(cos, 0.05) / max(d2, area)
+
+
+@njit
+def total(tag, rows, p):
+    s = 0.0
+    for k in range(tag.shape[0]):
+        s += irradiance_estimate(tag, rows, k, p)
+    return s
+
+
+@njit
+def probability(tag, rows, k, p):
+    """The pick's probability of light k at p."""
+    n = tag.shape[0]
+    if n == 1:
+        return 1.0
+    if n > MAX_LIGHTS:
+        return 1.0 / n
+    t = total(tag, rows, p)
+    if not t > 0.0:
+        return 1.0 / n
+    return (1.0 - DEFENSIVE) * irradiance_estimate(tag, rows, k, p) / t + DEFENSIVE / n
+
+
+@njit
+def choose(tag, rows, p, u):
+    """(k, its probability, u rescaled within k's interval) for u in [0, 1)."""
+    n = tag.shape[0]
+    if n == 1:
+        return 0, 1.0, u
+    t = total(tag, rows, p) if n <= MAX_LIGHTS else 0.0
+    cdf = 0.0
+    for k in range(n):
+        pk = (1.0 - DEFENSIVE) * irradiance_estimate(tag, rows, k, p) / t + DEFENSIVE / n if t > 0.0 else 1.0 / n
+        if u < cdf + pk or k == n - 1:
+            return k, pk, min(max((u - cdf) / pk, 0.0), 1.0 - 1e-16) if pk > 0.0 else 0.0
+        cdf += pk
+    return n - 1, 1.0 / n, u
