@@ -36,6 +36,7 @@ class _Walker(ValueCompiler):
         self.b = ProgramBuilder(library)
         self._read = {}          # node pointer -> identifiers of the inputs its translator accounted for
         self._checked = set()
+        self._bsdfs = []         # (node, whether its Normal is linked), for the one-normal warning
         self._init_values()
 
     def warn(self, node, message, groups=()):
@@ -104,7 +105,9 @@ class _Walker(ValueCompiler):
         """The node's Normal input, where it is linked, sets the shading normal."""
         if "Normal" not in node.inputs:
             return
-        if self.is_linked(node, "Normal"):
+        linked = self.is_linked(node, "Normal")
+        self._bsdfs.append((node, linked))
+        if linked:
             self.b.set_normal(self.value(node, "Normal"))
         else:
             self._mark(node.inputs["Normal"])
@@ -274,6 +277,10 @@ class _Walker(ValueCompiler):
     def output(self, node):
         """The Material Output: its Surface, and a warning for a linked Volume or Displacement."""
         self.shader(node.inputs["Surface"], self.b.const(1.0))
+        normals = [n for n, linked in self._bsdfs if linked]
+        if normals and len(self._bsdfs) > 1:
+            self.warn(normals[-1], "its Normal applies to every BSDF of the material (only one shading normal "
+                                   "per material is supported yet)")
         if "Thickness" in node.inputs:          # read by EEVEE only, not by Cycles
             self._mark(node.inputs["Thickness"])
         self.check_inputs(node)

@@ -263,9 +263,7 @@ class ValueCompiler:
 
     def _blend(self, mode, fac, a, c, clamp_factor, clamp_result):
         out = self.b.scalar_op(O.OP_MIX_COLOR, (O.BLEND[mode], fac, a, c), ins=[(fac, 1), (a, 3), (c, 3)])
-        self.b._code[-1][6] = 1 if clamp_result else 0
-        if not clamp_factor:
-            self.b._code[-1][6] = -1 if not clamp_result else 1
+        self.b._code[-1][6] = (1 if clamp_factor else 0) | (2 if clamp_result else 0)
         return out
 
     def val_ShaderNodeInvert(self, node, groups):

@@ -337,6 +337,19 @@ def test_glossy_mixed_with_metallic_syncs(bpy_module, scene):
     assert conductor["schlick"] == 0.5 and conductor["f82"].tolist() == pytest.approx([0.8475, 0.863, 0.885], abs=1e-6)
 
 
+def test_a_normal_shared_by_mixed_bsdfs_is_named(bpy_module, scene):
+    """One shading normal per material: a normal-mapped BSDF mixed with a plain one says so."""
+    bpy = bpy_module
+    mat, tree, mix, _ = _material(bpy, shader="ShaderNodeMixShader")
+    glossy, diffuse = tree.nodes.new("ShaderNodeBsdfGlossy"), tree.nodes.new("ShaderNodeBsdfDiffuse")
+    tree.links.new(tree.nodes.new("ShaderNodeNormalMap").outputs[0], glossy.inputs["Normal"])
+    tree.links.new(diffuse.outputs[0], mix.inputs[1])
+    tree.links.new(glossy.outputs[0], mix.inputs[2])
+    assert _warnings(bpy, scene, mat) == [
+        f"{WHERE}, Glossy BSDF: its Normal applies to every BSDF of the material (only one shading normal per "
+        "material is supported yet)"]
+
+
 def test_muted_nodes_pass_through_as_in_cycles(bpy_module, scene):
     """A muted Mix Shader passes its first shader on; a muted Emission gives nothing (both checked
     against Cycles renders: red, then black). They were translated as if not muted before."""

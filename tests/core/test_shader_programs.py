@@ -45,7 +45,7 @@ MATH_CASES = [
     ("PINGPONG", -0.25, 1.0, 0, 0.25), ("ROUND", -1.5, 0, 0, -1.0), ("TRUNC", -1.7, 0, 0, -1.0),
     ("FRACT", -1.25, 0, 0, 0.75), ("SIGN", -3.0, 0, 0, -1.0),
     ("SMOOTH_MIN", 1.0, 1.2, 0.5, 1.0 - 0.3 ** 3 / 0.5 ** 2 / 6),
-    ("SMOOTH_MAX", 1.0, 1.2, 0.5, 1.2 + 0.3 ** 3 / 0.5 ** 2 / 6), ("ARCSINE", 2.0, 0, 0, 0.0),
+    ("SMOOTH_MAX", 1.0, 1.2, 0.5, 1.2 + 0.3 ** 3 / 0.5 ** 2 / 6), ("ARCSINE", 2.0, 0, 0, math.pi / 2),
     ("ARCTAN2", 1.0, -1.0, 0, math.atan2(1.0, -1.0)), ("DEGREES", math.pi, 0, 0, 180.0),
     ("LESS_THAN", 1.0, 2.0, 0, 1.0), ("GREATER_THAN", 1.0, 2.0, 0, 0.0),
 ]
@@ -201,3 +201,31 @@ def test_a_texture_makes_the_program_per_hit():
     assert program.varying and program.needs == {"uv"}
     m = Material.from_program("UV", program)
     assert m.program is program and not m.is_lambertian
+
+
+@pytest.mark.parametrize("space", ["TANGENT", "WORLD"])
+def test_a_flat_normal_map_colour_leaves_the_normal(space):
+    """(0.5, 0.5, 1) is 'no change': the shading normal in tangent space, +z in world space (2 c - 1
+    in every space; the world-space map read the raw colour before)."""
+    b = ProgramBuilder(ShaderLibrary())
+    strength, color = b.const(1.0), b.const(0.5, 0.5, 1.0)
+    out = b.scalar_op(O.OP_NORMAL_MAP, (O.NMAP[space], strength, color), ins=[(strength, 1), (color, 3)],
+                      reads_context=True)
+    _probe(b, color=out)
+    ctx = neutral_context()
+    n = np.array([0.0, 0.6, 0.8]) if space == "TANGENT" else np.array([0.0, 0.0, 1.0])
+    ctx[O.CTX_N:O.CTX_N + 3] = n
+    ctx[O.CTX_TANGENT:O.CTX_TANGENT + 3] = (1.0, 0.0, 0.0)
+    assert _run(b, ctx)[C_F0:C_F0 + 3] == pytest.approx(n, abs=1e-12)
+
+
+@pytest.mark.parametrize("flags,expected", [(0, 1.6), (1, 1.2), (2, 1.0), (3, 1.0)])
+def test_mix_colour_clamps_its_factor_and_result_separately(flags, expected):
+    """ADD with factor 2 of 0.4 over 0.8: 0.8 + 2 * 0.4 = 1.6 unclamped; factor clamped 0.8 + 0.4 = 1.2,
+    result clamped 1.0."""
+    b = ProgramBuilder(ShaderLibrary())
+    fac, a, c = b.const(2.0), b.const(0.8, 0.8, 0.8), b.const(0.4, 0.4, 0.4)
+    out = b.scalar_op(O.OP_MIX_COLOR, (O.BLEND["ADD"], fac, a, c), ins=[(fac, 1), (a, 3), (c, 3)])
+    b._code[-1][6] = flags
+    _probe(b, color=out)
+    assert _run(b)[C_F0] == pytest.approx(expected)

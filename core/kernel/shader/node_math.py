@@ -227,9 +227,9 @@ def math_op(op, a, b, c):
     if op == MATH_TANGENT:
         return math.tan(a)
     if op == MATH_ARCSINE:
-        return math.asin(a) if -1.0 <= a <= 1.0 else 0.0
+        return math.asin(min(max(a, -1.0), 1.0))
     if op == MATH_ARCCOSINE:
-        return math.acos(a) if -1.0 <= a <= 1.0 else 0.0
+        return math.acos(min(max(a, -1.0), 1.0))
     if op == MATH_ARCTANGENT:
         return math.atan(a)
     if op == MATH_ARCTAN2:
@@ -275,7 +275,7 @@ def vector_math(op, a, b, c, s):
         n = normalize3(b)
         return sub3(a, scale3(n, 2.0 * dot3(n, a))), 0.0
     if op == VMATH_REFRACT:
-        n, i = normalize3(b), normalize3(a)
+        n, i = normalize3(b), a
         d = dot3(n, i)
         k = 1.0 - s * s * (1.0 - d * d)
         if k < 0.0:
@@ -435,8 +435,9 @@ def blend(mode, t, a, b):
     if mode == BLEND_DIFFERENCE:
         return _lerp3(a, (abs(a[0] - b[0]), abs(a[1] - b[1]), abs(a[2] - b[2])), t)
     if mode == BLEND_EXCLUSION:
-        return _lerp3(a, (a[0] + b[0] - 2.0 * a[0] * b[0], a[1] + b[1] - 2.0 * a[1] * b[1],
-                          a[2] + b[2] - 2.0 * a[2] * b[2]), t)
+        e = _lerp3(a, (a[0] + b[0] - 2.0 * a[0] * b[0], a[1] + b[1] - 2.0 * a[1] * b[1],
+                       a[2] + b[2] - 2.0 * a[2] * b[2]), t)
+        return (max(e[0], 0.0), max(e[1], 0.0), max(e[2], 0.0))
     if mode == BLEND_DARKEN:
         return _lerp3(a, (min(a[0], b[0]), min(a[1], b[1]), min(a[2], b[2])), t)
     if mode == BLEND_LIGHTEN:

@@ -180,7 +180,7 @@ def _curve(tables, block, channel, x):
 @njit
 def _map_range(kind, x, from_min, from_max, to_min, to_max, steps, clamp):
     if from_max == from_min:
-        return to_min
+        return 0.0
     f = (x - from_min) / (from_max - from_min)
     if kind == 1:
         f = math.floor(f * (steps + 1.0)) / steps if steps > 0.0 else 0.0
@@ -228,7 +228,7 @@ def _normal_map(space, strength, color, ctx):
         b = scale3(cross3(n, t), ctx[CTX_TANGENT_SIGN])
         out = normalize3(add3(add3(scale3(t, c[0]), scale3(b, c[1])), scale3(n, c[2])))
     else:
-        out = normalize3(color)                                 # world space (object: the host converts)
+        out = normalize3(c)                                     # world space (object: the host converts)
     if back:
         out = scale3(out, -1.0)
     if strength != 1.0:
@@ -312,8 +312,8 @@ def evaluate(sh, m, ctx, reg, state, row):
             _put3(reg, f, vec)
             reg[g] = val
         elif op == OP_MIX_COLOR:
-            col = blend(a, _clamp01(reg[b]) if f >= 0 else reg[b], _v3(reg, c), _v3(reg, d))
-            if f == 1:
+            col = blend(a, _clamp01(reg[b]) if f & 1 else reg[b], _v3(reg, c), _v3(reg, d))
+            if f & 2:
                 col = (_clamp01(col[0]), _clamp01(col[1]), _clamp01(col[2]))
             _put3(reg, e, col)
         elif op == OP_MIX_VECTOR:
@@ -376,7 +376,7 @@ def evaluate(sh, m, ctx, reg, state, row):
         elif op == OP_GAMMA:
             for k in range(3):
                 x = reg[a + k]
-                reg[c + k] = x ** reg[b] if x > 0.0 else x
+                reg[c + k] = 1.0 if reg[b] == 0.0 else (x ** reg[b] if x > 0.0 else x)
         elif op == OP_LAYER_WEIGHT:
             fr, facing = _layer_weight(reg[a], _v3(reg, b), ctx)
             reg[c], reg[d] = fr, facing
