@@ -337,7 +337,8 @@ def node_zoo():
     _link(tree, length.outputs["Value"], add.inputs[0])
     materials.append(mat)
 
-    # 5: a Float Curve of the object's x, clamped (range mode), as metallic.
+    # 5: a Float Curve of the object's x, clamped (range mode), as metallic; a quadratic-sphere
+    # Gradient of the object's coordinates as roughness.
     mat, tree, out = _material("Zoo5")
     bsdf = _principled(tree, out, **{"Base Color": (0.9, 0.6, 0.3, 1), "Roughness": 0.3})
     coord = _node(tree, "ShaderNodeTexCoord")
@@ -352,6 +353,12 @@ def node_zoo():
     clamp = _node(tree, "ShaderNodeClamp", clamp_type="RANGE", in_1=0.9, in_2=0.1)
     _link(tree, fcurve.outputs[0], clamp.inputs[0])
     _link(tree, clamp.outputs[0], bsdf.inputs["Metallic"])
+    radial = _node(tree, "ShaderNodeTexGradient", gradient_type="QUADRATIC_SPHERE")
+    scaled = _node(tree, "ShaderNodeMapping")
+    scaled.inputs["Scale"].default_value = (2.5, 2.5, 2.5)
+    _link(tree, coord.outputs["Object"], scaled.inputs["Vector"])
+    _link(tree, scaled.outputs[0], radial.inputs["Vector"])
+    _link(tree, radial.outputs["Fac"], bsdf.inputs["Roughness"])
     materials.append(mat)
 
     # 6: Vector Curves of the Reflection vector as the base colour (it changes with the view).

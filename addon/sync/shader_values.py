@@ -229,6 +229,11 @@ class ValueCompiler:
                                       ins=[(vec, 3), (c1, 3), (c2, 3), (scale, 1)], n_out=2)
         return {"Color": (color, 3), "Fac": (fac, 1)}
 
+    def val_ShaderNodeTexGradient(self, node, groups):
+        vec = self._vector_or(node, groups, O.CTX_GENERATED)
+        color, fac = self.b.scalar_op(O.OP_GRADIENT, (O.GRADIENT[node.gradient_type], vec), ins=[(vec, 3)], n_out=2)
+        return {"Color": (color, 3), "Fac": (fac, 1)}
+
     # -- colour ------------------------------------------------------------------------------
     def val_ShaderNodeMix(self, node, groups):
         b = self.b

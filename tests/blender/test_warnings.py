@@ -186,8 +186,8 @@ def test_labels_and_duplicate_titles(bpy_module, scene):
 def test_shared_material_names_its_objects(bpy_module, scene):
     bpy = bpy_module
     mat, tree, bsdf, _ = _material(bpy, shader="ShaderNodeBsdfDiffuse")
-    tree.links.new(tree.nodes.new("ShaderNodeTexGradient").outputs[0], bsdf.inputs["Color"])
-    message = ("Diffuse BSDF: Color is driven by Gradient Texture, which is not supported yet; "
+    tree.links.new(tree.nodes.new("ShaderNodeTexMagic").outputs[0], bsdf.inputs["Color"])
+    message = ("Diffuse BSDF: Color is driven by Magic Texture, which is not supported yet; "
                "using the input's own value (0.8, 0.8, 0.8)")
     assert _warnings(bpy, scene, mat, objects=("Table", "Chair")) == [
         f"Material 'Wood' (used by Chair and Table), {message}"]
@@ -313,11 +313,11 @@ def test_users_are_the_objects_rendered(bpy_module, scene):
     """An object outside the scene that has the material in a slot is not one of its users here."""
     bpy = bpy_module
     mat, tree, bsdf, _ = _material(bpy, shader="ShaderNodeBsdfDiffuse")
-    tree.links.new(tree.nodes.new("ShaderNodeTexGradient").outputs[0], bsdf.inputs["Color"])
+    tree.links.new(tree.nodes.new("ShaderNodeTexMagic").outputs[0], bsdf.inputs["Color"])
     elsewhere = bpy.data.objects.new("Elsewhere", bpy.data.meshes.new("Elsewhere"))
     elsewhere.data.materials.append(mat)
     assert _warnings(bpy, scene, mat) == [
-        f"{WHERE}, Diffuse BSDF: Color is driven by Gradient Texture, which is not supported yet; "
+        f"{WHERE}, Diffuse BSDF: Color is driven by Magic Texture, which is not supported yet; "
         "using the input's own value (0.8, 0.8, 0.8)"]
 
 

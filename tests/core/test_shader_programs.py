@@ -229,3 +229,17 @@ def test_mix_colour_clamps_its_factor_and_result_separately(flags, expected):
     b._code[-1][6] = flags
     _probe(b, color=out)
     assert _run(b)[C_F0] == pytest.approx(expected)
+
+
+@pytest.mark.parametrize("kind,p,expected", [
+    ("LINEAR", (0.3, 0.9, 0.0), 0.3), ("LINEAR", (1.4, 0.0, 0.0), 1.0), ("QUADRATIC", (0.5, 0.0, 0.0), 0.25),
+    ("EASING", (0.5, 0.0, 0.0), 0.5), ("EASING", (0.25, 0.0, 0.0), 3 * 0.0625 - 2 * 0.015625),
+    ("DIAGONAL", (0.2, 0.6, 0.0), 0.4), ("RADIAL", (0.0, 1.0, 0.0), 0.75), ("RADIAL", (-1.0, -1e-9, 0.0), 0.0),
+    ("SPHERICAL", (0.3, 0.4, 0.0), 0.499999), ("QUADRATIC_SPHERE", (0.3, 0.4, 0.0), 0.499999 ** 2),
+])
+def test_gradient_types(kind, p, expected):
+    b = ProgramBuilder(ShaderLibrary())
+    vec = b.context(O.CTX_P, 3)
+    _, fac = b.scalar_op(O.OP_GRADIENT, (O.GRADIENT[kind], vec), ins=[(vec, 3)], n_out=2)
+    _probe(b, value=fac)
+    assert _run(b, _ctx(p=p))[C_ROUGHNESS] == pytest.approx(expected, abs=1e-9)

@@ -35,6 +35,7 @@ OP_BRIGHT_CONTRAST = 24  # a: colour, b: bright, c: contrast, d: out
 OP_GAMMA = 25        # a: colour, b: gamma, c: out
 OP_LAYER_WEIGHT = 26  # a: blend, b: normal, c: out fresnel, d: out facing
 OP_FRESNEL = 27      # a: ior, b: normal, c: out
+OP_GRADIENT = 28     # a: GRADIENT_*, b: vector, c: out colour, d: out factor
 
 # The shading point's context: what OP_CONTEXT reads (world space, camera-relative).
 CTX_P = 0            # position
@@ -84,6 +85,8 @@ EXTEND = {"REPEAT": 0, "EXTEND": 1, "CLIP": 2, "MIRROR": 3}
 MAPPING = {"POINT": 0, "TEXTURE": 1, "VECTOR": 2, "NORMAL": 3}
 RANGE = {"LINEAR": 0, "STEPPED": 1, "SMOOTHSTEP": 2, "SMOOTHERSTEP": 3}
 NMAP = {"TANGENT": 0, "OBJECT": 1, "WORLD": 2}
+GRADIENT = {"LINEAR": 0, "QUADRATIC": 1, "EASING": 2, "DIAGONAL": 3, "SPHERICAL": 4, "QUADRATIC_SPHERE": 5,
+            "RADIAL": 6}
 
 # Baked curves and ramps: TABLE_SIZE entries of 4 floats (colour and alpha), over [0, 1].
 TABLE_SIZE = 256

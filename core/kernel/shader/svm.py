@@ -41,6 +41,7 @@ from .ops import (
     OP_EMIT,
     OP_FRESNEL,
     OP_GAMMA,
+    OP_GRADIENT,
     OP_HUE_SAT,
     OP_IMAGE,
     OP_INVERT,
@@ -62,7 +63,7 @@ from .ops import (
     TABLE_SIZE,
     WIDTH,
 )
-from .texture import checker, image_lookup
+from .texture import checker, gradient, image_lookup
 
 # The evaluation's state row: each lobe's summed weight (parameters of two lobes of one kind
 # average by weight), the emission, the shading normal and whether one was set, the bump tap.
@@ -328,6 +329,10 @@ def evaluate(sh, m, ctx, reg, state, row):
             t = checker(_v3(reg, a), reg[d])
             _put3(reg, e, _v3(reg, b) if t > 0.5 else _v3(reg, c))
             reg[f] = t
+        elif op == OP_GRADIENT:
+            g = gradient(a, _v3(reg, b))
+            _put3(reg, c, (g, g, g))
+            reg[d] = g
         elif op == OP_MAPPING:
             _put3(reg, f, _mapping(a, _v3(reg, b), _v3(reg, c), _v3(reg, d), _v3(reg, e)))
         elif op == OP_TABLE:

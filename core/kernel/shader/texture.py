@@ -104,3 +104,26 @@ def checker(p, scale):
     z = (p[2] * scale + 1e-6) * 0.999999
     xi, yi, zi = abs(int(math.floor(x))), abs(int(math.floor(y))), abs(int(math.floor(z)))
     return 1.0 if ((xi % 2 == yi % 2) == (zi % 2 != 0)) else 0.0
+
+
+@njit
+def gradient(kind, p):
+    """The Gradient texture's value at p, clamped to [0, 1] (kind: ops.GRADIENT)."""
+    x, y, z = p
+    if kind == 0:
+        f = x
+    elif kind == 1:
+        r = max(x, 0.0)
+        f = r * r
+    elif kind == 2:
+        r = min(max(x, 0.0), 1.0)
+        t = r * r
+        f = 3.0 * t - 2.0 * t * r
+    elif kind == 3:
+        f = 0.5 * (x + y)
+    elif kind == 6:
+        f = math.atan2(y, x) / (2.0 * math.pi) + 0.5
+    else:
+        r = max(0.999999 - math.sqrt(x * x + y * y + z * z), 0.0)
+        f = r * r if kind == 5 else r
+    return min(max(f, 0.0), 1.0)
