@@ -44,7 +44,7 @@ class _LocalMesh:
             np.zeros(0, np.int64)
         # Per-corner attributes for shader programs, only those its materials read (object space).
         self.attributes = {}
-        corners = self.vertices[self.triangles] if n_t else np.zeros((0, 3, 3))
+        corners = self.vertices[self.triangles] if needs & {"object", "generated"} else None
         if "object" in needs:
             self.attributes["object"] = corners
         if "generated" in needs:

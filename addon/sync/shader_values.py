@@ -190,9 +190,8 @@ class ValueCompiler:
         tex = self.image_texture(node)
         if tex is None:
             return {"Color": (b.const(1.0, 0.0, 1.0), 3), "Alpha": (b.const(1.0), 1)}
-        color, alpha = b.scalar_op(O.OP_IMAGE, (tex, vec), ins=[(vec, 3)], n_out=2)
-        # The instruction's interpolation and extension follow its outputs.
-        b._code[-1][5], b._code[-1][6] = O.INTERP.get(node.interpolation, 1), O.EXTEND.get(node.extension, 0)
+        color, alpha = b.scalar_op(O.OP_IMAGE, (tex, vec), ins=[(vec, 3)], n_out=2,
+                                   after=(O.INTERP.get(node.interpolation, 1), O.EXTEND.get(node.extension, 0)))
         return {"Color": (color, 3), "Alpha": (alpha, 1)}
 
     def image_texture(self, node):
@@ -203,8 +202,9 @@ class ValueCompiler:
             return None
         space = image.colorspace_settings.name
         key = (image.name_full, space)
-        if key in self.library._keys:
-            return self.library._keys[key]
+        stored = self.library.find(key)
+        if stored is not None:
+            return stored
         w, h = image.size[:]
         if w == 0 or h == 0 or not image.has_data and not image.pixels:
             self.warn(node, f"image '{image.name}' could not be loaded ({image.filepath or 'no file'}); "
@@ -249,8 +249,8 @@ class ValueCompiler:
             if node.clamp_factor:
                 fac = b.block([(b.math("ADD", fac + k, clamp=True), 1) for k in range(1 if uniform else 3)])
             a, c = self._in(node, groups, "A_Vector", 3), self._in(node, groups, "B_Vector", 3)
-            out = b.scalar_op(O.OP_MIX_VECTOR, (fac, a, c), ins=[(fac, 1 if uniform else 3), (a, 3), (c, 3)])
-            b._code[-1][5] = 1 if uniform else 3
+            out = b.scalar_op(O.OP_MIX_VECTOR, (fac, a, c), ins=[(fac, 1 if uniform else 3), (a, 3), (c, 3)],
+                              after=(1 if uniform else 3,))
             return {"Result_Vector": (out, 3)}
         if kind == "FLOAT":
             fac = self._in(node, groups, "Factor_Float", 1)
@@ -267,9 +267,9 @@ class ValueCompiler:
         return {"Color": (self._blend(node.blend_type, fac, a, c, True, node.use_clamp), 3)}
 
     def _blend(self, mode, fac, a, c, clamp_factor, clamp_result):
-        out = self.b.scalar_op(O.OP_MIX_COLOR, (O.BLEND[mode], fac, a, c), ins=[(fac, 1), (a, 3), (c, 3)])
-        self.b._code[-1][6] = (1 if clamp_factor else 0) | (2 if clamp_result else 0)
-        return out
+        flags = (1 if clamp_factor else 0) | (2 if clamp_result else 0)
+        return self.b.scalar_op(O.OP_MIX_COLOR, (O.BLEND[mode], fac, a, c), ins=[(fac, 1), (a, 3), (c, 3)],
+                                after=(flags,))
 
     def val_ShaderNodeInvert(self, node, groups):
         fac, col = self._in(node, groups, "Fac", 1), self._in(node, groups, "Color", 3)
@@ -302,8 +302,7 @@ class ValueCompiler:
         offset = self.library.ramp([ramp.evaluate(float(x))[:] for x in xs])
         fac = self._in(node, groups, "Fac", 1)
         kind = O.TABLE_RAMP_CONSTANT if ramp.interpolation == "CONSTANT" else O.TABLE_RAMP
-        color, alpha = self.b.scalar_op(O.OP_TABLE, (offset, fac), ins=[(fac, 1)], n_out=2)
-        self.b._code[-1][5] = kind
+        color, alpha = self.b.scalar_op(O.OP_TABLE, (offset, fac), ins=[(fac, 1)], n_out=2, after=(kind,))
         return {"Color": (color, 3), "Alpha": (alpha, 1)}
 
     def _curve_block(self, mapping, count):
@@ -322,23 +321,20 @@ class ValueCompiler:
     def val_ShaderNodeRGBCurve(self, node, groups):
         block = self._curve_block(node.mapping, 4)       # R, G, B, then the combined curve C
         fac, col = self._in(node, groups, "Fac", 1), self._in(node, groups, "Color", 3)
-        out = self.b.scalar_op(O.OP_CURVES, (block, fac, col), ins=[(fac, 1), (col, 3)])
-        self.b._code[-1][5] = O.CURVE_RGB
+        out = self.b.scalar_op(O.OP_CURVES, (block, fac, col), ins=[(fac, 1), (col, 3)], after=(O.CURVE_RGB,))
         return {"Color": (out, 3)}
 
     def val_ShaderNodeVectorCurve(self, node, groups):
         block = self._curve_block(node.mapping, 3)
         fac, vec = self._in(node, groups, "Fac", 1), self._in(node, groups, "Vector", 3)
-        out = self.b.scalar_op(O.OP_CURVES, (block, fac, vec), ins=[(fac, 1), (vec, 3)])
-        self.b._code[-1][5] = O.CURVE_VECTOR
+        out = self.b.scalar_op(O.OP_CURVES, (block, fac, vec), ins=[(fac, 1), (vec, 3)], after=(O.CURVE_VECTOR,))
         return {"Vector": (out, 3)}
 
     def val_ShaderNodeFloatCurve(self, node, groups):
         block = self._curve_block(node.mapping, 1)
         fac, x = self._in(node, groups, "Factor", 1), self._in(node, groups, "Value", 1)
         vec = self.b.block([(x, 1)] * 3)
-        out = self.b.scalar_op(O.OP_CURVES, (block, fac, vec), ins=[(fac, 1), (vec, 3)])
-        self.b._code[-1][5] = O.CURVE_FLOAT
+        out = self.b.scalar_op(O.OP_CURVES, (block, fac, vec), ins=[(fac, 1), (vec, 3)], after=(O.CURVE_FLOAT,))
         return {"Value": (out, 1)}
 
     # -- vector ------------------------------------------------------------------------------
@@ -375,8 +371,8 @@ class ValueCompiler:
         self._tap = outer
         b.emit(O.OP_OFFSET, (outer, width), ins=[(width, 1)])
         block = b.block([(strength, 1), (distance, 1)] + [(h, 1) for h in heights] + [(width, 1)])
-        out = b.scalar_op(O.OP_BUMP, (block, normal), ins=[(block, 6), (normal, 3)], reads_context=True)
-        b._code[-1][4] = 1 if node.invert else 0
+        out = b.scalar_op(O.OP_BUMP, (block, normal), ins=[(block, 6), (normal, 3)], reads_context=True,
+                          after=(1 if node.invert else 0,))
         return {"Normal": (out, 3)}
 
     def val_ShaderNodeNormalMap(self, node, groups):
@@ -410,8 +406,7 @@ class ValueCompiler:
         steps = self.input_value(node, 5, 1, groups) if node.inputs[5].enabled else b.const(4.0)
         block = b.block(rest + [(steps, 1)])
         out = b.scalar_op(O.OP_MAP_RANGE, (O.RANGE[node.interpolation_type], value, lo, block),
-                          ins=[(value, 1), (lo, 1), (block, 4)], out_width=1)
-        b._code[-1][6] = 1 if node.clamp else 0
+                          ins=[(value, 1), (lo, 1), (block, 4)], out_width=1, after=(1 if node.clamp else 0,))
         return {"Result": (out, 1)}
 
     def val_ShaderNodeClamp(self, node, groups):

@@ -15,6 +15,10 @@ class ShaderLibrary:
         self._keys = {}
         self.names = []
 
+    def find(self, key):
+        """The texture id of the image stored under ``key``, or None."""
+        return self._keys.get(key)
+
     def image(self, key, pixels, srgb=False, name=None):
         """The texture id of ``pixels`` (H, W, 4) uint8 or float; ``key`` identifies the image (one
         image used by many nodes is stored once)."""

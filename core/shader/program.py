@@ -22,7 +22,6 @@ class ShaderProgram:
     registers: np.ndarray            # (R,) the register file's initial values
     library: object                  # the ShaderLibrary its texture ids and table offsets refer to
     varying: bool = False            # the closures or the shading normal vary over the surface
-    emission_varying: bool = False
     needs: frozenset = field(default_factory=frozenset)   # per-corner attributes it reads
 
 
@@ -33,7 +32,6 @@ class ProgramBuilder:
         self._code = []
         self.needs = set()
         self.varying = False
-        self.emission_varying = False
 
     # -- registers ---------------------------------------------------------------------------
     def const(self, *values):
@@ -109,12 +107,12 @@ class ProgramBuilder:
                   outs=[(out, 1)])
         return out
 
-    def scalar_op(self, op, args, ins, out_width=3, n_out=1, reads_context=False):
-        """An instruction whose outputs are its last ``n_out`` arguments, allocated here: the first of
-        width ``out_width``, the others floats."""
+    def scalar_op(self, op, args, ins, out_width=3, n_out=1, reads_context=False, after=()):
+        """An instruction whose outputs follow ``args`` (``n_out`` of them, allocated here: the first of
+        width ``out_width``, the others floats), then the options ``after`` (enum values, flags)."""
         outs = [self.temp(out_width if k == 0 else 1) for k in range(n_out)]
-        self.emit(op, list(args) + outs, ins=ins, outs=[(o, out_width if k == 0 else 1) for k, o in enumerate(outs)],
-                  reads_context=reads_context)
+        self.emit(op, list(args) + outs + list(after), ins=ins,
+                  outs=[(o, out_width if k == 0 else 1) for k, o in enumerate(outs)], reads_context=reads_context)
         return outs[0] if n_out == 1 else tuple(outs)
 
     # -- closures ----------------------------------------------------------------------------
@@ -128,8 +126,7 @@ class ProgramBuilder:
         self.varying |= vary
 
     def emission(self, color, strength, weight):
-        vary = self.emit(O.OP_EMIT, (color, strength, weight), ins=[(color, 3), (strength, 1), (weight, 1)])
-        self.emission_varying |= vary
+        self.emit(O.OP_EMIT, (color, strength, weight), ins=[(color, 3), (strength, 1), (weight, 1)])
 
     def set_normal(self, normal):
         """The shading normal (always per hit: the constant rows hold no normal)."""
@@ -139,4 +136,4 @@ class ProgramBuilder:
     def build(self):
         code = np.array(self._code, np.int64).reshape(-1, O.WIDTH)
         return ShaderProgram(code, np.array(self._values, np.float64), self.library, self.varying,
-                             self.emission_varying, frozenset(self.needs))
+                             frozenset(self.needs))

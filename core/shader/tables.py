@@ -30,10 +30,6 @@ def neutral_context():
     return ctx
 
 
-def empty(library=None, shift=(0.0, 0.0, 0.0)):
-    return table([], library, shift)
-
-
 def table(programs, library=None, shift=(0.0, 0.0, 0.0), layer_blend=True):
     """The Shaders tuple of a scene's materials: ``programs`` has one entry per material, the
     program of those evaluated per hit and None for the others."""

@@ -73,8 +73,8 @@ def _image_program(pixels, uv, interpolation, extension, srgb=False):
     b = ProgramBuilder(lib)
     tex = lib.image("img", pixels, srgb=srgb)
     vec = b.context(O.CTX_UV, 3)
-    color, _ = b.scalar_op(O.OP_IMAGE, (tex, vec), ins=[(vec, 3)], n_out=2)
-    b._code[-1][5], b._code[-1][6] = O.INTERP[interpolation], O.EXTEND[extension]
+    color, _ = b.scalar_op(O.OP_IMAGE, (tex, vec), ins=[(vec, 3)], n_out=2,
+                           after=(O.INTERP[interpolation], O.EXTEND[extension]))
     _probe(b, color=color)
     return _run(b, _ctx(uv))[C_F0:C_F0 + 3]
 
@@ -225,8 +225,7 @@ def test_mix_colour_clamps_its_factor_and_result_separately(flags, expected):
     result clamped 1.0."""
     b = ProgramBuilder(ShaderLibrary())
     fac, a, c = b.const(2.0), b.const(0.8, 0.8, 0.8), b.const(0.4, 0.4, 0.4)
-    out = b.scalar_op(O.OP_MIX_COLOR, (O.BLEND["ADD"], fac, a, c), ins=[(fac, 1), (a, 3), (c, 3)])
-    b._code[-1][6] = flags
+    out = b.scalar_op(O.OP_MIX_COLOR, (O.BLEND["ADD"], fac, a, c), ins=[(fac, 1), (a, 3), (c, 3)], after=(flags,))
     _probe(b, color=out)
     assert _run(b)[C_F0] == pytest.approx(expected)
 

@@ -54,18 +54,21 @@ def total(tag, rows, p):
     return s
 
 
+@njit(inline="always")
+def _share(tag, rows, k, p, t, n):
+    """Light k's probability given the estimates' total t (0: uniform)."""
+    if not t > 0.0:
+        return 1.0 / n
+    return (1.0 - DEFENSIVE) * irradiance_estimate(tag, rows, k, p) / t + DEFENSIVE / n
+
+
 @njit
 def probability(tag, rows, k, p):
     """The pick's probability of light k at p."""
     n = tag.shape[0]
     if n == 1:
         return 1.0
-    if n > MAX_LIGHTS:
-        return 1.0 / n
-    t = total(tag, rows, p)
-    if not t > 0.0:
-        return 1.0 / n
-    return (1.0 - DEFENSIVE) * irradiance_estimate(tag, rows, k, p) / t + DEFENSIVE / n
+    return _share(tag, rows, k, p, total(tag, rows, p) if n <= MAX_LIGHTS else 0.0, n)
 
 
 @njit
@@ -77,7 +80,7 @@ def choose(tag, rows, p, u):
     t = total(tag, rows, p) if n <= MAX_LIGHTS else 0.0
     cdf = 0.0
     for k in range(n):
-        pk = (1.0 - DEFENSIVE) * irradiance_estimate(tag, rows, k, p) / t + DEFENSIVE / n if t > 0.0 else 1.0 / n
+        pk = _share(tag, rows, k, p, t, n)
         if u < cdf + pk or k == n - 1:
             return k, pk, min(max((u - cdf) / pk, 0.0), 1.0 - 1e-16) if pk > 0.0 else 0.0
         cdf += pk

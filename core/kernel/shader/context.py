@@ -26,7 +26,6 @@ from .ops import (
     CTX_NG,
     CTX_OBJECT,
     CTX_P,
-    CTX_RAY_LENGTH,
     CTX_TANGENT,
     CTX_TANGENT_SIGN,
     CTX_UV,
@@ -57,7 +56,6 @@ def fill_context(ctx, geo, prim, u, v, p, ng, ns, d, back, t, spread_base, sprea
     _put(ctx, CTX_NG, ng)
     _put(ctx, CTX_I, scale3(d, -1.0))
     ctx[CTX_BACKFACING] = 1.0 if back else 0.0
-    ctx[CTX_RAY_LENGTH] = t
     c = geo.corners
     c0 = (np.float64(c[prim, 0, 0]), np.float64(c[prim, 0, 1]), np.float64(c[prim, 0, 2]))
     e1 = sub3((np.float64(c[prim, 1, 0]), np.float64(c[prim, 1, 1]), np.float64(c[prim, 1, 2])), c0)

@@ -48,18 +48,15 @@ CTX_OBJECT = 18      # object-space position
 CTX_TANGENT = 21     # the UV map's tangent (world), for normal maps
 CTX_TANGENT_SIGN = 24
 CTX_BACKFACING = 25
-CTX_RAY_LENGTH = 26
-CTX_IS_CAMERA_RAY = 27
-CTX_DPDX = 28        # the bump taps' offsets of P (and what they move UV, generated, object coordinates by)
-CTX_DPDY = 31
-CTX_DUV_DX = 34
-CTX_DUV_DY = 37
-CTX_DGEN_DX = 40
-CTX_DGEN_DY = 43
-CTX_DOBJ_DX = 46
-CTX_DOBJ_DY = 49
-CTX_OBJ_N = 52       # object-space shading normal (Texture Coordinate > Normal)
-N_CTX = 55
+CTX_DPDX = 26        # the bump taps' offsets of P (and what they move UV, generated, object coordinates by)
+CTX_DPDY = 29
+CTX_DUV_DX = 32
+CTX_DUV_DY = 35
+CTX_DGEN_DX = 38
+CTX_DGEN_DY = 41
+CTX_DOBJ_DX = 44
+CTX_DOBJ_DY = 47
+N_CTX = 50
 
 # Math node operations (Blender's order of its enum is not relied on: the compiler maps names).
 MATH_NAMES = ("ADD", "SUBTRACT", "MULTIPLY", "DIVIDE", "MULTIPLY_ADD", "POWER", "LOGARITHM", "SQRT",

@@ -66,13 +66,12 @@ from .ops import (
 from .texture import checker, gradient, image_lookup
 
 # The evaluation's state row: each lobe's summed weight (parameters of two lobes of one kind
-# average by weight), the emission, the shading normal and whether one was set, the bump tap.
+# average by weight), the emission, the shading normal and whether one was set.
 ST_LOBE_WEIGHT = 0
 ST_EMISSION = 4
 ST_NORMAL = 7
 ST_HAS_NORMAL = 10
-ST_TAP = 11
-N_STATE = 12
+N_STATE = 11
 
 
 @njit(inline="always")
