@@ -10,12 +10,13 @@
   it subtends (spherical rectangles), by area where it looks tiny or edge-on;
 * emissive triangles: their material's radiance on both sides, chosen in
   proportion to area x luminance;
-* world: uniform radiance, sampled over the sphere.
+* world: uniform radiance, sampled over the sphere; or a world shader, sampled from its luminance
+  map (core/world.py).
 
 One light "entry" (an analytic light, all emissive triangles, or the world) is
-picked uniformly for next-event estimation. ``sample`` returns solid-angle
-densities that include that choice, and the ``*_pdf`` functions give the same
-density for a ray found by BSDF sampling, for MIS.
+picked for next-event estimation by its estimated irradiance (kernel/light/importance.py).
+``sample`` returns solid-angle densities that include that choice, and the ``*_pdf``
+functions give the same density for a ray found by BSDF sampling, for MIS.
 
 Lights are not geometry: they cast no shadows, and rays pass through them
 (Cycles does the same), collecting their emission on the way.
@@ -72,8 +73,18 @@ class LightSet:
         spheres = np.isin(t.tag, (POINT, SPOT)) & (radius > 0)
         self.hit_rows = np.flatnonzero(spheres | np.isin(t.tag, (RECT, ELLIPSE)))
         omc = t.rows[:, SUN_ONE_MINUS_COS]
-        self.escape_rows = np.concatenate([np.flatnonzero(t.tag == WORLD),
-                                            np.flatnonzero((t.tag == SUN) & (omc > 0))])
+        self.escape_rows = np.flatnonzero((t.tag == SUN) & (omc > 0))
+        world = np.flatnonzero(t.tag == WORLD)
+        self.world_row = int(world[0]) if len(world) else -1
+        self._kernel = None
+
+    @property
+    def kernel(self):
+        """The table as the kernels read it (core/device/tables.Lights), constant world."""
+        if self._kernel is None:
+            from .device import tables
+            self._kernel = tables.lights(self)
+        return self._kernel
 
     @property
     def count(self):
@@ -96,9 +107,8 @@ class LightSet:
         s = LightSample(n)
         if self.count == 0 or n == 0:
             return s
-        t = self.table
-        _batch().sample_batch(t.tag, t.rows, t.tris, _f64(p, (n, 3)), _f64(u, (n, 2)),
-                           s.wi, s.dist, s.point, s.normal, s.radiance, s.pdf, s.delta)
+        _batch().sample_batch(self.kernel, _f64(p, (n, 3)), _f64(u, (n, 2)),
+                              s.wi, s.dist, s.point, s.normal, s.radiance, s.pdf, s.delta)
         return s
 
     # -- emission found by BSDF sampling ------------------------------------------------
@@ -116,9 +126,14 @@ class LightSet:
 
     def escaped(self, o, d):
         """Radiance and NEE pdf for rays (o, d) leaving the scene, one (radiance, pdf) term per distant
-        light seen there: the world, then each sun disc."""
+        light seen there: the world (its constant colour; a world shader's mean), then each sun disc."""
         n = len(d)
-        return self._terms(_batch().escaped_batch, self.escape_rows, _f64(o, (n, 3)), _f64(d, (n, 3)))
+        o, d = _f64(o, (n, 3)), _f64(d, (n, 3))
+        pdf = np.zeros(n)
+        if n and self.count:
+            _batch().world_pdf_batch(self.kernel, o, d, pdf)
+        return [(np.broadcast_to(self.world, (n, 3)).copy(), pdf)] + self._terms(_batch().escaped_batch,
+                                                                                 self.escape_rows, o, d)
 
     def analytic_hits(self, o, d, tmax):
         """Emission of sphere and rectangle lights crossed before tmax: [(radiance, pdf)]."""

@@ -10,6 +10,7 @@ import numpy as np
 
 from .camera import Camera
 from .materials import DEFAULT_MATERIAL
+from .world import World
 
 
 @dataclass
@@ -89,10 +90,9 @@ class Scene:
             raise ValueError(f"material_ids has {len(mids)} entries for {n_tri} triangles")
         self._set_geometry(verts, tris, mids, normals, uvs, camera_visible, attributes)
         self.lights = self._validate_lights(lights)
-        self.world = np.asarray(world, np.float64).reshape(3)
-        if not np.all(np.isfinite(self.world)) or np.any(self.world < 0):
-            self.report.messages.append("world colour is not finite and non-negative; using black")
-            self.world = np.zeros(3)
+        self.background = world if isinstance(world, World) else World(world)
+        if self.background.problem:
+            self.report.messages.append(self.background.problem)
         self.camera = camera if camera is not None else Camera()
         self.geometry_revision = 0
 
@@ -187,6 +187,12 @@ class Scene:
             else:
                 good.append(light)
         return good
+
+    @property
+    def world(self):
+        """The world's radiance as one colour: a constant world's, or a world shader's mean
+        (``background`` is the World itself)."""
+        return self.background.color
 
     @property
     def triangle_count(self):

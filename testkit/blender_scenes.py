@@ -363,7 +363,31 @@ def mirror_x(scene):
     for obj in [o for o in scene.objects if o.parent is None]:
         m = flip @ obj.matrix_world
         obj.matrix_world = m @ flip if obj.type == "CAMERA" else m
+    _mirror_world_x(scene)
     return scene
+
+
+def _mirror_world_x(scene):
+    """Mirror the world's directions in x with the objects: every direction its graph reads (the
+    Texture Coordinate node's outputs, an Environment Texture's unlinked Vector, which is the ray's
+    direction) passes through a Vector Math that multiplies it by (-1, 1, 1)."""
+    tree = scene.world.node_tree if scene.world is not None else None
+    if tree is None:
+        return
+
+    def flipped(socket):
+        flip = tree.nodes.new("ShaderNodeVectorMath")
+        flip.operation = "MULTIPLY"
+        flip.inputs[1].default_value = (-1.0, 1.0, 1.0)
+        tree.links.new(socket, flip.inputs[0])
+        return flip.outputs[0]
+
+    for link in [lk for lk in tree.links if lk.from_node.bl_idname == "ShaderNodeTexCoord"]:
+        source, target = link.from_socket, link.to_socket
+        tree.links.remove(link)
+        tree.links.new(flipped(source), target)
+    for env in [n for n in tree.nodes if n.bl_idname == "ShaderNodeTexEnvironment" and not n.inputs[0].is_linked]:
+        tree.links.new(flipped(tree.nodes.new("ShaderNodeTexCoord").outputs["Generated"]), env.inputs[0])
 
 
 SCENES = {f.__name__: f for f in (cornell, cornell_emissive, sun_plane, uniform_world, depth_of_field,
@@ -375,6 +399,10 @@ SCENES = {f.__name__: f for f in (cornell, cornell_emissive, sun_plane, uniform_
 from . import shader_scenes  # noqa: E402  (its scenes use the helpers above)
 
 SCENES.update(shader_scenes.SCENES)
+
+from . import world_scenes  # noqa: E402
+
+SCENES.update(world_scenes.SCENES)
 CLAMPS = {"cornell_clamped": (3.0, 0.25)}        # scene -> (direct, indirect), on both engines
 BOUNCES = {"cornell_direct": 0}                  # scene -> max bounces, on both engines (default MAX_BOUNCES)
 

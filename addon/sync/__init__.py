@@ -27,7 +27,7 @@ def sync_scene(depsgraph, width, height, log=None):
                 lights.append(light)
         elif obj.type in MeshCollector.TYPES:
             meshes.add(inst)
-    world = sync_world(scene.world, log)
+    world = sync_world(scene.world, log, materials.library)
     arrays = meshes.arrays()
     core_scene = Scene(arrays["vertices"], arrays["triangles"], arrays["material_ids"], materials.table,
                        normals=arrays["normals"], uvs=arrays["uvs"], lights=lights, world=world,

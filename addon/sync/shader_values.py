@@ -33,7 +33,10 @@ def _default(sock, width):
 
 class ValueCompiler:
     """Needs: self.b (ProgramBuilder), self.library, self.warn(node, text, groups), self._mark(sock)
-    and self.check_inputs(node)."""
+    and self.check_inputs(node). ``background``: the graph is the world's (Cycles' background
+    coordinates: Generated and Object are the ray's direction, Normal and Reflection its opposite)."""
+
+    background = False
 
     def _init_values(self):
         self._outputs = {}                  # (node, groups, tap) -> {identifier: (register, width)}
@@ -160,11 +163,16 @@ class ValueCompiler:
                "Reflection": self._reflection}
         if getattr(node, "object", None) is None:
             out["Object"] = self._context(O.CTX_OBJECT)
+        if self.background:
+            out["Normal"] = self._context(O.CTX_N)
         return out
 
     def _reflection(self):
-        """The view direction mirrored about the shading normal (world space)."""
+        """The view direction mirrored about the shading normal (world space); for the world, the
+        direction towards the viewer itself, as Cycles has it."""
         b = self.b
+        if self.background:
+            return b.context(O.CTX_I, 3), 3
         i, n = b.context(O.CTX_I, 3), b.context(O.CTX_N, 3)
         minus_i = b.scalar_op(O.OP_VECTOR_MATH, (O.VMATH["SCALE"], i, i, i, b.const(-1.0)),
                               ins=[(i, 3)], n_out=2)[0]
@@ -175,6 +183,12 @@ class ValueCompiler:
         if getattr(node, "uv_map", ""):
             self.warn(node, f"UV map '{node.uv_map}': only the active UV map is exported; using it")
         return {"UV": self._context(O.CTX_UV)}
+
+    def val_ShaderNodeLightPath(self, node, groups):
+        """The outputs a path's state gives here: shaders are not evaluated on shadow rays (shadows
+        are opaque), so Is Shadow Ray is 0."""
+        return {"Is Camera Ray": self._context(O.CTX_IS_CAMERA, 1), "Is Shadow Ray": (self.b.const(0.0), 1),
+                "Ray Length": self._context(O.CTX_RAY_LENGTH, 1), "Ray Depth": self._context(O.CTX_RAY_DEPTH, 1)}
 
     def val_ShaderNodeNewGeometry(self, node, groups):
         return {"Position": self._context(O.CTX_P), "Normal": self._context(O.CTX_N),
@@ -193,6 +207,20 @@ class ValueCompiler:
         color, alpha = b.scalar_op(O.OP_IMAGE, (tex, vec), ins=[(vec, 3)], n_out=2,
                                    after=(O.INTERP.get(node.interpolation, 1), O.EXTEND.get(node.extension, 0)))
         return {"Color": (color, 3), "Alpha": (alpha, 1)}
+
+    def val_ShaderNodeTexEnvironment(self, node, groups):
+        b = self.b
+        vec = self._vector_or(node, groups, O.CTX_P)
+        tex = self.image_texture(node)
+        if tex is None:
+            return {"Color": (b.const(1.0, 0.0, 1.0), 3), "Alpha": (b.const(1.0), 1)}
+        self.environment_image(node, node.image)
+        color, alpha = b.scalar_op(O.OP_ENVIRONMENT, (tex, vec), ins=[(vec, 3)], n_out=2,
+                                   after=(O.INTERP.get(node.interpolation, 1), O.ENV[node.projection]))
+        return {"Color": (color, 3), "Alpha": (alpha, 1)}
+
+    def environment_image(self, node, image):
+        """Told of each environment image (the world's sampling map takes its resolution)."""
 
     def image_texture(self, node):
         """The library id of the node's image, or None (magenta, as Cycles renders a missing image)."""

@@ -1,34 +1,87 @@
-"""World -> uniform background radiance (colour x strength)."""
-import numpy as np
+"""Blender's world -> core.World: its node graph compiled to a shader program as a material's is
+(materials.py), with Background and Emission as the closures and Cycles' background conventions for
+the coordinates; World > Settings > Sampling read from Cycles' properties."""
+from ...core.shader import ShaderLibrary
+from ...core.world import World
+from .materials import _Walker
+from .node_graph import node_title, shader_source
+
+_SHADERS = {"ShaderNodeBackground", "ShaderNodeEmission", "ShaderNodeMixShader", "ShaderNodeAddShader"}
 
 
-def _output_surface(tree):
+class _WorldWalker(_Walker):
+    background = True
+
+    def __init__(self, world, log, library):
+        super().__init__(world, log, library)
+        self.environment_sizes = []
+
+    def warn(self, node, message, groups=()):
+        title = None if node is None else node_title(node) + "".join(f" in {node_title(g)}" for g in reversed(groups))
+        self.log.warn(_owner(self.material), message, node=title)
+
+    def shader(self, sock, weight):
+        node = shader_source(sock)
+        if node is not None and node.bl_idname not in _SHADERS and node.bl_idname != "ShaderNodeGroup":
+            self._mark(sock)
+            self.warn(node, "a BSDF in the world emits nothing (Cycles renders it black); ignored")
+            return
+        super().shader(sock, weight)
+
+    def node_ShaderNodeBackground(self, node, weight):
+        self.b.emission(self.value(node, "Color"), self.value(node, "Strength", color=False), weight)
+
+    node_ShaderNodeEmission = node_ShaderNodeBackground
+
+    def environment_image(self, node, image):
+        self.environment_sizes.append(tuple(image.size[:]))
+
+    def output(self, node):
+        self.shader(node.inputs["Surface"], self.b.const(1.0))
+        self.check_inputs(node)
+
+
+def _owner(world):
+    return f"World '{world.name}'"
+
+
+def _output_node(tree):
     outputs = [n for n in tree.nodes if n.bl_idname == "ShaderNodeOutputWorld"]
-    active = [n for n in outputs if n.is_active_output] or outputs
-    if not active:
-        return None
-    links = active[0].inputs["Surface"].links
-    return links[0].from_node if links else None
+    active = [n for n in outputs if n.is_active_output and getattr(n, "target", "ALL") in ("ALL", "CYCLES")]
+    active = active or outputs
+    return active[0] if active else None
 
 
-def sync_world(world, log):
+def _sampling(world, log):
+    cycles = getattr(world, "cycles", None)
+    method = getattr(cycles, "sampling_method", "AUTOMATIC")
+    resolution = int(getattr(cycles, "sample_map_resolution", 1024))
+    visibility = getattr(world, "cycles_visibility", None)
+    if visibility is not None:
+        off = [name for name in ("camera", "diffuse", "glossy", "transmission") if not getattr(visibility, name, True)]
+        if off:
+            log.warn(_owner(world), f"ray visibility off for {', '.join(off)} is not supported yet; "
+                                 "the world is visible to every ray")
+    return method, resolution
+
+
+def sync_world(world, log, library=None):
+    """The scene's world as a core.World (black where there is none)."""
     if world is None:
-        return (0.0, 0.0, 0.0)
-    tree = world.node_tree if getattr(world, "node_tree", None) is not None else None
+        return World()
+    tree = getattr(world, "node_tree", None)
     if tree is None:
-        return tuple(world.color[:3])
-    node = _output_surface(tree)
-    if node is None:
-        return (0.0, 0.0, 0.0)
-    if node.bl_idname != "ShaderNodeBackground":
-        log.warn(world.name, f"world shader {node.bl_idname} is not supported; using its colour input or grey",
-                 node=node.name)
-        color = node.inputs[0].default_value if len(node.inputs) and hasattr(node.inputs[0], "default_value") else None
-        return tuple(np.array(color[:3]) if color is not None and len(color) >= 3 else (0.05, 0.05, 0.05))
-    color_in, strength_in = node.inputs["Color"], node.inputs["Strength"]
-    if color_in.is_linked:
-        log.warn(world.name, "textures on the background colour are not supported yet; "
-                             "using the unlinked colour", node=node.name)
-    if strength_in.is_linked:
-        log.warn(world.name, "a linked background strength is not supported; using its value", node=node.name)
-    return tuple(np.array(color_in.default_value[:3], np.float64) * strength_in.default_value)
+        return World(tuple(world.color[:3]))
+    out = _output_node(tree)
+    if out is None:
+        log.warn(_owner(world), "no World Output node; the world is black")
+        return World()
+    walker = _WorldWalker(world, log, library if library is not None else ShaderLibrary())
+    walker.output(out)
+    method, resolution = _sampling(world, log)
+    sizes = walker.environment_sizes
+    size = max(sizes, key=lambda s: s[0] * s[1]) if sizes else None
+    world_out = World(program=walker.b.build(), sampling=method, map_resolution=resolution, environment_size=size)
+    if world_out.problem:
+        log.warn(_owner(world), world_out.problem)
+    return world_out

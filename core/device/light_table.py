@@ -22,6 +22,8 @@ class LightTable:
     prim_prob: np.ndarray     # (F,) pick probability among emissive triangles, by scene triangle id
     prim_area: np.ndarray     # (F,) area, by scene triangle id
     names: list               # feature name of each row: point, disk, sun, rect, ellipse, triangles, world
+    env_marginal: np.ndarray = None      # the world map's CDFs (kernel/light/world.py); empty: uniform
+    env_conditional: np.ndarray = None
 
     @property
     def count(self):
@@ -130,9 +132,10 @@ def build(scene, origin_shift, materials, lamps=None, triangles=True):
                + [(lamp, "ellipse") for lamp in lamps if isinstance(lamp, AreaLight) and lamp.shape == "ELLIPSE"
                   and np.linalg.norm(np.cross(*_rect_edges(lamp))) > 0])
     emissive = scene.emissive_triangles if triangles else np.zeros(0, np.int64)
-    world = np.asarray(scene.world, np.float64)
+    background = scene.background
+    world = np.asarray(background.color, np.float64)
     names = [name for _, name in ordered] + (["triangles"] if len(emissive) else []) \
-        + (["world"] if world.max() > 0 else [])
+        + (["world"] if background.sampled else [])
 
     rows = np.zeros((len(names), L.ROW_WIDTH))
     tag = np.zeros(len(names), np.int64)
@@ -148,8 +151,13 @@ def build(scene, origin_shift, materials, lamps=None, triangles=True):
         tag[k] = L.TRIANGLES
         _triangles_row(rows[k], scene, shift, materials, emissive)
         k += 1
-    if world.max() > 0:
+    marginal, conditional = np.zeros(0), np.zeros((0, 1))
+    if background.sampled:
         tag[k] = L.WORLD
         rows[k, L.LE:L.LE + 3] = world
+        m = background.importance_map()
+        if m is not None:
+            marginal, conditional = m.marginal, m.conditional
     tris, prim_prob = _triangle_table(scene, shift, materials, emissive)
-    return LightTable(tag, rows, tris, prim_prob, np.ascontiguousarray(scene.areas, np.float64), names)
+    return LightTable(tag, rows, tris, prim_prob, np.ascontiguousarray(scene.areas, np.float64), names,
+                      np.ascontiguousarray(marginal, np.float64), np.ascontiguousarray(conditional, np.float64))

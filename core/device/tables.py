@@ -12,7 +12,10 @@ from ..kernel.integrator import params as P
 # The per-corner attributes shader programs read are empty (0, 3, k) where no program needs them.
 Geometry = namedtuple("Geometry", "scene corners ng normals material_ids camera_visible uvs generated "
                                   "object_position tangents")
-Lights = namedtuple("Lights", "tag rows tris prim_prob prim_area hit_rows escape_rows world")
+# world_row: the world's row in the table (-1: not sampled); world_shader: its program's index in the
+# Shaders table (-1: a constant world, radiance ``world``).
+Lights = namedtuple("Lights", "tag rows tris prim_prob prim_area hit_rows escape_rows world world_row world_shader "
+                              "env_marginal env_conditional")
 RadianceCache = namedtuple("RadianceCache", "m offset values vertex_offset vertex value")
 FilmTarget = namedtuple("FilmTarget",
                         "sum sum_sq count bounce_sum depth normal albedo aov_count alpha nonfinite negative rays")
@@ -47,13 +50,15 @@ def geometry(scene, embree_scene, origin_shift, needs=frozenset()):
                     _attribute(scene, "tangent", needs, 4, np.float32))
 
 
-def lights(light_set):
-    """A LightSet's table with the rows a ray can hit (spheres, disks, rectangles) and the distant
-    ones it meets on leaving (the world, sun discs)."""
+def lights(light_set, world_shader=-1):
+    """A LightSet's table with the rows a ray can hit (spheres, disks, rectangles) and the sun discs
+    it meets on leaving; ``world_shader`` is the world program's index in the Shaders table."""
     t = light_set.table
     return Lights(np.ascontiguousarray(t.tag, np.int64), _f64(t.rows), _f64(t.tris), _f64(t.prim_prob),
                   _f64(t.prim_area), np.ascontiguousarray(light_set.hit_rows, np.int64),
-                  np.ascontiguousarray(light_set.escape_rows, np.int64), _f64(light_set.world, (3,)))
+                  np.ascontiguousarray(light_set.escape_rows, np.int64), _f64(light_set.world, (3,)),
+                  int(light_set.world_row), int(world_shader), _f64(t.env_marginal),
+                  np.ascontiguousarray(t.env_conditional, np.float64).reshape(-1, t.env_conditional.shape[-1]))
 
 
 def radiance_cache(lookup):

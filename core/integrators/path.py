@@ -68,9 +68,11 @@ class PathTracer:
         mode = settings.light_sampling
         use_nee = mode != "BSDF" and self.lights.count > 0
         cache, terminal = tables.radiance_cache(self.method.terminal)
-        self.shaders = self.materials.shaders(self.shift)
+        world = scene.background.program
+        self.shaders = self.materials.shaders(self.shift, world)
+        world_shader = len(self.materials.materials) if world is not None else -1
         self.tables = (tables.geometry(scene, embree_scene, self.shift, self.materials.needs), self.materials.closures,
-                       self.materials.emission, tables.lights(self.lights), cache, self.shaders)
+                       self.materials.emission, tables.lights(self.lights, world_shader), cache, self.shaders)
         iopt = np.zeros(P.N_INT, np.int64)
         iopt[P.I_SAMPLER] = sampler.kind_id
         iopt[P.I_SEED] = sampler.seed
@@ -89,6 +91,9 @@ class PathTracer:
         self.shadow_rays_cast = 0
         self._pixels = (None, None)      # (window, its pixels in scattered order): made once
         self.features = (["geometry"] if scene.triangle_count else []) + self.materials.features + self.lights.features
+        if world is not None:
+            self.features.append("world shader ({}x{} map)".format(*scene.background.resolution)
+                                 if self.lights.world_row >= 0 else "world shader (not light-sampled)")
         if scene.camera.aperture_radius > 0:
             self.features.append("dof")
         if self.method.name != "PATH":
@@ -133,6 +138,7 @@ class PathTracer:
         def launch(pixels):
             render_pixels(self.tables, cam, self.filter.table, iopt, fopt, pixels, first_sample,
                           count, target, *scratch_rows(film.bounce_passes),
+                          shader_tables.scratch(self.shaders, self.materials.closures),
                           shader_tables.scratch(self.shaders, self.materials.closures))
 
         # Every pixel gets a sample before a stop is honoured: a cancelled image has no holes. Launches

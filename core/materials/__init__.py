@@ -89,11 +89,15 @@ class MaterialTable:
         self.programs = [p for p in programs if p is not None]
         self.library = self.programs[0].library if self.programs else None
 
-    def shaders(self, shift=(0.0, 0.0, 0.0)):
-        """The kernels' Shaders table (positions relative to ``shift``)."""
+    def shaders(self, shift=(0.0, 0.0, 0.0), world=None):
+        """The kernels' Shaders table (positions relative to ``shift``); a ``world`` program goes
+        after the materials' (at index len(materials))."""
         from ..shader import tables
         programs = [m.program for m in self.materials]
-        return tables.table(programs, self.library, shift)
+        if world is not None:
+            programs.append(world)
+        library = self.library or (world.library if world is not None else None)
+        return tables.table(programs, library, shift)
 
     @property
     def needs(self):

@@ -22,6 +22,7 @@ class ShaderProgram:
     registers: np.ndarray            # (R,) the register file's initial values
     library: object                  # the ShaderLibrary its texture ids and table offsets refer to
     varying: bool = False            # the closures or the shading normal vary over the surface
+    emission_varying: bool = False   # the emission varies (over the surface, or the world's directions)
     needs: frozenset = field(default_factory=frozenset)   # per-corner attributes it reads
 
 
@@ -32,6 +33,7 @@ class ProgramBuilder:
         self._code = []
         self.needs = set()
         self.varying = False
+        self.emission_varying = False
 
     # -- registers ---------------------------------------------------------------------------
     def const(self, *values):
@@ -126,7 +128,8 @@ class ProgramBuilder:
         self.varying |= vary
 
     def emission(self, color, strength, weight):
-        self.emit(O.OP_EMIT, (color, strength, weight), ins=[(color, 3), (strength, 1), (weight, 1)])
+        self.emission_varying |= self.emit(O.OP_EMIT, (color, strength, weight),
+                                           ins=[(color, 3), (strength, 1), (weight, 1)])
 
     def set_normal(self, normal):
         """The shading normal (always per hit: the constant rows hold no normal)."""
@@ -136,4 +139,4 @@ class ProgramBuilder:
     def build(self):
         code = np.array(self._code, np.int64).reshape(-1, O.WIDTH)
         return ShaderProgram(code, np.array(self._values, np.float64), self.library, self.varying,
-                             frozenset(self.needs))
+                             self.emission_varying, frozenset(self.needs))

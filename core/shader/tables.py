@@ -58,10 +58,16 @@ def table(programs, library=None, shift=(0.0, 0.0, 0.0), layer_blend=True):
                    np.asarray(shift, np.float64).reshape(3))
 
 
-def scratch(shaders, closures):
-    """One launch's Shading scratch, its one-row closure table sharing ``closures``' albedo tables."""
+def scratch(shaders, closures=None):
+    """One launch's Shading scratch, its one-row closure table sharing ``closures``' albedo tables
+    (a MaterialTable's; without one, the albedo tables themselves: for the world, which has no BSDF)."""
     size = max(int(shaders.register_count.max()) if len(shaders.register_count) else 0, 1)
     from ..kernel.shader.svm import N_STATE
+    if closures is None:
+        from ..kernel.closure.layout import Closures
+        from ..materials.microfacet import AlbedoTable, GlassAlbedoTable
+        closures = Closures(np.zeros((1, N_COLUMNS)), np.zeros(1, np.int64), np.zeros((1, 1)), AlbedoTable.table(),
+                            AlbedoTable.average(), *GlassAlbedoTable.tables())
     row = closures._replace(params=np.zeros((1, N_COLUMNS)), lobes=np.zeros(1, np.int64),
                             layer_blend=np.zeros((1, closures.layer_blend.shape[1])))
     return Shading(neutral_context(), np.zeros(size), np.zeros(N_STATE), row)

@@ -56,7 +56,7 @@ COMPARED = ["cornell", "cornell_emissive", "sun_plane", "uniform_world", "depth_
             "instances", "glossy_spheres", "principled_spheres", "point_lights", "spot_lights",
             "emissive_sphere_wall", "ceiling_panel", "mirrored_glass_cylinder", "principled_cube",
             "transparent_film", "disk_lamps", "image_textures", "procedural_textures", "bumped_spheres", "node_zoo",
-            "rough_diffuse"]
+            "rough_diffuse", "hdri_spheres", "camera_backdrop"]
 
 
 @pytest.mark.parametrize("name", COMPARED)
@@ -131,17 +131,18 @@ def _node_types(tree, seen):
 
 
 def test_every_compiled_node_type_is_held_against_cycles(bpy_module):
-    """Each node type the translator compiles (that this Blender has) is in a scene of the Cycles
-    comparison above, or in glass_spheres (held against Cycles in test_glass_vs_cycles)."""
-    from ovtigre.addon.sync.materials import _Walker
+    """Each node type the translators compile (that this Blender has), in materials and in worlds,
+    is in a scene of the Cycles comparison above, or in glass_spheres (held against Cycles in
+    test_glass_vs_cycles)."""
+    from ovtigre.addon.sync.world import _WorldWalker
     from ovtigre.testkit import blender_scenes as bs
-    compiled = {n.split("_", 1)[1] for n in dir(_Walker) if n.startswith(("val_Shader", "node_Shader"))}
+    compiled = {n.split("_", 1)[1] for n in dir(_WorldWalker) if n.startswith(("val_Shader", "node_Shader"))}
     compiled = {kind for kind in compiled if hasattr(bpy_module.types, kind)}
     seen = set()
     for name in COMPARED + ["glass_spheres"]:
         bs.SCENES[name]()
-        for mat in bpy_module.data.materials:
-            if mat.node_tree is not None:
-                _node_types(mat.node_tree, seen)
+        for tree in [m.node_tree for m in bpy_module.data.materials] + [w.node_tree for w in bpy_module.data.worlds]:
+            if tree is not None:
+                _node_types(tree, seen)
     assert len(compiled) >= 40
     assert compiled <= seen, sorted(compiled - seen)

@@ -192,7 +192,9 @@ def test_a_kernel_calling_intersect1_is_cached_and_loads_from_the_cache(tmp_path
     assert list(Path(cold["cache_dir"]).rglob("raycast.intersect_batch-*.nbi"))
     warm = run()                                  # a fresh process: loaded, symbols bound, same hit
     assert warm["hits"] == 1 and warm["misses"] == 0
-    assert warm["hit"] == cold["hit"] == [0, 1.0, 0.25, 0.5]          # (0.25, 0.5) = u v1 + v v2
+    assert warm["hit"] == cold["hit"]             # the cached kernel is the compiled one
+    # (0.25, 0.5) = u v1 + v v2; Embree's float32 result may differ from it by an ulp (AMD vs Intel)
+    assert cold["hit"][0] == 0 and cold["hit"][1:] == pytest.approx([1.0, 0.25, 0.5], abs=1e-6)
 
 
 def test_cache_configuration_falls_back_and_never_raises(tmp_path, monkeypatch):

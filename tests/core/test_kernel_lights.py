@@ -64,12 +64,12 @@ def _points(rng, n):
 
 
 @jit.njit(cache=False, allocates=True)
-def _scalar_samples(tag, rows, tris, p, u):
+def _scalar_samples(lights, p, u):
     n = p.shape[0]
     wi, point, normal, Le = np.zeros((n, 3)), np.zeros((n, 3)), np.zeros((n, 3)), np.zeros((n, 3))
     dist, pdf, delta = np.zeros(n), np.zeros(n), np.zeros(n, np.bool_)
     for i in range(n):
-        w, d, q, ng, e, f, is_delta = pick.sample(tag, rows, tris, (p[i, 0], p[i, 1], p[i, 2]), u[i, 0], u[i, 1])
+        w, d, q, ng, e, f, is_delta, _ = pick.sample(lights, (p[i, 0], p[i, 1], p[i, 2]), u[i, 0], u[i, 1])
         for c in range(3):
             wi[i, c], point[i, c], normal[i, c], Le[i, c] = w[c], q[c], ng[c], e[c]
         dist[i], pdf[i], delta[i] = d, f, is_delta
@@ -103,7 +103,7 @@ def test_scalar_kernels_in_a_compiled_loop_match_the_batch_path():
     p, u = _points(rng, n), rng.random((n, 2))
     s = ls.sample(p, u)
     t = ls.table
-    scalar = _scalar_samples(t.tag, t.rows, t.tris, p, u)
+    scalar = _scalar_samples(ls.kernel, p, u)
     for name, value in zip(("wi", "dist", "point", "normal", "radiance", "pdf", "delta"), scalar, strict=True):
         np.testing.assert_array_equal(getattr(s, name), value, err_msg=name)
     chosen = [importance.choose(t.tag, t.rows, (x[0], x[1], x[2]), v)[0]
@@ -120,7 +120,7 @@ def test_scalar_kernels_in_a_compiled_loop_match_the_batch_path():
         np.testing.assert_array_equal(pdf, pdf_s)
         met.append((pdf > 0).sum())
     assert len(met) == 8 and np.count_nonzero(met) >= 7, met      # the tiny rectangle may be missed
-    for (Le, pdf), k in zip(ls.escaped(p, d), ls.escape_rows, strict=True):
+    for (Le, pdf), k in zip(ls.escaped(p, d)[1:], ls.escape_rows, strict=True):
         Le_s, pdf_s = _scalar_escaped(t.tag, t.rows, k, p, d)
         np.testing.assert_array_equal(Le, Le_s)
         np.testing.assert_array_equal(pdf, pdf_s)
@@ -165,7 +165,7 @@ def test_escaping_ray_density_of_sun_and_world_is_their_sample_density():
     s = ls.sample(origin, rng.random((N, 2)))
     world_term, sun_term = ls.escaped(origin, s.wi)
     t = ls.table
-    p_world = importance.probability(t.tag, t.rows, ls.escape_rows[0], (0.0, 0.0, 0.0))
+    p_world = importance.probability(t.tag, t.rows, ls.world_row, (0.0, 0.0, 0.0))
     from_sun = s.pdf > 1.0                               # the sun's cone pdf is far above the world's
     np.testing.assert_allclose(sun_term[1][from_sun], s.pdf[from_sun], rtol=1e-12)
     np.testing.assert_allclose(world_term[1], p_world / (4 * np.pi))

@@ -12,7 +12,7 @@ import numpy as np
 
 from ..closure.bsdf import material_albedo
 from ..jit import njit
-from ..math import dot3, max3, zero_rows
+from ..math import dot3, max3, mul3, zero_rows
 from ..sample.sampler import pixel_hash
 from ..shader.svm import shade_point
 from .film import add_aovs, add_sample, pixel_block, write_pixel
@@ -46,9 +46,9 @@ from .path_state import (
     THROUGHPUT_EMISSION,
     get3,
 )
-from .radiance import add_terms
+from .radiance import add, add_terms
 from .radiance_cache import lookup
-from .shade_background import shade_background, shade_lights_crossed
+from .shade_background import shade_background, shade_lights_crossed, world_le
 from .shade_surface import shade_surface, surface_emission
 
 INF = float("inf")
@@ -62,7 +62,8 @@ def scratch_rows(bounce_passes):
 
 
 @njit
-def trace_path(L, terms, s, shading, scene, cam, pixel_filter, iopt, fopt, block, pixel, sample, px, py):
+def trace_path(L, terms, s, shading, world_shading, scene, cam, pixel_filter, iopt, fopt, block, pixel, sample, px,
+               py):
     """One path of sample ``sample`` in pixel (px, py), added to the pixel's block."""
     geo, closures, emission, lights, cache, shaders = scene
     zero_rows(L)
@@ -79,21 +80,23 @@ def trace_path(L, terms, s, shading, scene, cam, pixel_filter, iopt, fopt, block
         if bounce > 0 and collect and lights.hit_rows.shape[0] > 0:
             shade_lights_crossed(L, lights, iopt, fopt, s, o, d, t if prim >= 0 else INF, bounce)
         if prim < 0:
-            if bounce == 0 and iopt[I_FILM_TRANSPARENT] != 0:
-                alpha = 0.0                      # the film shows no world: the background is transparent
-            elif collect:
-                shade_background(L, lights, iopt, fopt, s, o, d, bounce)
             if bounce == 0:
-                w = lights.world
+                w = world_le(lights, shaders, world_shading, d, True, 0)
+                if iopt[I_FILM_TRANSPARENT] != 0:
+                    alpha = 0.0                  # the film shows no world: the background is transparent
+                else:
+                    add(L, fopt, mul3(get3(s, THROUGHPUT_EMISSION), w), 0)
                 add_aovs(block, MISS_DEPTH, (0.0, 0.0, 0.0),
                          (min(max(w[0], 0.0), 1.0), min(max(w[1], 0.0), 1.0), min(max(w[2], 0.0), 1.0)))
+            elif collect:
+                shade_background(L, lights, shaders, world_shading, iopt, fopt, s, o, d, bounce)
             break
         p, ng, ns, p_shadow, entering = surface(geo, prim, u, v, d)
         mid = geo.material_ids[prim]
         c, m, n0, nd = closures, mid, ns, ns
         if shaders.programmed[mid]:
             ns, nd = shade_point(shading, shaders, geo, mid, prim, u, v, p, ng, ns, d, not entering, t,
-                                 fopt[F_PIXEL_WIDTH], fopt[F_PIXEL_ANGLE])
+                                 fopt[F_PIXEL_WIDTH], fopt[F_PIXEL_ANGLE], bounce)
             c, m = shading.closures, 0
         if has_emission and collect:
             surface_emission(L, emission, lights, iopt, fopt, s, mid, prim, o, t, d, ng, bounce)
@@ -108,24 +111,25 @@ def trace_path(L, terms, s, shading, scene, cam, pixel_filter, iopt, fopt, block
         if iopt[I_RECURSE] != RECURSE_ALL:
             if not max3(get3(s, THROUGHPUT)) > 0.0:
                 break
-        if not shade_surface(L, geo, c, lights, iopt, fopt, s, p, ng, ns, nd, n0, p_shadow, entering, m, pixel,
-                             sample, bounce):
+        if not shade_surface(L, geo, c, lights, shaders, world_shading, iopt, fopt, s, p, ng, ns, nd, n0, p_shadow,
+                             entering, m, pixel, sample, bounce):
             break
     add_sample(block, L, alpha, s[RAYS], s[SHADOW_RAYS])
 
 
 @njit(nogil=True)
 def render_pixels(scene, cam, pixel_filter, iopt, fopt, pixels, first_sample, count, film, s, L, terms,
-                  block, shading):
+                  block, shading, world_shading):
     """Samples first_sample .. first_sample + count - 1 of each pixel of ``pixels`` (P, 3): film
     index, x and y in the full frame. s, L, terms and block are the launch's scratch (scratch_rows),
-    shading the shader programs' (core/shader/tables.scratch)."""
+    shading and world_shading the shader programs' at surfaces and for the world
+    (core/shader/tables.scratch)."""
     width = iopt[I_WIDTH]
     for j in range(pixels.shape[0]):
         i, px, py = pixels[j, 0], pixels[j, 1], pixels[j, 2]
         pixel = pixel_hash(iopt[I_SEED], py * width + px)
         zero_rows(block)
         for n in range(count):
-            trace_path(L, terms, s, shading, scene, cam, pixel_filter, iopt, fopt, block, pixel,
+            trace_path(L, terms, s, shading, world_shading, scene, cam, pixel_filter, iopt, fopt, block, pixel,
                        first_sample + n, px, py)
         write_pixel(film, i, block)

@@ -24,6 +24,7 @@ from ..sample.dimensions import (
     DIMS_PER_BOUNCE,
 )
 from ..sample.sampler import sample_2d_pixel
+from ..shader.svm import world_radiance
 from . import radiance
 from .params import I_RECURSE, I_RR_MIN, I_SAMPLER, I_USE_BSDF_EMISSION, I_USE_NEE, RECURSE_ALL
 from .path_state import (
@@ -59,14 +60,16 @@ def surface_emission(L, emission, lights, iopt, fopt, s, mid, prim, o, t, d, ng,
 
 
 @njit
-def next_event(L, geo, closures, lights, iopt, fopt, beta, p, ng, p_shadow, frame, bump_normals, bumped, wo_l,
-               entering, mid, u0, u1, bounce):
+def next_event(L, geo, closures, lights, shaders, world_shading, iopt, fopt, beta, p, ng, p_shadow, frame,
+               bump_normals, bumped, wo_l, entering, mid, u0, u1, bounce):
     """A light sample in the area form with its shadow ray: light that scatters once more at x.
     Returns whether a shadow ray was cast. ``bump_normals``: (the shading normal before a bump, the
     diffuse lobe's normal (world), the same in the frame), read where ``bumped``."""
-    wi, dist, q, nq, Le, pdf, delta = pick.sample(lights.tag, lights.rows, lights.tris, p, u0, u1)
+    wi, dist, q, nq, Le, pdf, delta, k = pick.sample(lights, p, u0, u1)
     if not pdf > 0.0:
         return False
+    if k == lights.world_row and lights.world_shader >= 0:
+        Le = world_radiance(world_shading, shaders, lights.world_shader, wi, False, bounce + 1)
     t, b, n = frame
     wi_l = to_local(wi, t, b, n)
     n0, nd, nd_l = bump_normals
@@ -90,8 +93,8 @@ def next_event(L, geo, closures, lights, iopt, fopt, beta, p, ng, p_shadow, fram
 
 
 @njit
-def shade_surface(L, geo, closures, lights, iopt, fopt, s, p, ng, ns, nd, n0, p_shadow, entering, mid, pixel, sample,
-                  bounce):
+def shade_surface(L, geo, closures, lights, shaders, world_shading, iopt, fopt, s, p, ng, ns, nd, n0, p_shadow,
+                  entering, mid, pixel, sample, bounce):
     """NEE, then the BSDF sample that continues the path (written to s); False when the path ends.
     ``ns`` is the shading frame's normal, ``nd`` the diffuse lobe's and ``n0`` the shading normal
     before a shader's bump or normal map (all three ns where it has none)."""
@@ -110,8 +113,8 @@ def shade_surface(L, geo, closures, lights, iopt, fopt, s, p, ng, ns, nd, n0, p_
 
     if iopt[I_USE_NEE] != 0:
         u0, u1 = sample_2d_pixel(kind, pixel, sample, dim + DIM_LIGHT)
-        if next_event(L, geo, closures, lights, iopt, fopt, beta, p, ng, p_shadow, frame, bump_normals, bumped, wo_l,
-                      entering, mid, u0, u1, bounce):
+        if next_event(L, geo, closures, lights, shaders, world_shading, iopt, fopt, beta, p, ng, p_shadow, frame,
+                      bump_normals, bumped, wo_l, entering, mid, u0, u1, bounce):
             s[SHADOW_RAYS] += 1.0
 
     u0, u1 = sample_2d_pixel(kind, pixel, sample, dim + DIM_BSDF)

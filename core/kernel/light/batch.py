@@ -8,9 +8,9 @@ from . import pick
 
 
 @njit(nogil=True)
-def sample_batch(tag, rows, tris, p, u, wi, dist, point, normal, Le, pdf, delta):
+def sample_batch(lights, p, u, wi, dist, point, normal, Le, pdf, delta):
     for i in range(p.shape[0]):
-        s = pick.sample(tag, rows, tris, load3(p, i), u[i, 0], u[i, 1])
+        s = pick.sample(lights, load3(p, i), u[i, 0], u[i, 1])
         store3(wi, i, s[0])
         dist[i] = s[1]
         store3(point, i, s[2])
@@ -32,7 +32,7 @@ def hit_batch(tag, rows, lights, o, d, tmax, Le, pdf):
 
 @njit(nogil=True)
 def escaped_batch(tag, rows, lights, o, d, Le, pdf):
-    """Term j of ray i: distant light lights[j] (a sun or the world) seen along d[i] from o[i]."""
+    """Term j of ray i: sun disc lights[j] seen along d[i] from o[i]."""
     for i in range(d.shape[0]):
         oi, di = load3(o, i), load3(d, i)
         for j in range(lights.shape[0]):
@@ -46,3 +46,9 @@ def triangle_pdf_batch(tag, rows, prim_prob, prim_area, prim, o, t, d, ng, pdf):
         k = prim[i]
         pdf[i] = pick.triangle_pdf(tag, rows, load3(o, i), prim_prob[k], prim_area[k], t[i], load3(d, i),
                                    load3(ng, i))
+
+
+@njit(nogil=True)
+def world_pdf_batch(lights, o, d, pdf):
+    for i in range(d.shape[0]):
+        pdf[i] = pick.world_pdf(lights, load3(o, i), load3(d, i))

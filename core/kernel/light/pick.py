@@ -12,8 +12,9 @@ from .row import no_sample
 
 
 @njit
-def sample_light(tag, rows, tris, k, p, u0, u1):
+def sample_light(lights, k, p, u0, u1):
     """The sample of light k (density without the pick)."""
+    tag, rows = lights.tag, lights.rows
     kind = tag[k]
     if kind == POINT:
         return point.sample(rows, k, p, u0, u1)
@@ -26,18 +27,20 @@ def sample_light(tag, rows, tris, k, p, u0, u1):
     if kind == ELLIPSE:
         return ellipse.sample(rows, k, p, u0, u1)
     if kind == TRIANGLES:
-        return triangle.sample(tris, p, u0, u1)
-    return world.sample(rows, k, p, u0, u1)
+        return triangle.sample(lights.tris, p, u0, u1)
+    return world.sample(rows, k, lights.env_marginal, lights.env_conditional, u0, u1)
 
 
 @njit
-def sample(tag, rows, tris, p, u0, u1):
-    """Next-event sample at p: a light picked with u0, sampled with (u0 rescaled, u1)."""
-    if tag.shape[0] == 0:
-        return no_sample()
-    k, prob, u0 = importance.choose(tag, rows, p, u0)
-    wi, dist, q, n, Le, pdf, delta = sample_light(tag, rows, tris, k, p, u0, u1)
-    return wi, dist, q, n, Le, pdf * prob, delta
+def sample(lights, p, u0, u1):
+    """Next-event sample at p: a light picked with u0, sampled with (u0 rescaled, u1). The light's
+    row index comes last (-1 for none)."""
+    if lights.tag.shape[0] == 0:
+        wi, dist, q, n, Le, pdf, delta = no_sample()
+        return wi, dist, q, n, Le, pdf, delta, -1
+    k, prob, u0 = importance.choose(lights.tag, lights.rows, p, u0)
+    wi, dist, q, n, Le, pdf, delta = sample_light(lights, k, p, u0, u1)
+    return wi, dist, q, n, Le, pdf * prob, delta, k
 
 
 @njit
@@ -61,15 +64,22 @@ def hit(tag, rows, k, o, d, tmax):
 
 @njit
 def escaped(tag, rows, k, o, d):
-    """(Le, pdf) that light k (a sun or the world) sends along d to a ray from o leaving the scene."""
-    kind = tag[k]
-    if kind == SUN:
-        Le, pdf = sun.escaped(rows, k, d)
-    else:
-        Le, pdf = world.escaped(rows, k, d)
+    """(Le, pdf) that sun k sends along d to a ray from o leaving the scene."""
+    Le, pdf = sun.escaped(rows, k, d)
     if not pdf > 0.0:
         return Le, 0.0
     return Le, pdf * importance.probability(tag, rows, k, o)
+
+
+@njit
+def world_pdf(lights, o, d):
+    """NEE density, with the pick, of direction d for a ray from o that leaves the scene (0 where the
+    world is not among the lights: black, or its Multiple Importance turned off)."""
+    k = lights.world_row
+    if k < 0:
+        return 0.0
+    _, pdf = world.escaped(lights.rows, k, lights.env_marginal, lights.env_conditional, d)
+    return pdf * importance.probability(lights.tag, lights.rows, k, o)
 
 
 @njit

@@ -22,14 +22,19 @@ from .ops import (
     CTX_DUV_DY,
     CTX_GENERATED,
     CTX_I,
+    CTX_IS_CAMERA,
     CTX_N,
     CTX_NG,
     CTX_OBJECT,
     CTX_P,
+    CTX_RAY_DEPTH,
+    CTX_RAY_LENGTH,
     CTX_TANGENT,
     CTX_TANGENT_SIGN,
     CTX_UV,
 )
+
+FLT_MAX = 3.4028234663852886e38     # Cycles' ray length for the world
 
 
 @njit(inline="always")
@@ -50,7 +55,15 @@ def _attribute(ctx, table, prim, u, v, width, slot, dx_slot, dy_slot, du, dv):
 
 
 @njit
-def fill_context(ctx, geo, prim, u, v, p, ng, ns, d, back, t, spread_base, spread_angle, shift):
+def _light_path(ctx, camera, length, depth):
+    ctx[CTX_IS_CAMERA] = 1.0 if camera else 0.0
+    ctx[CTX_RAY_LENGTH] = length
+    ctx[CTX_RAY_DEPTH] = depth
+
+
+@njit
+def fill_context(ctx, geo, prim, u, v, p, ng, ns, d, back, t, spread_base, spread_angle, shift, bounce):
+    _light_path(ctx, bounce == 0, t, bounce)
     _put(ctx, CTX_P, (p[0] + shift[0], p[1] + shift[1], p[2] + shift[2]))
     _put(ctx, CTX_N, ns)
     _put(ctx, CTX_NG, ng)
@@ -76,3 +89,18 @@ def fill_context(ctx, geo, prim, u, v, p, ng, ns, d, back, t, spread_base, sprea
         w = 1.0 - u - v
         ctx[CTX_TANGENT_SIGN] = (w * geo.tangents[prim, 0, 3] + u * geo.tangents[prim, 1, 3]
                                  + v * geo.tangents[prim, 2, 3])
+
+
+@njit
+def background_context(ctx, d, camera, depth):
+    """The world's context for a ray leaving along d, as Cycles sets it for background shaders:
+    position, generated and object coordinates are the direction, the normals and the incoming
+    vector its opposite; no UV, no tangent, nothing moves for bump taps."""
+    for k in range(ctx.shape[0]):
+        ctx[k] = 0.0
+    _light_path(ctx, camera, FLT_MAX, depth)
+    back = scale3(d, -1.0)
+    for slot in (CTX_P, CTX_GENERATED, CTX_OBJECT):
+        _put(ctx, slot, d)
+    for slot in (CTX_N, CTX_NG, CTX_I):
+        _put(ctx, slot, back)

@@ -36,6 +36,7 @@ OP_GAMMA = 25        # a: colour, b: gamma, c: out
 OP_LAYER_WEIGHT = 26  # a: blend, b: normal, c: out fresnel, d: out facing
 OP_FRESNEL = 27      # a: ior, b: normal, c: out
 OP_GRADIENT = 28     # a: GRADIENT_*, b: vector, c: out colour, d: out factor
+OP_ENVIRONMENT = 29  # a: texture, b: direction, c: out colour, d: out alpha, e: INTERP_*, f: ENV_*
 
 # The shading point's context: what OP_CONTEXT reads (world space, camera-relative).
 CTX_P = 0            # position
@@ -56,7 +57,10 @@ CTX_DGEN_DX = 38
 CTX_DGEN_DY = 41
 CTX_DOBJ_DX = 44
 CTX_DOBJ_DY = 47
-N_CTX = 50
+CTX_IS_CAMERA = 50   # the Light Path node: 1 for a camera ray
+CTX_RAY_LENGTH = 51  # the ray's length to the point (Cycles' FLT_MAX for the world)
+CTX_RAY_DEPTH = 52   # bounces before this ray; one more for the world seen by a light sample
+N_CTX = 53
 
 # Math node operations (Blender's order of its enum is not relied on: the compiler maps names).
 MATH_NAMES = ("ADD", "SUBTRACT", "MULTIPLY", "DIVIDE", "MULTIPLY_ADD", "POWER", "LOGARITHM", "SQRT",
@@ -82,6 +86,7 @@ EXTEND = {"REPEAT": 0, "EXTEND": 1, "CLIP": 2, "MIRROR": 3}
 MAPPING = {"POINT": 0, "TEXTURE": 1, "VECTOR": 2, "NORMAL": 3}
 RANGE = {"LINEAR": 0, "STEPPED": 1, "SMOOTHSTEP": 2, "SMOOTHERSTEP": 3}
 NMAP = {"TANGENT": 0, "OBJECT": 1, "WORLD": 2}
+ENV = {"EQUIRECTANGULAR": 0, "MIRROR_BALL": 1}
 GRADIENT = {"LINEAR": 0, "QUADRATIC": 1, "EASING": 2, "DIAGONAL": 3, "SPHERICAL": 4, "QUADRATIC_SPHERE": 5,
             "RADIAL": 6}
 

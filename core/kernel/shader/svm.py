@@ -9,8 +9,9 @@ from ..closure.bump import lift_for_reflection
 from ..closure.layout import DIFFUSE, N_COLUMNS, S_ROUGHNESS, SPECULAR
 from ..closure.microfacet import fresnel_dielectric
 from ..jit import njit
+from ..light.world import map_direction
 from ..math import add3, cross3, dot3, normalize3, scale3
-from .context import fill_context
+from .context import background_context, fill_context
 from .node_math import blend, hsv_to_rgb, math_op, rgb_to_hsv, vector_math
 from .ops import (
     CTX_BACKFACING,
@@ -39,6 +40,7 @@ from .ops import (
     OP_COPY,
     OP_CURVES,
     OP_EMIT,
+    OP_ENVIRONMENT,
     OP_FRESNEL,
     OP_GAMMA,
     OP_GRADIENT,
@@ -63,7 +65,7 @@ from .ops import (
     TABLE_SIZE,
     WIDTH,
 )
-from .texture import checker, gradient, image_lookup
+from .texture import checker, environment_uv, gradient, image_lookup
 
 # The evaluation's state row: each lobe's summed weight (parameters of two lobes of one kind
 # average by weight), the emission, the shading normal and whether one was set.
@@ -324,6 +326,11 @@ def evaluate(sh, m, ctx, reg, state, row):
             r, gg, bb, al = image_lookup(sh.tex_info, sh.tex_bytes, sh.tex_floats, a, reg[b], reg[b + 1], e, f)
             _put3(reg, c, (r, gg, bb))
             reg[d] = al
+        elif op == OP_ENVIRONMENT:
+            eu, ev = environment_uv(f, _v3(reg, b))
+            r, gg, bb, al = image_lookup(sh.tex_info, sh.tex_bytes, sh.tex_floats, a, eu, ev, e, 0)
+            _put3(reg, c, (r, gg, bb))
+            reg[d] = al
         elif op == OP_CHECKER:
             t = checker(_v3(reg, a), reg[d])
             _put3(reg, e, _v3(reg, b) if t > 0.5 else _v3(reg, c))
@@ -405,13 +412,13 @@ def evaluate(sh, m, ctx, reg, state, row):
 
 
 @njit
-def shade_point(shading, sh, geo, m, prim, u, v, p, ng, ns, d, back, t, spread_base, spread_angle):
+def shade_point(shading, sh, geo, m, prim, u, v, p, ng, ns, d, back, t, spread_base, spread_angle, bounce):
     """Evaluate material m's program at a hit into ``shading.closures`` row 0; returns the shading
     frame's normal and the diffuse lobe's: where the program set a normal n, n lifted so that the
     viewer's mirror direction clears the facet (the glossy lobes' normal, closure/bump.py) and n;
     else ns for both."""
     ctx, sc = shading.ctx, shading.closures
-    fill_context(ctx, geo, prim, u, v, p, ng, ns, d, back, t, spread_base, spread_angle, sh.shift)
+    fill_context(ctx, geo, prim, u, v, p, ng, ns, d, back, t, spread_base, spread_angle, sh.shift, bounce)
     mask = evaluate(sh, m, ctx, shading.reg, shading.state, sc.params)
     sc.lobes[0] = mask
     if mask & SPECULAR and mask & DIFFUSE:
@@ -428,3 +435,28 @@ def shade_point(shading, sh, geo, m, prim, u, v, p, ng, ns, d, back, t, spread_b
         if dot3(n_lobes, d) < 0.0:
             return n_lobes, n
     return ns, ns
+
+
+@njit
+def world_radiance(shading, sh, m, d, camera, depth):
+    """Le along d of the world's program m (its emission), evaluated in the world's own scratch."""
+    background_context(shading.ctx, d, camera, depth)
+    evaluate(sh, m, shading.ctx, shading.reg, shading.state, shading.closures.params)
+    st = shading.state
+    return (st[ST_EMISSION], st[ST_EMISSION + 1], st[ST_EMISSION + 2])
+
+
+@njit(nogil=True)
+def bake_world(shading, sh, m, centres, corners):
+    """The world's radiance for rays that are not camera rays at the centre (``centres`` (H, W, 3))
+    and the corners (``corners`` (H + 1, W + 1, 3)) of each cell of an equirectangular map, laid out
+    as light/world.py samples it."""
+    h, w = centres.shape[0], centres.shape[1]
+    for j in range(h):
+        for i in range(w):
+            le = world_radiance(shading, sh, m, map_direction((i + 0.5) / w, (j + 0.5) / h), False, 1)
+            centres[j, i, 0], centres[j, i, 1], centres[j, i, 2] = le
+    for j in range(h + 1):
+        for i in range(w + 1):
+            le = world_radiance(shading, sh, m, map_direction(i / w, j / h), False, 1)
+            corners[j, i, 0], corners[j, i, 1], corners[j, i, 2] = le

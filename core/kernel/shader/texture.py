@@ -127,3 +127,22 @@ def gradient(kind, p):
         r = max(0.999999 - math.sqrt(x * x + y * y + z * z), 0.0)
         f = r * r if kind == 5 else r
     return min(max(f, 0.0), 1.0)
+
+
+@njit
+def environment_uv(projection, d):
+    """Image coordinates of direction d on an environment map (Cycles' conventions): equirectangular,
+    u = 0.5 - azimuth / 2 pi from +X towards +Y and v = 1 - polar angle / pi from +Z; or a mirror ball
+    photographed along +Y."""
+    x, y, z = d
+    n = math.sqrt(x * x + y * y + z * z)
+    if not n > 0.0:
+        return 0.0, 0.0
+    x, y, z = x / n, y / n, z / n
+    if projection == 0:
+        return 0.5 - math.atan2(y, x) / (2.0 * math.pi), 1.0 - math.acos(min(max(z, -1.0), 1.0)) / math.pi
+    y -= 1.0
+    div = 2.0 * math.sqrt(max(-0.5 * y, 0.0))
+    if div > 0.0:
+        x, z = x / div, z / div
+    return 0.5 * (x + 1.0), 0.5 * (z + 1.0)

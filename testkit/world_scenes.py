@@ -1,0 +1,129 @@
+"""Test scenes lit by world node graphs, built as artists build them: an HDRI on an Environment
+Texture turned by a Mapping node, and a world that shows one backdrop to the camera and lights the
+scene with another (Light Path > Is Camera Ray into a Mix Shader).
+
+The environment images are made here (a sky with a sun and a warm window, as radiance) and packed
+into the .blend, so the scenes need no files on disk."""
+import math
+
+import bpy
+import numpy as np
+
+from . import blender_scenes as bs
+from .shader_scenes import _image, _link, _material, _node, _principled
+
+HDRI_SIZE = (256, 128)
+
+
+def sky_radiance(d):
+    """The test environment's radiance along unit directions d (..., 3): a blue sky brightening to
+    the horizon, a brown ground, a soft sun (15 W/m^2/sr, 0.12 rad) and a warm window near the horizon."""
+    z = np.clip(d[..., 2], -1.0, 1.0)
+    up = np.clip(z, 0.0, 1.0)[..., None]
+    sky = (1.0 - up) * np.array([0.9, 0.95, 1.0]) + up * np.array([0.25, 0.45, 0.95])
+    ground = np.array([0.18, 0.13, 0.09])
+    out = np.where((z >= 0.0)[..., None], sky, ground)
+    sun = np.array([math.cos(math.radians(30)) * math.cos(math.radians(-50)),
+                    math.cos(math.radians(30)) * math.sin(math.radians(-50)), math.sin(math.radians(30))])
+    angle = np.arccos(np.clip(d @ sun, -1.0, 1.0))
+    out = out + (angle < 0.12)[..., None] * np.array([15.0, 14.0, 12.0])
+    azimuth = np.arctan2(d[..., 1], d[..., 0])
+    window = (np.abs(azimuth - math.radians(120)) < 0.25) & (z > 0.05) & (z < 0.3)
+    return out + window[..., None] * np.array([3.0, 1.6, 0.6])
+
+
+def _equirect_pixels(w, h):
+    """Texel centres of an equirectangular image as Cycles maps it (u = 0.5 - azimuth / 2 pi,
+    v = 1 - polar / pi; rows from the bottom)."""
+    v, u = (np.mgrid[0:h, 0:w] + 0.5) / np.array([h, w])[:, None, None]
+    phi, theta = math.pi * (1.0 - 2.0 * u), math.pi * (1.0 - v)
+    d = np.stack([np.sin(theta) * np.cos(phi), np.sin(theta) * np.sin(phi), np.cos(theta)], axis=-1)
+    return d
+
+
+def _mirror_ball_pixels(size):
+    """Directions a mirror ball photographed along +Y reflects at each texel (Cycles' mapping); texels
+    outside the ball get the direction straight behind it."""
+    v, u = (np.mgrid[0:size, 0:size] + 0.5) / size
+    x, z = 2.0 * u - 1.0, 2.0 * v - 1.0
+    inside = x * x + z * z <= 1.0
+    y = -np.sqrt(np.maximum(1.0 - x * x - z * z, 0.0))
+    n = np.stack([x, y, z], axis=-1)
+    i = np.array([0.0, -1.0, 0.0])
+    d = 2.0 * (n @ i)[..., None] * n - i
+    d[~inside] = (0.0, 1.0, 0.0)
+    return d
+
+
+def _hdri(name, directions):
+    rgb = sky_radiance(directions)
+    rgba = np.concatenate([rgb, np.ones(rgb.shape[:-1] + (1,))], axis=-1)
+    return _image(name, rgba, colorspace="Linear Rec.709", float_buffer=True)
+
+
+def _world(scene, name):
+    world = bpy.data.worlds.new(name)
+    tree = world.node_tree
+    tree.nodes.clear()
+    out = tree.nodes.new("ShaderNodeOutputWorld")
+    scene.world = world
+    return world, tree, out
+
+
+def _spheres_on_ground(scene):
+    bs._plane(scene, size=8.0, color=(0.5, 0.5, 0.5))
+    diffuse, tree, out = _material("Matte")
+    _principled(tree, out, **{"Base Color": (0.8, 0.8, 0.8, 1), "Roughness": 1.0, "Specular IOR Level": 0.0})
+    rough, tree, out = _material("BrushedGold")
+    _principled(tree, out, **{"Base Color": (0.95, 0.7, 0.35, 1), "Metallic": 1.0, "Roughness": 0.3})
+    mirror, tree, out = _material("Mirror")
+    _principled(tree, out, **{"Base Color": (0.9, 0.9, 0.9, 1), "Metallic": 1.0, "Roughness": 0.0})
+    plastic, tree, out = _material("RedPlastic")
+    _principled(tree, out, **{"Base Color": (0.7, 0.1, 0.08, 1), "Roughness": 0.15})
+    bs._sphere_row(scene, [diffuse, rough, mirror, plastic])
+    bs._camera(scene, (0.0, -3.8, 1.1), (82, 0, 0), lens=35)
+
+
+def hdri_spheres():
+    """Four spheres (matte, rough gold, mirror, red plastic) on a grey ground under an HDRI: an
+    equirectangular Environment Texture, turned 40 degrees about Z by a Mapping node on the Generated
+    coordinates. The camera sees the sky above the horizon."""
+    scene = bs._empty()
+    _spheres_on_ground(scene)
+    world, tree, out = _world(scene, "HDRI")
+    coord = _node(tree, "ShaderNodeTexCoord")
+    mapping = _node(tree, "ShaderNodeMapping")
+    mapping.inputs["Rotation"].default_value = (0.0, 0.0, math.radians(40))
+    env = _node(tree, "ShaderNodeTexEnvironment")
+    env.image = _hdri("sky", _equirect_pixels(*HDRI_SIZE))
+    bg = _node(tree, "ShaderNodeBackground", in_1=1.5)
+    _link(tree, coord.outputs["Generated"], mapping.inputs["Vector"])
+    _link(tree, mapping.outputs["Vector"], env.inputs["Vector"])
+    _link(tree, env.outputs["Color"], bg.inputs["Color"])
+    _link(tree, bg.outputs[0], out.inputs["Surface"])
+    return scene
+
+
+def camera_backdrop():
+    """The spheres lit by a mirror-ball environment (an Environment Texture, Mirror Ball projection,
+    no vector: the ray's direction), while the camera sees a plain grey backdrop: a Mix Shader of the
+    two Backgrounds by Light Path > Is Camera Ray."""
+    scene = bs._empty()
+    _spheres_on_ground(scene)
+    world, tree, out = _world(scene, "Backdrop")
+    env = _node(tree, "ShaderNodeTexEnvironment", projection="MIRROR_BALL")
+    env.image = _hdri("ball", _mirror_ball_pixels(192))
+    light = _node(tree, "ShaderNodeBackground")
+    backdrop = _node(tree, "ShaderNodeBackground", in_1=1.0)
+    backdrop.inputs["Color"].default_value = (0.6, 0.6, 0.62, 1.0)
+    path = _node(tree, "ShaderNodeLightPath")
+    mix = _node(tree, "ShaderNodeMixShader")
+    _link(tree, env.outputs["Color"], light.inputs["Color"])
+    _link(tree, path.outputs["Is Camera Ray"], mix.inputs["Fac"])
+    _link(tree, light.outputs[0], mix.inputs[1])
+    _link(tree, backdrop.outputs[0], mix.inputs[2])
+    _link(tree, mix.outputs[0], out.inputs["Surface"])
+    return scene
+
+
+SCENES = {f.__name__: f for f in (hdri_spheres, camera_backdrop)}

@@ -1,0 +1,93 @@
+"""What the world's translation reads: its node graph as a program (a constant graph folds to a
+colour), Cycles' world sampling settings, and a warning naming the world and the node for what it
+drops (a BSDF in the world, an unsupported node or output, ray visibility)."""
+import pytest
+
+pytestmark = pytest.mark.blender
+
+
+def _world(bpy):
+    world = bpy.data.worlds.new("Sky")
+    tree = world.node_tree
+    tree.nodes.clear()
+    out = tree.nodes.new("ShaderNodeOutputWorld")
+    bpy.context.scene.world = world
+    return world, tree, out
+
+
+def _sync(bpy):
+    from ovtigre.addon.sync import sync_scene
+    bpy.context.view_layer.update()
+    return sync_scene(bpy.context.evaluated_depsgraph_get(), 8, 8)
+
+
+@pytest.fixture
+def scene(bpy_module):
+    from ovtigre.testkit import blender_scenes as bs
+    scene = bs._empty()
+    bs._camera(scene, (0, 0, 5), (0, 0, 0))
+    return scene
+
+
+def test_a_constant_world_graph_folds_to_its_colour(bpy_module, scene):
+    world, tree, out = _world(bpy_module)
+    bg = tree.nodes.new("ShaderNodeBackground")
+    bg.inputs["Color"].default_value = (0.2, 0.3, 0.4, 1.0)
+    bg.inputs["Strength"].default_value = 2.0
+    rgb = tree.nodes.new("ShaderNodeRGB")
+    rgb.outputs[0].default_value = (0.5, 0.5, 0.5, 1.0)
+    mix = tree.nodes.new("ShaderNodeMixShader")
+    mix.inputs["Fac"].default_value = 0.25
+    bg2 = tree.nodes.new("ShaderNodeBackground")
+    tree.links.new(rgb.outputs[0], bg2.inputs["Color"])
+    tree.links.new(bg.outputs[0], mix.inputs[1])
+    tree.links.new(bg2.outputs[0], mix.inputs[2])
+    tree.links.new(mix.outputs[0], out.inputs["Surface"])
+    core_scene, log = _sync(bpy_module)
+    assert log.warnings == []
+    assert core_scene.background.program is None
+    assert core_scene.world == pytest.approx([0.75 * 0.4 + 0.25 * 0.5, 0.75 * 0.6 + 0.125, 0.75 * 0.8 + 0.125])
+
+
+def test_an_environment_texture_is_a_program_sampled_at_its_resolution(bpy_module, scene):
+    from ovtigre.testkit import blender_scenes as bs
+    bs.SCENES["hdri_spheres"]()
+    core_scene, log = _sync(bpy_module)
+    assert log.warnings == []
+    w = core_scene.background
+    assert w.program is not None and w.sampling == "AUTOMATIC" and w.resolution == (256, 128)
+    world = bpy_module.context.scene.world
+    world.cycles.sampling_method = "MANUAL"
+    world.cycles.sample_map_resolution = 512
+    world.update_tag()                      # add-on properties do not tag the depsgraph themselves
+    assert _sync(bpy_module)[0].background.resolution == (512, 256)
+    world.cycles.sampling_method = "NONE"
+    world.update_tag()
+    assert not _sync(bpy_module)[0].background.sampled
+
+
+def test_what_the_world_drops_is_named(bpy_module, scene):
+    world, tree, out = _world(bpy_module)
+    diffuse = tree.nodes.new("ShaderNodeBsdfDiffuse")
+    add = tree.nodes.new("ShaderNodeAddShader")
+    bg = tree.nodes.new("ShaderNodeBackground")
+    sky = tree.nodes.new("ShaderNodeTexSky")
+    path = tree.nodes.new("ShaderNodeLightPath")
+    bg2 = tree.nodes.new("ShaderNodeBackground")
+    tree.links.new(sky.outputs["Color"], bg.inputs["Color"])
+    tree.links.new(path.outputs["Is Diffuse Ray"], bg2.inputs["Strength"])
+    tree.links.new(diffuse.outputs[0], add.inputs[0])
+    tree.links.new(bg.outputs[0], add.inputs[1])
+    mix = tree.nodes.new("ShaderNodeMixShader")
+    tree.links.new(add.outputs[0], mix.inputs[1])
+    tree.links.new(bg2.outputs[0], mix.inputs[2])
+    tree.links.new(mix.outputs[0], out.inputs["Surface"])
+    world.cycles_visibility.glossy = False
+    _, log = _sync(bpy_module)
+    text = "\n".join(log.warnings)
+    assert "World 'Sky' / node 'Diffuse BSDF': a BSDF in the world emits nothing" in text
+    assert "node 'Background (Background)': Color is driven by Sky Texture, which is not supported yet" in text
+    assert ("node 'Background (Background.001)': Strength is driven by Is Diffuse Ray of Light Path, "
+            "which is not supported yet") in text
+    assert "World 'Sky': ray visibility off for glossy is not supported yet" in text
+    assert len(log.warnings) == 4, log.warnings
