@@ -86,8 +86,8 @@ def mesh_1m():
 
 SCENES = {"cornell": bs.cornell, "glossy": bs.glossy_spheres, "principled": bs.principled_spheres,
           "glass": bs.glass_spheres, "textured": bs.SCENES["image_textures"], "bumped": bs.SCENES["bumped_spheres"],
-          "mesh_1m": mesh_1m}
-QUICK = ("cornell", "glossy", "glass", "textured")
+          "hdri": bs.SCENES["hdri_spheres"], "mesh_1m": mesh_1m}
+QUICK = ("cornell", "glossy", "glass", "textured", "hdri")
 
 
 class CyclesStats:

@@ -51,9 +51,11 @@ class Setting:
         """Raise ValueError unless ``value`` is in the setting's choices and range."""
         if self.items and value not in self.choices:
             raise ValueError(f"{self.name} must be one of {self.choices}, not {value!r}")
-        if self.min is not None and value < self.min:
+        # A bound read back from Blender's float32 property is the bound (0.01 -> 0.0099999998).
+        slack = 1e-6 if isinstance(value, float) else 0
+        if self.min is not None and value < self.min - slack * abs(self.min):
             raise ValueError(f"{self.name} must be at least {self.min}, not {value!r}")
-        if self.max is not None and value > self.max:
+        if self.max is not None and value > self.max + slack * abs(self.max):
             raise ValueError(f"{self.name} must be at most {self.max}, not {value!r}")
 
 

@@ -400,8 +400,9 @@ from . import shader_scenes  # noqa: E402  (its scenes use the helpers above)
 
 SCENES.update(shader_scenes.SCENES)
 
-from . import world_scenes  # noqa: E402
+from . import noise_scenes, world_scenes  # noqa: E402
 
+SCENES.update(noise_scenes.SCENES)
 SCENES.update(world_scenes.SCENES)
 CLAMPS = {"cornell_clamped": (3.0, 0.25)}        # scene -> (direct, indirect), on both engines
 BOUNCES = {"cornell_direct": 0}                  # scene -> max bounces, on both engines (default MAX_BOUNCES)

@@ -64,7 +64,9 @@ class ValueCompiler:
         for sock in node.inputs:
             if sock.identifier == name and sock.enabled:
                 return sock
-        return next((s for s in node.inputs if s.name == name and s.enabled), node.inputs[name])
+        found = next((s for s in node.inputs if s.name == name and s.enabled), None)
+        # An unavailable socket (a Noise Texture's W in 3D): Blender's lookup by name skips it.
+        return found or next(s for s in node.inputs if name in (s.identifier, s.name))
 
     def is_linked(self, node, name, groups=()):
         return self._source(self._socket(node, name), groups) is not None
@@ -256,6 +258,27 @@ class ValueCompiler:
         color, fac = self.b.scalar_op(O.OP_CHECKER, (vec, c1, c2, scale),
                                       ins=[(vec, 3), (c1, 3), (c2, 3), (scale, 1)], n_out=2)
         return {"Color": (color, 3), "Fac": (fac, 1)}
+
+    def val_ShaderNodeTexNoise(self, node, groups):
+        """Fac and Color each compile when first read (Color costs two more fractal sums)."""
+        b = self.b
+        vec = self._vector_or(node, groups, O.CTX_GENERATED)
+        names = ("W", "Scale", "Detail", "Roughness", "Lacunarity", "Offset", "Gain", "Distortion")
+        block = b.block([(vec, 3)] + [(self._in(node, groups, name, 1), 1) for name in names])
+        normalize = 1 if getattr(node, "normalize", True) else 0
+
+        def output(color):
+            out = b.scalar_op(O.OP_NOISE, (block, O.DIMENSIONS[node.noise_dimensions], O.NOISE[node.noise_type],
+                                           normalize | (2 if color else 0)), ins=[(block, 11)], n_out=2)
+            return (out[0], 3) if color else (out[1], 1)
+        return {"Fac": lambda: output(False), "Color": lambda: output(True)}
+
+    def val_ShaderNodeTexWhiteNoise(self, node, groups):
+        b = self.b
+        vec, w = self._in(node, groups, "Vector", 3), self._in(node, groups, "W", 1)
+        color, value = b.scalar_op(O.OP_WHITE_NOISE, (vec, w, O.DIMENSIONS[node.noise_dimensions]),
+                                   ins=[(vec, 3), (w, 1)], n_out=2)
+        return {"Value": (value, 1), "Color": (color, 3)}
 
     def val_ShaderNodeTexGradient(self, node, groups):
         vec = self._vector_or(node, groups, O.CTX_GENERATED)

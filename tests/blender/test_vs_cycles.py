@@ -56,7 +56,8 @@ COMPARED = ["cornell", "cornell_emissive", "sun_plane", "uniform_world", "depth_
             "instances", "glossy_spheres", "principled_spheres", "point_lights", "spot_lights",
             "emissive_sphere_wall", "ceiling_panel", "mirrored_glass_cylinder", "principled_cube",
             "transparent_film", "disk_lamps", "image_textures", "procedural_textures", "bumped_spheres", "node_zoo",
-            "rough_diffuse", "hdri_spheres", "camera_backdrop"]
+            "rough_diffuse", "hdri_spheres", "camera_backdrop",
+               "noise_textures"]
 
 
 @pytest.mark.parametrize("name", COMPARED)

@@ -51,3 +51,16 @@ def test_a_setting_added_to_the_table_reaches_the_core_and_the_command_line():
 def test_the_core_refuses_what_the_table_refuses(name, bad):
     with pytest.raises(ValueError, match=name):
         replace(st.RenderSettings(), **{name: bad})
+
+
+def test_a_bound_read_back_from_blender_as_float32_is_in_range():
+    """Blender stores float properties as float32: its minimum filter width 0.01 reads back as
+    0.0099999998, which is the bound itself, not below it."""
+    import numpy as np
+
+    from ovtigre.core.settings import SETTINGS
+    width = next(s for s in SETTINGS if s.name == "filter_width")
+    width.check(float(np.float32(width.min)))
+    width.check(float(np.float32(width.max)))
+    with pytest.raises(ValueError):
+        width.check(0.5 * width.min)

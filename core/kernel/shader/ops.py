@@ -37,6 +37,9 @@ OP_LAYER_WEIGHT = 26  # a: blend, b: normal, c: out fresnel, d: out facing
 OP_FRESNEL = 27      # a: ior, b: normal, c: out
 OP_GRADIENT = 28     # a: GRADIENT_*, b: vector, c: out colour, d: out factor
 OP_ENVIRONMENT = 29  # a: texture, b: direction, c: out colour, d: out alpha, e: INTERP_*, f: ENV_*
+OP_NOISE = 30        # a: block (vector, w, scale, detail, roughness, lacunarity, offset, gain, distortion),
+                     # b: dimensions, c: NOISE_*, d: normalize | 2 colour wanted, e: out colour, f: out factor
+OP_WHITE_NOISE = 31  # a: vector, b: w, c: dimensions, d: out colour, e: out value
 
 # The shading point's context: what OP_CONTEXT reads (world space, camera-relative).
 CTX_P = 0            # position
@@ -87,6 +90,8 @@ MAPPING = {"POINT": 0, "TEXTURE": 1, "VECTOR": 2, "NORMAL": 3}
 RANGE = {"LINEAR": 0, "STEPPED": 1, "SMOOTHSTEP": 2, "SMOOTHERSTEP": 3}
 NMAP = {"TANGENT": 0, "OBJECT": 1, "WORLD": 2}
 ENV = {"EQUIRECTANGULAR": 0, "MIRROR_BALL": 1}
+NOISE = {"MULTIFRACTAL": 0, "FBM": 1, "HYBRID_MULTIFRACTAL": 2, "RIDGED_MULTIFRACTAL": 3, "HETERO_TERRAIN": 4}
+DIMENSIONS = {"1D": 1, "2D": 2, "3D": 3, "4D": 4}
 GRADIENT = {"LINEAR": 0, "QUADRATIC": 1, "EASING": 2, "DIAGONAL": 3, "SPHERICAL": 4, "QUADRATIC_SPHERE": 5,
             "RADIAL": 6}
 

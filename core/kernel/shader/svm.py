@@ -13,6 +13,7 @@ from ..light.world import map_direction
 from ..math import add3, cross3, dot3, normalize3, scale3
 from .context import background_context, fill_context
 from .node_math import blend, hsv_to_rgb, math_op, rgb_to_hsv, vector_math
+from .noise import noise_texture, white_noise
 from .ops import (
     CTX_BACKFACING,
     CTX_DGEN_DX,
@@ -54,6 +55,7 @@ from .ops import (
     OP_MATH,
     OP_MIX_COLOR,
     OP_MIX_VECTOR,
+    OP_NOISE,
     OP_NORMAL_MAP,
     OP_OFFSET,
     OP_RGB_TO_BW,
@@ -61,6 +63,7 @@ from .ops import (
     OP_SET_NORMAL,
     OP_TABLE,
     OP_VECTOR_MATH,
+    OP_WHITE_NOISE,
     TABLE_RAMP_CONSTANT,
     TABLE_SIZE,
     WIDTH,
@@ -331,6 +334,15 @@ def evaluate(sh, m, ctx, reg, state, row):
             r, gg, bb, al = image_lookup(sh.tex_info, sh.tex_bytes, sh.tex_floats, a, eu, ev, e, 0)
             _put3(reg, c, (r, gg, bb))
             reg[d] = al
+        elif op == OP_NOISE:
+            fac, col = noise_texture(b, c, d & 1, d & 2, _v3(reg, a), reg[a + 3], reg[a + 4], reg[a + 5], reg[a + 6],
+                                     reg[a + 7], reg[a + 8], reg[a + 9], reg[a + 10])
+            _put3(reg, e, col)
+            reg[f] = fac
+        elif op == OP_WHITE_NOISE:
+            val, col = white_noise(c, _v3(reg, a), reg[b])
+            _put3(reg, d, col)
+            reg[e] = val
         elif op == OP_CHECKER:
             t = checker(_v3(reg, a), reg[d])
             _put3(reg, e, _v3(reg, b) if t > 0.5 else _v3(reg, c))

@@ -1,0 +1,72 @@
+"""Test scenes for the noise textures, built as artists use them: a marbled floor (Noise through a
+Color Ramp), noise in a material's colour and roughness, a noise bump, and a voxel pattern of
+White Noise per cell (Snap on object coordinates)."""
+from . import blender_scenes as bs
+from .shader_scenes import _link, _material, _node, _principled
+
+
+def _sock(node, identifier):
+    return next(s for s in node.inputs if s.identifier == identifier)
+
+
+def _noise(tree, dims="3D", kind="FBM", scale=4.0, detail=4.0, distortion=0.0, coordinates=None):
+    n = _node(tree, "ShaderNodeTexNoise", noise_dimensions=dims, noise_type=kind)
+    _sock(n, "Scale").default_value = scale
+    _sock(n, "Detail").default_value = detail
+    _sock(n, "Distortion").default_value = distortion
+    if coordinates is not None:
+        coord = _node(tree, "ShaderNodeTexCoord")
+        _link(tree, coord.outputs[coordinates], _sock(n, "Vector"))
+    return n
+
+
+def noise_textures():
+    """In the studio: a marbled floor (3D fBM, distorted, through a Color Ramp, Generated
+    coordinates); a sphere whose colour is 4D noise's Color and whose roughness is its Fac; a sphere
+    bumped by ridged multifractal noise; a sphere of White Noise voxels (object coordinates snapped
+    to 8 cm cells)."""
+    scene = bs._empty()
+    bs._studio(scene)
+    floor, tree, out = _material("Marble")
+    bsdf = _principled(tree, out, Roughness=0.6)
+    n = _noise(tree, scale=60.0, detail=3.0, distortion=1.5)
+    ramp = _node(tree, "ShaderNodeValToRGB")
+    ramp.color_ramp.elements[0].position, ramp.color_ramp.elements[1].position = 0.4, 0.6
+    ramp.color_ramp.elements[0].color = (0.1, 0.12, 0.15, 1)
+    ramp.color_ramp.elements[1].color = (0.85, 0.82, 0.78, 1)
+    _link(tree, n.outputs["Fac"], ramp.inputs["Fac"])
+    _link(tree, ramp.outputs["Color"], bsdf.inputs["Base Color"])
+    ground = scene.objects["Plane"]
+    ground.data.materials.clear()
+    ground.data.materials.append(floor)
+
+    colored, tree, out = _material("NoiseColour")
+    bsdf = _principled(tree, out)
+    n = _noise(tree, dims="4D", scale=5.0, detail=2.0, coordinates="Object")
+    _sock(n, "W").default_value = 0.7
+    _link(tree, n.outputs["Color"], bsdf.inputs["Base Color"])
+    _link(tree, n.outputs["Fac"], bsdf.inputs["Roughness"])
+
+    bumped, tree, out = _material("RidgedBump")
+    bsdf = _principled(tree, out, **{"Base Color": (0.6, 0.45, 0.3, 1), "Roughness": 0.35})
+    n = _noise(tree, kind="RIDGED_MULTIFRACTAL", scale=6.0, detail=3.0, coordinates="Object")
+    _sock(n, "Offset").default_value = 1.0
+    bump = _node(tree, "ShaderNodeBump")
+    bump.inputs["Distance"].default_value = 0.03
+    _link(tree, n.outputs["Fac"], bump.inputs["Height"])
+    _link(tree, bump.outputs["Normal"], bsdf.inputs["Normal"])
+
+    voxels, tree, out = _material("Voxels")
+    bsdf = _principled(tree, out, Roughness=0.5)
+    coord = _node(tree, "ShaderNodeTexCoord")
+    snap = _node(tree, "ShaderNodeVectorMath", operation="SNAP")
+    snap.inputs[1].default_value = (0.08, 0.08, 0.08)
+    white = _node(tree, "ShaderNodeTexWhiteNoise", noise_dimensions="3D")
+    _link(tree, coord.outputs["Object"], snap.inputs[0])
+    _link(tree, snap.outputs[0], _sock(white, "Vector"))
+    _link(tree, white.outputs["Color"], bsdf.inputs["Base Color"])
+    bs._sphere_row(scene, [colored, bumped, voxels])
+    return scene
+
+
+SCENES = {"noise_textures": noise_textures}
