@@ -1,6 +1,7 @@
 """Test scenes for the noise textures, built as artists use them: a marbled floor (Noise through a
-Color Ramp), noise in a material's colour and roughness, a noise bump, and a voxel pattern of
-White Noise per cell (Snap on object coordinates)."""
+Color Ramp), noise in a material's colour and roughness, a noise bump, a voxel pattern of White
+Noise per cell (Snap on object coordinates), and Voronoi tiles with grout (cell colours, the
+distance to their edges as a bump)."""
 from . import blender_scenes as bs
 from .shader_scenes import _link, _material, _node, _principled
 
@@ -65,7 +66,24 @@ def noise_textures():
     _link(tree, coord.outputs["Object"], snap.inputs[0])
     _link(tree, snap.outputs[0], _sock(white, "Vector"))
     _link(tree, white.outputs["Color"], bsdf.inputs["Base Color"])
-    bs._sphere_row(scene, [colored, bumped, voxels])
+    tiles, tree, out = _material("VoronoiTiles")
+    bsdf = _principled(tree, out, Roughness=0.3)
+    cells = _node(tree, "ShaderNodeTexVoronoi")
+    _sock(cells, "Scale").default_value = 7.0
+    edges = _node(tree, "ShaderNodeTexVoronoi", feature="DISTANCE_TO_EDGE")
+    _sock(edges, "Scale").default_value = 7.0
+    grout = _node(tree, "ShaderNodeMapRange")
+    grout.inputs["From Max"].default_value = 0.08
+    bump = _node(tree, "ShaderNodeBump")
+    bump.inputs["Distance"].default_value = 0.01
+    coord = _node(tree, "ShaderNodeTexCoord")
+    for v in (cells, edges):
+        _link(tree, coord.outputs["Object"], _sock(v, "Vector"))
+    _link(tree, cells.outputs["Color"], bsdf.inputs["Base Color"])
+    _link(tree, edges.outputs["Distance"], grout.inputs["Value"])
+    _link(tree, grout.outputs["Result"], bump.inputs["Height"])
+    _link(tree, bump.outputs["Normal"], bsdf.inputs["Normal"])
+    bs._sphere_row(scene, [colored, bumped, voxels, tiles])
     return scene
 
 

@@ -280,6 +280,17 @@ class ValueCompiler:
                                    ins=[(vec, 3), (w, 1)], n_out=2)
         return {"Value": (value, 1), "Color": (color, 3)}
 
+    def val_ShaderNodeTexVoronoi(self, node, groups):
+        b = self.b
+        vec = self._vector_or(node, groups, O.CTX_GENERATED)
+        names = ("W", "Scale", "Detail", "Roughness", "Lacunarity", "Smoothness", "Exponent", "Randomness")
+        block = b.block([(vec, 3)] + [(self._in(node, groups, name, 1), 1) for name in names])
+        flags = O.METRIC[node.distance] | (8 if getattr(node, "normalize", False) else 0)
+        out = b.scalar_op(O.OP_VORONOI, (block, O.DIMENSIONS[node.voronoi_dimensions], O.VORONOI[node.feature], flags),
+                          ins=[(block, 11)], out_width=9)
+        return {"Distance": (out, 1), "Color": (out + 1, 3), "Position": (out + 4, 3), "W": (out + 7, 1),
+                "Radius": (out + 8, 1)}
+
     def val_ShaderNodeTexGradient(self, node, groups):
         vec = self._vector_or(node, groups, O.CTX_GENERATED)
         color, fac = self.b.scalar_op(O.OP_GRADIENT, (O.GRADIENT[node.gradient_type], vec), ins=[(vec, 3)], n_out=2)

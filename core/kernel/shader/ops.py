@@ -40,6 +40,9 @@ OP_ENVIRONMENT = 29  # a: texture, b: direction, c: out colour, d: out alpha, e:
 OP_NOISE = 30        # a: block (vector, w, scale, detail, roughness, lacunarity, offset, gain, distortion),
                      # b: dimensions, c: NOISE_*, d: normalize | 2 colour wanted, e: out colour, f: out factor
 OP_WHITE_NOISE = 31  # a: vector, b: w, c: dimensions, d: out colour, e: out value
+OP_VORONOI = 32      # a: block (vector, w, scale, detail, roughness, lacunarity, smoothness, exponent, randomness),
+                     # b: dimensions, c: VORONOI_*, d: METRIC_* | 8 normalize,
+                     # e: out block (distance, colour, position, w, radius)
 
 # The shading point's context: what OP_CONTEXT reads (world space, camera-relative).
 CTX_P = 0            # position
@@ -92,6 +95,8 @@ NMAP = {"TANGENT": 0, "OBJECT": 1, "WORLD": 2}
 ENV = {"EQUIRECTANGULAR": 0, "MIRROR_BALL": 1}
 NOISE = {"MULTIFRACTAL": 0, "FBM": 1, "HYBRID_MULTIFRACTAL": 2, "RIDGED_MULTIFRACTAL": 3, "HETERO_TERRAIN": 4}
 DIMENSIONS = {"1D": 1, "2D": 2, "3D": 3, "4D": 4}
+VORONOI = {"F1": 0, "F2": 1, "SMOOTH_F1": 2, "DISTANCE_TO_EDGE": 3, "N_SPHERE_RADIUS": 4}
+METRIC = {"EUCLIDEAN": 0, "MANHATTAN": 1, "CHEBYCHEV": 2, "MINKOWSKI": 3}
 GRADIENT = {"LINEAR": 0, "QUADRATIC": 1, "EASING": 2, "DIAGONAL": 3, "SPHERICAL": 4, "QUADRATIC_SPHERE": 5,
             "RADIAL": 6}
 

@@ -63,12 +63,14 @@ from .ops import (
     OP_SET_NORMAL,
     OP_TABLE,
     OP_VECTOR_MATH,
+    OP_VORONOI,
     OP_WHITE_NOISE,
     TABLE_RAMP_CONSTANT,
     TABLE_SIZE,
     WIDTH,
 )
 from .texture import checker, environment_uv, gradient, image_lookup
+from .voronoi import voronoi_texture
 
 # The evaluation's state row: each lobe's summed weight (parameters of two lobes of one kind
 # average by weight), the emission, the shading normal and whether one was set.
@@ -343,6 +345,14 @@ def evaluate(sh, m, ctx, reg, state, row):
             val, col = white_noise(c, _v3(reg, a), reg[b])
             _put3(reg, d, col)
             reg[e] = val
+        elif op == OP_VORONOI:
+            dist, col, pos, vw, radius = voronoi_texture(b, c, d & 7, d & 8, _v3(reg, a), reg[a + 3], reg[a + 4],
+                                                         reg[a + 5], reg[a + 6], reg[a + 7], reg[a + 8], reg[a + 9],
+                                                         reg[a + 10])
+            reg[e] = dist
+            _put3(reg, e + 1, col)
+            _put3(reg, e + 4, pos)
+            reg[e + 7], reg[e + 8] = vw, radius
         elif op == OP_CHECKER:
             t = checker(_v3(reg, a), reg[d])
             _put3(reg, e, _v3(reg, b) if t > 0.5 else _v3(reg, c))
