@@ -3,11 +3,11 @@ texture of the camera ray's direction, so one sample per pixel with a 0.01-pixel
 texture at (nearly) the same point in both engines, with no Monte Carlo noise.
 
 Claims: every Noise and Voronoi configuration (each dimension count, fractal type, feature and
-metric, distortion, detail, each output) agrees with Cycles to 2e-3 of its value range at 99% of the pixels (the texture's change
-over the filter's 0.01-pixel jitter), 30x below the difference between two neighbouring
-configurations (W shifted by 0.05); White Noise agrees exactly (float32) at 97% of the
-pixels, the others lying on the edges of the cells it hashes (where the two engines' ray directions
-round to different cells), and so does a Voronoi cell's colour (F1, F2)."""
+metric, distortion, detail, each output) agrees with Cycles to 2e-3 of its value range at 99% of
+the pixels (the texture's change over the filter's 0.01-pixel jitter), 30x below the difference
+that shifting W by a quarter makes; White Noise, and a Voronoi cell's colour (F1, F2), agree
+exactly (float32) at 97% of the pixels, the others lying on the edges of the cells they hash
+(where the two engines' ray directions round to different cells)."""
 import numpy as np
 import pytest
 
