@@ -1,6 +1,7 @@
 """Test scenes for the noise textures, built as artists use them: a marbled floor (Noise through a
 Color Ramp), noise in a material's colour and roughness, a noise bump, a voxel pattern of White
-Noise per cell (Snap on object coordinates), and Voronoi tiles with grout (cell colours, the
+Noise per cell (Snap on object coordinates) mixed with bricks by waves, magic in a roughness, and
+Voronoi tiles with grout (cell colours, the
 distance to their edges as a bump)."""
 from . import blender_scenes as bs
 from .shader_scenes import _link, _material, _node, _principled
@@ -8,6 +9,10 @@ from .shader_scenes import _link, _material, _node, _principled
 
 def _sock(node, identifier):
     return next(s for s in node.inputs if s.identifier == identifier)
+
+
+def _sock_out(node, identifier):
+    return next(s for s in node.outputs if s.identifier == identifier)
 
 
 def _noise(tree, dims="3D", kind="FBM", scale=4.0, detail=4.0, distortion=0.0, coordinates=None):
@@ -57,15 +62,32 @@ def noise_textures():
     _link(tree, n.outputs["Fac"], bump.inputs["Height"])
     _link(tree, bump.outputs["Normal"], bsdf.inputs["Normal"])
 
-    voxels, tree, out = _material("Voxels")
-    bsdf = _principled(tree, out, Roughness=0.5)
+    voxels, tree, out = _material("VoxelsAndBricks")
+    bsdf = _principled(tree, out)
     coord = _node(tree, "ShaderNodeTexCoord")
     snap = _node(tree, "ShaderNodeVectorMath", operation="SNAP")
     snap.inputs[1].default_value = (0.08, 0.08, 0.08)
     white = _node(tree, "ShaderNodeTexWhiteNoise", noise_dimensions="3D")
     _link(tree, coord.outputs["Object"], snap.inputs[0])
     _link(tree, snap.outputs[0], _sock(white, "Vector"))
-    _link(tree, white.outputs["Color"], bsdf.inputs["Base Color"])
+    bricks = _node(tree, "ShaderNodeTexBrick", offset=0.4)
+    _sock(bricks, "Scale").default_value = 3.0
+    _sock(bricks, "Mortar Size").default_value = 0.04
+    _sock(bricks, "Color1").default_value = (0.7, 0.25, 0.15, 1)
+    _sock(bricks, "Color2").default_value = (0.5, 0.35, 0.25, 1)
+    _sock(bricks, "Mortar").default_value = (0.85, 0.85, 0.8, 1)
+    waves = _node(tree, "ShaderNodeTexWave", wave_type="RINGS", wave_profile="TRI")
+    _sock(waves, "Scale").default_value = 0.6
+    magic = _node(tree, "ShaderNodeTexMagic", turbulence_depth=3)
+    _sock(magic, "Scale").default_value = 2.0
+    mix = _node(tree, "ShaderNodeMix", data_type="RGBA")
+    for tex in (bricks, waves, magic):
+        _link(tree, coord.outputs["Object"], _sock(tex, "Vector"))
+    _link(tree, waves.outputs["Fac"], _sock(mix, "Factor_Float"))
+    _link(tree, white.outputs["Color"], _sock(mix, "A_Color"))
+    _link(tree, bricks.outputs["Color"], _sock(mix, "B_Color"))
+    _link(tree, _sock_out(mix, "Result_Color"), bsdf.inputs["Base Color"])
+    _link(tree, magic.outputs["Fac"], bsdf.inputs["Roughness"])
     tiles, tree, out = _material("VoronoiTiles")
     bsdf = _principled(tree, out, Roughness=0.3)
     cells = _node(tree, "ShaderNodeTexVoronoi")

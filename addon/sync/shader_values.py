@@ -291,6 +291,37 @@ class ValueCompiler:
         return {"Distance": (out, 1), "Color": (out + 1, 3), "Position": (out + 4, 3), "W": (out + 7, 1),
                 "Radius": (out + 8, 1)}
 
+    def val_ShaderNodeTexWave(self, node, groups):
+        b = self.b
+        vec = self._vector_or(node, groups, O.CTX_GENERATED)
+        names = ("Scale", "Distortion", "Detail", "Detail Scale", "Detail Roughness", "Phase Offset")
+        block = b.block([(vec, 3)] + [(self._in(node, groups, name, 1), 1) for name in names])
+        rings = node.wave_type == "RINGS"
+        direction = O.WAVE_DIRECTION[node.rings_direction if rings else node.bands_direction]
+        color, fac = b.scalar_op(O.OP_WAVE, (block, O.WAVE[node.wave_type], direction, O.PROFILE[node.wave_profile]),
+                                 ins=[(block, 9)], n_out=2)
+        return {"Color": (color, 3), "Fac": (fac, 1)}
+
+    def val_ShaderNodeTexMagic(self, node, groups):
+        b = self.b
+        vec = self._vector_or(node, groups, O.CTX_GENERATED)
+        block = b.block([(self._in(node, groups, "Scale", 1), 1), (self._in(node, groups, "Distortion", 1), 1)])
+        color, fac = b.scalar_op(O.OP_MAGIC, (vec, block, int(node.turbulence_depth)), ins=[(vec, 3), (block, 2)],
+                                 n_out=2)
+        return {"Color": (color, 3), "Fac": (fac, 1)}
+
+    def val_ShaderNodeTexBrick(self, node, groups):
+        b = self.b
+        vec = self._vector_or(node, groups, O.CTX_GENERATED)
+        parts = [(vec, 3)] + [(self._in(node, groups, name, 3), 3) for name in ("Color1", "Color2", "Mortar")]
+        parts += [(self._in(node, groups, name, 1), 1)
+                  for name in ("Scale", "Mortar Size", "Mortar Smooth", "Bias", "Brick Width", "Row Height")]
+        parts += [(b.const(float(node.offset)), 1), (b.const(float(node.squash)), 1)]
+        block = b.block(parts)
+        color, fac = b.scalar_op(O.OP_BRICK, (block, int(node.offset_frequency), int(node.squash_frequency)),
+                                 ins=[(block, 20)], n_out=2)
+        return {"Color": (color, 3), "Fac": (fac, 1)}
+
     def val_ShaderNodeTexGradient(self, node, groups):
         vec = self._vector_or(node, groups, O.CTX_GENERATED)
         color, fac = self.b.scalar_op(O.OP_GRADIENT, (O.GRADIENT[node.gradient_type], vec), ins=[(vec, 3)], n_out=2)

@@ -2,12 +2,13 @@
 texture of the camera ray's direction, so one sample per pixel with a 0.01-pixel filter reads the
 texture at (nearly) the same point in both engines, with no Monte Carlo noise.
 
-Claims: every Noise and Voronoi configuration (each dimension count, fractal type, feature and
-metric, distortion, detail, each output) agrees with Cycles to 2e-3 of its value range at 99% of
-the pixels (the texture's change over the filter's 0.01-pixel jitter), 30x below the difference
-that shifting W by a quarter makes; White Noise, and a Voronoi cell's colour (F1, F2), agree
-exactly (float32) at 97% of the pixels, the others lying on the edges of the cells they hash
-(where the two engines' ray directions round to different cells)."""
+Claims: every configuration of each texture (each dimension count, fractal type, feature and
+metric, wave type and profile, magic depth, brick offset and squash, distortion, detail, each
+output), at scales where its features span pixels, agrees with Cycles at 99% of the pixels within
+what the two engines' sample positions allow: they lie within 0.01 pixel of each other, so the
+values may differ by 0.01 of the texture's change to the next pixel (the bound takes twice that)
+or by float32 rounding where it is flat. A W shifted by a quarter breaks that agreement at most
+pixels (the claim can fail)."""
 import numpy as np
 import pytest
 
@@ -92,22 +93,28 @@ NOISE_CASES = [("1D", "FBM", 0.0, "Fac"), ("2D", "FBM", 0.0, "Fac"), ("3D", "FBM
                ("4D", "FBM", 0.3, "Color")]
 
 
-def _agree(bpy, texture, dims, tmp_path, piecewise=False):
-    """``texture(w_shift)`` builds the probe; ours and Cycles' agree (a ``piecewise`` constant output,
-    a cell's colour, exactly except on cell edges), and for the textures that read W a W shifted by
-    a quarter does not."""
+def _local_change(img):
+    """Per pixel and channel, the largest difference to its four neighbours."""
+    pad = np.pad(img, ((1, 1), (1, 1), (0, 0)), mode="edge")
+    centre = pad[1:-1, 1:-1]
+    return np.max([np.abs(pad[1:-1, :-2] - centre), np.abs(pad[1:-1, 2:] - centre), np.abs(pad[:-2, 1:-1] - centre),
+                   np.abs(pad[2:, 1:-1] - centre)], axis=0)
+
+
+def _agree(bpy, texture, dims, tmp_path):
+    """``texture(w_shift)`` builds the probe; ours and Cycles' agree, and for the textures that read W
+    a W shifted by a quarter does not."""
     ours = _render(bpy, texture(0.0), "OVTIGRE", tmp_path)
     cycles = _render(bpy, texture(0.0), "CYCLES", tmp_path)
-    if piecewise:
-        same = (np.abs(ours - cycles) <= 1e-6).all(axis=-1).mean()
-        assert same >= 0.97, same
-    else:
-        tolerance = 2e-3 * max(float(cycles.max() - cycles.min()), 1.0)
-        diff = np.quantile(np.abs(ours - cycles), 0.99)
-        assert diff < tolerance, (diff, tolerance)
+    # The two samples of a pixel lie within 0.01 pixel of each other: the texture differs between
+    # them by at most 0.01 of its change to the next pixel (twice that, for margin), or where it is
+    # flat by float32 rounding.
+    bound = 0.02 * _local_change(cycles) + 1e-4 * max(float(np.abs(cycles).max()), 1.0)
+    within = (np.abs(ours - cycles) <= bound).all(axis=-1).mean()
+    assert within >= 0.99, within
     if dims in ("1D", "4D"):
         shifted = _render(bpy, texture(0.25), "CYCLES", tmp_path)
-        assert np.quantile(np.abs(shifted - cycles), 0.99) > 30 * 2e-3
+        assert (np.abs(shifted - cycles) <= bound).all(axis=-1).mean() < 0.5
 
 
 @pytest.mark.parametrize("dims,kind,distortion,output", NOISE_CASES)
@@ -119,7 +126,7 @@ def _voronoi(dims, feature, metric, output, detail=0.0, normalize=False, w_shift
     def build(tree, direction):
         n = tree.nodes.new("ShaderNodeTexVoronoi")
         n.voronoi_dimensions, n.feature, n.distance, n.normalize = dims, feature, metric, normalize
-        _sock(n, "Scale").default_value = 4.0
+        _sock(n, "Scale").default_value = 4.0 if detail < 1.5 else 1.5      # the finest octave's cells resolved
         _sock(n, "Detail").default_value = detail
         _sock(n, "Smoothness").default_value = 0.6
         _sock(n, "Exponent").default_value = 1.5
@@ -146,12 +153,11 @@ VORONOI_CASES = [("3D", "F1", "EUCLIDEAN", "Distance", 0.0, False), ("3D", "F1",
 
 @pytest.mark.parametrize("dims,feature,metric,output,detail,normalize", VORONOI_CASES)
 def test_voronoi_texture_is_cycles_voronoi(bpy_module, tmp_path, dims, feature, metric, output, detail, normalize):
-    piecewise = output == "Color" and feature in ("F1", "F2")
     _agree(bpy_module, lambda shift: _voronoi(dims, feature, metric, output, detail, normalize, shift), dims,
-           tmp_path, piecewise)
+           tmp_path)
 
 
-def _white(dims, output):
+def _white(dims, output, w_shift=0.0):
     def build(tree, direction):
         n = tree.nodes.new("ShaderNodeTexWhiteNoise")
         n.noise_dimensions = dims
@@ -159,9 +165,12 @@ def _white(dims, output):
         snap.operation = "SNAP"
         snap.inputs[1].default_value = (0.1, 0.1, 0.1)
         sep = tree.nodes.new("ShaderNodeSeparateXYZ")
+        add = tree.nodes.new("ShaderNodeMath")
+        add.inputs[1].default_value = w_shift
         tree.links.new(direction, snap.inputs[0])
         tree.links.new(snap.outputs[0], sep.inputs[0])
-        tree.links.new(sep.outputs["Z"], _sock(n, "W"))
+        tree.links.new(sep.outputs["Z"], add.inputs[0])
+        tree.links.new(add.outputs[0], _sock(n, "W"))
         tree.links.new(snap.outputs[0], _sock(n, "Vector"))
         return n.outputs[output]
     return build
@@ -169,7 +178,43 @@ def _white(dims, output):
 
 @pytest.mark.parametrize("dims,output", [("1D", "Color"), ("2D", "Value"), ("3D", "Color"), ("4D", "Color")])
 def test_white_noise_is_cycles_white_noise(bpy_module, tmp_path, dims, output):
-    ours = _render(bpy_module, _white(dims, output), "OVTIGRE", tmp_path)
-    cycles = _render(bpy_module, _white(dims, output), "CYCLES", tmp_path)
-    same = (np.abs(ours - cycles) <= 1e-6).all(axis=-1).mean()
-    assert same >= 0.97, same
+    _agree(bpy_module, lambda shift: _white(dims, output, shift), dims, tmp_path)
+
+
+def _pattern(kind, output, **props):
+    """A Wave, Magic or Brick texture of the direction, its node properties and inputs set."""
+    def build(tree, direction):
+        n = tree.nodes.new(kind)
+        for key, value in props.items():
+            if key.startswith("in_"):
+                _sock(n, key[3:].replace("_", " ")).default_value = value
+            else:
+                setattr(n, key, value)
+        tree.links.new(direction, _sock(n, "Vector"))
+        return _positive(tree, n.outputs[output])
+    return build
+
+
+PATTERN_CASES = {
+    "wave-bands-sin": ("ShaderNodeTexWave", "Fac", dict(in_Scale=2.0)),
+    "wave-rings-saw-distorted": ("ShaderNodeTexWave", "Color", dict(wave_type="RINGS", rings_direction="Z",
+                                                                     wave_profile="SAW", in_Scale=1.5,
+                                                                     in_Distortion=3.0, in_Detail_Scale=2.0)),
+    "wave-diagonal-tri-phase": ("ShaderNodeTexWave", "Fac", dict(bands_direction="DIAGONAL", wave_profile="TRI",
+                                                                  in_Scale=0.5, in_Phase_Offset=1.3)),
+    "magic-depth-2": ("ShaderNodeTexMagic", "Color", dict(turbulence_depth=2, in_Scale=3.0)),
+    "magic-depth-7": ("ShaderNodeTexMagic", "Fac", dict(turbulence_depth=7, in_Scale=1.0, in_Distortion=1.2)),
+    "brick-colour": ("ShaderNodeTexBrick", "Color", dict(in_Scale=1.0, in_Mortar_Size=0.1,
+                                                          in_Color1=(0.8, 0.3, 0.2, 1.0),
+                                                          in_Color2=(0.4, 0.6, 0.9, 1.0),
+                                                          in_Mortar=(0.9, 0.9, 0.8, 1.0), in_Mortar_Smooth=0.4,
+                                                          in_Bias=0.1)),
+    "brick-squashed": ("ShaderNodeTexBrick", "Fac", dict(in_Scale=1.0, offset=0.3, offset_frequency=3, squash=0.6,
+                                                          squash_frequency=2, in_Mortar_Size=0.1)),
+}
+
+
+@pytest.mark.parametrize("case", list(PATTERN_CASES))
+def test_pattern_texture_is_cycles_pattern(bpy_module, tmp_path, case):
+    kind, output, props = PATTERN_CASES[case]
+    _agree(bpy_module, lambda shift: _pattern(kind, output, **props), "3D", tmp_path)

@@ -43,6 +43,12 @@ OP_WHITE_NOISE = 31  # a: vector, b: w, c: dimensions, d: out colour, e: out val
 OP_VORONOI = 32      # a: block (vector, w, scale, detail, roughness, lacunarity, smoothness, exponent, randomness),
                      # b: dimensions, c: VORONOI_*, d: METRIC_* | 8 normalize,
                      # e: out block (distance, colour, position, w, radius)
+OP_WAVE = 33         # a: block (vector, scale, distortion, detail, detail scale, detail roughness, phase),
+                     # b: WAVE_*, c: direction, d: PROFILE_*, e: out colour, f: out factor
+OP_MAGIC = 34        # a: vector, b: block (scale, distortion), c: depth, d: out colour, e: out factor
+OP_BRICK = 35        # a: block (vector, colour 1, colour 2, mortar, scale, mortar size, mortar smooth, bias,
+                     # brick width, row height, offset, squash), b: offset frequency, c: squash frequency,
+                     # d: out colour, e: out factor
 
 # The shading point's context: what OP_CONTEXT reads (world space, camera-relative).
 CTX_P = 0            # position
@@ -96,6 +102,9 @@ ENV = {"EQUIRECTANGULAR": 0, "MIRROR_BALL": 1}
 NOISE = {"MULTIFRACTAL": 0, "FBM": 1, "HYBRID_MULTIFRACTAL": 2, "RIDGED_MULTIFRACTAL": 3, "HETERO_TERRAIN": 4}
 DIMENSIONS = {"1D": 1, "2D": 2, "3D": 3, "4D": 4}
 VORONOI = {"F1": 0, "F2": 1, "SMOOTH_F1": 2, "DISTANCE_TO_EDGE": 3, "N_SPHERE_RADIUS": 4}
+WAVE = {"BANDS": 0, "RINGS": 1}
+WAVE_DIRECTION = {"X": 0, "Y": 1, "Z": 2, "DIAGONAL": 3, "SPHERICAL": 3}
+PROFILE = {"SIN": 0, "SAW": 1, "TRI": 2}
 METRIC = {"EUCLIDEAN": 0, "MANHATTAN": 1, "CHEBYCHEV": 2, "MINKOWSKI": 3}
 GRADIENT = {"LINEAR": 0, "QUADRATIC": 1, "EASING": 2, "DIAGONAL": 3, "SPHERICAL": 4, "QUADRATIC_SPHERE": 5,
             "RADIAL": 6}

@@ -33,6 +33,7 @@ from .ops import (
     CTX_TANGENT_SIGN,
     CTX_UV,
     CURVE_HEADER,
+    OP_BRICK,
     OP_BRIGHT_CONTRAST,
     OP_BUMP,
     OP_CHECKER,
@@ -50,6 +51,7 @@ from .ops import (
     OP_INVERT,
     OP_LAYER_WEIGHT,
     OP_LOBE,
+    OP_MAGIC,
     OP_MAP_RANGE,
     OP_MAPPING,
     OP_MATH,
@@ -64,11 +66,13 @@ from .ops import (
     OP_TABLE,
     OP_VECTOR_MATH,
     OP_VORONOI,
+    OP_WAVE,
     OP_WHITE_NOISE,
     TABLE_RAMP_CONSTANT,
     TABLE_SIZE,
     WIDTH,
 )
+from .patterns import brick, magic, wave
 from .texture import checker, environment_uv, gradient, image_lookup
 from .voronoi import voronoi_texture
 
@@ -353,6 +357,23 @@ def evaluate(sh, m, ctx, reg, state, row):
             _put3(reg, e + 1, col)
             _put3(reg, e + 4, pos)
             reg[e + 7], reg[e + 8] = vw, radius
+        elif op == OP_WAVE:
+            fac = wave(b, c, d, scale3(_v3(reg, a), reg[a + 3]), reg[a + 4], reg[a + 5], reg[a + 6], reg[a + 7],
+                       reg[a + 8])
+            _put3(reg, e, (fac, fac, fac))
+            reg[f] = fac
+        elif op == OP_MAGIC:
+            col = magic(_v3(reg, a), reg[b], c, reg[b + 1])
+            _put3(reg, d, col)
+            reg[e] = (col[0] + col[1] + col[2]) / 3.0
+        elif op == OP_BRICK:
+            tint, mortar = brick(scale3(_v3(reg, a), reg[a + 12]), reg[a + 13], reg[a + 14], reg[a + 15], reg[a + 16],
+                                 reg[a + 17], reg[a + 18], b, reg[a + 19], c)
+            col = _v3(reg, a + 3)
+            if mortar != 1.0:
+                col = add3(scale3(col, 1.0 - tint), scale3(_v3(reg, a + 6), tint))
+            _put3(reg, d, add3(scale3(col, 1.0 - mortar), scale3(_v3(reg, a + 9), mortar)))
+            reg[e] = mortar
         elif op == OP_CHECKER:
             t = checker(_v3(reg, a), reg[d])
             _put3(reg, e, _v3(reg, b) if t > 0.5 else _v3(reg, c))
