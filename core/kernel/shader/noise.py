@@ -289,6 +289,17 @@ def _shifted(n, p, seed):
             p[2] + (_offset(n, seed, 2) if n > 2 else 0.0), p[3] + (_offset(n, seed, 3) if n > 3 else 0.0))
 
 
+@njit(inline="always")
+def texture_point(n, vector, w, scale):
+    """The point an n-dimensional texture reads: W for 1D, (x, y) for 2D, (x, y, z) for 3D, (x, y, z,
+    W) for 4D, all times the scale; 0 in the slots past n."""
+    if n == 1:
+        return (w * scale, 0.0, 0.0, 0.0)
+    if n == 4:
+        return (vector[0] * scale, vector[1] * scale, vector[2] * scale, w * scale)
+    return (vector[0] * scale, vector[1] * scale, vector[2] * scale if n == 3 else 0.0, 0.0)
+
+
 @njit
 def _distortion(n, p, k, amount):
     """Coordinate k's displacement: noise seeded by k (0 beyond the n dimensions)."""
@@ -305,14 +316,7 @@ def noise_texture(n, kind, normalize, color, vector, w, scale, detail, roughness
     ``color`` (else (Fac, 0, 0))."""
     detail = min(max(detail, 0.0), 15.0)
     roughness = max(roughness, 0.0)
-    v = (vector[0] * scale, vector[1] * scale, vector[2] * scale)
-    ws = w * scale
-    if n == 1:
-        p = (ws, 0.0, 0.0, 0.0)
-    elif n == 4:
-        p = (v[0], v[1], v[2], ws)
-    else:
-        p = (v[0], v[1], v[2] if n == 3 else 0.0, 0.0)
+    p = texture_point(n, vector, w, scale)
     if distortion != 0.0:
         p = (p[0] + _distortion(n, p, 0, distortion), p[1] + _distortion(n, p, 1, distortion),
              p[2] + _distortion(n, p, 2, distortion), p[3] + _distortion(n, p, 3, distortion))

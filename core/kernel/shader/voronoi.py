@@ -12,7 +12,7 @@ import math
 import numpy as np
 
 from ..jit import njit
-from .noise import M32, hash_floats
+from .noise import M32, hash_floats, texture_point
 
 F1, F2, SMOOTH_F1, DISTANCE_TO_EDGE, N_SPHERE_RADIUS = 0, 1, 2, 3, 4
 EUCLIDEAN, MANHATTAN, CHEBYCHEV, MINKOWSKI = 0, 1, 2, 3
@@ -241,14 +241,7 @@ def voronoi_texture(n, feature, metric, normalize, vector, w, scale, detail, rou
     roughness = min(max(roughness, 0.0), 1.0)
     randomness = min(max(randomness, 0.0), 1.0)
     smoothness = min(max(smoothness / 2.0, 0.0), 0.5)
-    v = (vector[0] * scale, vector[1] * scale, vector[2] * scale)
-    ws = w * scale
-    if n == 1:
-        p = (ws, 0.0, 0.0, 0.0)
-    elif n == 4:
-        p = (v[0], v[1], v[2], ws)
-    else:
-        p = (v[0], v[1], v[2] if n == 3 else 0.0, 0.0)
+    p = texture_point(n, vector, w, scale)
     zero = detail == 0.0 or roughness == 0.0
     octaves = int(math.ceil(detail)) + 1
     remainder = detail - math.floor(detail)
