@@ -4,9 +4,10 @@ A constant world is one colour (radiance, W/(m^2 sr)). A world with a shader pro
 Texture, a sky, any node graph of core/shader) is evaluated along each ray that leaves the scene,
 as Cycles evaluates its background shader, and is sampled for next-event estimation from a map of
 its luminance (kernel/light/world.py), built here by evaluating the program at each map cell's
-centre. Cycles' World > Settings > Sampling decides the map: AUTOMATIC takes the resolution of
-the largest environment image (1024 x 512 when there is none), MANUAL a given width (height half of
-it), NONE no light sampling of the world at all (BSDF rays only find it).
+centre and corners. Cycles' World > Settings > Sampling decides the map: AUTOMATIC takes the
+resolution of the largest environment image (1024 x 512 when there is none), MANUAL a given width
+(height half of it), NONE no light sampling of the world at all (BSDF rays only find it, and no map
+is built: the mean radiance comes from a coarse MEAN_MAP one).
 """
 from dataclasses import dataclass
 
@@ -16,6 +17,7 @@ from .vecmath import LUMINANCE
 
 SAMPLING = ("NONE", "AUTOMATIC", "MANUAL")
 DEFAULT_MAP = (1024, 512)
+MEAN_MAP = (64, 32)                # a world not light-sampled: its mean radiance, for radiosity
 MAX_AUTO_WIDTH = 4096              # AUTOMATIC's cap; MANUAL is taken as given
 _FLOOR = 1e-3                      # of the mean luminance: every cell keeps some density
 
@@ -26,12 +28,12 @@ class WorldMap:
     marginal: np.ndarray           # (H + 1,) CDF over rows (v)
     conditional: np.ndarray        # (H, W + 1) CDF over u in each row
 
-    @property
-    def mean(self):
-        """The mean radiance over the sphere (cells weighted by their solid angle)."""
-        h = self.radiance.shape[0]
-        sin = np.sin(np.pi * (np.arange(h) + 0.5) / h)
-        return (self.radiance * sin[:, None, None]).sum(axis=(0, 1)) / (sin.sum() * self.radiance.shape[1])
+
+def mean_radiance(radiance):
+    """The mean over the sphere of a map's radiance (cells weighted by their solid angle)."""
+    h = radiance.shape[0]
+    sin = np.sin(np.pi * (np.arange(h) + 0.5) / h)
+    return (radiance * sin[:, None, None]).sum(axis=(0, 1)) / (sin.sum() * radiance.shape[1])
 
 
 def _luminance(radiance):
@@ -79,7 +81,7 @@ class World:
         self.sampling = sampling
         self.map_resolution = int(map_resolution)
         self.environment_size = environment_size
-        self._map = None
+        self._map = self._mean = None
         self.problem = None
         if not np.all(np.isfinite(self._constant)) or np.any(self._constant < 0):
             self.problem = "world colour is not finite and non-negative; using black"
@@ -96,17 +98,23 @@ class World:
             return max(int(w * scale), 4), max(int(h * scale), 2)
         return DEFAULT_MAP
 
+    def _bake(self, resolution):
+        """The program's radiance at the centres and the corners of a map's cells."""
+        from .kernel.shader.svm import bake_world
+        from .shader import tables
+        w, h = resolution
+        sh = tables.table([self.program], self.program.library)
+        radiance, corners = np.zeros((h, w, 3)), np.zeros((h + 1, w + 1, 3))
+        bake_world(tables.scratch(sh), sh, 0, radiance, corners)
+        return radiance, corners
+
     def importance_map(self):
-        """The WorldMap of a world program (None for a constant world), built once."""
-        if self.program is None:
+        """The WorldMap of a light-sampled world program (None for a constant world, or with
+        sampling NONE), built once."""
+        if self.program is None or self.sampling == "NONE":
             return None
         if self._map is None:
-            from .kernel.shader.svm import bake_world
-            from .shader import tables
-            w, h = self.resolution
-            sh = tables.table([self.program], self.program.library)
-            radiance, corners = np.zeros((h, w, 3)), np.zeros((h + 1, w + 1, 3))
-            bake_world(tables.scratch(sh), sh, 0, radiance, corners)
+            radiance, corners = self._bake(self.resolution)
             self._map = WorldMap(radiance, *distribution(radiance, corners))
         return self._map
 
@@ -114,8 +122,13 @@ class World:
     def color(self):
         """The constant radiance, or a world program's mean: what solution methods that do not
         evaluate the program (and the light pick's estimate) take for the world."""
-        m = self.importance_map()
-        return self._constant if m is None else np.maximum(np.nan_to_num(m.mean), 0.0)
+        if self.program is None:
+            return self._constant
+        if self._mean is None:
+            m = self.importance_map()
+            radiance = m.radiance if m is not None else self._bake(MEAN_MAP)[0]
+            self._mean = np.maximum(np.nan_to_num(mean_radiance(radiance)), 0.0)
+        return self._mean
 
     @property
     def sampled(self):

@@ -1,18 +1,14 @@
-"""Test scenes for the noise textures, built as artists use them: a marbled floor (Noise through a
-Color Ramp), noise in a material's colour and roughness, a noise bump, a voxel pattern of White
-Noise per cell (Snap on object coordinates) mixed with bricks by waves, magic in a roughness, and
-Voronoi tiles with grout (cell colours, the
-distance to their edges as a bump)."""
+"""Test scenes for the procedural textures, built as artists use them: a marbled floor (Noise
+through a Color Ramp), noise in a material's colour and roughness, a noise bump, a voxel pattern of
+White Noise per cell (Snap on object coordinates) mixed with bricks by waves, magic in a roughness,
+and Voronoi tiles with grout (cell colours, the distance to their edges as a bump)."""
 from . import blender_scenes as bs
 from .shader_scenes import _link, _material, _node, _principled
+from .shader_scenes import _sock as _socket
 
 
 def _sock(node, identifier):
-    return next(s for s in node.inputs if s.identifier == identifier)
-
-
-def _sock_out(node, identifier):
-    return next(s for s in node.outputs if s.identifier == identifier)
+    return _socket(node.inputs, identifier)
 
 
 def _noise(tree, dims="3D", kind="FBM", scale=4.0, detail=4.0, distortion=0.0, coordinates=None):
@@ -30,7 +26,8 @@ def noise_textures():
     """In the studio: a marbled floor (3D fBM, distorted, through a Color Ramp, Generated
     coordinates); a sphere whose colour is 4D noise's Color and whose roughness is its Fac; a sphere
     bumped by ridged multifractal noise; a sphere of White Noise voxels (object coordinates snapped
-    to 8 cm cells)."""
+    to 8 cm cells) mixed with bricks by a ring Wave, its roughness a Magic texture; a sphere of
+    Voronoi tiles (F1 colours, a bump that drops along the cells' edges)."""
     scene = bs._empty()
     bs._studio(scene)
     floor, tree, out = _material("Marble")
@@ -86,7 +83,7 @@ def noise_textures():
     _link(tree, waves.outputs["Fac"], _sock(mix, "Factor_Float"))
     _link(tree, white.outputs["Color"], _sock(mix, "A_Color"))
     _link(tree, bricks.outputs["Color"], _sock(mix, "B_Color"))
-    _link(tree, _sock_out(mix, "Result_Color"), bsdf.inputs["Base Color"])
+    _link(tree, _socket(mix.outputs, "Result_Color"), bsdf.inputs["Base Color"])
     _link(tree, magic.outputs["Fac"], bsdf.inputs["Roughness"])
     tiles, tree, out = _material("VoronoiTiles")
     bsdf = _principled(tree, out, Roughness=0.3)

@@ -22,8 +22,8 @@ class LightTable:
     prim_prob: np.ndarray     # (F,) pick probability among emissive triangles, by scene triangle id
     prim_area: np.ndarray     # (F,) area, by scene triangle id
     names: list               # feature name of each row: point, disk, sun, rect, ellipse, triangles, world
-    env_marginal: np.ndarray = None      # the world map's CDFs (kernel/light/world.py); empty: uniform
-    env_conditional: np.ndarray = None
+    env_marginal: np.ndarray  # the world map's CDFs (kernel/light/world.py); empty: uniform
+    env_conditional: np.ndarray
 
     @property
     def count(self):
@@ -159,5 +159,5 @@ def build(scene, origin_shift, materials, lamps=None, triangles=True):
         if m is not None:
             marginal, conditional = m.marginal, m.conditional
     tris, prim_prob = _triangle_table(scene, shift, materials, emissive)
-    return LightTable(tag, rows, tris, prim_prob, np.ascontiguousarray(scene.areas, np.float64), names,
-                      np.ascontiguousarray(marginal, np.float64), np.ascontiguousarray(conditional, np.float64))
+    return LightTable(tag, rows, tris, prim_prob, np.ascontiguousarray(scene.areas, np.float64), names, marginal,
+                      conditional)

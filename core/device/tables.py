@@ -57,8 +57,7 @@ def lights(light_set, world_shader=-1):
     return Lights(np.ascontiguousarray(t.tag, np.int64), _f64(t.rows), _f64(t.tris), _f64(t.prim_prob),
                   _f64(t.prim_area), np.ascontiguousarray(light_set.hit_rows, np.int64),
                   np.ascontiguousarray(light_set.escape_rows, np.int64), _f64(light_set.world, (3,)),
-                  int(light_set.world_row), int(world_shader), _f64(t.env_marginal),
-                  np.ascontiguousarray(t.env_conditional, np.float64).reshape(-1, t.env_conditional.shape[-1]))
+                  int(light_set.world_row), int(world_shader), _f64(t.env_marginal), _f64(t.env_conditional))
 
 
 def radiance_cache(lookup):

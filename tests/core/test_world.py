@@ -29,7 +29,7 @@ def _env_program(pixels, projection="EQUIRECTANGULAR", interpolation="Linear"):
 
 
 def _probe_uv(projection, d):
-    """(u, v) that the environment lookup reads along d: a 2 x 1 image whose red is u's texel."""
+    """(u, v) that the environment lookup reads along d."""
     from ovtigre.core.kernel.shader.texture import environment_uv
     return environment_uv(O.ENV[projection], tuple(d))
 
@@ -127,11 +127,11 @@ def _expected_uv_bins(m, nu, nv):
 
 def test_map_sampler_chi_square_in_bins_across_cells():
     """Bins of a 13 x 7 grid, which cut the map's 64 x 32 cells: counts against the map's probability."""
-    from ovtigre.core.kernel.light.world import map_coordinates
+    from ovtigre.core.kernel.shader.texture import environment_uv
     world = World(program=_env_program(_sky_pixels()), environment_size=(64, 32))
     ls = _world_lights(world)
     s = ls.sample(np.zeros((N, 3)), np.random.default_rng(4).random((N, 2)))
-    uv = np.array([map_coordinates(tuple(d)) for d in s.wi])
+    uv = np.array([environment_uv(0, tuple(d)) for d in s.wi])
     counts, _, _ = np.histogram2d(uv[:, 1], uv[:, 0], bins=(7, 13), range=((0, 1), (0, 1)))
     expected = N * _expected_uv_bins(world.importance_map(), 13, 7)
     assert expected.min() > 20

@@ -68,8 +68,6 @@ def next_event(L, geo, closures, lights, shaders, world_shading, iopt, fopt, bet
     wi, dist, q, nq, Le, pdf, delta, k = pick.sample(lights, p, u0, u1)
     if not pdf > 0.0:
         return False
-    if k == lights.world_row and lights.world_shader >= 0:
-        Le = world_radiance(world_shading, shaders, lights.world_shader, wi, False, bounce + 1)
     t, b, n = frame
     wi_l = to_local(wi, t, b, n)
     n0, nd, nd_l = bump_normals
@@ -79,7 +77,10 @@ def next_event(L, geo, closures, lights, shaders, world_shading, iopt, fopt, bet
     w = 1.0
     if iopt[I_USE_BSDF_EMISSION] != 0 and not delta:
         w = radiance.power_heuristic(pdf, pdf_bsdf)
-    c = scale3(mul3(mul3(beta, f), Le), w / pdf)
+    beta_f = mul3(beta, f)
+    # A world shader's radiance is evaluated only where the shadow ray finds the sky unblocked.
+    world = k == lights.world_row and lights.world_shader >= 0
+    c = scale3(beta_f if world else mul3(beta_f, Le), w / pdf)
     if not max3(c) > 0.0:
         return False
     # Light below the facet but above the smooth shading surface is accepted: the shadow ray from
@@ -88,6 +89,11 @@ def next_event(L, geo, closures, lights, shaders, world_shading, iopt, fopt, bet
     direction, length = shadow_segment(origin, wi, dist, q, nq)
     if length > 0.0 and occluded1(geo.scene, origin, direction, 0.0, length):
         return True
+    if world:
+        c = scale3(mul3(beta_f, world_radiance(world_shading, shaders, lights.world_shader, wi, False, bounce + 1)),
+                   w / pdf)
+        if not max3(c) > 0.0:
+            return True
     radiance.add(L, fopt, c, bounce + 1)
     return True
 

@@ -78,8 +78,8 @@ def world_pdf(lights, o, d):
     k = lights.world_row
     if k < 0:
         return 0.0
-    _, pdf = world.escaped(lights.rows, k, lights.env_marginal, lights.env_conditional, d)
-    return pdf * importance.probability(lights.tag, lights.rows, k, o)
+    return world.pdf(lights.env_marginal, lights.env_conditional, d) * importance.probability(lights.tag, lights.rows,
+                                                                                            k, o)
 
 
 @njit

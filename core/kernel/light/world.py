@@ -14,23 +14,18 @@ import math
 
 from ..jit import njit
 from ..sample.warp import UNIFORM_SPHERE_PDF, uniform_sphere
+from ..shader.texture import environment_uv
 from .layout import INF, LE, ZERO3
 from .row import col3
 
 
 @njit(inline="always")
 def map_direction(u, v):
+    """The direction of map coordinates (u, v): the inverse of the equirectangular environment_uv."""
     phi = math.pi * (1.0 - 2.0 * u)
     theta = math.pi * (1.0 - v)
     s = math.sin(theta)
     return (s * math.cos(phi), s * math.sin(phi), math.cos(theta))
-
-
-@njit(inline="always")
-def map_coordinates(d):
-    """(u, v) of a unit direction: the inverse of map_direction."""
-    u = 0.5 - math.atan2(d[1], d[0]) / (2.0 * math.pi)
-    return u - math.floor(u), 1.0 - math.acos(min(max(d[2], -1.0), 1.0)) / math.pi
 
 
 @njit(inline="always")
@@ -48,9 +43,12 @@ def _interval(cdf, u):
 
 
 @njit
-def map_pdf(marginal, conditional, d):
+def pdf(marginal, conditional, d):
+    """The solid-angle density of sampling unit direction d (uniform without a map)."""
+    if marginal.shape[0] == 0:
+        return UNIFORM_SPHERE_PDF
     h, w = conditional.shape[0], conditional.shape[1] - 1
-    u, v = map_coordinates(d)
+    u, v = environment_uv(0, d)
     i, j = min(int(u * w), w - 1), min(int(v * h), h - 1)
     sin_theta = math.sqrt(d[0] * d[0] + d[1] * d[1])
     p = (marginal[j + 1] - marginal[j]) * (conditional[j, i + 1] - conditional[j, i]) * (w * h)
@@ -76,9 +74,3 @@ def sample(rows, k, marginal, conditional, u0, u1):
     pdf = pj * pi * (w * h) / (2.0 * math.pi * math.pi * sin_theta)
     return (d, INF, ZERO3, ZERO3, col3(rows, k, LE), pdf, False)
 
-
-@njit
-def escaped(rows, k, marginal, conditional, d):
-    if marginal.shape[0] == 0:
-        return col3(rows, k, LE), UNIFORM_SPHERE_PDF
-    return col3(rows, k, LE), map_pdf(marginal, conditional, d)

@@ -10,10 +10,12 @@ import math
 import numpy as np
 
 from ..jit import njit
+from .ops import NOISE
 
 M32 = 0xFFFFFFFF
 SEED = 0xDEADBEEF
-NOISE_MULTIFRACTAL, NOISE_FBM, NOISE_HYBRID, NOISE_RIDGED, NOISE_HETERO = 0, 1, 2, 3, 4
+NOISE_MULTIFRACTAL, NOISE_FBM, NOISE_HYBRID, NOISE_RIDGED = (NOISE["MULTIFRACTAL"], NOISE["FBM"],
+                                                        NOISE["HYBRID_MULTIFRACTAL"], NOISE["RIDGED_MULTIFRACTAL"])
 _SCALE = (0.0, 0.25, 0.6616, 0.9820, 0.8344)       # Perlin's output to about [-1, 1], per dimension
 
 

@@ -6,9 +6,10 @@ import numpy as np
 
 from ..jit import njit
 from .noise import M32, NOISE_FBM, fractal
+from .ops import PROFILE, WAVE
 
-WAVE_BANDS, WAVE_RINGS = 0, 1
-PROFILE_SIN, PROFILE_SAW, PROFILE_TRI = 0, 1, 2
+WAVE_BANDS = WAVE["BANDS"]
+PROFILE_SIN, PROFILE_SAW = PROFILE["SIN"], PROFILE["SAW"]
 
 
 @njit
