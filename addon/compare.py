@@ -22,7 +22,8 @@ _CYCLES_SETTINGS = ("samples", "seed", "time_limit", "use_adaptive_sampling", "u
                     "sample_clamp_direct", "sample_clamp_indirect", "light_sampling_threshold", "blur_glossy",
                     "max_bounces", "diffuse_bounces", "glossy_bounces", "transmission_bounces", "volume_bounces",
                     "transparent_max_bounces", "device")
-_OVTIGRE_SETTINGS = ("samples", "seed", "time_limit", "variance_pass", "filter_type", "filter_width")
+_OVTIGRE_SETTINGS = ("samples", "seed", "time_limit", "variance_pass", "filter_type", "filter_width",
+                     "use_adaptive_sampling", "use_denoising")
 
 
 class Cancelled(Exception):
@@ -101,6 +102,7 @@ def _render_cycles(scene, path, samples, seed, time_limit=0.0):
 def _render_ovtigre(scene, path, samples, seed, time_limit=0.0):
     o = scene.ovtigre
     o.samples, o.seed, o.time_limit, o.variance_pass = samples, seed, time_limit, True
+    o.use_adaptive_sampling = o.use_denoising = False
     o.filter_type, o.filter_width = scene.cycles.pixel_filter_type, scene.cycles.filter_width
     scene.render.engine = "OVTIGRE"
     _exr_output(scene, path)

@@ -5,7 +5,7 @@ import numpy as np
 
 from ..core import Renderer
 from ..core.radiosity import RadiosityCancelled
-from . import passes
+from . import denoising, passes
 from .properties import core_settings
 from .sync import SyncLog, sync_scene
 
@@ -39,6 +39,14 @@ def features_line(renderer):
                      f"{' (cached)' if rs['cached'] else ''}, {rs['iterations']} sweeps, "
                      f"residual {rs['residual']:.1e}")
     return features
+
+
+def adaptive_status(renderer):
+    """The share of pixels adaptive sampling still samples, for the progress line ('' when off)."""
+    active = renderer.adaptive.active_count if renderer.adaptive is not None else -1
+    if active < 0:
+        return ""
+    return f" ({100.0 * active / max(renderer.film.pixel_count, 1):.0f}% of pixels sampling)"
 
 
 _kernels_loaded = [False]      # whether this process has run (and so compiled or loaded) the kernels
@@ -100,7 +108,7 @@ class FinalRender:
             return cancelled or (limit > 0 and time.perf_counter() - t_render >= limit)
 
         try:
-            while done < total and not should_stop():
+            while done < total and not should_stop() and not renderer.converged:
                 if not _kernels_loaded[0]:
                     # The first wave of a process compiles the shading kernels (or loads them from the
                     # on-disk cache): seconds, during which Esc cannot be honoured.
@@ -118,10 +126,10 @@ class FinalRender:
                 paths_per_s = (w * h * batch) / max(dt, 1e-6)
                 self.settings.wave_size = int(np.clip(paths_per_s * WAVE_SECONDS, 16384, 1 << 19))
                 elapsed = time.perf_counter() - t_render
-                spp = renderer.film.samples_per_pixel
-                remaining = elapsed / max(spp, 1e-9) * (total - spp)
-                self.engine.progress(min(spp / total, 1.0),
-                                     f"Sample {int(spp)}/{total} | {renderer.stats['mrays_per_second']:.2f} Mrays/s"
+                remaining = elapsed / max(done, 1e-9) * (total - done)
+                self.engine.progress(min(done / total, 1.0),
+                                     f"Sample {done}/{total}{adaptive_status(renderer)} | "
+                                     f"{renderer.stats['mrays_per_second']:.2f} Mrays/s"
                                      f" | Time {elapsed:.1f}s | Remaining {remaining:.1f}s | {features}")
                 if time.perf_counter() - last_update >= UPDATE_SECONDS and done < total:
                     passes.write_passes(image, renderer.film, written)
@@ -131,11 +139,25 @@ class FinalRender:
                     batch *= 2
         finally:
             renderer.close()
-            passes.write_passes(image, renderer.film, written)
+            elapsed = time.perf_counter() - t_render
+            denoised = self.denoise(renderer.film) if self.props.use_denoising and not cancelled else None
+            passes.write_passes(image, renderer.film, written, denoised)
             self.engine.end_result(image)
         self.result.film = renderer.film
-        elapsed = time.perf_counter() - t_render
         self.result.stats.update(renderer.stats, sync_seconds=t_sync, render_seconds=elapsed, cancelled=cancelled)
         state = "cancelled" if cancelled else "done"
+        denoise = f", denoised in {self.result.stats['denoise_seconds']:.2f}s" if denoised is not None else ""
         self.engine.update_stats("Ovtigre", f"{state}: {renderer.film.samples_per_pixel:.0f} spp in {elapsed:.1f}s "
-                                 f"(sync {t_sync:.2f}s) | {features}")
+                                 f"(sync {t_sync:.2f}s){denoise} | {features}")
+
+    def denoise(self, film):
+        """The film's mean denoised by OIDN, or None (with a warning) when OIDN cannot run here."""
+        self.engine.update_stats("Ovtigre", "Denoising")
+        start = time.perf_counter()
+        try:
+            out = denoising.denoiser().film(film)
+        except denoising.DenoiserUnavailable as e:
+            self.engine.warn([f"Denoise is on, but {e}; the image is not denoised"])
+            return None
+        self.result.stats["denoise_seconds"] = time.perf_counter() - start
+        return out

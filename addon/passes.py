@@ -16,17 +16,27 @@ def render_passes(scene, view_layer):
     if scene.ovtigre.denoising_passes:
         out.append(("Denoising Normal", 3, "XYZ", "VECTOR"))
         out.append(("Denoising Albedo", 3, "RGB", "COLOR"))
+    if scene.ovtigre.sample_count_pass:
+        out.append(("Sample Count", 1, "X", "VALUE"))
+    if scene.ovtigre.use_denoising:
+        out.append(("Noisy Image", 4, "RGBA", "COLOR"))
     if scene.ovtigre.bounce_passes:
         out += [(name, 3, "RGB", "COLOR") for name in bounce_pass_names(scene.ovtigre.bounce_pass_count)]
     return out
 
 
-def write_passes(result, film, passes):
-    """Copy the film's mean and AOVs into the passes of Blender's render ``result``."""
+def write_passes(result, film, passes, denoised=None):
+    """Copy the film's mean and AOVs into the passes of Blender's render ``result``; with ``denoised``
+    ((H, W, 3)), Combined is that and the Noisy Image pass the film's mean."""
     layer = result.layers[0]
-    mean = film.mean().reshape(-1, 3)
-    values = {"Combined": np.concatenate([mean, film.alpha().reshape(-1, 1)], 1)}
+    alpha = film.alpha().reshape(-1, 1)
+    mean = np.concatenate([film.mean().reshape(-1, 3), alpha], 1)
+    values = {"Combined": mean, "Noisy Image": mean}
+    if denoised is not None:
+        values["Combined"] = np.concatenate([denoised.reshape(-1, 3), alpha], 1)
     names = {p[0] for p in passes}
+    if "Sample Count" in names:
+        values["Sample Count"] = film.count.reshape(-1, 1)
     if "Depth" in names:
         values["Depth"] = film.aov("depth").reshape(-1, 1)
     if "Normal" in names or "Denoising Normal" in names:

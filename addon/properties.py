@@ -10,7 +10,8 @@ _OPTIONS = ("min", "max", "soft_min", "soft_max", "unit", "subtype")
 
 def blender_property(setting):
     """The bpy property declaring ``setting``: its type, default, range, label and description."""
-    kwargs = {"name": setting.label, "default": setting.default}
+    default = setting.default if setting.blender_default is None else setting.blender_default
+    kwargs = {"name": setting.label, "default": default}
     if setting.description:
         kwargs["description"] = setting.description
     if setting.items:

@@ -2,6 +2,7 @@
 import time
 
 from .accel import Accelerator
+from .adaptive import AdaptiveSampling
 from .device import embree
 from .film import Film
 from .integrators import PathTracer
@@ -14,8 +15,9 @@ from .settings import RenderSettings
 class Renderer:
     """Renders ``scene`` at ``width`` x ``height``; ``window`` = (x0, y0, w, h) crops the film.
 
-    ``add_samples(k)`` adds k samples to every pixel of the window; it can be
-    called repeatedly (progressive rendering) and stops early, between kernel
+    ``add_samples(k)`` adds the next k sample indices to every pixel of the window
+    (with ``use_adaptive_sampling``, to the pixels still sampling: core/adaptive.py);
+    it can be called repeatedly (progressive rendering) and stops early, between kernel
     launches, when ``should_stop()`` returns True. RADIOSITY solves its patches when the
     renderer is built: ``should_stop`` and ``progress(fraction, stage)`` given
     here reach that solve (it raises RadiosityCancelled when stopped).
@@ -34,6 +36,8 @@ class Renderer:
                                  "albedo: " + ", ".join(sorted(set(flattened))))
         self.film = Film(w, h, self.settings.bounce_passes)
         self.next_sample = 0
+        self.adaptive = (AdaptiveSampling(self.settings.adaptive_threshold, self.settings.adaptive_min_samples,
+                                          self.settings.samples) if self.settings.use_adaptive_sampling else None)
         self.radiosity = None
         self._should_stop, self._progress = should_stop, progress
         self._revision = None
@@ -72,16 +76,35 @@ class Renderer:
         return self.integrator.features
 
     def add_samples(self, count, should_stop=None):
-        """Add ``count`` samples per pixel; returns False if stopped early."""
-        finished = self._trace_range(self.next_sample, count, self.film, should_stop)
-        self.next_sample += count
-        return finished
+        """Add the next ``count`` sample indices; returns False if stopped early."""
+        if self.adaptive is None:
+            finished = self._trace_range(self.next_sample, count, self.film, should_stop)
+            self.next_sample += count
+            return finished
+        end = self.next_sample + count
+        while self.next_sample < end:
+            # Between checks the set of pixels sampled is fixed: trace up to the next boundary at once.
+            stop = min(end, self.adaptive.next_boundary(self.next_sample))
+            mask = self.adaptive.pixels_to_sample(self.film, self.next_sample)
+            finished = self._trace_range(self.next_sample, stop - self.next_sample, self.film, should_stop, mask)
+            self.next_sample = stop
+            if not finished:
+                return False
+            if self.adaptive.is_check(stop):
+                self.adaptive.check(self.film)
+        return True
+
+    @property
+    def converged(self):
+        """True when adaptive sampling has stopped every pixel for the rest of the render."""
+        return self.adaptive is not None and self.adaptive.done(self.film)
 
     def render_range(self, start, end, should_stop=None):
         """A new film holding sample indices [start, end) of every pixel of the window.
 
         These are the samples a full render draws there (the sampler keys each by pixel and
         index), so films of consecutive ranges, merged in range order, make the full render.
+        Every pixel takes every sample of the range: adaptive sampling needs the whole film.
         ``self.film`` is left alone. Returns (film, finished).
         """
         if not 0 <= start <= end:
@@ -89,12 +112,12 @@ class Renderer:
         film = Film(self.window[2], self.window[3], self.settings.bounce_passes)
         return film, self._trace_range(start, end - start, film, should_stop)
 
-    def _trace_range(self, first_sample, count, film, should_stop):
+    def _trace_range(self, first_sample, count, film, should_stop, mask=None):
         if self.embree_scene is None or self.scene.geometry_revision != self._revision:   # closed or edited
             self._build()
         start = time.perf_counter()
         finished = self.integrator.trace(self.window, self.width, self.height, first_sample, count, film,
-                                         should_stop)
+                                         should_stop, mask)
         self.seconds += time.perf_counter() - start
         return finished
 
@@ -105,6 +128,9 @@ class Renderer:
     @property
     def stats(self):
         return {"samples_per_pixel": self.film.samples_per_pixel,
+                **({"active_pixels": self.adaptive.active_count,
+                    "noise_threshold": self.adaptive.threshold,
+                    "min_samples": self.adaptive.min_samples} if self.adaptive is not None else {}),
                 "rays": self.integrator.rays_cast,
                 "shadow_rays": self.integrator.shadow_rays_cast,
                 "seconds": self.seconds,

@@ -15,6 +15,7 @@ MAX_FORM_FACTOR_RAYS = 1 << 26  # patch sides x rays per side: bounds the form-f
 # separator between them.
 SAMPLING_METHOD = ("SAMPLING", "method")
 SAMPLING = ("SAMPLING", "sampling")
+SAMPLING_DENOISE = ("SAMPLING", "denoise")
 SAMPLING_CLAMP = ("SAMPLING", "clamp")
 SAMPLING_OUTPUT = ("SAMPLING", "output")
 PIXEL_FILTER = ("PIXEL_FILTER", "filter")
@@ -42,6 +43,7 @@ class Setting:
     shown: Callable | None = None   # props -> whether the row is drawn
     active: Callable | None = None  # props -> whether the row is editable (greyed out when not)
     cli: bool = False             # a flag --name of ``ovtigre_cli.py render`` and ``demo``
+    blender_default: Any = None   # the property's default where Blender's differs from the core's
 
     @property
     def choices(self):
@@ -98,7 +100,20 @@ SETTINGS = (
     Setting("radiosity_max_patches", 20000, "Patch Budget",
             "Most patch sides radiosity accepts (memory and time grow with sides x rays)", min=1,
             panel=SAMPLING_METHOD, shown=_radiosity),
-    Setting("samples", 64, "Samples", "Samples per pixel", min=1, soft_max=4096, panel=SAMPLING, cli=True),
+    Setting("samples", 64, "Samples", "Samples per pixel (with adaptive sampling, the most a pixel takes)",
+            min=1, soft_max=4096, panel=SAMPLING, cli=True),
+    # Cycles' adaptive sampling (core/adaptive.py), on in new Blender scenes as in Cycles; off for scripts
+    # driving the core, whose tests count on every pixel taking every sample.
+    Setting("use_adaptive_sampling", False, "Adaptive Sampling",
+            "Stop sampling each pixel once its noise is below the Noise Threshold (Cycles' rule)",
+            blender_default=True, panel=SAMPLING, text="", heading="Noise Threshold", cli=True),
+    Setting("adaptive_threshold", 0.01, "Noise Threshold",
+            "Cycles' noise threshold: lower is less noise and more samples (0 = automatic, from the samples)",
+            min=0.0, max=1.0, soft_min=0.001, panel=SAMPLING, text="", heading="Noise Threshold",
+            active=lambda props: props.use_adaptive_sampling, cli=True),
+    Setting("adaptive_min_samples", 0, "Min Samples",
+            "Samples every pixel takes before the noise test (0 = automatic from the threshold: 64 at 0.01)",
+            min=0, max=4096, panel=SAMPLING, active=lambda props: props.use_adaptive_sampling),
     Setting("time_limit", 0.0, "Time Limit", "Stop after this many seconds (0 = no limit)", min=0.0,
             unit="TIME_ABSOLUTE", core=False, panel=SAMPLING),
     Setting("seed", 0, "Seed", "Seed of the random sequences; the same seed gives the same image", min=0,
@@ -119,12 +134,19 @@ SETTINGS = (
     Setting("clamp_indirect", 0.0, "Clamp Indirect",
             "Cycles' Clamp Indirect: the largest mean of |RGB| of a sample's indirect light (0 = off)", min=0.0,
             panel=SAMPLING_CLAMP),
+    Setting("use_denoising", False, "Denoise",
+            "Denoise the final render with Open Image Denoise (the library Blender ships), guided by the "
+            "albedo and normal passes; the noisy image is kept as the Noisy Image pass",
+            core=False, panel=SAMPLING_DENOISE, cli=True),
     Setting("threads", 0, "Threads", "Ray-casting threads (0 = all cores)", min=0, panel=SAMPLING_OUTPUT),
     Setting("denoising_passes", False, "Denoising Data",
             "Write Denoising Albedo and Denoising Normal passes for the compositor's Denoise node",
             core=False, panel=SAMPLING_OUTPUT),
     Setting("variance_pass", False, "Variance",
             "Write a Variance pass: the estimated variance of each pixel's mean, from the sum of squared samples",
+            core=False, panel=SAMPLING_OUTPUT),
+    Setting("sample_count_pass", False, "Sample Count",
+            "Write a Sample Count pass: the samples each pixel took (where adaptive sampling spent them)",
             core=False, panel=SAMPLING_OUTPUT),
     Setting("bounce_passes", False, "Bounce Passes",
             "Write passes Bounce 0 ... Bounce K and Bounce >K: the light that scattered exactly i times (the "

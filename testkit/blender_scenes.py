@@ -345,6 +345,38 @@ def transparent_film():
     return scene
 
 
+def window_room():
+    """A dim room lit through a window by the sky and a 10-degree sun, with a glossy floor: very uneven
+    noise (the sky seen through the window converges at once, the sunlit patch soon; the floor's
+    reflection of the window and the walls lit by bounced light slowly), the scene adaptive sampling is
+    for. The sun is wide enough for BSDF sampling alone to find it, as the invariant tests need.
+    Each wall runs 5 cm past its neighbours, as a modeller closes a room."""
+    scene = _empty()
+    wall = diffuse_material("Plaster", (0.7, 0.7, 0.68))
+    floor = node_material("Varnish", "ShaderNodeBsdfPrincipled",
+                          **{"Base Color": (0.35, 0.22, 0.12, 1), "Roughness": 0.15})
+    x, y, z, e = 2.0, 2.0, 2.5, 0.05
+    wx0, wx1, wz0, wz1 = -0.6, 0.6, 0.8, 1.8           # the window in the wall at y = +2
+
+    def quad(name, corners, mat):
+        add_mesh(scene, name, corners, [(0, 1, 2, 3)], mat)
+
+    quad("Floor", [(-x - e, -y - e, 0), (x + e, -y - e, 0), (x + e, y + e, 0), (-x - e, y + e, 0)], floor)
+    quad("Ceiling", [(-x - e, -y - e, z), (-x - e, y + e, z), (x + e, y + e, z), (x + e, -y - e, z)], wall)
+    quad("Back", [(-x - e, -y, -e), (-x - e, -y, z + e), (x + e, -y, z + e), (x + e, -y, -e)], wall)
+    quad("Left", [(-x, -y - e, -e), (-x, y + e, -e), (-x, y + e, z + e), (-x, -y - e, z + e)], wall)
+    quad("Right", [(x, -y - e, -e), (x, -y - e, z + e), (x, y + e, z + e), (x, y + e, -e)], wall)
+    for name, (a0, a1, b0, b1) in {"WallL": (-x - e, wx0, -e, z + e), "WallR": (wx1, x + e, -e, z + e),
+                                   "Sill": (wx0, wx1, -e, wz0), "Lintel": (wx0, wx1, wz1, z + e)}.items():
+        quad(name, [(a0, y, b0), (a1, y, b0), (a1, y, b1), (a0, y, b1)], wall)
+    _light(scene, "Sun", "SUN", rotation_deg=(60, 0, 170), energy=4.0, angle=math.radians(10.0))
+    world = black_world(scene)
+    world.node_tree.nodes["Background"].inputs["Color"].default_value = (0.55, 0.7, 1.0, 1.0)
+    world.node_tree.nodes["Background"].inputs["Strength"].default_value = 3.0
+    _camera(scene, (1.3, -1.8, 1.3), (85, 0, 22), lens=22)
+    return scene
+
+
 def has_delta_lights(scene):
     """Lamps that only a light sample can reach: points and spots of radius 0, suns of angle 0."""
     for obj in scene.objects:
@@ -394,7 +426,7 @@ SCENES = {f.__name__: f for f in (cornell, cornell_emissive, sun_plane, uniform_
                                   orthographic, instances, glossy_spheres, principled_spheres, glass_spheres,
                                   cornell_clamped, point_lights, spot_lights, cornell_direct,
                                   emissive_sphere_wall, ceiling_panel, mirrored_glass_cylinder, principled_cube,
-                                  transparent_film, disk_lamps)}
+                                  transparent_film, disk_lamps, window_room)}
 
 from . import shader_scenes  # noqa: E402  (its scenes use the helpers above)
 
@@ -445,6 +477,7 @@ def configure_ovtigre(scene, samples, seed, sampler="random"):
     o.sampler = sampler
     o.variance_pass = True
     o.samples, o.seed, o.max_bounces = samples, seed, max_bounces(scene)
+    o.use_adaptive_sampling = False         # every pixel takes every sample: the variance test's premise
     o.clamp_direct, o.clamp_indirect = CLAMPS.get(_scene_name(scene), (0.0, 0.0))
     o.light_sampling = "MIS"
 

@@ -193,8 +193,11 @@ def _settings(args):
 def add_setting_flags(parser, settings=CLI_SETTINGS):
     """A flag --name per setting, typed and checked as the setting declares; unset, the scene's value stays."""
     for s in settings:
-        extra = {"choices": s.choices} if s.items else {"type": type(s.default)}
-        parser.add_argument("--" + s.name.replace("_", "-"), dest=s.name, metavar=None if s.items else "N",
+        if isinstance(s.default, bool):         # --use-denoising / --no-use-denoising
+            extra = {"action": argparse.BooleanOptionalAction}
+        else:
+            extra = {"choices": s.choices} if s.items else {"type": type(s.default), "metavar": "N"}
+        parser.add_argument("--" + s.name.replace("_", "-"), dest=s.name,
                             help=f"{s.label}: {s.description} (default: the scene's)", **extra)
     parser.add_argument("--bounce-passes", type=int, metavar="K",
                         help="write passes Bounce 0..K and Bounce >K (-1: off; default: the scene's)")

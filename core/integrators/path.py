@@ -103,25 +103,27 @@ class PathTracer:
     def threads(self):
         return self.settings.threads if self.settings.threads > 0 else (os.cpu_count() or 1)
 
-    def launches(self, window, count):
+    def launches(self, window, count, mask=None):
         """Pixel batches (P, 3): film index, x and y; each launch traces all ``count`` samples of its
         batch, about wave_size / threads paths, and there are at least four batches per thread.
-        The batches are views of the window's pixels in scattered order, made once per window."""
+        The batches are views of the window's pixels in scattered order, made once per window;
+        ``mask`` (flat, by film index) keeps only the pixels still sampling."""
         x0, y0, w, h = window
-        n = w * h
-        if n == 0 or count <= 0:
+        if w * h == 0 or count <= 0:
             return []
         if self._pixels[0] != tuple(window):
-            local = scattered_order(n)
+            local = scattered_order(w * h)
             self._pixels = (tuple(window), np.stack([local, local % w + x0, local // w + y0], axis=1))
-        pixels = self._pixels[1]
+        pixels = self._pixels[1] if mask is None else self._pixels[1][mask[self._pixels[1][:, 0]]]
+        n = len(pixels)
         paths = max(int(self.settings.wave_size) // self.threads, 1)
         per_launch = max(min(paths // count, -(-n // (4 * self.threads))), 1)
         return [pixels[i:i + per_launch] for i in range(0, n, per_launch)]     # row slices: contiguous
 
-    def trace(self, window, width, height, first_sample, count, film, should_stop=None):
-        """Add samples first_sample .. first_sample + count - 1 of every pixel of ``window`` to ``film``;
-        returns False when ``should_stop()`` ended it early (between launches)."""
+    def trace(self, window, width, height, first_sample, count, film, should_stop=None, mask=None):
+        """Add samples first_sample .. first_sample + count - 1 of every pixel of ``window`` (of those
+        ``mask`` keeps, with adaptive sampling) to ``film``; returns False when ``should_stop()`` ended
+        it early (between launches)."""
         from ..kernel.integrator.megakernel import render_pixels, scratch_rows  # numba loads at the first render
         from ..shader import tables as shader_tables
 
@@ -148,7 +150,7 @@ class PathTracer:
         stopped = False
         try:
             with ThreadPoolExecutor(self.threads) as pool:
-                pending, queue = set(), self.launches(window, count)
+                pending, queue = set(), self.launches(window, count, mask)
                 while (queue or pending) and not stopped:
                     while queue and len(pending) < self.threads:
                         pending.add(pool.submit(launch, queue.pop(0)))

@@ -5,6 +5,7 @@ from pathlib import Path
 
 import numpy as np
 import pytest
+from pass_spy import spy_passes
 
 pytestmark = pytest.mark.blender
 ROOT = Path(__file__).resolve().parents[2]
@@ -101,7 +102,7 @@ def test_time_limit_stops_the_render(bpy_module, engine, tmp_path):
 
 def test_passes_are_registered_and_sane(bpy_module, engine, tmp_path, monkeypatch):
     from ovtigre.testkit import blender_scenes as bs
-    seen = _spy_passes(engine, monkeypatch)
+    seen = spy_passes(monkeypatch)
     scene = bs.cornell()
     vl = scene.view_layers[0]
     vl.use_pass_z = vl.use_pass_normal = True
@@ -290,24 +291,9 @@ def test_text_curves_and_modifiers_become_triangles(bpy_module):
     assert counts["text"] > counts["subdivided"] and counts["curve"] > counts["text"]
 
 
-def _spy_passes(engine, monkeypatch):
-    seen = {}
-    from ovtigre.addon import passes
-    orig = passes.write_passes
-
-    def spy(result, film, written):
-        orig(result, film, written)
-        for p in result.layers[0].passes:
-            a = np.empty(len(p.rect) * p.channels, np.float32)
-            p.rect.foreach_get(a)
-            seen[p.name] = a.reshape(-1, p.channels)
-    monkeypatch.setattr(passes, "write_passes", spy)
-    return seen
-
-
 def test_bounce_passes_reach_blender_and_sum_to_combined(bpy_module, engine, tmp_path, monkeypatch):
     from ovtigre.testkit import blender_scenes as bs
-    seen = _spy_passes(engine, monkeypatch)
+    seen = spy_passes(monkeypatch)
     scene = bs.cornell_emissive()
     scene.ovtigre.bounce_passes = True
     scene.ovtigre.bounce_pass_count = 2
