@@ -30,6 +30,7 @@ bench: venv
 	$(PY) -m pip install --quiet -r requirements-bench.txt
 	$(PY) bench/bench_core.py
 	$(PY) bench/bench_vs_cycles.py
+	$(PY) bench/bench_adaptive.py
 	$(PY) bench/bench_rays.py --bpy
 	$(PY) bench/bench_farm.py
 
@@ -37,6 +38,7 @@ bench-quick: venv
 	$(PY) -m pip install --quiet -r requirements-bench.txt
 	$(PY) bench/bench_core.py --quick
 	$(PY) bench/bench_vs_cycles.py --quick
+	$(PY) bench/bench_adaptive.py --quick
 	$(PY) bench/bench_rays.py --quick --bpy
 	$(PY) bench/bench_farm.py --quick
 

@@ -86,7 +86,7 @@ def mesh_1m():
 
 SCENES = {"cornell": bs.cornell, "glossy": bs.glossy_spheres, "principled": bs.principled_spheres,
           "glass": bs.glass_spheres, "textured": bs.SCENES["image_textures"], "bumped": bs.SCENES["bumped_spheres"],
-          "hdri": bs.SCENES["hdri_spheres"], "mesh_1m": mesh_1m}
+          "hdri": bs.SCENES["hdri_spheres"], "mesh_1m": mesh_1m, "window_room": bs.window_room}
 QUICK = ("cornell", "glossy", "glass", "textured", "hdri")
 
 
@@ -112,14 +112,21 @@ def build(name, res):
     return scene
 
 
-def render(name, engine_name, spp, res, seed, tmp, time_limit=0.0):
+def render(name, engine_name, spp, res, seed, tmp, time_limit=0.0, adaptive_threshold=0.0):
+    """One render of a bench scene; ``adaptive_threshold`` > 0 turns on both engines' adaptive sampling
+    (automatic minimum) at that noise threshold."""
     scene = build(name, res)
     if engine_name == "CYCLES":
         bs.configure_cycles(scene, spp, seed)
         scene.cycles.time_limit = time_limit
+        props = scene.cycles
     else:
         bs.configure_ovtigre(scene, spp, seed, sampler="sobol")
         scene.ovtigre.variance_pass = False
+        props = scene.ovtigre
+    if adaptive_threshold > 0:
+        props.use_adaptive_sampling, props.adaptive_threshold = True, adaptive_threshold
+        props.adaptive_min_samples = 0
     stats = CyclesStats()
     bpy.app.handlers.render_stats.append(stats)
     t0 = time.perf_counter()
@@ -135,7 +142,8 @@ def render(name, engine_name, spp, res, seed, tmp, time_limit=0.0):
         s = engine.last_result().stats
         sync = s["sync_seconds"] + s["build_seconds"]
         extra = {"mrays_per_s": s["mrays_per_second"], "rays": s["rays"], "shadow_rays": s["shadow_rays"],
-                 "render_s": s["seconds"], "features": " ".join(s["features"])}
+                 "render_s": s["seconds"], "features": " ".join(s["features"]),
+                 "mean_spp": s["samples_per_pixel"]}
     return img, wall, sync, extra
 
 

@@ -30,6 +30,7 @@ from ..rng import Sampler
 from .methods import RECURSE_ALL, RECURSE_DELTA, hard_lamps, method_for
 
 _GOLDEN = (math.sqrt(5.0) - 1.0) / 2.0
+MIN_LAUNCH_PATHS = 4096
 
 
 def scattered_order(n):
@@ -117,7 +118,10 @@ class PathTracer:
         pixels = self._pixels[1] if mask is None else self._pixels[1][mask[self._pixels[1][:, 0]]]
         n = len(pixels)
         paths = max(int(self.settings.wave_size) // self.threads, 1)
-        per_launch = max(min(paths // count, -(-n // (4 * self.threads))), 1)
+        per_launch = min(paths // count, -(-n // (4 * self.threads)))
+        # A launch costs about a millisecond beyond its paths: few pixels (adaptive sampling's last ones)
+        # go in launches of at least MIN_LAUNCH_PATHS paths, still one per thread at least.
+        per_launch = max(per_launch, min(-(-MIN_LAUNCH_PATHS // count), -(-n // self.threads)), 1)
         return [pixels[i:i + per_launch] for i in range(0, n, per_launch)]     # row slices: contiguous
 
     def trace(self, window, width, height, first_sample, count, film, should_stop=None, mask=None):

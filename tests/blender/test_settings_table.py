@@ -56,9 +56,12 @@ def test_sampling_panel_draws_as_before(bpy_module, method, bounce_passes):
     scene = bpy_module.context.scene
     scene.ovtigre.method, scene.ovtigre.bounce_passes = method, bounce_passes
     expected = (["method"] + (RADIOSITY_ROWS if method == "RADIOSITY" else []) + ["|"]
-                + ["samples", "time_limit", "seed", "sampler", "light_sampling"]
+                + ["samples", ("heading", "Noise Threshold"), ("use_adaptive_sampling", ""),
+                   ("adaptive_threshold", ""), "adaptive_min_samples", "time_limit", "seed", "sampler",
+                   "light_sampling"]
                 + (["inactive"] if method in ("DIRECT", "RADIOSITY") else []) + ["max_bounces", "|",
-                   "clamp_direct", "clamp_indirect", "|", "threads", "denoising_passes", "variance_pass",
+                   "clamp_direct", "clamp_indirect", "|", "use_denoising", "|", "threads", "denoising_passes",
+                   "variance_pass", "sample_count_pass",
                    ("heading", "Bounce Passes"), ("bounce_passes", "")]
                 + ([] if bounce_passes else ["inactive"]) + [("bounce_pass_count", "K"), "|",
                                                              "ovtigre.compare_with_cycles"])
@@ -89,3 +92,16 @@ def test_a_setting_added_to_the_table_is_a_property_a_panel_row_and_a_core_value
     finally:
         del bpy_module.types.Scene.ovtigre_dummy
         bpy_module.utils.unregister_class(group)
+
+
+def test_new_scenes_sample_adaptively_as_in_cycles_and_the_core_does_not_by_default(bpy_module):
+    """Blender's property defaults to Cycles' (adaptive on); a script driving the core gets every sample
+    in every pixel unless it asks."""
+    from ovtigre.addon.properties import OvtigreSettings, core_settings
+    rna = OvtigreSettings.bl_rna.properties["use_adaptive_sampling"]
+    assert rna.default is True and st.RenderSettings().use_adaptive_sampling is False
+    scene = bpy_module.data.scenes.new("AdaptiveDefault")
+    try:
+        assert core_settings(scene.ovtigre).use_adaptive_sampling is True
+    finally:
+        bpy_module.data.scenes.remove(scene)

@@ -13,8 +13,7 @@ import math
 import numpy as np
 import pytest
 
-from ovtigre.core import Camera, Film, Material, Renderer, RenderSettings, Scene
-from ovtigre.core import adaptive
+from ovtigre.core import Camera, Film, Material, Renderer, RenderSettings, Scene, adaptive
 
 RES, SCALE = 32, 2.0
 X0, Y0, SIDE = -0.53, -0.47, 1.0           # edges off the pixel grid
