@@ -3,7 +3,7 @@ from pathlib import Path
 
 import bpy
 
-from ..core.denoise import Denoiser, DenoiserUnavailable
+from ..core.denoise import DenoiseCancelled, Denoiser, DenoiserUnavailable
 
 _cache = {}
 
@@ -33,4 +33,4 @@ def denoiser():
     return _cache[dirs]
 
 
-__all__ = ["DenoiserUnavailable", "denoiser", "library_dirs"]
+__all__ = ["DenoiseCancelled", "DenoiserUnavailable", "denoiser", "library_dirs"]

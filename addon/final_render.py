@@ -140,7 +140,10 @@ class FinalRender:
         finally:
             renderer.close()
             elapsed = time.perf_counter() - t_render
-            denoised = self.denoise(renderer.film) if self.props.use_denoising and not cancelled else None
+            denoised = None
+            if self.props.use_denoising and not cancelled:
+                denoised = self.denoise(renderer.film)
+                cancelled = self.engine.cancel_requested()
             passes.write_passes(image, renderer.film, written, denoised)
             self.engine.end_result(image)
         self.result.film = renderer.film
@@ -152,12 +155,15 @@ class FinalRender:
 
     def denoise(self, film):
         """The film's mean denoised by OIDN, or None (with a warning) when OIDN cannot run here."""
-        self.engine.update_stats("Ovtigre", "Denoising")
+        self.engine.progress(0.0, "Denoising")
         start = time.perf_counter()
         try:
-            out = denoising.denoiser().film(film)
+            out = denoising.denoiser().film(film, self.engine.cancel_requested,
+                                            lambda f: self.engine.progress(f, f"Denoising ({100 * f:.0f}%)"))
         except denoising.DenoiserUnavailable as e:
             self.engine.warn([f"Denoise is on, but {e}; the image is not denoised"])
+            return None
+        except denoising.DenoiseCancelled:
             return None
         self.result.stats["denoise_seconds"] = time.perf_counter() - start
         return out

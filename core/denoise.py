@@ -24,6 +24,14 @@ _DEVICE_CPU = 1                      # OIDNDeviceType
 _QUALITY_HIGH = 6                    # OIDNQuality
 
 
+# bool (*OIDNProgressMonitorFunction)(void* userPtr, double n): return false to cancel.
+_PROGRESS = ctypes.CFUNCTYPE(ctypes.c_bool, ctypes.c_void_p, ctypes.c_double)
+
+
+class DenoiseCancelled(Exception):
+    """``should_stop`` asked OIDN to stop; no image came out."""
+
+
 class DenoiserUnavailable(RuntimeError):
     """Open Image Denoise could not be loaded or run; the message says where it was looked for."""
 
@@ -54,6 +62,7 @@ def _bind(lib):
         "oidnReleaseFilter": (None, [p]), "oidnSetFilterBool": (None, [p, s, b]),
         "oidnSetFilterInt": (None, [p, s, i]),
         "oidnSetSharedFilterImage": (None, [p, s, p, i, size, size, size, size, size]),
+        "oidnSetFilterProgressMonitorFunction": (None, [p, _PROGRESS, p]),
     }
     for name, (restype, argtypes) in signatures.items():
         fn = getattr(lib, name)
@@ -85,6 +94,7 @@ class Denoiser:
         self.lib.oidnCommitDevice(self.device)
         self._check("creating the device")
         self.seconds = 0.0
+        self._cancelled = False
 
     def _check(self, doing):
         message = ctypes.c_char_p()
@@ -92,10 +102,13 @@ class Denoiser:
             text = message.value.decode(errors="replace") if message.value else "unknown error"
             raise DenoiserUnavailable(f"Open Image Denoise failed {doing}: {text}")
 
-    def _filter(self, images, output, **options):
-        """Run one "RT" filter: ``images`` {name: (H, W, 3) float32 C-contiguous}, into ``output``."""
+    def _filter(self, images, output, monitor=None, **options):
+        """Run one "RT" filter: ``images`` {name: (H, W, 3) float32 C-contiguous}, into ``output``;
+        ``monitor`` (a _PROGRESS) is OIDN's progress callback, whose False cancels."""
         f = self.lib.oidnNewFilter(self.device, b"RT")
         try:
+            if monitor is not None:
+                self.lib.oidnSetFilterProgressMonitorFunction(f, monitor, None)
             h, w = output.shape[:2]
             for name, img in {**images, "output": output}.items():
                 self.lib.oidnSetSharedFilterImage(f, name.encode(), img.ctypes.data, _FORMAT_FLOAT3, w, h, 0, 0, 0)
@@ -105,33 +118,50 @@ class Denoiser:
             self.lib.oidnCommitFilter(f)
             self._check("setting up a filter")
             self.lib.oidnExecuteFilter(f)
+            if self._cancelled:
+                self.lib.oidnGetDeviceError(self.device, ctypes.byref(ctypes.c_char_p()))   # clears "cancelled"
+                raise DenoiseCancelled("denoising was cancelled")
             self._check("filtering")
         finally:
             self.lib.oidnReleaseFilter(f)
         return output
 
-    def denoise(self, color, albedo=None, normal=None):
+    def denoise(self, color, albedo=None, normal=None, should_stop=None, progress=None):
         """The denoised colour, (H, W, 3) float32. ``albedo`` and ``normal`` (same shape) guide it; both
-        are prefiltered first, as OIDN recommends for final frames."""
+        are prefiltered first, as OIDN recommends for final frames. OIDN asks ``should_stop()`` as it
+        goes (raising DenoiseCancelled when it returns True) and reports ``progress(fraction)``."""
         start = time.perf_counter()
+        self._cancelled = False
+        steps = 1 + (albedo is not None) + (normal is not None)
+        done = [0]
+
+        def report(_, fraction):
+            if progress is not None:
+                progress(min((done[0] + fraction) / steps, 1.0))
+            if should_stop is not None and should_stop():
+                self._cancelled = True
+            return not self._cancelled
+
+        monitor = _PROGRESS(report) if should_stop is not None or progress is not None else None
 
         def buffer(img):
             return np.ascontiguousarray(np.nan_to_num(np.asarray(img), nan=0.0, posinf=0.0, neginf=0.0),
                                         np.float32)
 
         images = {"color": buffer(color)}
+        if normal is not None and albedo is None:
+            raise ValueError("OIDN's RT filter takes a normal only together with an albedo")
         for name, aux in (("albedo", albedo), ("normal", normal)):
             if aux is not None:
-                images[name] = self._filter({name: buffer(aux)}, np.empty_like(images["color"]))
-        if "normal" in images and "albedo" not in images:
-            raise ValueError("OIDN's RT filter takes a normal only together with an albedo")
-        out = self._filter(images, np.empty_like(images["color"]), hdr=True, cleanAux=len(images) > 1)
+                images[name] = self._filter({name: buffer(aux)}, np.empty_like(images["color"]), monitor)
+                done[0] += 1
+        out = self._filter(images, np.empty_like(images["color"]), monitor, hdr=True, cleanAux=len(images) > 1)
         self.seconds += time.perf_counter() - start
         return out
 
-    def film(self, film):
+    def film(self, film, should_stop=None, progress=None):
         """The denoised mean of a core Film, guided by its albedo and normal AOVs."""
-        return self.denoise(film.mean(), film.aov("albedo"), film.aov("normal"))
+        return self.denoise(film.mean(), film.aov("albedo"), film.aov("normal"), should_stop, progress)
 
     def close(self):
         if getattr(self, "device", None):

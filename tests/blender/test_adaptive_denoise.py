@@ -97,3 +97,26 @@ def test_denoise_without_the_library_warns_and_renders_noisy(bpy_module, tmp_pat
     assert any("Open Image Denoise was not found" in w and "not denoised" in w for w in result.warnings)
     assert np.array_equal(seen["Combined"], seen["Noisy Image"])
     assert np.allclose(img, result.film.mean(), rtol=1e-6, atol=1e-7)
+
+
+def test_esc_during_denoising_stops_it_and_keeps_the_noisy_image(bpy_module, tmp_path, monkeypatch):
+    """OIDN asks test_break() as it goes: a cancel while it runs ends it, and the image is the noisy one."""
+    from ovtigre.addon import engine, final_render
+    from ovtigre.testkit import blender_scenes as bs
+    state = {"denoising": False, "asked": 0}
+    original = final_render.FinalRender.denoise
+
+    def denoise(self, film):
+        state["denoising"] = True
+        return original(self, film)
+
+    def cancel_requested(self):
+        state["asked"] += state["denoising"]
+        return state["denoising"]
+
+    monkeypatch.setattr(final_render.FinalRender, "denoise", denoise)
+    monkeypatch.setattr(engine.OvtigreRenderEngine, "cancel_requested", cancel_requested)
+    seen = spy_passes(monkeypatch)
+    _, result = _render(bpy_module, tmp_path, bs.cornell(), 4, use_denoising=True)
+    assert state["asked"] >= 1 and result.stats["cancelled"] and "denoise_seconds" not in result.stats
+    assert np.array_equal(seen["Combined"], seen["Noisy Image"])
