@@ -27,8 +27,8 @@ batches of points for host code (radiosity's lamp term, tests); the megakernel c
 """
 import numpy as np
 
-from .device import light_table
-from .kernel.light.layout import DIR, ELLIPSE, POINT, RADIUS, RECT, SPOT, SUN, SUN_ONE_MINUS_COS, WORLD
+from .device import light_table, light_tree
+from .kernel.light.layout import DIR, ELLIPSE, POINT, RADIUS, RECT, SPOT, SUN, SUN_ONE_MINUS_COS, TREE_MIN_LIGHTS, WORLD
 
 INF = np.inf
 
@@ -64,9 +64,13 @@ class LightSet:
     """The scene's emitters as a light table (core/device/light_table.py), sampled and evaluated by
     the light kernels (core/kernel/light/) over batches of points."""
 
-    def __init__(self, scene, origin_shift, materials, lamps=None, triangles=True):
-        """``lamps`` replaces the scene's lamp list; ``triangles`` False leaves emissive triangles out."""
+    def __init__(self, scene, origin_shift, materials, lamps=None, triangles=True, tree=True):
+        """``lamps`` replaces the scene's lamp list; ``triangles`` False leaves emissive triangles out;
+        ``tree`` False picks many lights uniformly instead of by the light tree."""
         self.table = t = light_table.build(scene, origin_shift, materials, lamps, triangles)
+        local = int(np.sum(~np.isin(t.tag, (SUN, WORLD))))
+        self.tree = (light_tree.build(t) if tree and t.count >= TREE_MIN_LIGHTS and local > 0
+                     else light_tree.LightTree.empty(t.count))
         self.world = np.asarray(scene.world, np.float64)
         self.kinds = sorted(set(t.names))
         radius = t.rows[:, RADIUS]
@@ -92,7 +96,8 @@ class LightSet:
 
     @property
     def features(self):
-        return [f"light:{k}" for k in self.kinds]
+        return [f"light:{k}" for k in self.kinds] + ([f"light tree ({self.count} lights)"]
+                                                     if len(self.tree.nodes) else [])
 
     @property
     def rect_normal(self):
@@ -118,10 +123,8 @@ class LightSet:
         n = len(prim)
         pdf = np.zeros(n)
         if n and self.count:
-            tab = self.table
-            _batch().triangle_pdf_batch(tab.tag, tab.rows, tab.prim_prob, tab.prim_area,
-                                        np.ascontiguousarray(prim, np.int64), _f64(o, (n, 3)), _f64(t, n),
-                                        _f64(d, (n, 3)), _f64(ng, (n, 3)), pdf)
+            _batch().triangle_pdf_batch(self.kernel, np.ascontiguousarray(prim, np.int64), _f64(o, (n, 3)),
+                                        _f64(t, n), _f64(d, (n, 3)), _f64(ng, (n, 3)), pdf)
         return pdf
 
     def escaped(self, o, d):
@@ -145,5 +148,5 @@ class LightSet:
         Le = np.zeros((len(lights), n, 3))
         pdf = np.zeros((len(lights), n))
         if len(lights) and n:
-            kernel(self.table.tag, self.table.rows, lights, *rays, Le, pdf)
+            kernel(self.kernel, lights, *rays, Le, pdf)
         return list(zip(Le, pdf, strict=True))

@@ -126,6 +126,9 @@ SETTINGS = (
                    ("BSDF", "BSDF Only", "Sample directions from the BSDF only (angular form)"),
                    ("LIGHTS", "Lights Only", "Sample lights only (area form); emitters are found by NEE")),
             panel=SAMPLING),
+    Setting("use_light_tree", True, "Light Tree",
+            "Pick among many lights (65 or more) by Cycles' light tree: their power, bounds and orientation at "
+            "each shading point (off: uniformly)", panel=SAMPLING),
     Setting("max_bounces", 12, "Max Bounces", "Cycles' convention: N keeps light that scattered up to N+1 times",
             min=0, soft_max=1024, panel=SAMPLING, active=_not_direct_or_radiosity),
     Setting("clamp_direct", 0.0, "Clamp Direct",

@@ -15,7 +15,7 @@ Geometry = namedtuple("Geometry", "scene corners ng normals material_ids camera_
 # world_row: the world's row in the table (-1: not sampled); world_shader: its program's index in the
 # Shaders table (-1: a constant world, radiance ``world``).
 Lights = namedtuple("Lights", "tag rows tris prim_prob prim_area hit_rows escape_rows world world_row world_shader "
-                              "env_marginal env_conditional")
+                              "env_marginal env_conditional tree_nodes tree_links tree_leaf tree_distant")
 RadianceCache = namedtuple("RadianceCache", "m offset values vertex_offset vertex value")
 FilmTarget = namedtuple("FilmTarget",
                         "sum sum_sq count bounce_sum depth normal albedo aov_count alpha nonfinite negative rays")
@@ -57,7 +57,10 @@ def lights(light_set, world_shader=-1):
     return Lights(np.ascontiguousarray(t.tag, np.int64), _f64(t.rows), _f64(t.tris), _f64(t.prim_prob),
                   _f64(t.prim_area), np.ascontiguousarray(light_set.hit_rows, np.int64),
                   np.ascontiguousarray(light_set.escape_rows, np.int64), _f64(light_set.world, (3,)),
-                  int(light_set.world_row), int(world_shader), _f64(t.env_marginal), _f64(t.env_conditional))
+                  int(light_set.world_row), int(world_shader), _f64(t.env_marginal), _f64(t.env_conditional),
+                  _f64(light_set.tree.nodes), np.ascontiguousarray(light_set.tree.links, np.int64),
+                  np.ascontiguousarray(light_set.tree.leaf, np.int64),
+                  np.ascontiguousarray(light_set.tree.distant, np.int64))
 
 
 def radiance_cache(lookup):

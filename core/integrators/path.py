@@ -63,7 +63,7 @@ class PathTracer:
         self.materials = MaterialTable(as_diffuse(scene.materials) if self.method.diffuse_only else scene.materials,
                                        threads=settings.threads)
         lamps = hard_lamps(scene.lights) if self.method.hard_lamps else None
-        self.lights = LightSet(scene, origin_shift, self.materials, lamps)
+        self.lights = LightSet(scene, origin_shift, self.materials, lamps, tree=settings.use_light_tree)
         self.filter = PixelFilter(settings.filter_type, settings.filter_width)
         sampler = Sampler(settings.seed, settings.sampler)
         mode = settings.light_sampling

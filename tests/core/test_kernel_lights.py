@@ -77,21 +77,21 @@ def _scalar_samples(lights, p, u):
 
 
 @jit.njit(cache=False, allocates=True)
-def _scalar_hits(tag, rows, k, o, d, tmax):
+def _scalar_hits(lights, k, o, d, tmax):
     n = o.shape[0]
     Le, pdf = np.zeros((n, 3)), np.zeros(n)
     for i in range(n):
-        e, pdf[i] = pick.hit(tag, rows, k, (o[i, 0], o[i, 1], o[i, 2]), (d[i, 0], d[i, 1], d[i, 2]), tmax[i])
+        e, pdf[i] = pick.hit(lights, k, (o[i, 0], o[i, 1], o[i, 2]), (d[i, 0], d[i, 1], d[i, 2]), tmax[i])
         Le[i, 0], Le[i, 1], Le[i, 2] = e
     return Le, pdf
 
 
 @jit.njit(cache=False, allocates=True)
-def _scalar_escaped(tag, rows, k, o, d):
+def _scalar_escaped(lights, k, o, d):
     n = d.shape[0]
     Le, pdf = np.zeros((n, 3)), np.zeros(n)
     for i in range(n):
-        e, pdf[i] = pick.escaped(tag, rows, k, (o[i, 0], o[i, 1], o[i, 2]), (d[i, 0], d[i, 1], d[i, 2]))
+        e, pdf[i] = pick.escaped(lights, k, (o[i, 0], o[i, 1], o[i, 2]), (d[i, 0], d[i, 1], d[i, 2]))
         Le[i, 0], Le[i, 1], Le[i, 2] = e
     return Le, pdf
 
@@ -106,7 +106,7 @@ def test_scalar_kernels_in_a_compiled_loop_match_the_batch_path():
     scalar = _scalar_samples(ls.kernel, p, u)
     for name, value in zip(("wi", "dist", "point", "normal", "radiance", "pdf", "delta"), scalar, strict=True):
         np.testing.assert_array_equal(getattr(s, name), value, err_msg=name)
-    chosen = [importance.choose(t.tag, t.rows, (x[0], x[1], x[2]), v)[0]
+    chosen = [importance.choose(ls.kernel, (x[0], x[1], x[2]), v)[0]
               for x, v in zip(p[:4000], u[:4000, 0], strict=True)]
     assert set(t.tag[chosen]) == set(range(7))                       # every tag
 
@@ -115,13 +115,13 @@ def test_scalar_kernels_in_a_compiled_loop_match_the_batch_path():
     tmax = np.where(rng.random(n) < 0.5, np.inf, rng.uniform(0, 3, n))
     met = []
     for (Le, pdf), k in zip(ls.analytic_hits(p, d, tmax), ls.hit_rows, strict=True):
-        Le_s, pdf_s = _scalar_hits(t.tag, t.rows, k, p, d, tmax)
+        Le_s, pdf_s = _scalar_hits(ls.kernel, k, p, d, tmax)
         np.testing.assert_array_equal(Le, Le_s)
         np.testing.assert_array_equal(pdf, pdf_s)
         met.append((pdf > 0).sum())
     assert len(met) == 8 and np.count_nonzero(met) >= 7, met      # the tiny rectangle may be missed
     for (Le, pdf), k in zip(ls.escaped(p, d)[1:], ls.escape_rows, strict=True):
-        Le_s, pdf_s = _scalar_escaped(t.tag, t.rows, k, p, d)
+        Le_s, pdf_s = _scalar_escaped(ls.kernel, k, p, d)
         np.testing.assert_array_equal(Le, Le_s)
         np.testing.assert_array_equal(pdf, pdf_s)
         assert (pdf > 0).any()
@@ -164,8 +164,7 @@ def test_escaping_ray_density_of_sun_and_world_is_their_sample_density():
     origin = np.zeros((N, 3))
     s = ls.sample(origin, rng.random((N, 2)))
     world_term, sun_term = ls.escaped(origin, s.wi)
-    t = ls.table
-    p_world = importance.probability(t.tag, t.rows, ls.world_row, (0.0, 0.0, 0.0))
+    p_world = importance.probability(ls.kernel, ls.world_row, (0.0, 0.0, 0.0))
     from_sun = s.pdf > 1.0                               # the sun's cone pdf is far above the world's
     np.testing.assert_allclose(sun_term[1][from_sun], s.pdf[from_sun], rtol=1e-12)
     np.testing.assert_allclose(world_term[1], p_world / (4 * np.pi))
@@ -309,10 +308,10 @@ def test_degenerate_inputs_give_no_light_rather_than_an_error_or_nan():
 
 
 @jit.njit(cache=False, allocates=True)
-def _picks(tag, rows, p, u):
+def _picks(lights, p, u):
     out = np.zeros(u.shape[0], np.int64)
     for i in range(u.shape[0]):
-        out[i] = importance.choose(tag, rows, p, u[i])[0]
+        out[i] = importance.choose(lights, p, u[i])[0]
     return out
 
 
@@ -320,15 +319,16 @@ def _picks(tag, rows, p, u):
 def test_light_pick_frequencies_match_its_probabilities(where):
     """chi^2 of the picks against importance.probability, which sums to 1 and leaves every light at
     least DEFENSIVE / n; a lamp's plane hides it from the points behind it (only the floor remains)."""
-    t = _light_set(_emissive_scene(ALL_LAMPS, world=(0.1, 0.2, 0.3))).table
-    prob = np.array([importance.probability(t.tag, t.rows, k, where) for k in range(t.count)])
+    ls = _light_set(_emissive_scene(ALL_LAMPS, world=(0.1, 0.2, 0.3)))
+    t = ls.table
+    prob = np.array([importance.probability(ls.kernel, k, where) for k in range(t.count)])
     assert prob.sum() == pytest.approx(1.0, abs=1e-12)
     assert prob.min() >= importance.DEFENSIVE / t.count - 1e-15
     u = np.random.default_rng(9).random(N)
-    counts = np.bincount(_picks(t.tag, t.rows, where, u), minlength=t.count)
+    counts = np.bincount(_picks(ls.kernel, where, u), minlength=t.count)
     _, _, pval = chi2_test(counts, prob * N)
     assert pval > 1e-4, (counts, prob * N)
     # The rescaled number is uniform within the picked interval: (u - cdf_k) / p_k of the picks.
-    k, pk, rescaled = importance.choose(t.tag, t.rows, where, 0.5)
+    k, pk, rescaled = importance.choose(ls.kernel, where, 0.5)
     cdf = np.concatenate([[0.0], np.cumsum(prob)])
     assert cdf[k] <= 0.5 < cdf[k + 1] and rescaled == pytest.approx((0.5 - cdf[k]) / pk)

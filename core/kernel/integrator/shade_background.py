@@ -22,7 +22,7 @@ def world_le(lights, shaders, world_shading, d, camera, depth):
 def shade_lights_crossed(L, lights, iopt, fopt, s, o, d, t_surface, bounce):
     beta_e = get3(s, THROUGHPUT_EMISSION)
     for j in range(lights.hit_rows.shape[0]):
-        Le, pdf = pick.hit(lights.tag, lights.rows, lights.hit_rows[j], o, d, t_surface)
+        Le, pdf = pick.hit(lights, lights.hit_rows[j], o, d, t_surface)
         if Le[0] > 0.0 or Le[1] > 0.0 or Le[2] > 0.0:
             w = radiance.emission_weight(iopt, s[PREV_PDF], s[PREV_DELTA] != 0.0, pdf)
             radiance.add(L, fopt, scale3(mul3(beta_e, Le), w), bounce)
@@ -37,7 +37,7 @@ def shade_background(L, lights, shaders, world_shading, iopt, fopt, s, o, d, bou
         w = radiance.emission_weight(iopt, s[PREV_PDF], s[PREV_DELTA] != 0.0, pick.world_pdf(lights, o, d))
         radiance.add(L, fopt, scale3(mul3(beta_e, Le), w), bounce)
     for j in range(lights.escape_rows.shape[0]):
-        Le, pdf = pick.escaped(lights.tag, lights.rows, lights.escape_rows[j], o, d)
+        Le, pdf = pick.escaped(lights, lights.escape_rows[j], o, d)
         if Le[0] > 0.0 or Le[1] > 0.0 or Le[2] > 0.0:
             w = radiance.emission_weight(iopt, s[PREV_PDF], s[PREV_DELTA] != 0.0, pdf)
             radiance.add(L, fopt, scale3(mul3(beta_e, Le), w), bounce)

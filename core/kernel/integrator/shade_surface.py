@@ -53,8 +53,7 @@ def surface_emission(L, emission, lights, iopt, fopt, s, mid, prim, o, t, d, ng,
     w = 1.0
     if bounce > 0:
         count = lights.tag.shape[0]
-        pdf = pick.triangle_pdf(lights.tag, lights.rows, o, lights.prim_prob[prim], lights.prim_area[prim], t, d,
-                                ng) if count else 0.0
+        pdf = pick.triangle_pdf(lights, o, lights.prim_prob[prim], lights.prim_area[prim], t, d, ng) if count else 0.0
         w = radiance.emission_weight(iopt, s[PREV_PDF], s[PREV_DELTA] != 0.0, pdf)
     radiance.add(L, fopt, scale3(mul3(get3(s, THROUGHPUT_EMISSION), Le), w), bounce)
 

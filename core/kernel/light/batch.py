@@ -21,30 +21,30 @@ def sample_batch(lights, p, u, wi, dist, point, normal, Le, pdf, delta):
 
 
 @njit(nogil=True)
-def hit_batch(tag, rows, lights, o, d, tmax, Le, pdf):
-    """Term j of ray i: analytic light lights[j] met by ray i before tmax[i]."""
+def hit_batch(lights, rows, o, d, tmax, Le, pdf):
+    """Term j of ray i: analytic light rows[j] met by ray i before tmax[i]."""
     for i in range(o.shape[0]):
         oi, di = load3(o, i), load3(d, i)
-        for j in range(lights.shape[0]):
-            e, pdf[j, i] = pick.hit(tag, rows, lights[j], oi, di, tmax[i])
+        for j in range(rows.shape[0]):
+            e, pdf[j, i] = pick.hit(lights, rows[j], oi, di, tmax[i])
             Le[j, i, 0], Le[j, i, 1], Le[j, i, 2] = e
 
 
 @njit(nogil=True)
-def escaped_batch(tag, rows, lights, o, d, Le, pdf):
-    """Term j of ray i: sun disc lights[j] seen along d[i] from o[i]."""
+def escaped_batch(lights, rows, o, d, Le, pdf):
+    """Term j of ray i: sun disc rows[j] seen along d[i] from o[i]."""
     for i in range(d.shape[0]):
         oi, di = load3(o, i), load3(d, i)
-        for j in range(lights.shape[0]):
-            e, pdf[j, i] = pick.escaped(tag, rows, lights[j], oi, di)
+        for j in range(rows.shape[0]):
+            e, pdf[j, i] = pick.escaped(lights, rows[j], oi, di)
             Le[j, i, 0], Le[j, i, 1], Le[j, i, 2] = e
 
 
 @njit(nogil=True)
-def triangle_pdf_batch(tag, rows, prim_prob, prim_area, prim, o, t, d, ng, pdf):
+def triangle_pdf_batch(lights, prim, o, t, d, ng, pdf):
     for i in range(prim.shape[0]):
         k = prim[i]
-        pdf[i] = pick.triangle_pdf(tag, rows, load3(o, i), prim_prob[k], prim_area[k], t[i], load3(d, i),
+        pdf[i] = pick.triangle_pdf(lights, load3(o, i), lights.prim_prob[k], lights.prim_area[k], t[i], load3(d, i),
                                    load3(ng, i))
 
 

@@ -2,7 +2,9 @@
 irradiance each light can send to p, mixed with a uniform pick (DEFENSIVE of the probability), so a
 light the estimate undervalues is still found. The estimate ignores occlusion and the surface's
 orientation; it is 0 only where the light cannot reach p at all (behind a one-sided area lamp).
-Above MAX_LIGHTS lights the pick is uniform (the light tree is what scales past that).
+From TREE_MIN_LIGHTS lights on, the light tree (tree.py) picks among the local lights, and the tree as
+a whole and each distant light (suns, the world) are picked as here, the tree's estimate being its
+root's importance; without the tree (Light Tree off) the pick is uniform there.
 
 The same probability is recomputed where a BSDF ray finds a light (its origin is the point it left),
 so the MIS weights of the two strategies use one density."""
@@ -10,10 +12,26 @@ import math
 
 from ..jit import njit
 from ..math import LUMINANCE
-from .layout import AREA, DIR, ELLIPSE, LE, POINT, POS, RADIUS, RECT, SPOT, SUN, SUN_ONE_MINUS_COS, TRIANGLES
+from . import tree
+from .layout import (
+    AREA,
+    DIR,
+    ELLIPSE,
+    LE,
+    NODE_COUNT,
+    POINT,
+    POS,
+    RADIUS,
+    RECT,
+    SPOT,
+    SUN,
+    SUN_ONE_MINUS_COS,
+    TREE_MIN_LIGHTS,
+    TRIANGLES,
+)
 
 DEFENSIVE = 0.1
-MAX_LIGHTS = 64
+MAX_LIGHTS = TREE_MIN_LIGHTS - 1
 
 
 @njit(inline="always")
@@ -62,21 +80,70 @@ def _share(tag, rows, k, p, t, n):
     return (1.0 - DEFENSIVE) * irradiance_estimate(tag, rows, k, p) / t + DEFENSIVE / n
 
 
+@njit(inline="always")
+def _entry_share(w, total_w, count, n):
+    """An entry's probability beside the tree: by estimate w of the total, mixed with its share of the
+    lights (the tree holds NODE_COUNT of them, a distant light one)."""
+    if not total_w > 0.0:
+        return count / n
+    return (1.0 - DEFENSIVE) * w / total_w + DEFENSIVE * count / n
+
+
 @njit
-def probability(tag, rows, k, p):
+def _tree_total(lights, p):
+    """(the tree's estimate at p, that plus every distant light's)."""
+    w_tree = tree.importance(lights.tree_nodes, 0, p)
+    t = w_tree
+    for j in range(lights.tree_distant.shape[0]):
+        t += irradiance_estimate(lights.tag, lights.rows, lights.tree_distant[j], p)
+    return w_tree, t
+
+
+@njit
+def probability(lights, k, p):
     """The pick's probability of light k at p."""
+    tag, rows = lights.tag, lights.rows
     n = tag.shape[0]
     if n == 1:
         return 1.0
-    return _share(tag, rows, k, p, total(tag, rows, p) if n <= MAX_LIGHTS else 0.0, n)
+    if lights.tree_nodes.shape[0] == 0:
+        return _share(tag, rows, k, p, total(tag, rows, p) if n <= MAX_LIGHTS else 0.0, n)
+    w_tree, t = _tree_total(lights, p)
+    leaf = lights.tree_leaf[k]
+    if leaf >= 0:
+        in_tree = tree.probability(lights.tree_nodes, lights.tree_links, leaf, p)
+        return _entry_share(w_tree, t, lights.tree_nodes[0, NODE_COUNT], n) * in_tree
+    return _entry_share(irradiance_estimate(tag, rows, k, p), t, 1.0, n)
 
 
 @njit
-def choose(tag, rows, p, u):
+def _choose_beside_tree(lights, p, u):
+    tag, rows, n = lights.tag, lights.rows, lights.tag.shape[0]
+    w_tree, t = _tree_total(lights, p)
+    pt = _entry_share(w_tree, t, lights.tree_nodes[0, NODE_COUNT], n)
+    if u < pt or lights.tree_distant.shape[0] == 0:
+        k, pk, u = tree.choose(lights.tree_nodes, lights.tree_links, p, min(u / pt, 1.0 - 1e-16))
+        return k, pt * pk, u
+    cdf = pt
+    m = lights.tree_distant.shape[0]
+    for j in range(m):
+        k = lights.tree_distant[j]
+        pk = _entry_share(irradiance_estimate(tag, rows, k, p), t, 1.0, n)
+        if u < cdf + pk or j == m - 1:
+            return k, pk, min(max((u - cdf) / pk, 0.0), 1.0 - 1e-16) if pk > 0.0 else 0.0
+        cdf += pk
+    return lights.tree_distant[m - 1], 1.0 / n, u
+
+
+@njit
+def choose(lights, p, u):
     """(k, its probability, u rescaled within k's interval) for u in [0, 1)."""
+    tag, rows = lights.tag, lights.rows
     n = tag.shape[0]
     if n == 1:
         return 0, 1.0, u
+    if lights.tree_nodes.shape[0] > 0:
+        return _choose_beside_tree(lights, p, u)
     t = total(tag, rows, p) if n <= MAX_LIGHTS else 0.0
     cdf = 0.0
     for k in range(n):

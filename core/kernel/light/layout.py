@@ -45,5 +45,26 @@ TRI_PROB = 16      # probability of picking this triangle among the emissive one
 TRI_CDF = 17       # running sum of TRI_PROB
 TRI_WIDTH = 18
 
+TREE_MIN_LIGHTS = 65   # from this many lights on, the tree picks them (below, one estimate per light)
+
 INF = float("inf")
 ZERO3 = (0.0, 0.0, 0.0)
+
+# The light tree (core/device/light_tree.py builds it, kernel/light/tree.py walks it): node columns of
+# ``tree_nodes`` (M, NODE_WIDTH) float64, after Conty and Kulla 2018: the bounds of the node's lights, the
+# cone of their emitting normals (axis, theta_o) widened by the spread of each one's emission
+# (theta_e), their total power and their number.
+NODE_MIN = 0
+NODE_MAX = 3
+NODE_AXIS = 6
+NODE_THETA_O = 9
+NODE_THETA_E = 10
+NODE_ENERGY = 11
+NODE_COUNT = 12    # lights under the node
+NODE_WIDTH = 13
+# Columns of ``tree_links`` (M, 4) int64: the two children (-1 at a leaf), the parent (-1 at the root)
+# and, at a leaf, its light's row.
+LINK_LEFT = 0
+LINK_RIGHT = 1
+LINK_PARENT = 2
+LINK_LIGHT = 3

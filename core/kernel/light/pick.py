@@ -38,15 +38,16 @@ def sample(lights, p, u0, u1):
     if lights.tag.shape[0] == 0:
         wi, dist, q, n, Le, pdf, delta = no_sample()
         return wi, dist, q, n, Le, pdf, delta, -1
-    k, prob, u0 = importance.choose(lights.tag, lights.rows, p, u0)
+    k, prob, u0 = importance.choose(lights, p, u0)
     wi, dist, q, n, Le, pdf, delta = sample_light(lights, k, p, u0, u1)
     return wi, dist, q, n, Le, pdf * prob, delta, k
 
 
 @njit
-def hit(tag, rows, k, o, d, tmax):
+def hit(lights, k, o, d, tmax):
     """(Le, pdf) of analytic light k (sphere, disk or rectangle) met by the ray (o, d) before tmax."""
-    kind = tag[k]
+    rows = lights.rows
+    kind = lights.tag[k]
     if kind == POINT:
         Le, pdf = point.hit(rows, k, o, d, tmax)
     elif kind == SPOT:
@@ -59,16 +60,16 @@ def hit(tag, rows, k, o, d, tmax):
         Le, pdf = ZERO3, 0.0
     if not pdf > 0.0:
         return Le, 0.0
-    return Le, pdf * importance.probability(tag, rows, k, o)
+    return Le, pdf * importance.probability(lights, k, o)
 
 
 @njit
-def escaped(tag, rows, k, o, d):
+def escaped(lights, k, o, d):
     """(Le, pdf) that sun k sends along d to a ray from o leaving the scene."""
-    Le, pdf = sun.escaped(rows, k, d)
+    Le, pdf = sun.escaped(lights.rows, k, d)
     if not pdf > 0.0:
         return Le, 0.0
-    return Le, pdf * importance.probability(tag, rows, k, o)
+    return Le, pdf * importance.probability(lights, k, o)
 
 
 @njit
@@ -78,15 +79,14 @@ def world_pdf(lights, o, d):
     k = lights.world_row
     if k < 0:
         return 0.0
-    return world.pdf(lights.env_marginal, lights.env_conditional, d) * importance.probability(lights.tag, lights.rows,
-                                                                                            k, o)
+    return world.pdf(lights.env_marginal, lights.env_conditional, d) * importance.probability(lights, k, o)
 
 
 @njit
-def triangle_pdf(tag, rows, o, prob, area, t, d, ng):
+def triangle_pdf(lights, o, prob, area, t, d, ng):
     """NEE density, for a ray from o, of the point at distance t along d on an emissive triangle
     (with the pick)."""
-    for k in range(tag.shape[0]):
-        if tag[k] == TRIANGLES:
-            return triangle.pdf(prob, area, t, d, ng) * importance.probability(tag, rows, k, o)
+    for k in range(lights.tag.shape[0]):
+        if lights.tag[k] == TRIANGLES:
+            return triangle.pdf(prob, area, t, d, ng) * importance.probability(lights, k, o)
     return 0.0

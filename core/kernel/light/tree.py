@@ -1,0 +1,94 @@
+"""The light tree's pick (core/device/light_tree.py builds the tree): from the root, each step goes to
+a child with probability in proportion to its importance at the shading point p, mixed with the
+children's shares of the lights (DEFENSIVE), so no light has probability 0 whatever the bounds say.
+
+A node's importance at p (Conty Estevez and Kulla 2018, eq. 3, without the receiving surface's
+orientation): power x cos(theta') / d^2, where d is the distance from p to the centre of the node's box
+(at least its half diagonal), theta the angle between the cone's axis and the direction from the
+centre to p, theta_u the half angle the box subtends at p, and theta' = max(theta - theta_o -
+theta_u, 0); 0 where theta' >= theta_e, which no light of the node can send light to. The same
+product of step probabilities, walked up from a light's leaf, is that light's probability for MIS."""
+import math
+
+from ..jit import njit
+from .layout import (
+    LINK_LEFT,
+    LINK_LIGHT,
+    LINK_PARENT,
+    LINK_RIGHT,
+    NODE_AXIS,
+    NODE_COUNT,
+    NODE_ENERGY,
+    NODE_MAX,
+    NODE_MIN,
+    NODE_THETA_E,
+    NODE_THETA_O,
+)
+
+DEFENSIVE = 0.1
+
+
+@njit
+def importance(nodes, i, p):
+    cx = 0.5 * (nodes[i, NODE_MIN] + nodes[i, NODE_MAX])
+    cy = 0.5 * (nodes[i, NODE_MIN + 1] + nodes[i, NODE_MAX + 1])
+    cz = 0.5 * (nodes[i, NODE_MIN + 2] + nodes[i, NODE_MAX + 2])
+    hx = 0.5 * (nodes[i, NODE_MAX] - nodes[i, NODE_MIN])
+    hy = 0.5 * (nodes[i, NODE_MAX + 1] - nodes[i, NODE_MIN + 1])
+    hz = 0.5 * (nodes[i, NODE_MAX + 2] - nodes[i, NODE_MIN + 2])
+    r2 = hx * hx + hy * hy + hz * hz
+    vx, vy, vz = p[0] - cx, p[1] - cy, p[2] - cz
+    d2 = vx * vx + vy * vy + vz * vz
+    energy = nodes[i, NODE_ENERGY]
+    if d2 <= r2:
+        return energy / max(r2, 1e-30)        # p inside the bounding sphere: every direction is possible
+    d = math.sqrt(d2)
+    cos_theta = (vx * nodes[i, NODE_AXIS] + vy * nodes[i, NODE_AXIS + 1] + vz * nodes[i, NODE_AXIS + 2]) / d
+    theta = math.acos(min(max(cos_theta, -1.0), 1.0))
+    theta_u = math.asin(min(math.sqrt(r2) / d, 1.0))
+    theta_p = max(theta - nodes[i, NODE_THETA_O] - theta_u, 0.0)
+    if theta_p >= nodes[i, NODE_THETA_E]:
+        return 0.0
+    return energy * math.cos(theta_p) / d2
+
+
+@njit
+def left_probability(nodes, links, i, p):
+    """The probability of stepping from node i to its left child at p."""
+    left, right = links[i, LINK_LEFT], links[i, LINK_RIGHT]
+    a, b = importance(nodes, left, p), importance(nodes, right, p)
+    na, nb = nodes[left, NODE_COUNT], nodes[right, NODE_COUNT]
+    share = na / (na + nb)
+    t = a + b
+    if not t > 0.0:
+        return share
+    return (1.0 - DEFENSIVE) * a / t + DEFENSIVE * share
+
+
+@njit
+def choose(nodes, links, p, u):
+    """(light row, its probability within the tree, u rescaled) for u in [0, 1)."""
+    i, prob = 0, 1.0
+    while links[i, LINK_LEFT] >= 0:
+        pl = left_probability(nodes, links, i, p)
+        if u < pl:
+            u = u / pl
+            prob *= pl
+            i = links[i, LINK_LEFT]
+        else:
+            u = (u - pl) / (1.0 - pl)
+            prob *= 1.0 - pl
+            i = links[i, LINK_RIGHT]
+    return links[i, LINK_LIGHT], prob, min(max(u, 0.0), 1.0 - 1e-16)
+
+
+@njit
+def probability(nodes, links, leaf, p):
+    """The probability within the tree of the light at node ``leaf``."""
+    prob, i = 1.0, leaf
+    while links[i, LINK_PARENT] >= 0:
+        parent = links[i, LINK_PARENT]
+        pl = left_probability(nodes, links, parent, p)
+        prob *= pl if links[parent, LINK_LEFT] == i else 1.0 - pl
+        i = parent
+    return prob
