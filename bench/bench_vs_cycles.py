@@ -84,10 +84,19 @@ def mesh_1m():
     return grid_mesh_scene(1_000_000)
 
 
+def lamps_no_tree():
+    """The 1,000-lamp room with both engines' light trees off: what the tree gains."""
+    scene = bs.lamp_room()
+    scene.ovtigre.use_light_tree = False
+    scene.cycles.use_light_tree = False
+    return scene
+
+
 SCENES = {"cornell": bs.cornell, "glossy": bs.glossy_spheres, "principled": bs.principled_spheres,
           "glass": bs.glass_spheres, "textured": bs.SCENES["image_textures"], "bumped": bs.SCENES["bumped_spheres"],
-          "hdri": bs.SCENES["hdri_spheres"], "mesh_1m": mesh_1m, "window_room": bs.window_room}
-QUICK = ("cornell", "glossy", "glass", "textured", "hdri")
+          "hdri": bs.SCENES["hdri_spheres"], "mesh_1m": mesh_1m, "window_room": bs.window_room,
+          "lamps": bs.lamp_room, "lamps_no_tree": lamps_no_tree}
+QUICK = ("cornell", "glossy", "glass", "textured", "hdri", "lamps", "lamps_no_tree")
 
 
 class CyclesStats:
@@ -147,7 +156,11 @@ def render(name, engine_name, spp, res, seed, tmp, time_limit=0.0, adaptive_thre
     return img, wall, sync, extra
 
 
+REFERENCE_OF = {"lamps_no_tree": "lamps"}      # one picture, one reference: Cycles' with its light tree
+
+
 def reference(name, res, spp, tmp):
+    name = REFERENCE_OF.get(name, name)
     REFS.mkdir(parents=True, exist_ok=True)
     path = REFS / f"{name}_{res}_{spp}.exr"
     if not path.exists():

@@ -66,11 +66,13 @@ class LightSet:
 
     def __init__(self, scene, origin_shift, materials, lamps=None, triangles=True, tree=True):
         """``lamps`` replaces the scene's lamp list; ``triangles`` False leaves emissive triangles out;
-        ``tree`` False picks many lights uniformly instead of by the light tree."""
+        ``tree`` False picks many lights uniformly instead of by the light tree (which still finds the
+        lamps a ray crosses)."""
         self.table = t = light_table.build(scene, origin_shift, materials, lamps, triangles)
         local = int(np.sum(~np.isin(t.tag, (SUN, WORLD))))
-        self.tree = (light_tree.build(t) if tree and t.count >= TREE_MIN_LIGHTS and local > 0
+        self.tree = (light_tree.build(t) if t.count >= TREE_MIN_LIGHTS and local > 0
                      else light_tree.LightTree.empty(t.count))
+        self.tree_pick = bool(tree) and len(self.tree.nodes) > 0
         self.world = np.asarray(scene.world, np.float64)
         self.kinds = sorted(set(t.names))
         radius = t.rows[:, RADIUS]
@@ -97,7 +99,7 @@ class LightSet:
     @property
     def features(self):
         return [f"light:{k}" for k in self.kinds] + ([f"light tree ({self.count} lights)"]
-                                                     if len(self.tree.nodes) else [])
+                                                     if self.tree_pick else [])
 
     @property
     def rect_normal(self):

@@ -345,18 +345,14 @@ def transparent_film():
     return scene
 
 
-def window_room():
-    """A dim room lit through a window by the sky and a 10-degree sun, with a glossy floor: very uneven
-    noise (the sky seen through the window converges at once, the sunlit patch soon; the floor's
-    reflection of the window and the walls lit by bounced light slowly), the scene adaptive sampling is
-    for. The sun is wide enough for BSDF sampling alone to find it, as the invariant tests need.
-    Each wall runs 5 cm past its neighbours, as a modeller closes a room."""
-    scene = _empty()
-    wall = diffuse_material("Plaster", (0.7, 0.7, 0.68))
-    floor = node_material("Varnish", "ShaderNodeBsdfPrincipled",
-                          **{"Base Color": (0.35, 0.22, 0.12, 1), "Roughness": 0.15})
-    x, y, z, e = 2.0, 2.0, 2.5, 0.05
-    wx0, wx1, wz0, wz1 = -0.6, 0.6, 0.8, 1.8           # the window in the wall at y = +2
+ROOM = (2.0, 2.0, 2.5)          # half width, half depth, height of the rooms below
+
+
+def _room(scene, wall, floor, window=None):
+    """A closed room x in [-2, 2], y in [-2, 2], z in [0, 2.5], each wall running 5 cm past its
+    neighbours as a modeller closes a room; ``window`` (x0, x1, z0, z1) cuts a hole in the wall at y = +2."""
+    x, y, z = ROOM
+    e = 0.05
 
     def quad(name, corners, mat):
         add_mesh(scene, name, corners, [(0, 1, 2, 3)], mat)
@@ -366,14 +362,54 @@ def window_room():
     quad("Back", [(-x - e, -y, -e), (-x - e, -y, z + e), (x + e, -y, z + e), (x + e, -y, -e)], wall)
     quad("Left", [(-x, -y - e, -e), (-x, y + e, -e), (-x, y + e, z + e), (-x, -y - e, z + e)], wall)
     quad("Right", [(x, -y - e, -e), (x, -y - e, z + e), (x, y + e, z + e), (x, y + e, -e)], wall)
+    if window is None:
+        quad("Front", [(-x - e, y, -e), (x + e, y, -e), (x + e, y, z + e), (-x - e, y, z + e)], wall)
+        return
+    wx0, wx1, wz0, wz1 = window
     for name, (a0, a1, b0, b1) in {"WallL": (-x - e, wx0, -e, z + e), "WallR": (wx1, x + e, -e, z + e),
                                    "Sill": (wx0, wx1, -e, wz0), "Lintel": (wx0, wx1, wz1, z + e)}.items():
         quad(name, [(a0, y, b0), (a1, y, b0), (a1, y, b1), (a0, y, b1)], wall)
+
+
+def window_room():
+    """A dim room lit through a window by the sky and a 10-degree sun, with a glossy floor: very uneven
+    noise (the sky seen through the window converges at once, the sunlit patch soon; the floor's
+    reflection of the window and the walls lit by bounced light slowly), the scene adaptive sampling is
+    for. The sun is wide enough for BSDF sampling alone to find it, as the invariant tests need."""
+    scene = _empty()
+    floor = node_material("Varnish", "ShaderNodeBsdfPrincipled",
+                          **{"Base Color": (0.35, 0.22, 0.12, 1), "Roughness": 0.15})
+    _room(scene, diffuse_material("Plaster", (0.7, 0.7, 0.68)), floor, window=(-0.6, 0.6, 0.8, 1.8))
     _light(scene, "Sun", "SUN", rotation_deg=(60, 0, 170), energy=4.0, angle=math.radians(10.0))
     world = black_world(scene)
     world.node_tree.nodes["Background"].inputs["Color"].default_value = (0.55, 0.7, 1.0, 1.0)
     world.node_tree.nodes["Background"].inputs["Strength"].default_value = 3.0
     _camera(scene, (1.3, -1.8, 1.3), (85, 0, 22), lens=22)
+    return scene
+
+
+def lamp_room(count=1000, seed=7):
+    """A closed room lit by ``count`` small lamps of many colours and powers: 60% spheres (radius 3 cm)
+    hanging in its upper half, 40% square area lamps (8 cm) on the ceiling facing down; a cube on the
+    floor casts their shadows. The scene the light tree is for: each point sees a few lamps that matter
+    among a thousand."""
+    import numpy as np
+    rng = np.random.default_rng(seed)
+    scene = _empty()
+    _room(scene, diffuse_material("Walls", (0.6, 0.6, 0.6)), diffuse_material("Boards", (0.5, 0.4, 0.3)))
+    _cube(scene, "Block", 0.8, (0.3, 0.4, 0.4), (0.7, 0.3, 0.2))
+    x, y, z = ROOM
+    for i in range(count):
+        color = tuple(0.4 + 0.6 * rng.random(3))
+        energy = float(10 ** rng.uniform(-1.0, 0.5))            # 0.1 to 3 W
+        if i % 5 < 3:
+            loc = (rng.uniform(-x + 0.2, x - 0.2), rng.uniform(-y + 0.2, y - 0.2), rng.uniform(1.3, z - 0.15))
+            _light(scene, f"Bulb{i:04d}", "POINT", loc, color=color, energy=energy, shadow_soft_size=0.03)
+        else:
+            loc = (rng.uniform(-x + 0.1, x - 0.1), rng.uniform(-y + 0.1, y - 0.1), z - 0.01)
+            _light(scene, f"Panel{i:04d}", "AREA", loc, color=color, energy=energy, size=0.08)
+    black_world(scene)
+    _camera(scene, (1.6, -1.7, 1.2), (80, 0, 40), lens=20)
     return scene
 
 
@@ -426,7 +462,7 @@ SCENES = {f.__name__: f for f in (cornell, cornell_emissive, sun_plane, uniform_
                                   orthographic, instances, glossy_spheres, principled_spheres, glass_spheres,
                                   cornell_clamped, point_lights, spot_lights, cornell_direct,
                                   emissive_sphere_wall, ceiling_panel, mirrored_glass_cylinder, principled_cube,
-                                  transparent_film, disk_lamps, window_room)}
+                                  transparent_film, disk_lamps, window_room, lamp_room)}
 
 from . import shader_scenes  # noqa: E402  (its scenes use the helpers above)
 

@@ -15,7 +15,7 @@ Geometry = namedtuple("Geometry", "scene corners ng normals material_ids camera_
 # world_row: the world's row in the table (-1: not sampled); world_shader: its program's index in the
 # Shaders table (-1: a constant world, radiance ``world``).
 Lights = namedtuple("Lights", "tag rows tris prim_prob prim_area hit_rows escape_rows world world_row world_shader "
-                              "env_marginal env_conditional tree_nodes tree_links tree_leaf tree_distant")
+                              "env_marginal env_conditional tree_nodes tree_links tree_leaf tree_distant tree_pick")
 RadianceCache = namedtuple("RadianceCache", "m offset values vertex_offset vertex value")
 FilmTarget = namedtuple("FilmTarget",
                         "sum sum_sq count bounce_sum depth normal albedo aov_count alpha nonfinite negative rays")
@@ -60,7 +60,7 @@ def lights(light_set, world_shader=-1):
                   int(light_set.world_row), int(world_shader), _f64(t.env_marginal), _f64(t.env_conditional),
                   _f64(light_set.tree.nodes), np.ascontiguousarray(light_set.tree.links, np.int64),
                   np.ascontiguousarray(light_set.tree.leaf, np.int64),
-                  np.ascontiguousarray(light_set.tree.distant, np.int64))
+                  np.ascontiguousarray(light_set.tree.distant, np.int64), int(light_set.tree_pick))
 
 
 def radiance_cache(lookup):

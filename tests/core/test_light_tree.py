@@ -11,7 +11,7 @@ from stats_util import chi2_test
 from ovtigre.core import AreaLight, Camera, Material, PointLight, RenderSettings, Scene, SunLight, render
 from ovtigre.core.device import light_tree
 from ovtigre.core.kernel import jit
-from ovtigre.core.kernel.light import importance, layout
+from ovtigre.core.kernel.light import importance, layout, pick, tree
 from ovtigre.core.lights import LightSet
 from ovtigre.core.materials import MaterialTable
 
@@ -123,10 +123,46 @@ def test_a_many_light_render_is_the_same_image_with_the_tree_and_less_noisy():
     scene = _floor_scene(_many_lamps(np.random.default_rng(3)))
     scene.camera = Camera(cam, projection="ORTHO", ortho_scale=5.5)
     films = {}
-    for tree in (True, False):
-        s = RenderSettings(samples=64, seed=5 if tree else 6, sampler="random", use_light_tree=tree, max_bounces=1)
-        films[tree] = render(scene, s, 32, 32)
+    for use_tree in (True, False):
+        s = RenderSettings(samples=64, seed=5 if use_tree else 6, sampler="random", use_light_tree=use_tree,
+                           max_bounces=1)
+        films[use_tree] = render(scene, s, 32, 32)
     test = block_ztest(films[True].mean(), films[True].variance_of_mean(), films[False].mean(),
                        films[False].variance_of_mean())
     assert test.passed(0.97, 0.02), str(test)
     assert films[True].variance_of_mean().sum() < 0.5 * films[False].variance_of_mean().sum()
+
+
+@jit.njit(cache=False, allocates=True)
+def _crossed(lights, o, d, tmax):
+    """(linear, through the tree) counts of lamps each ray meets with nonzero emission."""
+    out = np.zeros((o.shape[0], 2), np.int64)
+    for r in range(o.shape[0]):
+        oi, di = (o[r, 0], o[r, 1], o[r, 2]), (d[r, 0], d[r, 1], d[r, 2])
+        for j in range(lights.hit_rows.shape[0]):
+            if pick.hit(lights, lights.hit_rows[j], oi, di, tmax[r])[1] > 0.0:
+                out[r, 0] += 1
+        inv = (1.0 / di[0], 1.0 / di[1], 1.0 / di[2])
+        i = tree.next_crossed(lights.tree_nodes, lights.tree_links, 0, oi, inv, tmax[r])
+        while i >= 0:
+            k = lights.tree_links[i, 3]
+            if pick.hittable(lights, k) and pick.hit(lights, k, oi, di, tmax[r])[1] > 0.0:
+                out[r, 1] += 1
+            i = tree.next_crossed(lights.tree_nodes, lights.tree_links, i + 1, oi, inv, tmax[r])
+    return out
+
+
+def test_the_tree_finds_every_lamp_a_ray_crosses():
+    """Rays through the lamp cloud, from inside and outside it: the tree's box walk finds exactly the
+    lamps the linear loop over every lamp finds."""
+    rng = np.random.default_rng(6)
+    ls = _light_set(_floor_scene([_rect(tuple(rng.uniform(-2, 2, 3) * (1, 1, 0.25) + (0, 0, 1.5)), size=0.4)
+                                  if i % 2 else PointLight(tuple(rng.uniform(-2, 2, 3) * (1, 1, 0.25) + (0, 0, 1.5)),
+                                                           (1, 1, 1), radius=0.15) for i in range(300)]))
+    n = 20_000
+    o = rng.uniform(-3, 3, (n, 3)) * (1, 1, 0.5) + (0, 0, 1.5)
+    d = rng.normal(size=(n, 3))
+    d /= np.linalg.norm(d, axis=1, keepdims=True)
+    tmax = np.where(rng.random(n) < 0.5, np.inf, rng.uniform(0.1, 4, n))
+    counts = _crossed(ls.kernel, o, d, tmax)
+    assert counts[:, 0].sum() > n // 10 and np.array_equal(counts[:, 0], counts[:, 1])

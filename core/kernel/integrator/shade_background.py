@@ -2,7 +2,8 @@
 not geometry, as in Cycles) and, when it leaves the scene, the world and the sun discs. Camera rays
 see the world only; the others are weighted by MIS against next-event estimation."""
 from ..jit import njit
-from ..light import pick
+from ..light import pick, tree
+from ..light.layout import INF, LINK_LIGHT
 from ..math import max3, mul3, scale3
 from ..shader.svm import world_radiance
 from . import radiance
@@ -18,14 +19,31 @@ def world_le(lights, shaders, world_shading, d, camera, depth):
     return (w[0], w[1], w[2])
 
 
+@njit(inline="always")
+def _add_crossed(L, lights, iopt, fopt, s, beta_e, k, o, d, t_surface, bounce):
+    Le, pdf = pick.hit(lights, k, o, d, t_surface)
+    if Le[0] > 0.0 or Le[1] > 0.0 or Le[2] > 0.0:
+        w = radiance.emission_weight(iopt, s[PREV_PDF], s[PREV_DELTA] != 0.0, pdf)
+        radiance.add(L, fopt, scale3(mul3(beta_e, Le), w), bounce)
+
+
 @njit
 def shade_lights_crossed(L, lights, iopt, fopt, s, o, d, t_surface, bounce):
+    """The lamps crossed before t_surface: each hittable one, or with many lamps those whose light-tree
+    boxes the ray crosses."""
     beta_e = get3(s, THROUGHPUT_EMISSION)
-    for j in range(lights.hit_rows.shape[0]):
-        Le, pdf = pick.hit(lights, lights.hit_rows[j], o, d, t_surface)
-        if Le[0] > 0.0 or Le[1] > 0.0 or Le[2] > 0.0:
-            w = radiance.emission_weight(iopt, s[PREV_PDF], s[PREV_DELTA] != 0.0, pdf)
-            radiance.add(L, fopt, scale3(mul3(beta_e, Le), w), bounce)
+    nodes = lights.tree_nodes
+    if nodes.shape[0] == 0:
+        for j in range(lights.hit_rows.shape[0]):
+            _add_crossed(L, lights, iopt, fopt, s, beta_e, lights.hit_rows[j], o, d, t_surface, bounce)
+        return
+    inv = (1.0 / d[0] if d[0] != 0.0 else INF, 1.0 / d[1] if d[1] != 0.0 else INF, 1.0 / d[2] if d[2] != 0.0 else INF)
+    i = tree.next_crossed(nodes, lights.tree_links, 0, o, inv, t_surface)
+    while i >= 0:
+        k = lights.tree_links[i, LINK_LIGHT]
+        if pick.hittable(lights, k):
+            _add_crossed(L, lights, iopt, fopt, s, beta_e, k, o, d, t_surface, bounce)
+        i = tree.next_crossed(nodes, lights.tree_links, i + 1, o, inv, t_surface)
 
 
 @njit

@@ -7,7 +7,7 @@ points that land on one light are then still a stratified 2-D set over it (Sobol
 survives), where an independent pick number would leave each light a random subset of them."""
 from ..jit import njit
 from . import ellipse, importance, point, rect, spot, sun, triangle, world
-from .layout import ELLIPSE, POINT, RECT, SPOT, SUN, TRIANGLES, ZERO3
+from .layout import ELLIPSE, POINT, RADIUS, RECT, SPOT, SUN, TRIANGLES, ZERO3
 from .row import no_sample
 
 
@@ -41,6 +41,15 @@ def sample(lights, p, u0, u1):
     k, prob, u0 = importance.choose(lights, p, u0)
     wi, dist, q, n, Le, pdf, delta = sample_light(lights, k, p, u0, u1)
     return wi, dist, q, n, Le, pdf * prob, delta, k
+
+
+@njit(inline="always")
+def hittable(lights, k):
+    """Whether a ray can meet light k: spheres (points and spots of radius > 0), rectangles, ellipses."""
+    kind = lights.tag[k]
+    if kind == POINT or kind == SPOT:
+        return lights.rows[k, RADIUS] > 0.0
+    return kind == RECT or kind == ELLIPSE
 
 
 @njit

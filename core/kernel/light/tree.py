@@ -92,3 +92,35 @@ def probability(nodes, links, leaf, p):
         prob *= pl if links[parent, LINK_LEFT] == i else 1.0 - pl
         i = parent
     return prob
+
+
+@njit(inline="always")
+def _box_crossed(nodes, i, o, inv, tmax):
+    """Whether the ray o + t d, t in [0, tmax], meets node i's box (slabs; inv = 1 / d)."""
+    t0, t1 = 0.0, tmax
+    for a in range(3):
+        near = (nodes[i, NODE_MIN + a] - o[a]) * inv[a]
+        far = (nodes[i, NODE_MAX + a] - o[a]) * inv[a]
+        if near > far:
+            near, far = far, near
+        t0, t1 = max(t0, near), min(t1, far)
+        if t0 > t1:
+            return False
+    return True
+
+
+@njit
+def next_crossed(nodes, links, i, o, inv, tmax):
+    """The next leaf at or after node i (pre-order) whose box the ray crosses before tmax, or -1.
+
+    The builder lays nodes out in pre-order: a node's left child follows it, and its subtree spans
+    2 x NODE_COUNT - 1 entries, so a missed box is skipped without a stack."""
+    m = nodes.shape[0]
+    while i < m:
+        if _box_crossed(nodes, i, o, inv, tmax):
+            if links[i, LINK_LEFT] < 0:
+                return i
+            i += 1
+        else:
+            i += 2 * int(nodes[i, NODE_COUNT]) - 1
+    return -1
