@@ -28,6 +28,8 @@ class PointLight:
     spot_direction: tuple = None
     spot_half_angle: float = np.pi
     spot_blend: float = 0.0
+    cast_shadow: bool = True      # False: its light passes through everything (Blender's Cast Shadow)
+    use_mis: bool = True          # False: reached by light samples only (Cycles' Multiple Importance)
 
 
 @dataclass
@@ -37,6 +39,8 @@ class SunLight:
     irradiance: tuple             # RGB W/m^2 (colour x strength)
     angle: float = 0.0            # full apparent diameter, radians
     name: str = "Sun"
+    cast_shadow: bool = True
+    use_mis: bool = True
 
 
 @dataclass
@@ -49,6 +53,8 @@ class AreaLight:
     power: tuple                  # RGB watts
     name: str = "Area"
     shape: str = "RECTANGLE"      # RECTANGLE | ELLIPSE
+    cast_shadow: bool = True
+    use_mis: bool = True
 
 
 @dataclass

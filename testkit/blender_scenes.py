@@ -413,12 +413,31 @@ def lamp_room(count=1000, seed=7):
     return scene
 
 
+def lamp_options():
+    """Cycles' per-lamp options on a cube on a floor: a key area lamp that casts no shadow (its light
+    passes through the cube), a sphere lamp with Multiple Importance off (found by light samples only),
+    and an ordinary fill lamp that shadows as usual."""
+    scene = _empty()
+    _plane(scene, color=(0.6, 0.6, 0.6))
+    _cube(scene, "Cube", 1.0, (0.0, 0.0, 0.5), (0.3, 0.5, 0.8))
+    key = _light(scene, "Key", "AREA", (-1.2, -0.8, 2.6), (25, -25, 0), size=1.0, energy=120.0)
+    key.data.use_shadow = False
+    bulb = _light(scene, "Bulb", "POINT", (1.3, 0.9, 1.6), energy=150.0, shadow_soft_size=0.25)
+    bulb.data.cycles.use_multiple_importance_sampling = False
+    _light(scene, "Fill", "AREA", (1.5, -1.5, 2.0), (40, 30, 20), size=0.6, energy=40.0)
+    black_world(scene)
+    _camera(scene, (3.2, -3.6, 2.8), (62, 0, 42))
+    return scene
+
+
 def has_delta_lights(scene):
-    """Lamps that only a light sample can reach: points and spots of radius 0, suns of angle 0."""
+    """Lamps that only a light sample can reach: points and spots of radius 0, suns of angle 0, and
+    lamps whose Multiple Importance is off."""
     for obj in scene.objects:
         light = obj.data if obj.type == "LIGHT" else None
         if light is not None and (light.type in ("POINT", "SPOT") and light.shadow_soft_size == 0
-                                  or light.type == "SUN" and light.angle == 0):
+                                  or light.type == "SUN" and light.angle == 0
+                                  or not light.cycles.use_multiple_importance_sampling):
             return True
     return False
 
@@ -462,7 +481,7 @@ SCENES = {f.__name__: f for f in (cornell, cornell_emissive, sun_plane, uniform_
                                   orthographic, instances, glossy_spheres, principled_spheres, glass_spheres,
                                   cornell_clamped, point_lights, spot_lights, cornell_direct,
                                   emissive_sphere_wall, ceiling_panel, mirrored_glass_cylinder, principled_cube,
-                                  transparent_film, disk_lamps, window_room, lamp_room)}
+                                  transparent_film, disk_lamps, window_room, lamp_room, lamp_options)}
 
 from . import shader_scenes  # noqa: E402  (its scenes use the helpers above)
 

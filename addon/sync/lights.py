@@ -12,9 +12,21 @@ def _strength(light):
     return np.array(light.color[:3], np.float64) * light.energy * scale
 
 
+def _options(obj, log):
+    """Cast Shadow and Multiple Importance, as Cycles reads them; ray visibility is warned."""
+    light = obj.data
+    for flag in ("visible_diffuse", "visible_glossy", "visible_transmission", "visible_volume_scatter"):
+        if not getattr(obj, flag, True):
+            log.warn(obj.name, f"ray visibility '{flag[8:]}' off is not supported for lights yet; ignored")
+    cycles = getattr(light, "cycles", None)
+    return {"cast_shadow": bool(getattr(light, "use_shadow", True)),
+            "use_mis": bool(getattr(cycles, "use_multiple_importance_sampling", True))}
+
+
 def sync_light(obj, matrix_world, log):
     light = obj.data
     m = np.array(matrix_world, np.float64)
+    options = _options(obj, log)
     power = _strength(light)
     normalize = getattr(light, "normalize", True)
     kind = light.type
@@ -30,10 +42,10 @@ def sync_light(obj, matrix_world, log):
             spot = dict(spot_direction=tuple(-m[:3, 2] / max(scale[2], 1e-300)),
                         spot_half_angle=0.5 * float(light.spot_size), spot_blend=float(light.spot_blend))
         return PointLight(tuple(m[:3, 3]), tuple(power), r, name=obj.name,
-                          soft_falloff=bool(getattr(light, "use_soft_falloff", False)), **spot)
+                          soft_falloff=bool(getattr(light, "use_soft_falloff", False)), **spot, **options)
     if kind == "SUN":
         direction = -m[:3, 2]
-        return SunLight(tuple(direction), tuple(power), float(light.angle), name=obj.name)
+        return SunLight(tuple(direction), tuple(power), float(light.angle), name=obj.name, **options)
     if kind == "AREA":
         sx = float(light.size)
         sy = float(light.size_y) if light.shape in ("RECTANGLE", "ELLIPSE") else sx
@@ -43,6 +55,7 @@ def sync_light(obj, matrix_world, log):
         if not normalize:                 # Strength per unit area: the lamp's area times its scale
             scale = np.linalg.norm(m[:3, 0]) * np.linalg.norm(m[:3, 1])
             power = power * sx * sy * scale * (math.pi / 4 if round_shape else 1.0)
-        return AreaLight(m, sx, sy, tuple(power), name=obj.name, shape="ELLIPSE" if round_shape else "RECTANGLE")
+        return AreaLight(m, sx, sy, tuple(power), name=obj.name, shape="ELLIPSE" if round_shape else "RECTANGLE",
+                         **options)
     log.warn(obj.name, f"light type {light.type} is not supported; it is ignored")
     return None

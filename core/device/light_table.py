@@ -140,6 +140,8 @@ def build(scene, origin_shift, materials, lamps=None, triangles=True):
     rows = np.zeros((len(names), L.ROW_WIDTH))
     tag = np.zeros(len(names), np.int64)
     for k, (lamp, name) in enumerate(ordered):
+        rows[k, L.NO_SHADOW] = 0.0 if lamp.cast_shadow else 1.0
+        rows[k, L.NO_MIS] = 0.0 if lamp.use_mis else 1.0
         if name == "sun":
             tag[k] = _sun_row(rows[k], lamp)
         elif name in ("rect", "ellipse"):

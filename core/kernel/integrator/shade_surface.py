@@ -13,6 +13,7 @@ from ..closure.bsdf import bsdf_eval, bsdf_eval_lobes, bsdf_sample
 from ..closure.layout import DIFFUSE
 from ..jit import njit
 from ..light import pick
+from ..light.layout import NO_MIS, NO_SHADOW
 from ..math import dot3, max3, mul3, normalize3, orthonormal_basis, scale3, to_local, to_world
 from ..offset import shadow_segment, spawn
 from ..raycast import occluded1
@@ -74,7 +75,7 @@ def next_event(L, geo, closures, lights, shaders, world_shading, iopt, fopt, bet
     if bumped:
         f = bump.corrected(f, bsdf_eval_lobes(closures, mid, wo_l, wi_l, entering, DIFFUSE, nd_l), n0, nd, n, wi)
     w = 1.0
-    if iopt[I_USE_BSDF_EMISSION] != 0 and not delta:
+    if iopt[I_USE_BSDF_EMISSION] != 0 and not delta and lights.rows[k, NO_MIS] == 0.0:
         w = radiance.power_heuristic(pdf, pdf_bsdf)
     beta_f = mul3(beta, f)
     # A world shader's radiance is evaluated only where the shadow ray finds the sky unblocked.
@@ -86,7 +87,7 @@ def next_event(L, geo, closures, lights, shaders, world_shading, iopt, fopt, bet
     # the lifted point decides (no black facets at the terminator).
     origin = spawn(p, p_shadow, ng, wi_l[2] >= 0.0)
     direction, length = shadow_segment(origin, wi, dist, q, nq)
-    if length > 0.0 and occluded1(geo.scene, origin, direction, 0.0, length):
+    if length > 0.0 and lights.rows[k, NO_SHADOW] == 0.0 and occluded1(geo.scene, origin, direction, 0.0, length):
         return True
     if world:
         c = scale3(mul3(beta_f, world_radiance(world_shading, shaders, lights.world_shader, wi, False, bounce + 1)),

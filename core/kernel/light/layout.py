@@ -32,7 +32,9 @@ SPOT_SMOOTH = 18   # blend x (1 - cos_half)
 SUN_ONE_MINUS_COS = 19   # 1 - cos(half angle), 0 for a delta sun
 AREA = 20          # rectangle, ellipse or (soft point) disk area
 ORTHOGONAL = 21    # 1 when the rectangle's edges are orthogonal (solid-angle sampling applies)
-ROW_WIDTH = 22
+NO_SHADOW = 22     # 1: Cast Shadow off, its light samples are never occluded
+NO_MIS = 23        # 1: Multiple Importance off, found by light samples only (weight 1), never by a BSDF ray
+ROW_WIDTH = 24
 
 # Columns of ``tris``.
 CORNER0 = 0

@@ -7,7 +7,7 @@ points that land on one light are then still a stratified 2-D set over it (Sobol
 survives), where an independent pick number would leave each light a random subset of them."""
 from ..jit import njit
 from . import ellipse, importance, point, rect, spot, sun, triangle, world
-from .layout import ELLIPSE, POINT, RADIUS, RECT, SPOT, SUN, TRIANGLES, ZERO3
+from .layout import ELLIPSE, NO_MIS, POINT, RADIUS, RECT, SPOT, SUN, TRIANGLES, ZERO3
 from .row import no_sample
 
 
@@ -45,7 +45,10 @@ def sample(lights, p, u0, u1):
 
 @njit(inline="always")
 def hittable(lights, k):
-    """Whether a ray can meet light k: spheres (points and spots of radius > 0), rectangles, ellipses."""
+    """Whether a BSDF ray can meet light k: spheres (points and spots of radius > 0), rectangles and
+    ellipses, unless its Multiple Importance is off."""
+    if lights.rows[k, NO_MIS] != 0.0:
+        return False
     kind = lights.tag[k]
     if kind == POINT or kind == SPOT:
         return lights.rows[k, RADIUS] > 0.0
@@ -57,6 +60,8 @@ def hit(lights, k, o, d, tmax):
     """(Le, pdf) of analytic light k (sphere, disk or rectangle) met by the ray (o, d) before tmax."""
     rows = lights.rows
     kind = lights.tag[k]
+    if rows[k, NO_MIS] != 0.0:
+        return ZERO3, 0.0
     if kind == POINT:
         Le, pdf = point.hit(rows, k, o, d, tmax)
     elif kind == SPOT:
@@ -75,6 +80,8 @@ def hit(lights, k, o, d, tmax):
 @njit
 def escaped(lights, k, o, d):
     """(Le, pdf) that sun k sends along d to a ray from o leaving the scene."""
+    if lights.rows[k, NO_MIS] != 0.0:
+        return ZERO3, 0.0
     Le, pdf = sun.escaped(lights.rows, k, d)
     if not pdf > 0.0:
         return Le, 0.0
