@@ -53,6 +53,7 @@ class AreaLight:
     power: tuple                  # RGB watts
     name: str = "Area"
     shape: str = "RECTANGLE"      # RECTANGLE | ELLIPSE
+    spread: float = np.pi         # Blender's Spread: the beam's full angle, radians (pi: Lambertian)
     cast_shadow: bool = True
     use_mis: bool = True
 

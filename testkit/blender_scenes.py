@@ -416,7 +416,7 @@ def lamp_room(count=1000, seed=7):
 def lamp_options():
     """Cycles' per-lamp options on a cube on a floor: a key area lamp that casts no shadow (its light
     passes through the cube), a sphere lamp with Multiple Importance off (found by light samples only),
-    and an ordinary fill lamp that shadows as usual."""
+    and a fill lamp whose Spread narrows it to a 50-degree beam."""
     scene = _empty()
     _plane(scene, color=(0.6, 0.6, 0.6))
     _cube(scene, "Cube", 1.0, (0.0, 0.0, 0.5), (0.3, 0.5, 0.8))
@@ -424,7 +424,7 @@ def lamp_options():
     key.data.use_shadow = False
     bulb = _light(scene, "Bulb", "POINT", (1.3, 0.9, 1.6), energy=150.0, shadow_soft_size=0.25)
     bulb.data.cycles.use_multiple_importance_sampling = False
-    _light(scene, "Fill", "AREA", (1.5, -1.5, 2.0), (40, 30, 20), size=0.6, energy=40.0)
+    _light(scene, "Fill", "AREA", (1.5, -1.5, 2.0), (40, 30, 20), size=0.6, energy=40.0, spread=math.radians(50))
     black_world(scene)
     _camera(scene, (3.2, -3.6, 2.8), (62, 0, 42))
     return scene

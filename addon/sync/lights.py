@@ -50,12 +50,10 @@ def sync_light(obj, matrix_world, log):
         sx = float(light.size)
         sy = float(light.size_y) if light.shape in ("RECTANGLE", "ELLIPSE") else sx
         round_shape = light.shape in ("DISK", "ELLIPSE")
-        if getattr(light, "spread", math.pi) < math.pi - 1e-6:
-            log.warn(obj.name, "area light spread is not supported yet; using 180 degrees")
         if not normalize:                 # Strength per unit area: the lamp's area times its scale
             scale = np.linalg.norm(m[:3, 0]) * np.linalg.norm(m[:3, 1])
             power = power * sx * sy * scale * (math.pi / 4 if round_shape else 1.0)
         return AreaLight(m, sx, sy, tuple(power), name=obj.name, shape="ELLIPSE" if round_shape else "RECTANGLE",
-                         **options)
+                         spread=min(float(getattr(light, "spread", math.pi)), math.pi), **options)
     log.warn(obj.name, f"light type {light.type} is not supported; it is ignored")
     return None

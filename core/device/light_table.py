@@ -84,6 +84,12 @@ def _area_row(row, lamp, shift):
     row[L.AREA] = area
     row[L.LE:L.LE + 3] = np.asarray(lamp.power, np.float64) / (np.pi * max(area, 1e-300))
     row[L.ORTHOGONAL] = float(abs(u @ v) <= 1e-6 * np.linalg.norm(u) * np.linalg.norm(v))
+    if lamp.spread < np.pi:
+        # Cycles' spread (scene/light.cpp): half angle a, at least 0.05 degrees; the attenuation
+        # (tan a - tan theta) / (tan a - a) keeps the lamp's power.
+        a = 0.5 * max(float(lamp.spread), np.radians(0.1))
+        row[L.SPREAD_TAN] = np.tan(a)
+        row[L.SPREAD_NORM] = 1.0 / (np.tan(a) - a)
     return L.ELLIPSE if lamp.shape == "ELLIPSE" else L.RECT
 
 

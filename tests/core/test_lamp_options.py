@@ -54,3 +54,38 @@ def test_multiple_importance_off_is_the_same_image_from_light_samples_alone():
     assert _agree(_film(_scene(use_mis=False), 4), _film(_scene(), 5))
     assert _film(_scene(use_mis=False), 6, light_sampling="BSDF").mean().max() == 0.0
     assert _film(_scene(), 7, light_sampling="BSDF").mean().max() > 0.0
+
+
+def _spread_film(spread, seed, shape="RECTANGLE", samples=64):
+    """A 0.2 m area lamp of 30 W, 1 m above a 12 m white floor (albedo 0.8), facing it, seen from
+    above; direct light only."""
+    from ovtigre.core import AreaLight
+    floor = np.array([[-6, -6, 0], [6, -6, 0], [6, 6, 0], [-6, 6, 0.0]])
+    m = np.eye(4)
+    m[2, 3] = 1.0                                   # emits along its -z: down onto the floor
+    cam = np.eye(4)
+    cam[:3, 3] = (0.0, 0.0, 5.0)
+    scene = Scene(floor, np.array([[0, 1, 2], [0, 2, 3]]), materials=[Material("White", diffuse=(0.8,) * 3)],
+                  lights=[AreaLight(m, 0.2, 0.2, (30.0, 30.0, 30.0), shape=shape, spread=spread)],
+                  camera=Camera(cam, projection="ORTHO", ortho_scale=12.0))
+    s = RenderSettings(samples=samples, seed=seed, sampler="random", max_bounces=0, filter_type="BOX",
+                       filter_width=1.0)
+    return render(scene, s, 48, 48)
+
+
+def test_spread_narrows_the_beam_and_keeps_the_power():
+    """Cycles' spread keeps the lamp's power: a 60-degree beam lands wholly on the floor, so the floor's
+    mean radiance is the closed form rho P / (pi A_floor) within 4 standard errors. Beyond the beam
+    (angle from the lamp > spread / 2, plus the lamp's own size) the floor is black; a 180-degree lamp
+    lights it there."""
+    spread = np.radians(60.0)
+    expected = 0.8 * 30.0 / (np.pi * 12.0 ** 2)
+    c = (np.arange(48) + 0.5) / 48 * 12.0 - 6.0
+    x, y = np.meshgrid(c, c)
+    outside = np.hypot(x, y) > np.tan(0.5 * spread) * 1.0 + 0.3
+    for seed, shape in enumerate(("RECTANGLE", "ELLIPSE")):
+        beam = _spread_film(spread, seed, shape, samples=256)
+        se = np.sqrt(beam.variance_of_mean()[..., 0].sum()) / beam.pixel_count       # of the red channel's mean
+        assert abs(beam.mean()[..., 0].mean() - expected) < 4 * se and se < 0.01 * expected
+        wide = _spread_film(np.pi, seed + 2, shape)
+        assert beam.mean()[outside].max() == 0.0 and wide.mean()[outside].min() > 0.0

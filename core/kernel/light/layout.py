@@ -34,7 +34,9 @@ AREA = 20          # rectangle, ellipse or (soft point) disk area
 ORTHOGONAL = 21    # 1 when the rectangle's edges are orthogonal (solid-angle sampling applies)
 NO_SHADOW = 22     # 1: Cast Shadow off, its light samples are never occluded
 NO_MIS = 23        # 1: Multiple Importance off, found by light samples only (weight 1), never by a BSDF ray
-ROW_WIDTH = 24
+SPREAD_TAN = 24    # area lamps: tan(spread / 2) (Cycles' tan_half_spread)
+SPREAD_NORM = 25   # 1 / (tan a - a), a = spread / 2; 0: a spread of 180 degrees (no attenuation)
+ROW_WIDTH = 26
 
 # Columns of ``tris``.
 CORNER0 = 0

@@ -5,10 +5,33 @@ pick's probability, at the point the ray left where a ray found the light.
 The pick spends the first coordinate of the light sample's 2-D point and rescales it: the pixel's
 points that land on one light are then still a stratified 2-D set over it (Sobol's stratification
 survives), where an independent pick number would leave each light a random subset of them."""
+import math
+
 from ..jit import njit
+from ..math import scale3
 from . import ellipse, importance, point, rect, spot, sun, triangle, world
-from .layout import ELLIPSE, NO_MIS, POINT, RADIUS, RECT, SPOT, SUN, TRIANGLES, ZERO3
+from .layout import DIR, ELLIPSE, NO_MIS, POINT, RADIUS, RECT, SPOT, SPREAD_NORM, SPREAD_TAN, SUN, TRIANGLES, ZERO3
 from .row import no_sample
+
+
+@njit(inline="always")
+def spread_attenuation(rows, k, wi):
+    """Cycles' spread of area lamp k towards -wi (wi: from the lit point to the lamp): a soft box's
+    grid, max((tan a - tan theta) / (tan a - a), 0) with theta from the emitting normal; 1 at 180."""
+    norm = rows[k, SPREAD_NORM]
+    if norm == 0.0:
+        return 1.0
+    cos_t = -(wi[0] * rows[k, DIR] + wi[1] * rows[k, DIR + 1] + wi[2] * rows[k, DIR + 2])
+    if not cos_t > 0.0:
+        return 0.0
+    tan_t = math.sqrt(max(1.0 - cos_t * cos_t, 0.0)) / cos_t
+    return max((rows[k, SPREAD_TAN] - tan_t) * norm, 0.0)
+
+
+@njit
+def _spread_sample(rows, k, s):
+    wi, dist, q, n, Le, pdf, delta = s
+    return wi, dist, q, n, scale3(Le, spread_attenuation(rows, k, wi)), pdf, delta
 
 
 @njit
@@ -23,9 +46,9 @@ def sample_light(lights, k, p, u0, u1):
     if kind == SUN:
         return sun.sample(rows, k, p, u0, u1)
     if kind == RECT:
-        return rect.sample(rows, k, p, u0, u1)
+        return _spread_sample(rows, k, rect.sample(rows, k, p, u0, u1))
     if kind == ELLIPSE:
-        return ellipse.sample(rows, k, p, u0, u1)
+        return _spread_sample(rows, k, ellipse.sample(rows, k, p, u0, u1))
     if kind == TRIANGLES:
         return triangle.sample(lights.tris, p, u0, u1)
     return world.sample(rows, k, lights.env_marginal, lights.env_conditional, u0, u1)
@@ -68,8 +91,10 @@ def hit(lights, k, o, d, tmax):
         Le, pdf = spot.hit(rows, k, o, d, tmax)
     elif kind == RECT:
         Le, pdf = rect.hit(rows, k, o, d, tmax)
+        Le = scale3(Le, spread_attenuation(rows, k, d))
     elif kind == ELLIPSE:
         Le, pdf = ellipse.hit(rows, k, o, d, tmax)
+        Le = scale3(Le, spread_attenuation(rows, k, d))
     else:
         Le, pdf = ZERO3, 0.0
     if not pdf > 0.0:
