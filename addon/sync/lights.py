@@ -12,12 +12,30 @@ def _strength(light):
     return np.array(light.color[:3], np.float64) * light.energy * scale
 
 
+def _has_node_graph(light):
+    """Whether the lamp's nodes do more than Blender's default Emission (white, strength 1)."""
+    tree = light.node_tree if getattr(light, "use_nodes", False) else None
+    if tree is None:
+        return False
+    for node in tree.nodes:
+        if node.bl_idname == "ShaderNodeOutputLight":
+            continue
+        if node.bl_idname != "ShaderNodeEmission" or any(i.is_linked for i in node.inputs):
+            return True
+        if tuple(node.inputs["Color"].default_value)[:3] != (1.0, 1.0, 1.0) or \
+                node.inputs["Strength"].default_value != 1.0:
+            return True
+    return False
+
+
 def _options(obj, log):
     """Cast Shadow and Multiple Importance, as Cycles reads them; ray visibility is warned."""
     light = obj.data
     for flag in ("visible_diffuse", "visible_glossy", "visible_transmission", "visible_volume_scatter"):
         if not getattr(obj, flag, True):
             log.warn(obj.name, f"ray visibility '{flag[8:]}' off is not supported for lights yet; ignored")
+    if _has_node_graph(light):
+        log.warn(obj.name, "lamp node graphs are not supported yet; the lamp's Color and Power are used")
     cycles = getattr(light, "cycles", None)
     return {"cast_shadow": bool(getattr(light, "use_shadow", True)),
             "use_mis": bool(getattr(cycles, "use_multiple_importance_sampling", True))}

@@ -369,3 +369,25 @@ def test_muted_nodes_pass_through_as_in_cycles(bpy_module, scene):
     core_scene, log = sync_scene(bpy.context.evaluated_depsgraph_get(), 8, 8)
     emitted = {m.name: m.emission for m in core_scene.materials}
     assert emitted == {"Wood": (1.0, 0.0, 0.0), "Muted": (0.0, 0.0, 0.0)} and log.warnings == []
+
+
+def test_lamp_node_graphs_and_ray_visibility_are_named(bpy_module, scene):
+    """A lamp's default Emission nodes say nothing; a Blackbody into its colour, or a ray visibility
+    turned off, is named with the lamp; Cast Shadow, Multiple Importance and Spread reach the core."""
+    from ovtigre.addon.sync import SyncLog
+    from ovtigre.addon.sync.lights import sync_light
+    from ovtigre.testkit import blender_scenes as bs
+    lamp = bs._light(scene, "Softbox", "AREA", (0, 0, 2), size=1.0, energy=10.0, spread=1.0, use_shadow=False)
+    lamp.data.use_nodes = True
+    lamp.data.cycles.use_multiple_importance_sampling = False
+    log = SyncLog()
+    core = sync_light(lamp, lamp.matrix_world, log)
+    assert log.warnings == [] and core.spread == pytest.approx(1.0) and not core.cast_shadow and not core.use_mis
+    tree = lamp.data.node_tree
+    blackbody = tree.nodes.new("ShaderNodeBlackbody")
+    tree.links.new(blackbody.outputs[0], tree.nodes["Emission"].inputs["Color"])
+    lamp.visible_glossy = False
+    log = SyncLog()
+    sync_light(lamp, lamp.matrix_world, log)
+    assert log.warnings == ["Softbox: ray visibility 'glossy' off is not supported for lights yet; ignored",
+                            "Softbox: lamp node graphs are not supported yet; the lamp's Color and Power are used"]
