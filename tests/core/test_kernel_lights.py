@@ -3,6 +3,7 @@ densities of emission found by BSDF rays equal those of next-event sampling for 
 (what MIS needs); chi^2 of the samplers the light tests in test_samplers.py leave out."""
 import numpy as np
 import pytest
+from light_picks import light_picks
 from stats_util import chi2_test
 
 from ovtigre.core import AreaLight, Material, PointLight, Scene, SunLight
@@ -307,14 +308,6 @@ def test_degenerate_inputs_give_no_light_rather_than_an_error_or_nan():
     np.testing.assert_allclose(s.point[:, 2], 1.0)
 
 
-@jit.njit(cache=False, allocates=True)
-def _picks(lights, p, u):
-    out = np.zeros(u.shape[0], np.int64)
-    for i in range(u.shape[0]):
-        out[i] = importance.choose(lights, p, u[i])[0]
-    return out
-
-
 @pytest.mark.parametrize("where", [(0.0, 0.0, 0.0), (0.2, -0.4, 0.9), (1.5, 1.0, -0.5)])
 def test_light_pick_frequencies_match_its_probabilities(where):
     """chi^2 of the picks against importance.probability, which sums to 1 and leaves every light at
@@ -325,7 +318,7 @@ def test_light_pick_frequencies_match_its_probabilities(where):
     assert prob.sum() == pytest.approx(1.0, abs=1e-12)
     assert prob.min() >= importance.DEFENSIVE / t.count - 1e-15
     u = np.random.default_rng(9).random(N)
-    counts = np.bincount(_picks(ls.kernel, where, u), minlength=t.count)
+    counts = np.bincount(light_picks(ls.kernel, where, u), minlength=t.count)
     _, _, pval = chi2_test(counts, prob * N)
     assert pval > 1e-4, (counts, prob * N)
     # The rescaled number is uniform within the picked interval: (u - cdf_k) / p_k of the picks.

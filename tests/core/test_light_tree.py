@@ -6,6 +6,7 @@ import math
 
 import numpy as np
 import pytest
+from light_picks import light_picks
 from stats_util import chi2_test
 
 from ovtigre.core import AreaLight, Camera, Material, PointLight, RenderSettings, Scene, SunLight, render
@@ -87,14 +88,6 @@ def test_the_tree_bounds_its_lights_and_counts_them():
             assert (lo[i] - 1e-12 <= centre).all() and (centre <= hi[i] + 1e-12).all()
 
 
-@jit.njit(cache=False, allocates=True)
-def _picks(lights, p, u):
-    out = np.zeros(u.shape[0], np.int64)
-    for i in range(u.shape[0]):
-        out[i] = importance.choose(lights, p, u[i])[0]
-    return out
-
-
 @pytest.mark.parametrize("where", [(0.0, 0.0, 0.0), (1.2, -0.7, 1.5), (-1.5, 1.8, 0.4)])
 def test_tree_picks_follow_the_probabilities_mis_reads(where):
     """chi^2 of 200,000 picks against importance.probability, walked up from each light's leaf: they sum
@@ -105,7 +98,7 @@ def test_tree_picks_follow_the_probabilities_mis_reads(where):
     prob = np.array([importance.probability(ls.kernel, k, where) for k in range(n)])
     assert prob.sum() == pytest.approx(1.0, abs=1e-12)
     assert prob.min() > 0.0
-    counts = np.bincount(_picks(ls.kernel, where, np.random.default_rng(9).random(N)), minlength=n)
+    counts = np.bincount(light_picks(ls.kernel, where, np.random.default_rng(9).random(N)), minlength=n)
     _, _, pval = chi2_test(counts, prob * N)
     assert pval > 1e-4
     # The pick favours what matters: the light of the largest irradiance estimate at the point is well
