@@ -120,3 +120,25 @@ def test_esc_during_denoising_stops_it_and_keeps_the_noisy_image(bpy_module, tmp
     _, result = _render(bpy_module, tmp_path, bs.cornell(), 4, use_denoising=True)
     assert state["asked"] >= 1 and result.stats["cancelled"] and "denoise_seconds" not in result.stats
     assert np.array_equal(seen["Combined"], seen["Noisy Image"])
+
+
+def test_adaptive_sampling_keeps_the_other_passes_and_the_time_limit(bpy_module, tmp_path, monkeypatch):
+    """With adaptive sampling, the bounce passes still sum to Combined pixel by pixel (each pixel's
+    terms are means over its own samples), the variance pass is each pixel's own, and a time limit
+    still ends a render whose sample count it could never reach."""
+    from ovtigre.testkit import blender_scenes as bs
+    seen = spy_passes(monkeypatch)
+    scene = bs.cornell_emissive()
+    scene.ovtigre.bounce_passes, scene.ovtigre.bounce_pass_count = True, 1
+    _, result = _render(bpy_module, tmp_path, scene, 256, use_adaptive_sampling=True, adaptive_threshold=0.05,
+                        variance_pass=True)
+    film = result.film
+    assert film.count.min() < film.count.max()                  # pixels stopped at different counts
+    names = ["Bounce 0", "Bounce 1", "Bounce >1"]
+    total = sum(seen[n].astype(np.float64) for n in names)
+    combined = seen["Combined"][:, :3]
+    assert np.allclose(total, combined, rtol=1e-5, atol=1e-6 * combined.max())
+    assert np.allclose(seen["Variance"], film.variance_of_mean().reshape(-1, 3), rtol=1e-5, atol=1e-12)
+    _, result = _render(bpy_module, tmp_path, bs.cornell(), 100000, use_adaptive_sampling=True,
+                        adaptive_threshold=0.0001, time_limit=0.5)
+    assert 0 < result.film.samples_per_pixel < 100000 and not result.stats["cancelled"]
