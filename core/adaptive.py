@@ -44,11 +44,8 @@ def automatic_min_samples(min_samples, threshold):
 
 def noise_error(film):
     """Cycles' per-pixel noise measure (flat, one per film pixel), expected value from the variance."""
-    n = np.maximum(film.count, 1.0)[:, None]
-    mean = film.sum / n
-    var_of_mean = np.maximum(film.sum_sq / n - mean ** 2, 0.0) / np.maximum(n - 1.0, 1.0)
-    difference = _SQRT_2_OVER_PI * np.sqrt(var_of_mean).sum(axis=1)
-    intensity = np.maximum(mean.sum(axis=1), 0.0)
+    difference = _SQRT_2_OVER_PI * np.sqrt(film.variance_of_mean().reshape(-1, 3)).sum(axis=1)
+    intensity = np.maximum(film.mean().reshape(-1, 3).sum(axis=1), 0.0)
     normalize = np.where(intensity < 1.0, np.sqrt(intensity), intensity)
     return difference / (1e-4 + normalize)
 
@@ -84,10 +81,9 @@ class AdaptiveSampling:
         return (sample // STEP + 1) * STEP
 
     def check(self, film):
-        """Re-test every pixel of ``film``; returns the number still sampling."""
+        """Re-test every pixel of ``film``: ``active`` becomes the pixels still sampling."""
         converged = noise_error(film) < THRESHOLD_SCALE * self.threshold
         self.active = dilate(~converged, film.width, film.height)
-        return int(self.active.sum())
 
     def pixels_to_sample(self, film, sample):
         """Flat mask of the pixels that take samples ``sample`` .. the next boundary; None = all."""

@@ -13,7 +13,6 @@ image. Images are (H, W, 3) float arrays; the result is float32.
 import ctypes
 import os
 import sys
-import time
 from pathlib import Path
 
 import numpy as np
@@ -93,7 +92,6 @@ class Denoiser:
             raise DenoiserUnavailable(f"Open Image Denoise ({self.path}) could not create a CPU device")
         self.lib.oidnCommitDevice(self.device)
         self._check("creating the device")
-        self.seconds = 0.0
         self._cancelled = False
 
     def _check(self, doing):
@@ -130,7 +128,6 @@ class Denoiser:
         """The denoised colour, (H, W, 3) float32. ``albedo`` and ``normal`` (same shape) guide it; both
         are prefiltered first, as OIDN recommends for final frames. OIDN asks ``should_stop()`` as it
         goes (raising DenoiseCancelled when it returns True) and reports ``progress(fraction)``."""
-        start = time.perf_counter()
         self._cancelled = False
         steps = 1 + (albedo is not None) + (normal is not None)
         done = [0]
@@ -155,9 +152,7 @@ class Denoiser:
             if aux is not None:
                 images[name] = self._filter({name: buffer(aux)}, np.empty_like(images["color"]), monitor)
                 done[0] += 1
-        out = self._filter(images, np.empty_like(images["color"]), monitor, hdr=True, cleanAux=len(images) > 1)
-        self.seconds += time.perf_counter() - start
-        return out
+        return self._filter(images, np.empty_like(images["color"]), monitor, hdr=True, cleanAux=len(images) > 1)
 
     def film(self, film, should_stop=None, progress=None):
         """The denoised mean of a core Film, guided by its albedo and normal AOVs."""

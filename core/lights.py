@@ -69,9 +69,7 @@ class LightSet:
         ``tree`` False picks many lights uniformly instead of by the light tree (which still finds the
         lamps a ray crosses)."""
         self.table = t = light_table.build(scene, origin_shift, materials, lamps, triangles)
-        local = int(np.sum(~np.isin(t.tag, (SUN, WORLD))))
-        self.tree = (light_tree.build(t) if t.count >= TREE_MIN_LIGHTS and local > 0
-                     else light_tree.LightTree.empty(t.count))
+        self.tree = light_tree.build(t) if t.count >= TREE_MIN_LIGHTS else light_tree.LightTree.empty(t.count)
         self.tree_pick = bool(tree) and len(self.tree.nodes) > 0
         self.world = np.asarray(scene.world, np.float64)
         self.kinds = sorted(set(t.names))

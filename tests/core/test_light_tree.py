@@ -139,7 +139,7 @@ def _crossed(lights, o, d, tmax):
         i = tree.next_crossed(lights.tree_nodes, lights.tree_links, 0, oi, inv, tmax[r])
         while i >= 0:
             k = lights.tree_links[i, 3]
-            if pick.hittable(lights, k) and pick.hit(lights, k, oi, di, tmax[r])[1] > 0.0:
+            if pick.hit(lights, k, oi, di, tmax[r])[1] > 0.0:
                 out[r, 1] += 1
             i = tree.next_crossed(lights.tree_nodes, lights.tree_links, i + 1, oi, inv, tmax[r])
     return out

@@ -29,8 +29,8 @@ def _add_crossed(L, lights, iopt, fopt, s, beta_e, k, o, d, t_surface, bounce):
 
 @njit
 def shade_lights_crossed(L, lights, iopt, fopt, s, o, d, t_surface, bounce):
-    """The lamps crossed before t_surface: each hittable one, or with many lamps those whose light-tree
-    boxes the ray crosses."""
+    """The lamps crossed before t_surface: each one a ray can meet, or with many lamps those whose
+    light-tree boxes the ray crosses (pick.hit tells which of them it meets)."""
     beta_e = get3(s, THROUGHPUT_EMISSION)
     nodes = lights.tree_nodes
     if nodes.shape[0] == 0:
@@ -40,9 +40,7 @@ def shade_lights_crossed(L, lights, iopt, fopt, s, o, d, t_surface, bounce):
     inv = (1.0 / d[0] if d[0] != 0.0 else INF, 1.0 / d[1] if d[1] != 0.0 else INF, 1.0 / d[2] if d[2] != 0.0 else INF)
     i = tree.next_crossed(nodes, lights.tree_links, 0, o, inv, t_surface)
     while i >= 0:
-        k = lights.tree_links[i, LINK_LIGHT]
-        if pick.hittable(lights, k):
-            _add_crossed(L, lights, iopt, fopt, s, beta_e, k, o, d, t_surface, bounce)
+        _add_crossed(L, lights, iopt, fopt, s, beta_e, lights.tree_links[i, LINK_LIGHT], o, d, t_surface, bounce)
         i = tree.next_crossed(nodes, lights.tree_links, i + 1, o, inv, t_surface)
 
 

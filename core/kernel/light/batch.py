@@ -21,22 +21,22 @@ def sample_batch(lights, p, u, wi, dist, point, normal, Le, pdf, delta):
 
 
 @njit(nogil=True)
-def hit_batch(lights, rows, o, d, tmax, Le, pdf):
-    """Term j of ray i: analytic light rows[j] met by ray i before tmax[i]."""
+def hit_batch(lights, which, o, d, tmax, Le, pdf):
+    """Term j of ray i: analytic light which[j] met by ray i before tmax[i]."""
     for i in range(o.shape[0]):
         oi, di = load3(o, i), load3(d, i)
-        for j in range(rows.shape[0]):
-            e, pdf[j, i] = pick.hit(lights, rows[j], oi, di, tmax[i])
+        for j in range(which.shape[0]):
+            e, pdf[j, i] = pick.hit(lights, which[j], oi, di, tmax[i])
             Le[j, i, 0], Le[j, i, 1], Le[j, i, 2] = e
 
 
 @njit(nogil=True)
-def escaped_batch(lights, rows, o, d, Le, pdf):
-    """Term j of ray i: sun disc rows[j] seen along d[i] from o[i]."""
+def escaped_batch(lights, which, o, d, Le, pdf):
+    """Term j of ray i: sun disc which[j] seen along d[i] from o[i]."""
     for i in range(d.shape[0]):
         oi, di = load3(o, i), load3(d, i)
-        for j in range(rows.shape[0]):
-            e, pdf[j, i] = pick.escaped(lights, rows[j], oi, di)
+        for j in range(which.shape[0]):
+            e, pdf[j, i] = pick.escaped(lights, which[j], oi, di)
             Le[j, i, 0], Le[j, i, 1], Le[j, i, 2] = e
 
 

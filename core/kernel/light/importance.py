@@ -30,7 +30,7 @@ from .layout import (
     TRIANGLES,
 )
 
-DEFENSIVE = 0.1
+DEFENSIVE = tree.DEFENSIVE
 MAX_LIGHTS = TREE_MIN_LIGHTS - 1
 
 
@@ -76,17 +76,8 @@ def total(tag, rows, p):
 def _share(tag, rows, k, p, t, n):
     """Light k's probability given the estimates' total t (0: uniform)."""
     if not t > 0.0:
-        return 1.0 / n
-    return (1.0 - DEFENSIVE) * irradiance_estimate(tag, rows, k, p) / t + DEFENSIVE / n
-
-
-@njit(inline="always")
-def _entry_share(w, total_w, count, n):
-    """An entry's probability beside the tree: by estimate w of the total, mixed with its share of the
-    lights (the tree holds NODE_COUNT of them, a distant light one)."""
-    if not total_w > 0.0:
-        return count / n
-    return (1.0 - DEFENSIVE) * w / total_w + DEFENSIVE * count / n
+        return 1.0 / n                  # the uniform pick: no estimate needed
+    return tree.defensive_share(irradiance_estimate(tag, rows, k, p), t, 1.0, n)
 
 
 @njit
@@ -112,15 +103,15 @@ def probability(lights, k, p):
     leaf = lights.tree_leaf[k]
     if leaf >= 0:
         in_tree = tree.probability(lights.tree_nodes, lights.tree_links, leaf, p)
-        return _entry_share(w_tree, t, lights.tree_nodes[0, NODE_COUNT], n) * in_tree
-    return _entry_share(irradiance_estimate(tag, rows, k, p), t, 1.0, n)
+        return tree.defensive_share(w_tree, t, lights.tree_nodes[0, NODE_COUNT], n) * in_tree
+    return tree.defensive_share(irradiance_estimate(tag, rows, k, p), t, 1.0, n)
 
 
 @njit
 def _choose_beside_tree(lights, p, u):
     tag, rows, n = lights.tag, lights.rows, lights.tag.shape[0]
     w_tree, t = _tree_total(lights, p)
-    pt = _entry_share(w_tree, t, lights.tree_nodes[0, NODE_COUNT], n)
+    pt = tree.defensive_share(w_tree, t, lights.tree_nodes[0, NODE_COUNT], n)
     if u < pt or lights.tree_distant.shape[0] == 0:
         k, pk, u = tree.choose(lights.tree_nodes, lights.tree_links, p, min(u / pt, 1.0 - 1e-16))
         return k, pt * pk, u
@@ -128,7 +119,7 @@ def _choose_beside_tree(lights, p, u):
     m = lights.tree_distant.shape[0]
     for j in range(m):
         k = lights.tree_distant[j]
-        pk = _entry_share(irradiance_estimate(tag, rows, k, p), t, 1.0, n)
+        pk = tree.defensive_share(irradiance_estimate(tag, rows, k, p), t, 1.0, n)
         if u < cdf + pk or j == m - 1:
             return k, pk, min(max((u - cdf) / pk, 0.0), 1.0 - 1e-16) if pk > 0.0 else 0.0
         cdf += pk

@@ -10,7 +10,7 @@ import math
 from ..jit import njit
 from ..math import scale3
 from . import ellipse, importance, point, rect, spot, sun, triangle, world
-from .layout import DIR, ELLIPSE, NO_MIS, POINT, RADIUS, RECT, SPOT, SPREAD_NORM, SPREAD_TAN, SUN, TRIANGLES, ZERO3
+from .layout import DIR, ELLIPSE, NO_MIS, POINT, RECT, SPOT, SPREAD_NORM, SPREAD_TAN, SUN, TRIANGLES, ZERO3
 from .row import no_sample
 
 
@@ -66,21 +66,10 @@ def sample(lights, p, u0, u1):
     return wi, dist, q, n, Le, pdf * prob, delta, k
 
 
-@njit(inline="always")
-def hittable(lights, k):
-    """Whether a BSDF ray can meet light k: spheres (points and spots of radius > 0), rectangles and
-    ellipses, unless its Multiple Importance is off."""
-    if lights.rows[k, NO_MIS] != 0.0:
-        return False
-    kind = lights.tag[k]
-    if kind == POINT or kind == SPOT:
-        return lights.rows[k, RADIUS] > 0.0
-    return kind == RECT or kind == ELLIPSE
-
-
 @njit
 def hit(lights, k, o, d, tmax):
-    """(Le, pdf) of analytic light k (sphere, disk or rectangle) met by the ray (o, d) before tmax."""
+    """(Le, pdf) of analytic light k (sphere, disk or rectangle) met by the ray (o, d) before tmax; 0 for
+    any other light, and for a lamp whose Multiple Importance is off."""
     rows = lights.rows
     kind = lights.tag[k]
     if rows[k, NO_MIS] != 0.0:

@@ -25,7 +25,17 @@ from .layout import (
     NODE_THETA_O,
 )
 
-DEFENSIVE = 0.1
+DEFENSIVE = 0.1       # of every pick, tree or not: the share spread by light count
+
+
+@njit(inline="always")
+def defensive_share(w, total_w, count, n):
+    """The probability of an entry of estimate w among entries of total estimate total_w, holding
+    ``count`` of the n lights: in proportion to w, mixed with its share of the lights (that share
+    alone where no entry has an estimate)."""
+    if not total_w > 0.0:
+        return count / n
+    return (1.0 - DEFENSIVE) * w / total_w + DEFENSIVE * count / n
 
 
 @njit
@@ -57,12 +67,8 @@ def left_probability(nodes, links, i, p):
     """The probability of stepping from node i to its left child at p."""
     left, right = links[i, LINK_LEFT], links[i, LINK_RIGHT]
     a, b = importance(nodes, left, p), importance(nodes, right, p)
-    na, nb = nodes[left, NODE_COUNT], nodes[right, NODE_COUNT]
-    share = na / (na + nb)
-    t = a + b
-    if not t > 0.0:
-        return share
-    return (1.0 - DEFENSIVE) * a / t + DEFENSIVE * share
+    na = nodes[left, NODE_COUNT]
+    return defensive_share(a, a + b, na, na + nodes[right, NODE_COUNT])
 
 
 @njit
