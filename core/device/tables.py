@@ -15,7 +15,7 @@ Geometry = namedtuple("Geometry", "scene corners ng normals material_ids camera_
 # world_row: the world's row in the table (-1: not sampled); world_shader: its program's index in the
 # Shaders table (-1: a constant world, radiance ``world``).
 Lights = namedtuple("Lights", "tag rows tris prim_prob prim_area hit_rows escape_rows world world_row world_shader "
-                              "env_marginal env_conditional tree_nodes tree_links tree_leaf tree_distant tree_pick")
+                              "env_marginal env_conditional tree_nodes tree_links tree_leaf tree_distant")
 RadianceCache = namedtuple("RadianceCache", "m offset values vertex_offset vertex value")
 FilmTarget = namedtuple("FilmTarget",
                         "sum sum_sq count bounce_sum depth normal albedo aov_count alpha nonfinite negative rays")
@@ -59,8 +59,10 @@ def lights(light_set, world_shader=-1):
                   np.ascontiguousarray(light_set.escape_rows, np.int64), _f64(light_set.world, (3,)),
                   int(light_set.world_row), int(world_shader), _f64(t.env_marginal), _f64(t.env_conditional),
                   _f64(light_set.tree.nodes), np.ascontiguousarray(light_set.tree.links, np.int64),
-                  np.ascontiguousarray(light_set.tree.leaf, np.int64),
-                  np.ascontiguousarray(light_set.tree.distant, np.int64), int(light_set.tree_pick))
+                  # An empty leaf map says the tree does not pick (it still finds the lamps rays cross). Not
+                  # a flag of its own: one more field in this tuple cost the megakernel a quarter of its speed.
+                  np.ascontiguousarray(light_set.tree.leaf if light_set.tree_pick else _I64, np.int64),
+                  np.ascontiguousarray(light_set.tree.distant, np.int64))
 
 
 def radiance_cache(lookup):

@@ -97,7 +97,7 @@ def probability(lights, k, p):
     n = tag.shape[0]
     if n == 1:
         return 1.0
-    if not lights.tree_pick:
+    if lights.tree_leaf.shape[0] == 0:        # the tree does not pick (Light Tree off, or few lights)
         return _share(tag, rows, k, p, total(tag, rows, p) if n <= MAX_LIGHTS else 0.0, n)
     w_tree, t = _tree_total(lights, p)
     leaf = lights.tree_leaf[k]
@@ -133,7 +133,7 @@ def choose(lights, p, u):
     n = tag.shape[0]
     if n == 1:
         return 0, 1.0, u
-    if lights.tree_pick:
+    if lights.tree_leaf.shape[0] > 0:
         return _choose_beside_tree(lights, p, u)
     t = total(tag, rows, p) if n <= MAX_LIGHTS else 0.0
     cdf = 0.0
