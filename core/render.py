@@ -21,9 +21,14 @@ class Renderer:
     launches, when ``should_stop()`` returns True. RADIOSITY solves its patches when the
     renderer is built: ``should_stop`` and ``progress(fraction, stage)`` given
     here reach that solve (it raises RadiosityCancelled when stopped).
+
+    A stop is honoured once every pixel has a sample; with ``stop_anywhere`` (the viewport, which
+    throws away a pass that a newer change stopped) after any launch. ``restart``, ``resize`` and
+    ``refresh`` serve interactive rendering: a new view, a new size, or edited materials and lights.
     """
 
-    def __init__(self, scene, settings=None, width=64, height=64, window=None, should_stop=None, progress=None):
+    def __init__(self, scene, settings=None, width=64, height=64, window=None, should_stop=None, progress=None,
+                 stop_anywhere=False):
         self.scene = scene
         self.settings = settings or RenderSettings()
         self.width, self.height = int(width), int(height)
@@ -40,6 +45,7 @@ class Renderer:
                                           self.settings.samples) if self.settings.use_adaptive_sampling else None)
         self.radiosity = None
         self._should_stop, self._progress = should_stop, progress
+        self.stop_anywhere = stop_anywhere
         self._revision = None
         self.embree_scene = None
         self.seconds = 0.0
@@ -66,10 +72,56 @@ class Renderer:
                 self.warnings.append(f"radiosity stopped after {self.radiosity.stats['iterations']} sweeps at a "
                                      f"residual of {self.radiosity.stats['residual']:.2e}")
         self.embree_scene = embree.Scene(self.scene.vertices, self.scene.triangles, origin=shift)
-        method = method_for(self.settings, self.radiosity)
-        self.integrator = PathTracer(self.scene, self.settings, self.embree_scene, shift, method)
+        self._shift = shift
+        self._make_integrator()
         self._revision = self.scene.geometry_revision
         self.build_seconds += time.perf_counter() - start
+
+    def _make_integrator(self):
+        method = method_for(self.settings, self.radiosity)
+        self.integrator = PathTracer(self.scene, self.settings, self.embree_scene, self._shift, method)
+
+    def restart(self, camera=None):
+        """Drop every sample and start again from sample 0, seen through ``camera`` where one is given
+        (the integrator reads the camera at each launch: nothing is rebuilt)."""
+        if camera is not None:
+            self.scene.camera = camera
+        self.film = Film(self.window[2], self.window[3], self.settings.bounce_passes)
+        self.next_sample = 0
+        if self.adaptive is not None:
+            self.adaptive = AdaptiveSampling(self.settings.adaptive_threshold, self.settings.adaptive_min_samples,
+                                             self.settings.samples)
+
+    def resize(self, width, height):
+        """Render the whole image at a new size, from sample 0."""
+        self.width, self.height = int(width), int(height)
+        self.window = (0, 0, self.width, self.height)
+        self.restart()
+
+    def refresh(self, settings=None):
+        """Take up edits of the scene's materials, lights or world (and new ``settings``), and restart.
+        The accelerator is rebuilt only where the geometry changed (or a radiosity solve depends on
+        the edit)."""
+        start = time.perf_counter()
+        if settings is not None:
+            self.settings = settings
+        if (self.embree_scene is None or self.scene.geometry_revision != self._revision
+                or self.settings.method == "RADIOSITY"):
+            self._build()
+        else:
+            self._make_integrator()
+            self.build_seconds += time.perf_counter() - start
+        self.restart()
+
+    def coarse_film(self, width, height, should_stop=None):
+        """One sample per pixel of the whole image at another (smaller) size, in a film of its own: the
+        viewport's quick first look. Returns (film, finished)."""
+        film = Film(width, height, self.settings.bounce_passes)
+        start = time.perf_counter()
+        finished = self.integrator.trace((0, 0, width, height), width, height, 0, 1, film, should_stop,
+                                         stop_anywhere=self.stop_anywhere)
+        self.seconds += time.perf_counter() - start
+        return film, finished
 
     @property
     def features(self):
@@ -117,7 +169,7 @@ class Renderer:
             self._build()
         start = time.perf_counter()
         finished = self.integrator.trace(self.window, self.width, self.height, first_sample, count, film,
-                                         should_stop, mask)
+                                         should_stop, mask, self.stop_anywhere)
         self.seconds += time.perf_counter() - start
         return finished
 

@@ -89,6 +89,7 @@ class Scene:
                  camera_visible=None, attributes=None):
         self.report = ValidationReport()
         self.materials = list(materials) if materials else [DEFAULT_MATERIAL]
+        self._table_size = len(self.materials)      # the caller's table, without a default appended below
         verts = np.zeros((0, 3)) if vertices is None else np.asarray(vertices, dtype=np.float64).reshape(-1, 3)
         tris = np.zeros((0, 3), np.int64) if triangles is None else np.asarray(triangles, dtype=np.int64).reshape(-1, 3)
         n_tri = len(tris)
@@ -142,6 +143,7 @@ class Scene:
         ng = cross[keep] / area2[keep, None]
         self.geometric_normals = ng
         self.areas = 0.5 * area2[keep]
+        self.materials = self.materials[:self._table_size]
         bad_mid = (mids[keep] < 0) | (mids[keep] >= len(self.materials))
         r.bad_material_ids = int(bad_mid.sum())
         if r.bad_material_ids:
@@ -175,13 +177,31 @@ class Scene:
             a = a.reshape(len(tris), 3, -1)[keep]
             self.attributes[name] = np.where(np.isfinite(a), a, 0.0)
 
-    def set_geometry(self, vertices, triangles, material_ids=None, normals=None, uvs=None):
+    def set_geometry(self, vertices, triangles, material_ids=None, normals=None, uvs=None, camera_visible=None,
+                     attributes=None):
         """Replace the triangles; renderers rebuild their accelerator on the next render."""
-        tris = np.asarray(triangles, np.int64).reshape(-1, 3)
+        verts = np.zeros((0, 3)) if vertices is None else np.asarray(vertices, np.float64).reshape(-1, 3)
+        tris = np.zeros((0, 3), np.int64) if triangles is None else np.asarray(triangles, np.int64).reshape(-1, 3)
         mids = np.zeros(len(tris), np.int64) if material_ids is None else np.asarray(material_ids, np.int64)
         self.report = ValidationReport()
-        self._set_geometry(np.asarray(vertices, np.float64).reshape(-1, 3), tris, mids, normals, uvs, None)
+        self._set_geometry(verts, tris, mids, normals, uvs, camera_visible, attributes)
         self.geometry_revision += 1
+
+    def set_materials(self, materials):
+        """Replace the material table, slot for slot: the triangles' material ids stay (those beyond
+        it take the default material)."""
+        self.materials = list(materials) if materials else [DEFAULT_MATERIAL]
+        self._table_size = len(self.materials)
+        beyond = self.material_ids >= self._table_size
+        if beyond.any():
+            self.materials.append(DEFAULT_MATERIAL)
+            self.material_ids = np.where(beyond, self._table_size, self.material_ids).astype(np.int32)
+
+    def set_lights(self, lights):
+        self.lights = self._validate_lights(lights)
+
+    def set_world(self, world):
+        self.background = world if isinstance(world, World) else World(world)
 
     # -- lights -------------------------------------------------------------------
     def _validate_lights(self, lights):

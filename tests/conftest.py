@@ -48,9 +48,9 @@ def every_sample_is_finite_and_non_negative(monkeypatch):
     seen = {"nonfinite": 0, "negative": 0}
     original = path.PathTracer.trace
 
-    def checked(self, window, width, height, first_sample, count, film, should_stop=None, mask=None):
+    def checked(self, window, width, height, first_sample, count, film, *args, **kwargs):
         before = film.nonfinite_samples, film.negative_samples
-        finished = original(self, window, width, height, first_sample, count, film, should_stop, mask)
+        finished = original(self, window, width, height, first_sample, count, film, *args, **kwargs)
         seen["nonfinite"] += film.nonfinite_samples - before[0]
         seen["negative"] += film.negative_samples - before[1]
         return finished

@@ -124,10 +124,12 @@ class PathTracer:
         per_launch = max(per_launch, min(-(-MIN_LAUNCH_PATHS // count), -(-n // self.threads)), 1)
         return [pixels[i:i + per_launch] for i in range(0, n, per_launch)]     # row slices: contiguous
 
-    def trace(self, window, width, height, first_sample, count, film, should_stop=None, mask=None):
+    def trace(self, window, width, height, first_sample, count, film, should_stop=None, mask=None,
+              stop_anywhere=False):
         """Add samples first_sample .. first_sample + count - 1 of every pixel of ``window`` (of those
         ``mask`` keeps, with adaptive sampling) to ``film``; returns False when ``should_stop()`` ended
-        it early (between launches)."""
+        it early (between launches). A stop is honoured only once every pixel has a sample, unless
+        ``stop_anywhere`` (the viewport, which discards a pass a newer change stopped)."""
         from ..kernel.integrator.megakernel import render_pixels, scratch_rows  # numba loads at the first render
         from ..shader import tables as shader_tables
 
@@ -150,7 +152,7 @@ class PathTracer:
         # Every pixel gets a sample before a stop is honoured: a cancelled image has no holes. Launches
         # cover disjoint pixels with all their samples, so that holds from the start of this call or
         # only once all of it is done.
-        may_stop = should_stop is not None and film.count.min() > 0
+        may_stop = should_stop is not None and (stop_anywhere or film.count.min() > 0)
         stopped = False
         try:
             with ThreadPoolExecutor(self.threads) as pool:
