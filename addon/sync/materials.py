@@ -322,6 +322,20 @@ class MaterialCache:
         programs = [self.table[i].program for i in slots]
         return frozenset().union(*(p.needs for p in programs if p is not None))
 
+    @property
+    def names(self):
+        """The translated materials' name_full (None: the default material)."""
+        return [k for k in self._index if k is not None]
+
+    def retranslate(self, key, material):
+        """Translate material ``key`` (its name_full) again into its slot, from ``material``; False
+        where it is not in the table."""
+        slot = self._index.get(key)
+        if slot is None or material is None:
+            return False
+        self.table[slot] = translate(material, self.log, self.library)
+        return True
+
     def index(self, material, user=None):
         """The table slot of ``material``; ``user``, the object that uses it, is named in its warnings."""
         key = material.name_full if material is not None else None

@@ -68,11 +68,24 @@ class MeshCollector:
         self.log = log
         self._local = {}
         self._parts = []
+        self.conversions = 0         # objects converted to a mesh (each once until forgotten)
+
+    def begin(self):
+        """Start placing instances again; the converted meshes are kept."""
+        self._parts = []
+
+    def forget(self, name):
+        """Convert object ``name`` again at its next instance (its geometry changed)."""
+        self._local.pop(name, None)
+
+    def forget_all(self):
+        self._local.clear()
 
     def _export(self, obj):
         key = obj.name_full
         if key in self._local:
             return self._local[key]
+        self.conversions += 1
         local = None
         try:
             mesh = obj.to_mesh()
