@@ -7,9 +7,14 @@ import bpy
 
 from ..core.device.embree import EmbreeLayoutError
 from ..core.radiosity import RadiosityTooLarge
+from . import denoising
 from .final_render import FinalRender
 from .passes import render_passes
+from .properties import viewport_settings
 from .sync import SyncError
+from .viewport.draw import FrameTexture
+from .viewport.session import ViewportSession
+from .viewport.view import view_of_region
 
 # Callables (fraction, text) told about progress; the command-line tool draws a bar with one.
 progress_hooks = []
@@ -35,8 +40,19 @@ def last_result():
 class OvtigreRenderEngine(bpy.types.RenderEngine):
     bl_idname = "OVTIGRE"
     bl_label = "Ovtigre"
-    bl_use_preview = False
+    bl_use_preview = True          # material, world and lamp previews render with Ovtigre (final_render.py)
     bl_use_postprocess = True
+
+    def __init__(self, *args, **kwargs):
+        super().__init__(*args, **kwargs)
+        self.viewport = None
+        self._texture = None
+        self._viewport_reported = set()
+
+    def __del__(self):
+        viewport = getattr(self, "viewport", None)
+        if viewport is not None:
+            viewport.close()
 
     def update_render_passes(self, scene=None, renderlayer=None):
         for name, channels, chanid, kind in render_passes(scene, renderlayer):
@@ -46,7 +62,7 @@ class OvtigreRenderEngine(bpy.types.RenderEngine):
         global _last
         self.result = _last = RenderResult()
         try:
-            FinalRender(self, depsgraph, self.result).run()
+            FinalRender(self, depsgraph, self.result, preview=self.is_preview).run()
         except (SyncError, RadiosityTooLarge) as e:
             self.error(str(e))
         except EmbreeLayoutError as e:      # refused before any kernel touched the library
@@ -55,6 +71,54 @@ class OvtigreRenderEngine(bpy.types.RenderEngine):
         except Exception as e:  # never a traceback into Blender's UI
             traceback.print_exc()
             self.error(f"render failed: {type(e).__name__}: {e}")
+
+    # -- the 3D view's Rendered mode (viewport/): export here, on the UI thread; render off it ----------
+    def view_update(self, context, depsgraph):
+        props = depsgraph.scene.ovtigre
+        try:
+            if self.viewport is None:
+                self.viewport = ViewportSession(viewport_settings(props))
+            self.viewport.sync(depsgraph, view_of_region(context.region, context.region_data),
+                               viewport_settings(props), props.viewport_time_limit, props.viewport_coarse_scale,
+                               self._viewport_denoiser(props))
+        except Exception as e:      # no camera is fine here; anything else is shown, never raised into Blender
+            if not isinstance(e, SyncError):
+                traceback.print_exc()
+            self.update_stats("Ovtigre", f"viewport: {e}")
+            return
+        for w in self.viewport.export.log.warnings:
+            self._viewport_warn(w)
+
+    def _viewport_denoiser(self, props):
+        if not props.viewport_denoise:
+            return None
+        try:
+            return denoising.denoiser()
+        except denoising.DenoiserUnavailable as e:
+            self._viewport_warn(f"Denoise is on, but {e}; the viewport is not denoised")
+            return None
+
+    def _viewport_warn(self, message):
+        if message not in self._viewport_reported:
+            self._viewport_reported.add(message)
+            print(f"Ovtigre: warning: {message}")
+
+    def view_draw(self, context, depsgraph):
+        if self.viewport is None:
+            return
+        self.viewport.set_view(view_of_region(context.region, context.region_data))
+        frame = self.viewport.frame()
+        if frame is not None:
+            if self._texture is None:
+                self._texture = FrameTexture()
+            self._texture.draw(self, depsgraph.scene, frame)
+        if self.viewport.error:
+            self.update_stats("Ovtigre", f"viewport: {self.viewport.error}")
+        elif frame is not None:
+            self.update_stats("Ovtigre", "Coarse pass" if frame.samples == 0 else
+                              f"Sample {frame.samples}{', denoised' if frame.denoised else ''}")
+        if self.viewport.rendering:
+            self.tag_redraw()             # polled: the next pass's image is drawn as soon as it lands
 
     # Each report goes to the console exactly once. In background mode (``blender -b`` and bpy as a
     # Python module) Blender prints every report itself: as "Warning: <text>" when the render runs as

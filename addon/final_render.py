@@ -11,6 +11,10 @@ from .sync import SyncLog, sync_scene
 
 UPDATE_SECONDS = 1.0        # image refresh interval
 WAVE_SECONDS = 0.4          # target duration of one wave: test_break is checked after each
+# Material, world and lamp previews (bl_use_preview): Blender's preview scenes carry no settings of
+# ours, so they render with these (adaptive at Cycles' viewport threshold), and without warnings
+# (they re-render at every edit).
+PREVIEW_SETTINGS = {"samples": 128, "use_adaptive_sampling": True, "adaptive_threshold": 0.1}
 
 
 def render_size(scene):
@@ -56,10 +60,11 @@ class FinalRender:
     """One final render of ``depsgraph``, driven through ``engine`` (the RenderEngine: its results,
     progress, stats and cancel), recording film, warnings and stats in ``result`` (a RenderResult)."""
 
-    def __init__(self, engine, depsgraph, result):
+    def __init__(self, engine, depsgraph, result, preview=False):
         self.engine, self.depsgraph, self.result = engine, depsgraph, result
         self.scene = depsgraph.scene
         self.props = self.scene.ovtigre
+        self.preview = preview          # a material, world or lamp preview (PREVIEW_SETTINGS)
 
     def run(self):
         renderer, t_sync = self.sync()
@@ -72,10 +77,11 @@ class FinalRender:
         t_start = time.perf_counter()
         self.engine.update_stats("Ovtigre", "Synchronizing scene")
         core_scene, log = sync_scene(self.depsgraph, width, height, SyncLog())
-        self.engine.warn(log.warnings)
+        if not self.preview:
+            self.engine.warn(log.warnings)
         t_sync = time.perf_counter() - t_start
         self.window = render_window(self.scene, width, height)
-        self.settings = core_settings(self.props)
+        self.settings = core_settings(self.props, **(PREVIEW_SETTINGS if self.preview else {}))
         try:
             renderer = Renderer(core_scene, self.settings, width, height, self.window,
                                 should_stop=self.engine.cancel_requested,
@@ -87,7 +93,8 @@ class FinalRender:
             _, _, w, h = self.window
             self.engine.end_result(self.engine.begin_result(0, 0, w, h))     # an empty (black) image, never none
             return None, t_sync
-        self.engine.warn(renderer.warnings)
+        if not self.preview:
+            self.engine.warn(renderer.warnings)
         return renderer, t_sync
 
     def sample(self, renderer, t_sync):
@@ -97,7 +104,7 @@ class FinalRender:
         _, _, w, h = self.window
         # Blender's result covers only the border region: its coordinates start there.
         image = self.engine.begin_result(0, 0, w, h)
-        limit, total = self.props.time_limit, self.props.samples
+        limit, total = (0.0, self.settings.samples) if self.preview else (self.props.time_limit, self.props.samples)
         done, batch, cancelled = 0, 1, False
         t_render = last_update = time.perf_counter()
 
@@ -141,7 +148,7 @@ class FinalRender:
             renderer.close()
             elapsed = time.perf_counter() - t_render
             denoised = None
-            if self.props.use_denoising and not cancelled:
+            if self.props.use_denoising and not cancelled and not self.preview:
                 denoised = self.denoise(renderer.film)
                 cancelled = self.engine.cancel_requested()
             passes.write_passes(image, renderer.film, written, denoised)

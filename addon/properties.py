@@ -51,3 +51,10 @@ def core_settings(props, table=SETTINGS, settings_class=RenderSettings, **overri
               for s in core_fields(table) if s.blender or s.from_blender}
     values.update(overrides)
     return settings_class(**values)
+
+
+def viewport_settings(props):
+    """The core's settings for the 3D view's Rendered mode: the Viewport panel's samples, every pixel
+    sampled alike (the passes are what refines the view), and launches a quarter of the final
+    render's, so a newer change waits less for the one in flight."""
+    return core_settings(props, samples=props.viewport_samples, use_adaptive_sampling=False, wave_size=1 << 15)

@@ -58,6 +58,15 @@ class OVTIGRE_PT_sampling(_RenderPanel, bpy.types.Panel):
         col.operator("ovtigre.compare_with_cycles", icon="IMAGE_REFERENCE")
 
 
+class OVTIGRE_PT_sampling_viewport(_RenderPanel, bpy.types.Panel):
+    """The 3D view's Rendered mode (Cycles' Sampling > Viewport)."""
+    bl_label = "Viewport"
+    bl_parent_id = "OVTIGRE_PT_sampling"
+
+    def draw(self, context):
+        draw_rows(self.layout, context.scene.ovtigre, "VIEWPORT")
+
+
 class OVTIGRE_PT_film(_RenderPanel, bpy.types.Panel):
     bl_label = "Film"
 
@@ -76,7 +85,7 @@ class OVTIGRE_PT_film_pixel_filter(_RenderPanel, bpy.types.Panel):
         draw_rows(self.layout, context.scene.ovtigre, "PIXEL_FILTER")
 
 
-_PANELS = (OVTIGRE_PT_sampling, OVTIGRE_PT_film, OVTIGRE_PT_film_pixel_filter)
+_PANELS = (OVTIGRE_PT_sampling, OVTIGRE_PT_sampling_viewport, OVTIGRE_PT_film, OVTIGRE_PT_film_pixel_filter)
 
 
 def _compat_panels():

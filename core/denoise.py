@@ -13,6 +13,7 @@ image. Images are (H, W, 3) float arrays; the result is float32.
 import ctypes
 import os
 import sys
+import threading
 from pathlib import Path
 
 import numpy as np
@@ -93,6 +94,7 @@ class Denoiser:
         self.lib.oidnCommitDevice(self.device)
         self._check("creating the device")
         self._cancelled = False
+        self._lock = threading.Lock()     # one image at a time: the final render's and the viewport's
 
     def _check(self, doing):
         message = ctypes.c_char_p()
@@ -128,6 +130,10 @@ class Denoiser:
         """The denoised colour, (H, W, 3) float32. ``albedo`` and ``normal`` (same shape) guide it; both
         are prefiltered first, as OIDN recommends for final frames. OIDN asks ``should_stop()`` as it
         goes (raising DenoiseCancelled when it returns True) and reports ``progress(fraction)``."""
+        with self._lock:
+            return self._denoise(color, albedo, normal, should_stop, progress)
+
+    def _denoise(self, color, albedo, normal, should_stop, progress):
         self._cancelled = False
         steps = 1 + (albedo is not None) + (normal is not None)
         done = [0]

@@ -19,6 +19,7 @@ SAMPLING_DENOISE = ("SAMPLING", "denoise")
 SAMPLING_CLAMP = ("SAMPLING", "clamp")
 SAMPLING_OUTPUT = ("SAMPLING", "output")
 PIXEL_FILTER = ("PIXEL_FILTER", "filter")
+VIEWPORT = ("VIEWPORT", "viewport")      # Sampling > Viewport: the 3D view's Rendered mode
 
 
 @dataclass(frozen=True)
@@ -141,6 +142,18 @@ SETTINGS = (
             "Denoise the final render with Open Image Denoise (the library Blender ships), guided by the "
             "albedo and normal passes; the noisy image is kept as the Noisy Image pass",
             core=False, panel=SAMPLING_DENOISE, cli=True),
+    Setting("viewport_samples", 1024, "Max Samples",
+            "Samples per pixel the viewport's Rendered mode accumulates before it stops (Cycles' Viewport Samples)",
+            min=1, soft_max=4096, core=False, panel=VIEWPORT),
+    Setting("viewport_time_limit", 0.0, "Time Limit",
+            "Stop refining the viewport after this many seconds (0 = no limit)", min=0.0, unit="TIME_ABSOLUTE",
+            core=False, panel=VIEWPORT),
+    Setting("viewport_coarse_scale", 8, "Coarse Pass Scale",
+            "After a change, a first quick image at 1/this of the viewport's resolution per axis (1 = none)",
+            min=1, max=64, core=False, panel=VIEWPORT),
+    Setting("viewport_denoise", False, "Denoise",
+            "Denoise the viewport's image with Open Image Denoise once it stops refining (Max Samples or Time "
+            "Limit reached)", core=False, panel=VIEWPORT),
     Setting("threads", 0, "Threads", "Ray-casting threads (0 = all cores)", min=0, panel=SAMPLING_OUTPUT),
     Setting("denoising_passes", False, "Denoising Data",
             "Write Denoising Albedo and Denoising Normal passes for the compositor's Denoise node",

@@ -200,6 +200,28 @@ def principled_spheres():
     return scene
 
 
+def material_preview():
+    """Like Blender's material preview: a Principled sphere on a checkered floor under two soft lamps
+    and a grey sky, 96 x 96, as the Material tab's preview renders it (bl_use_preview)."""
+    scene = _empty()
+    floor = _plane(scene, size=8.0)
+    tree = floor.data.materials[0].node_tree
+    checker = tree.nodes.new("ShaderNodeTexChecker")
+    checker.inputs["Scale"].default_value = 8.0
+    checker.inputs["Color1"].default_value = (0.8, 0.8, 0.8, 1)
+    checker.inputs["Color2"].default_value = (0.2, 0.2, 0.2, 1)
+    tree.links.new(checker.outputs["Color"], tree.nodes["Diffuse BSDF"].inputs["Color"])
+    _sphere_row(scene, [node_material("Preview", "ShaderNodeBsdfPrincipled",
+                                      **{"Base Color": (0.8, 0.3, 0.1, 1), "Roughness": 0.35})])
+    _light(scene, "Key", "AREA", (-2.0, -2.0, 3.0), (40, 0, -45), size=2.0, energy=300.0)
+    _light(scene, "Fill", "AREA", (2.5, -1.0, 1.5), (70, 0, 60), size=3.0, energy=80.0)
+    world = black_world(scene)
+    world.node_tree.nodes["Background"].inputs["Color"].default_value = (0.05, 0.05, 0.05, 1.0)
+    _camera(scene, (0.0, -2.6, 1.1), (78, 0, 0), lens=50)
+    scene.render.resolution_x = scene.render.resolution_y = 96
+    return scene
+
+
 def glass_spheres():
     scene = _empty()
     _studio(scene)

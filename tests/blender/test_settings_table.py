@@ -55,6 +55,7 @@ def test_sampling_panel_draws_as_before(bpy_module, method, bounce_passes):
     from ovtigre.addon.ui import OVTIGRE_PT_sampling
     scene = bpy_module.context.scene
     scene.ovtigre.method, scene.ovtigre.bounce_passes = method, bounce_passes
+    scene.ovtigre.use_adaptive_sampling = True        # an earlier test's scene may have turned it off
     expected = (["method"] + (RADIOSITY_ROWS if method == "RADIOSITY" else []) + ["|"]
                 + ["samples", ("heading", "Noise Threshold"), ("use_adaptive_sampling", ""),
                    ("adaptive_threshold", ""), "adaptive_min_samples", "time_limit", "seed", "sampler",
