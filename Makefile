@@ -31,6 +31,7 @@ bench: venv
 	$(PY) bench/bench_core.py
 	$(PY) bench/bench_vs_cycles.py
 	$(PY) bench/bench_adaptive.py
+	$(PY) bench/bench_viewport.py
 	$(PY) bench/bench_rays.py --bpy
 	$(PY) bench/bench_farm.py
 
@@ -39,6 +40,7 @@ bench-quick: venv
 	$(PY) bench/bench_core.py --quick
 	$(PY) bench/bench_vs_cycles.py --quick
 	$(PY) bench/bench_adaptive.py --quick
+	$(PY) bench/bench_viewport.py --quick
 	$(PY) bench/bench_rays.py --quick --bpy
 	$(PY) bench/bench_farm.py --quick
 
