@@ -63,16 +63,23 @@ def distribution(radiance, corners=None):
     return marginal, conditional
 
 
+RAY_VISIBILITY = ("camera", "diffuse", "glossy", "transmission")
+
+
 class World:
     """``color``: a constant world's radiance; ``program``: a ShaderProgram whose emission is the
     world's radiance along a direction (then ``color`` is ignored). ``sampling`` and
     ``map_resolution`` are Cycles' world sampling settings; ``environment_size`` the (width, height)
-    of the largest environment image, for AUTOMATIC."""
+    of the largest environment image, for AUTOMATIC. ``visible_to``: the rays that see it, of
+    RAY_VISIBILITY (Blender's World > Settings > Ray Visibility)."""
 
     def __init__(self, color=(0.0, 0.0, 0.0), program=None, sampling="AUTOMATIC", map_resolution=1024,
-                 environment_size=None):
+                 environment_size=None, visible_to=RAY_VISIBILITY):
         if sampling not in SAMPLING:
             raise ValueError(f"world sampling must be one of {SAMPLING}, not {sampling!r}")
+        if not set(visible_to) <= set(RAY_VISIBILITY):
+            raise ValueError(f"world ray visibility must be among {RAY_VISIBILITY}, not {visible_to!r}")
+        self.visible_to = frozenset(visible_to)
         self.program = program if program is not None and program.emission_varying else None
         self._constant = np.asarray(color, np.float64).reshape(3)
         if program is not None and self.program is None:        # a graph that does not vary: its value

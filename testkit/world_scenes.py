@@ -126,4 +126,82 @@ def camera_backdrop():
     return scene
 
 
-SCENES = {f.__name__: f for f in (hdri_spheres, camera_backdrop)}
+def _hdri_world(scene, name, strength=1.5):
+    world, tree, out = _world(scene, name)
+    env = _node(tree, "ShaderNodeTexEnvironment")
+    env.image = _hdri("sky", _equirect_pixels(*HDRI_SIZE))
+    bg = _node(tree, "ShaderNodeBackground", in_1=strength)
+    _link(tree, env.outputs["Color"], bg.inputs["Color"])
+    _link(tree, bg.outputs[0], out.inputs["Surface"])
+    return world
+
+
+def world_visibility():
+    """The four spheres under the HDRI with the world's ray visibility as an artist sets it to light a
+    product without showing the sky: Camera and Glossy off (World > Settings > Ray Visibility). The
+    camera sees black behind, the gold and mirror spheres and the plastic's coat reflect no sky
+    (only the lit ground and each other), while diffuse surfaces are still lit by it."""
+    scene = bs._empty()
+    _spheres_on_ground(scene)
+    world = _hdri_world(scene, "Studio")
+    world.cycles_visibility.camera = False
+    world.cycles_visibility.glossy = False
+    return scene
+
+
+def _ground_by_ray_kind(scene):
+    """A ground whose colour depends on who looks: grey to the camera, red to glossy reflections,
+    blue through transmission, green to diffuse bounces (Light Path into Mix Color nodes)."""
+    ground = bs._plane(scene, size=8.0)
+    mat, tree, out = _material("RayColours")
+    path = _node(tree, "ShaderNodeLightPath")
+    color = (0.5, 0.5, 0.5, 1.0)
+    last = None
+    for output, tint in (("Is Diffuse Ray", (0.1, 0.6, 0.1, 1.0)), ("Is Glossy Ray", (0.7, 0.1, 0.1, 1.0)),
+                         ("Is Transmission Ray", (0.1, 0.2, 0.8, 1.0))):
+        mix = _node(tree, "ShaderNodeMix", data_type="RGBA")
+        mix.inputs[6].default_value, mix.inputs[7].default_value = color, tint
+        if last is not None:
+            _link(tree, last.outputs[2], mix.inputs[6])
+        _link(tree, path.outputs[output], mix.inputs[0])
+        last = mix
+    diffuse = _node(tree, "ShaderNodeBsdfDiffuse")
+    _link(tree, last.outputs[2], diffuse.inputs["Color"])
+    _link(tree, diffuse.outputs[0], out.inputs["Surface"])
+    ground.data.materials[0] = mat
+    return ground
+
+
+def light_path_rays():
+    """Light Path's ray-kind outputs as artists use them to cheat a look: the ground above (its
+    colour by Is Diffuse / Is Glossy / Is Transmission Ray), seen by a matte sphere that is white
+    to the camera and orange once a ray has been reflected glossily (its colour mixed by Glossy
+    Depth), a rough gold sphere, a glass sphere and a mirror (a singular reflection is glossy), lit
+    by a constant world (no lamp: a small one's caustics through the glass are fireflies that the
+    comparison would have to outlast)."""
+    scene = bs._empty()
+    _ground_by_ray_kind(scene)
+    matte, tree, out = _material("OrangeInReflections")
+    path = _node(tree, "ShaderNodeLightPath")
+    mix = _node(tree, "ShaderNodeMix", data_type="RGBA")
+    mix.inputs[6].default_value, mix.inputs[7].default_value = (0.8, 0.8, 0.8, 1.0), (0.9, 0.4, 0.05, 1.0)
+    _link(tree, path.outputs["Glossy Depth"], mix.inputs[0])
+    bsdf = _principled(tree, out, **{"Roughness": 1.0, "Specular IOR Level": 0.0})
+    _link(tree, mix.outputs[2], bsdf.inputs["Base Color"])
+    gold, tree, out = _material("Gold")
+    _principled(tree, out, **{"Base Color": (0.95, 0.7, 0.35, 1), "Metallic": 1.0, "Roughness": 0.3})
+    glass, tree, out = _material("Glass")
+    _principled(tree, out, **{"Base Color": (1, 1, 1, 1), "Roughness": 0.0, "Transmission Weight": 1.0,
+                              "IOR": 1.45})
+    mirror, tree, out = _material("Mirror")
+    _principled(tree, out, **{"Base Color": (0.9, 0.9, 0.9, 1), "Metallic": 1.0, "Roughness": 0.0})
+    bs._sphere_row(scene, [matte, gold, glass, mirror])
+    world, tree, out = _world(scene, "Grey")
+    bg = _node(tree, "ShaderNodeBackground", in_1=1.0)
+    bg.inputs["Color"].default_value = (0.8, 0.82, 0.85, 1.0)
+    _link(tree, bg.outputs[0], out.inputs["Surface"])
+    bs._camera(scene, (0.0, -3.8, 1.1), (82, 0, 0), lens=35)
+    return scene
+
+
+SCENES = {f.__name__: f for f in (hdri_spheres, camera_backdrop, world_visibility, light_path_rays)}

@@ -187,10 +187,20 @@ class ValueCompiler:
         return {"UV": self._context(O.CTX_UV)}
 
     def val_ShaderNodeLightPath(self, node, groups):
-        """The outputs a path's state gives here: shaders are not evaluated on shadow rays (shadows
-        are opaque), so Is Shadow Ray is 0."""
-        return {"Is Camera Ray": self._context(O.CTX_IS_CAMERA, 1), "Is Shadow Ray": (self.b.const(0.0), 1),
-                "Ray Length": self._context(O.CTX_RAY_LENGTH, 1), "Ray Depth": self._context(O.CTX_RAY_DEPTH, 1)}
+        """The outputs a path's state gives here (kernel/ray_kind.py: the last scattering's kind and
+        the bounces of each kind). Shaders are not evaluated on shadow rays (shadows are opaque), there
+        are no transparent bounces and no volumes: Is Shadow Ray, Transparent Depth and Is Volume
+        Scatter Ray are 0."""
+        zero = (self.b.const(0.0), 1)
+        outputs = {"Is Shadow Ray": zero, "Transparent Depth": zero, "Is Volume Scatter Ray": zero}
+        for name, slot in (("Is Camera Ray", O.CTX_IS_CAMERA), ("Is Diffuse Ray", O.CTX_IS_DIFFUSE),
+                           ("Is Glossy Ray", O.CTX_IS_GLOSSY), ("Is Singular Ray", O.CTX_IS_SINGULAR),
+                           ("Is Reflection Ray", O.CTX_IS_REFLECTION), ("Is Transmission Ray", O.CTX_IS_TRANSMISSION),
+                           ("Ray Length", O.CTX_RAY_LENGTH), ("Ray Depth", O.CTX_RAY_DEPTH),
+                           ("Diffuse Depth", O.CTX_DIFFUSE_DEPTH), ("Glossy Depth", O.CTX_GLOSSY_DEPTH),
+                           ("Transmission Depth", O.CTX_TRANSMISSION_DEPTH)):
+            outputs[name] = self._context(slot, 1)
+        return outputs
 
     def val_ShaderNodeNewGeometry(self, node, groups):
         return {"Position": self._context(O.CTX_P), "Normal": self._context(O.CTX_N),

@@ -2,7 +2,7 @@
 (materials.py), with Background and Emission as the closures and Cycles' background conventions for
 the coordinates; World > Settings > Sampling read from Cycles' properties."""
 from ...core.shader import ShaderLibrary
-from ...core.world import World
+from ...core.world import RAY_VISIBILITY, World
 from .materials import _Walker
 from .node_graph import node_title, shader_source
 
@@ -56,22 +56,24 @@ def _sampling(world, log):
     cycles = getattr(world, "cycles", None)
     method = getattr(cycles, "sampling_method", "AUTOMATIC")
     resolution = int(getattr(cycles, "sample_map_resolution", 1024))
-    visibility = getattr(world, "cycles_visibility", None)
-    if visibility is not None:
-        off = [name for name in ("camera", "diffuse", "glossy", "transmission") if not getattr(visibility, name, True)]
-        if off:
-            log.warn(_owner(world), f"ray visibility off for {', '.join(off)} is not supported yet; "
-                                 "the world is visible to every ray")
     return method, resolution
+
+
+def _visible_to(world):
+    """The rays World > Settings > Ray Visibility lets see the world (Volume Scatter has no volumes
+    to act on here)."""
+    visibility = getattr(world, "cycles_visibility", None)
+    return tuple(name for name in RAY_VISIBILITY if getattr(visibility, name, True))
 
 
 def sync_world(world, log, library=None):
     """The scene's world as a core.World (black where there is none)."""
     if world is None:
         return World()
+    visible_to = _visible_to(world)
     tree = getattr(world, "node_tree", None)
     if tree is None:
-        return World(tuple(world.color[:3]))
+        return World(tuple(world.color[:3]), visible_to=visible_to)
     out = _output_node(tree)
     if out is None:
         log.warn(_owner(world), "no World Output node; the world is black")
@@ -81,7 +83,8 @@ def sync_world(world, log, library=None):
     method, resolution = _sampling(world, log)
     sizes = walker.environment_sizes
     size = max(sizes, key=lambda s: s[0] * s[1]) if sizes else None
-    world_out = World(program=walker.b.build(), sampling=method, map_resolution=resolution, environment_size=size)
+    world_out = World(program=walker.b.build(), sampling=method, map_resolution=resolution, environment_size=size,
+                      visible_to=visible_to)
     if world_out.problem:
         log.warn(_owner(world), world_out.problem)
     return world_out

@@ -54,6 +54,19 @@ def _recurse_mask(recursive):
     return mask
 
 
+def _world_visibility(visible_to):
+    """(the ray-kind mask of the rays that see the world, the closure lobes its light samples reach):
+    as Cycles, glossy visibility covers the glossy lobes, transmission the glass lobe's."""
+    from ..kernel import ray_kind as rk  # numba loads with the first render, not with core
+    rays = lobes = 0
+    for name, ray, lobe in (("camera", rk.CAMERA, 0), ("diffuse", rk.DIFFUSE, LOBE_BITS["diffuse"]),
+                            ("glossy", rk.GLOSSY, LOBE_BITS["conductor"] | LOBE_BITS["specular"]),
+                            ("transmission", rk.TRANSMIT, LOBE_BITS["glass"])):
+        if name in visible_to:
+            rays, lobes = rays | ray, lobes | lobe
+    return rays, lobes
+
+
 class PathTracer:
     def __init__(self, scene, settings, embree_scene, origin_shift, method=None):
         self.scene = scene
@@ -85,6 +98,7 @@ class PathTracer:
         iopt[P.I_TERMINAL] = terminal
         iopt[P.I_HAS_EMISSION] = self.materials.has_emission
         iopt[P.I_FILM_TRANSPARENT] = settings.film_transparent
+        iopt[P.I_WORLD_RAYS], iopt[P.I_WORLD_LOBES] = _world_visibility(scene.background.visible_to)
         self.iopt = iopt
         self.fopt = np.zeros(P.N_FLOAT)
         self.fopt[P.F_CLAMP_DIRECT], self.fopt[P.F_CLAMP_INDIRECT] = settings.clamp_direct, settings.clamp_indirect

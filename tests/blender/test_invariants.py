@@ -19,7 +19,12 @@ SCENE_NAMES = ["cornell", "cornell_emissive", "sun_plane", "uniform_world", "dep
                "spot_lights", "emissive_sphere_wall", "ceiling_panel", "mirrored_glass_cylinder",
                "principled_cube", "transparent_film", "disk_lamps", "image_textures", "procedural_textures",
                "bumped_spheres", "node_zoo", "rough_diffuse", "hdri_spheres", "camera_backdrop",
-               "noise_textures", "window_room", "lamp_room", "lamp_options"]
+               "noise_textures", "window_room", "lamp_room", "lamp_options", "world_visibility", "light_path_rays"]
+# Scenes whose strategies differ by Cycles' own definition, left out of the estimators' agreement
+# (the mirror check still runs): a light sample of a world invisible to glossy rays leaves the glossy
+# lobes out of its evaluation, while a BSDF ray is judged by the lobe that sampled it and carries the
+# whole mixture's weight, so a diffuse-sampled ray off a coated surface still sees the world.
+STRATEGY_DEPENDENT = {"world_visibility"}
 
 
 _RENDERS = {}
@@ -93,6 +98,8 @@ def test_the_invariants_cover_every_scene():
 def test_estimators_agree(bpy_module, name):
     """Each single strategy is heavy-tailed where the other one is needed (lights only: highlights of
     glossy lobes and light through glass; BSDF only: small lamps), so each takes 4 x the samples."""
+    if name in STRATEGY_DEPENDENT:
+        pytest.skip("the strategies differ by Cycles' definition of ray visibility")
     mis = _render(name, 11, "MIS")
     lights = _render(name, 12, "LIGHTS", samples=4 * SAMPLES)
     t = Agreement(lights, mis)

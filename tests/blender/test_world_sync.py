@@ -1,6 +1,6 @@
 """What the world's translation reads: its node graph as a program (a constant graph folds to a
 colour), Cycles' world sampling settings, and a warning naming the world and the node for what it
-drops (a BSDF in the world, an unsupported node or output, ray visibility)."""
+drops (a BSDF in the world, an unsupported node), and the ray visibility it reads."""
 import pytest
 
 pytestmark = pytest.mark.blender
@@ -83,11 +83,9 @@ def test_what_the_world_drops_is_named(bpy_module, scene):
     tree.links.new(bg2.outputs[0], mix.inputs[2])
     tree.links.new(mix.outputs[0], out.inputs["Surface"])
     world.cycles_visibility.glossy = False
-    _, log = _sync(bpy_module)
+    core_scene, log = _sync(bpy_module)
     text = "\n".join(log.warnings)
     assert "World 'Sky' / node 'Diffuse BSDF': a BSDF in the world emits nothing" in text
     assert "node 'Background (Background)': Color is driven by Sky Texture, which is not supported yet" in text
-    assert ("node 'Background (Background.001)': Strength is driven by Is Diffuse Ray of Light Path, "
-            "which is not supported yet") in text
-    assert "World 'Sky': ray visibility off for glossy is not supported yet" in text
-    assert len(log.warnings) == 4, log.warnings
+    assert len(log.warnings) == 2, log.warnings          # Light Path's outputs and ray visibility are read
+    assert core_scene.background.visible_to == {"camera", "diffuse", "transmission"}

@@ -34,7 +34,7 @@ def one_point_at_a_time(c, mid, entering, wo, wi, u, lobes):
         f_i, pdf[i] = bsdf_eval(c, mid[i], wo_i, wi_i, entering[i], UP)
         fl_i = bsdf_eval_lobes(c, mid[i], wo_i, wi_i, entering[i], lobes, UP)
         a_i = material_albedo(c, mid[i])
-        d_i, w_i, pdf_s[i], delta_s[i] = bsdf_sample(c, mid[i], wo_i, entering[i], u[i, 0], u[i, 1], u[i, 2], UP)
+        d_i, w_i, pdf_s[i], delta_s[i], _ = bsdf_sample(c, mid[i], wo_i, entering[i], u[i, 0], u[i, 1], u[i, 2], UP)
         for k in range(3):
             f[i, k], f_lobes[i, k], albedo[i, k] = f_i[k], fl_i[k], a_i[k]
             wi_s[i, k], w_s[i, k] = d_i[k], w_i[k]

@@ -172,14 +172,17 @@ def _selection(c, m, wo):
 
 
 @njit
-def bsdf_eval(c, m, wo, wi, entering, nd):
-    """f_r |cos theta_i| summed over the material's lobes and the mixture pdf (0 and 0 for none)."""
+def bsdf_eval(c, m, wo, wi, entering, nd, lobes=-1):
+    """f_r |cos theta_i| summed over the material's lobes and the mixture pdf (0 and 0 for none).
+    ``lobes`` leaves out the lobes not in that bit mask from both (a light that some kinds of
+    closure do not see, as Cycles excludes them); the pdf keeps every lobe's selection share."""
     mask = c.lobes[m]
     f, pdf = ZERO3, 0.0
-    if mask == 0:
+    if mask & lobes == 0:
         return f, pdf
     if mask & (mask - 1) == 0:
         return lobe_eval(c, m, mask, wo, wi, nd, entering)
+    mask &= lobes
     p_sel = _selection(c, m, wo)
     for k in range(N_LOBES):
         if mask & (1 << k):
@@ -202,13 +205,15 @@ def bsdf_eval_lobes(c, m, wo, wi, entering, lobes, nd):
 
 @njit
 def bsdf_sample(c, m, wo, entering, u0, u1, u3, nd):
-    """(wi, weight f cos / pdf, pdf, delta); u0, u1 the direction (u0 also picks the lobe), u3 a
-    lobe's own discrete choice. pdf 0 marks a failed sample (also where the material has no lobe)."""
+    """(wi, weight f cos / pdf, pdf, delta, the lobe's bit); u0, u1 the direction (u0 also picks the
+    lobe), u3 a lobe's own discrete choice. pdf 0 marks a failed sample (also where the material has
+    no lobe)."""
     mask = c.lobes[m]
     if mask == 0:
-        return ZERO3, ZERO3, 0.0, False
+        return ZERO3, ZERO3, 0.0, False, 0
     if mask & (mask - 1) == 0:
-        return lobe_sample(c, m, mask, wo, nd, entering, u0, u1, u3)
+        wi, w, pdf, delta = lobe_sample(c, m, mask, wo, nd, entering, u0, u1, u3)
+        return wi, w, pdf, delta, mask
     p_sel = _selection(c, m, wo)
     chosen, last, cdf, lo = -1, 0, 0.0, 0.0
     for k in range(N_LOBES):
@@ -223,15 +228,16 @@ def bsdf_sample(c, m, wo, entering, u0, u1, u3, nd):
         chosen = last
     width = p_sel[chosen]
     u0 = min(max((u0 - lo) / width, 0.0), 1.0 - 1e-16) if width > 0.0 else u0
-    wi, w, lobe_pdf, delta = lobe_sample(c, m, 1 << chosen, wo, nd, entering, u0, u1, u3)
+    bit = 1 << chosen
+    wi, w, lobe_pdf, delta = lobe_sample(c, m, bit, wo, nd, entering, u0, u1, u3)
     if delta:
-        return wi, scale3(w, 1.0 / max(width, 1e-12)), width, True
+        return wi, scale3(w, 1.0 / max(width, 1e-12)), width, True, bit
     # A failed lobe sample is no sample of the mixture density: it scores 0, not the other lobes'
     # f at its direction. A valid one of weight 0 (a Fresnel term clipped to 0) still scores.
     f, pdf = bsdf_eval(c, m, wo, wi, entering, nd)
     if pdf > 0.0 and lobe_pdf > 0.0:
-        return wi, scale3(f, 1.0 / pdf), pdf, False
-    return wi, ZERO3, pdf, False
+        return wi, scale3(f, 1.0 / pdf), pdf, False, bit
+    return wi, ZERO3, pdf, False, bit
 
 
 @njit
@@ -256,7 +262,7 @@ def bsdf_batch(op, c, mid, entering, wo, wi, u, lobes, out_f, out_pdf, out_wi, o
             continue
         wo_i = (wo[i, 0], wo[i, 1], wo[i, 2])
         if op == OP_SAMPLE:
-            wi_s, w, pdf, delta = bsdf_sample(c, m, wo_i, entering[i], u[i, 0], u[i, 1], u[i, 2], UP)
+            wi_s, w, pdf, delta, _ = bsdf_sample(c, m, wo_i, entering[i], u[i, 0], u[i, 1], u[i, 2], UP)
             out_wi[i, 0], out_wi[i, 1], out_wi[i, 2] = wi_s[0], wi_s[1], wi_s[2]
             out_f[i, 0], out_f[i, 1], out_f[i, 2] = w[0], w[1], w[2]
             out_pdf[i] = pdf

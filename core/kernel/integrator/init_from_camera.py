@@ -26,15 +26,19 @@ from .params import (
     I_WIDTH,
 )
 from .path_state import (
+    DIFFUSE_DEPTH,
+    GLOSSY_DEPTH,
     PREV_DELTA,
     PREV_PDF,
     RAY_DIRECTION,
+    RAY_FLAGS,
     RAY_ORIGIN,
     RAY_TMAX,
     RAYS,
     SHADOW_RAYS,
     THROUGHPUT,
     THROUGHPUT_EMISSION,
+    TRANSMISSION_DEPTH,
     set3,
 )
 
@@ -97,4 +101,5 @@ def init_from_camera(s, cam, pixel_filter, iopt, pixel, sample, px, py):
     s[PREV_DELTA] = 1.0
     s[RAYS] = 0.0
     s[SHADOW_RAYS] = 0.0
+    s[RAY_FLAGS] = s[DIFFUSE_DEPTH] = s[GLOSSY_DEPTH] = s[TRANSMISSION_DEPTH] = 0.0
 

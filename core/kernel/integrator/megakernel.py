@@ -13,6 +13,7 @@ import numpy as np
 from ..closure.bsdf import material_albedo
 from ..jit import njit
 from ..math import dot3, max3, mul3, zero_rows
+from ..ray_kind import CAMERA, camera_ray
 from ..sample.sampler import pixel_hash
 from ..shader.svm import shade_point
 from .film import add_aovs, add_sample, pixel_block, write_pixel
@@ -30,6 +31,7 @@ from .params import (
     I_TERMINAL,
     I_USE_BSDF_EMISSION,
     I_WIDTH,
+    I_WORLD_RAYS,
     MISS_DEPTH,
     RECURSE_ALL,
     TERMINAL_NONE,
@@ -45,6 +47,7 @@ from .path_state import (
     THROUGHPUT,
     THROUGHPUT_EMISSION,
     get3,
+    ray_of,
 )
 from .radiance import add, add_terms
 from .radiance_cache import lookup
@@ -81,7 +84,9 @@ def trace_path(L, terms, s, shading, world_shading, scene, cam, pixel_filter, io
             shade_lights_crossed(L, lights, iopt, fopt, s, o, d, t if prim >= 0 else INF, bounce)
         if prim < 0:
             if bounce == 0:
-                w = world_le(lights, shaders, world_shading, d, True, 0)
+                w = world_le(lights, shaders, world_shading, d, camera_ray())
+                if iopt[I_WORLD_RAYS] & CAMERA == 0:
+                    w = (0.0, 0.0, 0.0)          # the world's camera visibility off: black behind
                 if iopt[I_FILM_TRANSPARENT] != 0:
                     alpha = 0.0                  # the film shows no world: the background is transparent
                 else:
@@ -96,7 +101,7 @@ def trace_path(L, terms, s, shading, world_shading, scene, cam, pixel_filter, io
         c, m, n0, nd = closures, mid, ns, ns
         if shaders.programmed[mid]:
             ns, nd = shade_point(shading, shaders, geo, mid, prim, u, v, p, ng, ns, d, not entering, t,
-                                 fopt[F_PIXEL_WIDTH], fopt[F_PIXEL_ANGLE], bounce)
+                                 fopt[F_PIXEL_WIDTH], fopt[F_PIXEL_ANGLE], ray_of(s, bounce))
             c, m = shading.closures, 0
         if has_emission and collect:
             surface_emission(L, emission, lights, iopt, fopt, s, mid, prim, o, t, d, ng, bounce)

@@ -15,7 +15,11 @@ PREV_PDF = 13            # the BSDF pdf that chose this ray, for MIS
 PREV_DELTA = 14          # 1 when that choice was a delta lobe (or the camera)
 RAYS = 15                # closest-hit rays this path has cast, for the stats
 SHADOW_RAYS = 16
-N_FIELDS = 17
+RAY_FLAGS = 17           # the last scattering's kind (ray_kind.DIFFUSE ... TRANSMIT); 0 for a camera ray
+DIFFUSE_DEPTH = 18       # diffuse reflections, glossy reflections and transmissions so far
+GLOSSY_DEPTH = 19
+TRANSMISSION_DEPTH = 20
+N_FIELDS = 21
 
 
 @njit(inline="always")
@@ -28,3 +32,10 @@ def set3(s, f, v):
     s[f] = v[0]
     s[f + 1] = v[1]
     s[f + 2] = v[2]
+
+
+@njit(inline="always")
+def ray_of(s, bounce):
+    """The current ray as kernel/ray_kind.py describes rays."""
+    return (1.0 if bounce == 0 else 0.0, float(bounce), s[RAY_FLAGS], s[DIFFUSE_DEPTH], s[GLOSSY_DEPTH],
+            s[TRANSMISSION_DEPTH])

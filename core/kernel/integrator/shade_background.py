@@ -5,16 +5,19 @@ from ..jit import njit
 from ..light import pick, tree
 from ..light.layout import INF, LINK_LIGHT
 from ..math import max3, mul3, scale3
+from ..ray_kind import visible
 from ..shader.svm import world_radiance
 from . import radiance
-from .path_state import PREV_DELTA, PREV_PDF, THROUGHPUT_EMISSION, get3
+from .params import I_WORLD_RAYS
+from .path_state import PREV_DELTA, PREV_PDF, THROUGHPUT_EMISSION, get3, ray_of
 
 
 @njit
-def world_le(lights, shaders, world_shading, d, camera, depth):
-    """Le of the world along d: its shader's where it has one, else its constant colour."""
+def world_le(lights, shaders, world_shading, d, ray):
+    """Le of the world along d for ``ray`` (kernel/ray_kind.py): its shader's where it has one, else
+    its constant colour."""
     if lights.world_shader >= 0:
-        return world_radiance(world_shading, shaders, lights.world_shader, d, camera, depth)
+        return world_radiance(world_shading, shaders, lights.world_shader, d, ray)
     w = lights.world
     return (w[0], w[1], w[2])
 
@@ -48,8 +51,9 @@ def shade_lights_crossed(L, lights, iopt, fopt, s, o, d, t_surface, bounce):
 def shade_background(L, lights, shaders, world_shading, iopt, fopt, s, o, d, bounce):
     """A ray that left the scene after ``bounce`` > 0 scatterings (camera rays: the megakernel)."""
     beta_e = get3(s, THROUGHPUT_EMISSION)
-    if lights.world_shader >= 0 or max3(lights.world) > 0.0:
-        Le = world_le(lights, shaders, world_shading, d, False, bounce)
+    ray = ray_of(s, bounce)
+    if (lights.world_shader >= 0 or max3(lights.world) > 0.0) and visible(ray, iopt[I_WORLD_RAYS]):
+        Le = world_le(lights, shaders, world_shading, d, ray)
         w = radiance.emission_weight(iopt, s[PREV_PDF], s[PREV_DELTA] != 0.0, pick.world_pdf(lights, o, d))
         radiance.add(L, fopt, scale3(mul3(beta_e, Le), w), bounce)
     for j in range(lights.escape_rows.shape[0]):

@@ -16,6 +16,7 @@ from ..light import pick
 from ..light.layout import NO_MIS, NO_SHADOW
 from ..math import dot3, max3, mul3, normalize3, orthonormal_basis, scale3, to_local, to_world
 from ..offset import shadow_segment, spawn
+from ..ray_kind import light_ray, scattered_flags
 from ..raycast import occluded1
 from ..sample.dimensions import (
     DIM_BOUNCE0,
@@ -27,16 +28,20 @@ from ..sample.dimensions import (
 from ..sample.sampler import sample_2d_pixel
 from ..shader.svm import world_radiance
 from . import radiance
-from .params import I_RECURSE, I_RR_MIN, I_SAMPLER, I_USE_BSDF_EMISSION, I_USE_NEE, RECURSE_ALL
+from .params import I_RECURSE, I_RR_MIN, I_SAMPLER, I_USE_BSDF_EMISSION, I_USE_NEE, I_WORLD_LOBES, RECURSE_ALL
 from .path_state import (
+    DIFFUSE_DEPTH,
+    GLOSSY_DEPTH,
     PREV_DELTA,
     PREV_PDF,
     RAY_DIRECTION,
+    RAY_FLAGS,
     RAY_ORIGIN,
     RAY_TMAX,
     SHADOW_RAYS,
     THROUGHPUT,
     THROUGHPUT_EMISSION,
+    TRANSMISSION_DEPTH,
     get3,
     set3,
 )
@@ -71,9 +76,12 @@ def next_event(L, geo, closures, lights, shaders, world_shading, iopt, fopt, bet
     t, b, n = frame
     wi_l = to_local(wi, t, b, n)
     n0, nd, nd_l = bump_normals
-    f, pdf_bsdf = bsdf_eval(closures, mid, wo_l, wi_l, entering, nd_l)
+    # The world's ray visibility leaves out the closures it is invisible to (as Cycles does).
+    seen = iopt[I_WORLD_LOBES] if k == lights.world_row else -1
+    f, pdf_bsdf = bsdf_eval(closures, mid, wo_l, wi_l, entering, nd_l, seen)
     if bumped:
-        f = bump.corrected(f, bsdf_eval_lobes(closures, mid, wo_l, wi_l, entering, DIFFUSE, nd_l), n0, nd, n, wi)
+        f = bump.corrected(f, bsdf_eval_lobes(closures, mid, wo_l, wi_l, entering, DIFFUSE & seen, nd_l), n0, nd, n,
+                           wi)
     w = 1.0
     if iopt[I_USE_BSDF_EMISSION] != 0 and not delta and lights.rows[k, NO_MIS] == 0.0:
         w = radiance.power_heuristic(pdf, pdf_bsdf)
@@ -90,7 +98,7 @@ def next_event(L, geo, closures, lights, shaders, world_shading, iopt, fopt, bet
     if length > 0.0 and lights.rows[k, NO_SHADOW] == 0.0 and occluded1(geo.scene, origin, direction, 0.0, length):
         return True
     if world:
-        c = scale3(mul3(beta_f, world_radiance(world_shading, shaders, lights.world_shader, wi, False, bounce + 1)),
+        c = scale3(mul3(beta_f, world_radiance(world_shading, shaders, lights.world_shader, wi, light_ray(bounce + 1))),
                    w / pdf)
         if not max3(c) > 0.0:
             return True
@@ -124,7 +132,7 @@ def shade_surface(L, geo, closures, lights, shaders, world_shading, iopt, fopt, 
             s[SHADOW_RAYS] += 1.0
 
     u0, u1 = sample_2d_pixel(kind, pixel, sample, dim + DIM_BSDF)
-    wi_l, weight, pdf, delta = bsdf_sample(closures, mid, wo_l, entering, u0, u1, u3, nd_l)
+    wi_l, weight, pdf, delta, lobe = bsdf_sample(closures, mid, wo_l, entering, u0, u1, u3, nd_l)
     if not pdf > 0.0:
         return False
     wi = to_world(wi_l, t, b, ns)
@@ -160,4 +168,8 @@ def shade_surface(L, geo, closures, lights, shaders, world_shading, iopt, fopt, 
     set3(s, THROUGHPUT_EMISSION, beta_e)
     s[PREV_PDF] = pdf
     s[PREV_DELTA] = 1.0 if delta else 0.0
+    transmitted = wi_l[2] < 0.0
+    s[RAY_FLAGS] = scattered_flags(lobe == DIFFUSE, delta, transmitted)
+    depth = TRANSMISSION_DEPTH if transmitted else (DIFFUSE_DEPTH if lobe == DIFFUSE else GLOSSY_DEPTH)
+    s[depth] += 1.0
     return True

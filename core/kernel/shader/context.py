@@ -8,12 +8,14 @@ import math
 
 import numpy as np
 
+from .. import ray_kind as rk
 from ..jit import njit
 from ..math import scale3, sub3
 from .ops import (
     CTX_BACKFACING,
     CTX_DGEN_DX,
     CTX_DGEN_DY,
+    CTX_DIFFUSE_DEPTH,
     CTX_DOBJ_DX,
     CTX_DOBJ_DY,
     CTX_DPDX,
@@ -21,8 +23,14 @@ from .ops import (
     CTX_DUV_DX,
     CTX_DUV_DY,
     CTX_GENERATED,
+    CTX_GLOSSY_DEPTH,
     CTX_I,
     CTX_IS_CAMERA,
+    CTX_IS_DIFFUSE,
+    CTX_IS_GLOSSY,
+    CTX_IS_REFLECTION,
+    CTX_IS_SINGULAR,
+    CTX_IS_TRANSMISSION,
     CTX_N,
     CTX_NG,
     CTX_OBJECT,
@@ -31,6 +39,7 @@ from .ops import (
     CTX_RAY_LENGTH,
     CTX_TANGENT,
     CTX_TANGENT_SIGN,
+    CTX_TRANSMISSION_DEPTH,
     CTX_UV,
 )
 
@@ -55,15 +64,25 @@ def _attribute(ctx, table, prim, u, v, width, slot, dx_slot, dy_slot, du, dv):
 
 
 @njit
-def _light_path(ctx, camera, length, depth):
-    ctx[CTX_IS_CAMERA] = 1.0 if camera else 0.0
+def _light_path(ctx, ray, length):
+    """Light Path's outputs for ``ray`` (kernel/ray_kind.py) of that length."""
+    flags = int(ray[rk.FLAGS])
+    ctx[CTX_IS_CAMERA] = ray[rk.IS_CAMERA]
     ctx[CTX_RAY_LENGTH] = length
-    ctx[CTX_RAY_DEPTH] = depth
+    ctx[CTX_RAY_DEPTH] = ray[rk.DEPTH]
+    ctx[CTX_IS_DIFFUSE] = 1.0 if flags & rk.DIFFUSE else 0.0
+    ctx[CTX_IS_GLOSSY] = 1.0 if flags & rk.GLOSSY else 0.0
+    ctx[CTX_IS_SINGULAR] = 1.0 if flags & rk.SINGULAR else 0.0
+    ctx[CTX_IS_REFLECTION] = 1.0 if flags & rk.REFLECT else 0.0
+    ctx[CTX_IS_TRANSMISSION] = 1.0 if flags & rk.TRANSMIT else 0.0
+    ctx[CTX_DIFFUSE_DEPTH] = ray[rk.DIFFUSE_DEPTH]
+    ctx[CTX_GLOSSY_DEPTH] = ray[rk.GLOSSY_DEPTH]
+    ctx[CTX_TRANSMISSION_DEPTH] = ray[rk.TRANSMISSION_DEPTH]
 
 
 @njit
-def fill_context(ctx, geo, prim, u, v, p, ng, ns, d, back, t, spread_base, spread_angle, shift, bounce):
-    _light_path(ctx, bounce == 0, t, bounce)
+def fill_context(ctx, geo, prim, u, v, p, ng, ns, d, back, t, spread_base, spread_angle, shift, ray):
+    _light_path(ctx, ray, t)
     _put(ctx, CTX_P, (p[0] + shift[0], p[1] + shift[1], p[2] + shift[2]))
     _put(ctx, CTX_N, ns)
     _put(ctx, CTX_NG, ng)
@@ -92,13 +111,13 @@ def fill_context(ctx, geo, prim, u, v, p, ng, ns, d, back, t, spread_base, sprea
 
 
 @njit
-def background_context(ctx, d, camera, depth):
+def background_context(ctx, d, ray):
     """The world's context for a ray leaving along d, as Cycles sets it for background shaders:
     position, generated and object coordinates are the direction, the normals and the incoming
     vector its opposite; no UV, no tangent, nothing moves for bump taps."""
     for k in range(ctx.shape[0]):
         ctx[k] = 0.0
-    _light_path(ctx, camera, FLT_MAX, depth)
+    _light_path(ctx, ray, FLT_MAX)
     back = scale3(d, -1.0)
     for slot in (CTX_P, CTX_GENERATED, CTX_OBJECT):
         _put(ctx, slot, d)

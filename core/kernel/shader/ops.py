@@ -72,7 +72,15 @@ CTX_DOBJ_DY = 47
 CTX_IS_CAMERA = 50   # the Light Path node: 1 for a camera ray
 CTX_RAY_LENGTH = 51  # the ray's length to the point (Cycles' FLT_MAX for the world)
 CTX_RAY_DEPTH = 52   # bounces before this ray; one more for the world seen by a light sample
-N_CTX = 53
+CTX_IS_DIFFUSE = 53  # Light Path's other outputs (kernel/ray_kind.py: the last scattering's kind)
+CTX_IS_GLOSSY = 54
+CTX_IS_SINGULAR = 55
+CTX_IS_REFLECTION = 56
+CTX_IS_TRANSMISSION = 57
+CTX_DIFFUSE_DEPTH = 58
+CTX_GLOSSY_DEPTH = 59
+CTX_TRANSMISSION_DEPTH = 60
+N_CTX = 61
 
 # Math node operations (Blender's order of its enum is not relied on: the compiler maps names).
 MATH_NAMES = ("ADD", "SUBTRACT", "MULTIPLY", "DIVIDE", "MULTIPLY_ADD", "POWER", "LOGARITHM", "SQRT",

@@ -11,6 +11,7 @@ from ..closure.microfacet import fresnel_dielectric
 from ..jit import njit
 from ..light.world import map_direction
 from ..math import add3, cross3, dot3, normalize3, scale3
+from ..ray_kind import light_ray
 from .context import background_context, fill_context
 from .node_math import blend, hsv_to_rgb, math_op, rgb_to_hsv, vector_math
 from .noise import noise_texture, white_noise
@@ -455,13 +456,13 @@ def evaluate(sh, m, ctx, reg, state, row):
 
 
 @njit
-def shade_point(shading, sh, geo, m, prim, u, v, p, ng, ns, d, back, t, spread_base, spread_angle, bounce):
+def shade_point(shading, sh, geo, m, prim, u, v, p, ng, ns, d, back, t, spread_base, spread_angle, ray):
     """Evaluate material m's program at a hit into ``shading.closures`` row 0; returns the shading
     frame's normal and the diffuse lobe's: where the program set a normal n, n lifted so that the
     viewer's mirror direction clears the facet (the glossy lobes' normal, closure/bump.py) and n;
     else ns for both."""
     ctx, sc = shading.ctx, shading.closures
-    fill_context(ctx, geo, prim, u, v, p, ng, ns, d, back, t, spread_base, spread_angle, sh.shift, bounce)
+    fill_context(ctx, geo, prim, u, v, p, ng, ns, d, back, t, spread_base, spread_angle, sh.shift, ray)
     mask = evaluate(sh, m, ctx, shading.reg, shading.state, sc.params)
     sc.lobes[0] = mask
     if mask & SPECULAR and mask & DIFFUSE:
@@ -481,9 +482,10 @@ def shade_point(shading, sh, geo, m, prim, u, v, p, ng, ns, d, back, t, spread_b
 
 
 @njit
-def world_radiance(shading, sh, m, d, camera, depth):
-    """Le along d of the world's program m (its emission), evaluated in the world's own scratch."""
-    background_context(shading.ctx, d, camera, depth)
+def world_radiance(shading, sh, m, d, ray):
+    """Le along d of the world's program m (its emission) for ``ray`` (kernel/ray_kind.py),
+    evaluated in the world's own scratch."""
+    background_context(shading.ctx, d, ray)
     evaluate(sh, m, shading.ctx, shading.reg, shading.state, shading.closures.params)
     st = shading.state
     return (st[ST_EMISSION], st[ST_EMISSION + 1], st[ST_EMISSION + 2])
@@ -497,9 +499,9 @@ def bake_world(shading, sh, m, centres, corners):
     h, w = centres.shape[0], centres.shape[1]
     for j in range(h):
         for i in range(w):
-            le = world_radiance(shading, sh, m, map_direction((i + 0.5) / w, (j + 0.5) / h), False, 1)
+            le = world_radiance(shading, sh, m, map_direction((i + 0.5) / w, (j + 0.5) / h), light_ray(1))
             centres[j, i, 0], centres[j, i, 1], centres[j, i, 2] = le
     for j in range(h + 1):
         for i in range(w + 1):
-            le = world_radiance(shading, sh, m, map_direction(i / w, j / h), False, 1)
+            le = world_radiance(shading, sh, m, map_direction(i / w, j / h), light_ray(1))
             corners[j, i, 0], corners[j, i, 1], corners[j, i, 2] = le
