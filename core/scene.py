@@ -9,6 +9,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from .camera import Camera
+from .kernel.ray_flags import RAY_VISIBILITY
 from .materials import DEFAULT_MATERIAL
 from .world import World
 
@@ -30,6 +31,7 @@ class PointLight:
     spot_blend: float = 0.0
     cast_shadow: bool = True      # False: its light passes through everything (Blender's Cast Shadow)
     use_mis: bool = True          # False: reached by light samples only (Cycles' Multiple Importance)
+    visible_to: tuple = RAY_VISIBILITY   # the Ray Visibility that is on (kernel/ray_flags.py)
 
 
 @dataclass
@@ -41,6 +43,7 @@ class SunLight:
     name: str = "Sun"
     cast_shadow: bool = True
     use_mis: bool = True
+    visible_to: tuple = RAY_VISIBILITY
 
 
 @dataclass
@@ -56,6 +59,7 @@ class AreaLight:
     spread: float = np.pi         # Blender's Spread: the beam's full angle, radians (pi: Lambertian)
     cast_shadow: bool = True
     use_mis: bool = True
+    visible_to: tuple = RAY_VISIBILITY
 
 
 @dataclass

@@ -13,6 +13,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from .kernel.ray_flags import RAY_VISIBILITY
 from .vecmath import LUMINANCE
 
 SAMPLING = ("NONE", "AUTOMATIC", "MANUAL")
@@ -61,9 +62,6 @@ def distribution(radiance, corners=None):
     marginal[1:] = np.cumsum(rows) / rows.sum()
     marginal[-1] = 1.0
     return marginal, conditional
-
-
-RAY_VISIBILITY = ("camera", "diffuse", "glossy", "transmission")
 
 
 class World:

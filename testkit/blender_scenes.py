@@ -452,6 +452,32 @@ def lamp_options():
     return scene
 
 
+def lamp_visibility():
+    """Per-lamp Ray Visibility as a product shot uses it: a key lamp that lights the surfaces but
+    leaves no highlight (Glossy off), a rim lamp that only draws highlights (Diffuse off), and a sun
+    whose light does not pass through glass (Transmission off), over a coated red sphere, rough
+    gold, glass and a matte sphere on a grey floor."""
+    scene = _empty()
+    _plane(scene, color=(0.5, 0.5, 0.5))
+    p = "ShaderNodeBsdfPrincipled"
+    _sphere_row(scene, [
+        node_material("Coated", p, **{"Base Color": (0.7, 0.1, 0.1, 1), "Roughness": 0.2}),
+        node_material("Gold", p, **{"Base Color": (0.95, 0.7, 0.35, 1), "Metallic": 1.0, "Roughness": 0.3}),
+        node_material("Glass", p, **{"Roughness": 0.0, "Transmission Weight": 1.0, "IOR": 1.45}),
+        node_material("Matte", p, **{"Base Color": (0.8, 0.8, 0.8, 1), "Roughness": 1.0,
+                                     "Specular IOR Level": 0.0})])
+    key = _light(scene, "Key", "AREA", (-1.0, -1.5, 2.5), (40, 0, -30), size=1.5, energy=150.0)
+    key.visible_glossy = False
+    rim = _light(scene, "Rim", "AREA", (1.5, 1.5, 1.5), (-60, 0, 135), size=1.0, energy=120.0)
+    rim.visible_diffuse = False
+    sun = _light(scene, "Sun", "SUN", rotation_deg=(35, 0, 60), energy=2.0, angle=0.1)
+    sun.visible_transmission = False
+    world = black_world(scene)
+    world.node_tree.nodes["Background"].inputs["Color"].default_value = (0.05, 0.05, 0.06, 1.0)
+    _camera(scene, (0.0, -3.6, 1.4), (75, 0, 0), lens=40)
+    return scene
+
+
 def has_delta_lights(scene):
     """Lamps that only a light sample can reach: points and spots of radius 0, suns of angle 0, and
     lamps whose Multiple Importance is off."""
@@ -503,7 +529,8 @@ SCENES = {f.__name__: f for f in (cornell, cornell_emissive, sun_plane, uniform_
                                   orthographic, instances, glossy_spheres, principled_spheres, glass_spheres,
                                   cornell_clamped, point_lights, spot_lights, cornell_direct,
                                   emissive_sphere_wall, ceiling_panel, mirrored_glass_cylinder, principled_cube,
-                                  transparent_film, disk_lamps, window_room, lamp_room, lamp_options)}
+                                  transparent_film, disk_lamps, window_room, lamp_room, lamp_options,
+                                  lamp_visibility)}
 
 from . import shader_scenes  # noqa: E402  (its scenes use the helpers above)
 

@@ -4,6 +4,7 @@ import math
 import numpy as np
 
 from ...core import AreaLight, PointLight, SunLight
+from ...core.kernel.ray_flags import RAY_VISIBILITY
 
 
 def _strength(light):
@@ -29,16 +30,17 @@ def _has_node_graph(light):
 
 
 def _options(obj, log):
-    """Cast Shadow and Multiple Importance, as Cycles reads them; ray visibility is warned."""
+    """Cast Shadow, Multiple Importance and Ray Visibility (Object > Visibility: Volume Scatter has
+    no volumes to act on), as Cycles reads them. Camera rays never see a lamp here."""
     light = obj.data
-    for flag in ("visible_diffuse", "visible_glossy", "visible_transmission", "visible_volume_scatter"):
-        if not getattr(obj, flag, True):
-            log.warn(obj.name, f"ray visibility '{flag[8:]}' off is not supported for lights yet; ignored")
+    if getattr(obj, "visible_camera", False) and light.type != "SUN":
+        log.warn(obj.name, "camera ray visibility of a lamp is not supported yet; the lamp is not seen by the camera")
     if _has_node_graph(light):
         log.warn(obj.name, "lamp node graphs are not supported yet; the lamp's Color and Power are used")
     cycles = getattr(light, "cycles", None)
     return {"cast_shadow": bool(getattr(light, "use_shadow", True)),
-            "use_mis": bool(getattr(cycles, "use_multiple_importance_sampling", True))}
+            "use_mis": bool(getattr(cycles, "use_multiple_importance_sampling", True)),
+            "visible_to": tuple(name for name in RAY_VISIBILITY[1:] if getattr(obj, f"visible_{name}", True))}
 
 
 def sync_light(obj, matrix_world, log):

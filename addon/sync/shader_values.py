@@ -187,7 +187,7 @@ class ValueCompiler:
         return {"UV": self._context(O.CTX_UV)}
 
     def val_ShaderNodeLightPath(self, node, groups):
-        """The outputs a path's state gives here (kernel/ray_kind.py: the last scattering's kind and
+        """The outputs a path's state gives here (kernel/ray_flags.py: the last scattering's kind and
         the bounces of each kind). Shaders are not evaluated on shadow rays (shadows are opaque), there
         are no transparent bounces and no volumes: Is Shadow Ray, Transparent Depth and Is Volume
         Scatter Ray are 0."""

@@ -1,8 +1,9 @@
 """Blender's world -> core.World: its node graph compiled to a shader program as a material's is
 (materials.py), with Background and Emission as the closures and Cycles' background conventions for
 the coordinates; World > Settings > Sampling read from Cycles' properties."""
+from ...core.kernel.ray_flags import RAY_VISIBILITY
 from ...core.shader import ShaderLibrary
-from ...core.world import RAY_VISIBILITY, World
+from ...core.world import World
 from .materials import _Walker
 from .node_graph import node_title, shader_source
 

@@ -10,6 +10,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from ..kernel.light import layout as L
+from ..kernel.ray_flags import ALL_RAYS, visibility_masks
 from ..scene import AreaLight, PointLight, SunLight
 from ..vecmath import LUMINANCE
 
@@ -144,10 +145,12 @@ def build(scene, origin_shift, materials, lamps=None, triangles=True):
         + (["world"] if background.sampled else [])
 
     rows = np.zeros((len(names), L.ROW_WIDTH))
+    rows[:, L.RAYS_SEEN], rows[:, L.LOBES_SEEN] = ALL_RAYS, -1
     tag = np.zeros(len(names), np.int64)
     for k, (lamp, name) in enumerate(ordered):
         rows[k, L.NO_SHADOW] = 0.0 if lamp.cast_shadow else 1.0
         rows[k, L.NO_MIS] = 0.0 if lamp.use_mis else 1.0
+        rows[k, L.RAYS_SEEN], rows[k, L.LOBES_SEEN] = visibility_masks(lamp.visible_to)
         if name == "sun":
             tag[k] = _sun_row(rows[k], lamp)
         elif name in ("rect", "ellipse"):
@@ -163,6 +166,7 @@ def build(scene, origin_shift, materials, lamps=None, triangles=True):
     if background.sampled:
         tag[k] = L.WORLD
         rows[k, L.LE:L.LE + 3] = world
+        rows[k, L.RAYS_SEEN], rows[k, L.LOBES_SEEN] = visibility_masks(background.visible_to)
         m = background.importance_map()
         if m is not None:
             marginal, conditional = m.marginal, m.conditional

@@ -24,6 +24,7 @@ from ..device import tables
 from ..film import PixelFilter
 from ..kernel.closure.layout import LOBE_BITS
 from ..kernel.integrator import params as P
+from ..kernel.ray_flags import visibility_masks
 from ..lights import LightSet
 from ..materials import MaterialTable, as_diffuse
 from ..rng import Sampler
@@ -52,19 +53,6 @@ def _recurse_mask(recursive):
     for name in recursive:
         mask |= LOBE_BITS.get(name, 0)
     return mask
-
-
-def _world_visibility(visible_to):
-    """(the ray-kind mask of the rays that see the world, the closure lobes its light samples reach):
-    as Cycles, glossy visibility covers the glossy lobes, transmission the glass lobe's."""
-    from ..kernel import ray_kind as rk  # numba loads with the first render, not with core
-    rays = lobes = 0
-    for name, ray, lobe in (("camera", rk.CAMERA, 0), ("diffuse", rk.DIFFUSE, LOBE_BITS["diffuse"]),
-                            ("glossy", rk.GLOSSY, LOBE_BITS["conductor"] | LOBE_BITS["specular"]),
-                            ("transmission", rk.TRANSMIT, LOBE_BITS["glass"])):
-        if name in visible_to:
-            rays, lobes = rays | ray, lobes | lobe
-    return rays, lobes
 
 
 class PathTracer:
@@ -98,7 +86,7 @@ class PathTracer:
         iopt[P.I_TERMINAL] = terminal
         iopt[P.I_HAS_EMISSION] = self.materials.has_emission
         iopt[P.I_FILM_TRANSPARENT] = settings.film_transparent
-        iopt[P.I_WORLD_RAYS], iopt[P.I_WORLD_LOBES] = _world_visibility(scene.background.visible_to)
+        iopt[P.I_WORLD_RAYS] = visibility_masks(scene.background.visible_to)[0]
         self.iopt = iopt
         self.fopt = np.zeros(P.N_FLOAT)
         self.fopt[P.F_CLAMP_DIRECT], self.fopt[P.F_CLAMP_INDIRECT] = settings.clamp_direct, settings.clamp_indirect

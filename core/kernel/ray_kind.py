@@ -1,26 +1,6 @@
-"""What kind of ray reaches a point, as Cycles' Light Path node and ray visibility read it.
-
-A ray is described by a tuple (is camera, depth, flags, diffuse depth, glossy depth, transmission
-depth): the flags are the last scattering's, as Cycles labels it (a reflection or a transmission;
-diffuse, glossy, or singular, which also counts as glossy), and each depth counts the bounces of its
-kind before the ray (diffuse and glossy reflections, transmissions of any roughness). Light samples
-(next-event estimation) evaluate what they find with no flags, as Cycles' emission rays.
-"""
+"""The kernels' functions over ray kinds (ray_flags.py: the flags, the ray tuple's layout)."""
 from .jit import njit
-
-DIFFUSE = 1
-GLOSSY = 2
-SINGULAR = 4
-REFLECT = 8
-TRANSMIT = 16
-CAMERA = 32        # in visibility masks only: camera rays see it
-
-IS_CAMERA = 0
-DEPTH = 1
-FLAGS = 2
-DIFFUSE_DEPTH = 3
-GLOSSY_DEPTH = 4
-TRANSMISSION_DEPTH = 5
+from .ray_flags import CAMERA, DIFFUSE, FLAGS, GLOSSY, IS_CAMERA, REFLECT, SINGULAR, TRANSMIT
 
 
 @njit(inline="always")
@@ -42,9 +22,6 @@ def scattered_flags(diffuse_lobe, delta, transmitted):
     if diffuse_lobe:
         return kind | DIFFUSE
     return kind | (GLOSSY | SINGULAR if delta else GLOSSY)
-
-
-ALL_RAYS = CAMERA | DIFFUSE | GLOSSY | TRANSMIT
 
 
 @njit(inline="always")

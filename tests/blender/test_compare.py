@@ -42,16 +42,16 @@ def test_settings_are_restored(bpy_module, tmp_path):
 
 def test_a_dimmer_lamp_in_ovtigre_differs(bpy_module, tmp_path, monkeypatch):
     """Ovtigre's sync is patched to see the lamp at 0.9x power; Cycles renders it as is."""
-    from ovtigre.addon import sync
     from ovtigre.addon.compare import compare_scene
+    from ovtigre.addon.sync import export
     from ovtigre.testkit import blender_scenes as bs
-    original = sync.sync_light
+    original = export.sync_light
 
     def dimmer(obj, matrix, log):
         light = original(obj, matrix, log)
         light.power = tuple(0.9 * np.asarray(light.power))
         return light
-    monkeypatch.setattr(sync, "sync_light", dimmer)
+    monkeypatch.setattr(export, "sync_light", dimmer)
     result, files = compare_scene(bs.cornell(), tmp_path, samples=64)
     assert not result.indistinguishable
     assert result.verdict.startswith("Verdict: differs") and "region x" in result.verdict
@@ -61,7 +61,7 @@ def test_a_dimmer_lamp_in_ovtigre_differs(bpy_module, tmp_path, monkeypatch):
 def test_command_reports_unsupported_features_first(bpy_module, tmp_path):
     from ovtigre.testkit import blender_scenes as bs
     scene = bs.cornell()
-    scene.objects["Light"].visible_glossy = False
+    scene.objects["TallBlock"].visible_glossy = False
     blend = tmp_path / "visibility.blend"
     bpy_module.ops.wm.save_as_mainfile(filepath=str(blend))
     r = subprocess.run(CLI + ["compare", str(blend), "--samples", "8", "--out", str(tmp_path / "o")],
@@ -69,7 +69,7 @@ def test_command_reports_unsupported_features_first(bpy_module, tmp_path):
     assert r.returncode == 0, r.stderr
     report = (tmp_path / "o" / "report.md").read_text()
     assert report.index("Unsupported features") < report.index("Verdict:")
-    assert "Light: ray visibility 'glossy' off is not supported for lights yet" in report
+    assert "TallBlock: ray visibility 'glossy' off is not supported yet" in report
 
 
 def test_command_without_camera(bpy_module, tmp_path):

@@ -19,12 +19,14 @@ SCENE_NAMES = ["cornell", "cornell_emissive", "sun_plane", "uniform_world", "dep
                "spot_lights", "emissive_sphere_wall", "ceiling_panel", "mirrored_glass_cylinder",
                "principled_cube", "transparent_film", "disk_lamps", "image_textures", "procedural_textures",
                "bumped_spheres", "node_zoo", "rough_diffuse", "hdri_spheres", "camera_backdrop",
-               "noise_textures", "window_room", "lamp_room", "lamp_options", "world_visibility", "light_path_rays"]
+               "noise_textures", "window_room", "lamp_room", "lamp_options", "world_visibility", "light_path_rays",
+               "lamp_visibility"]
 # Scenes whose strategies differ by Cycles' own definition, left out of the estimators' agreement
 # (the mirror check still runs): a light sample of a world invisible to glossy rays leaves the glossy
 # lobes out of its evaluation, while a BSDF ray is judged by the lobe that sampled it and carries the
-# whole mixture's weight, so a diffuse-sampled ray off a coated surface still sees the world.
-STRATEGY_DEPENDENT = {"world_visibility"}
+# whole mixture's weight, so a diffuse-sampled ray off a coated surface still sees the world (and a
+# lamp invisible to glossy rays still lights the coat through it).
+STRATEGY_DEPENDENT = {"world_visibility", "lamp_visibility"}
 
 
 _RENDERS = {}

@@ -57,7 +57,8 @@ COMPARED = ["cornell", "cornell_emissive", "sun_plane", "uniform_world", "depth_
             "emissive_sphere_wall", "ceiling_panel", "mirrored_glass_cylinder", "principled_cube",
             "transparent_film", "disk_lamps", "image_textures", "procedural_textures", "bumped_spheres", "node_zoo",
             "rough_diffuse", "hdri_spheres", "camera_backdrop",
-               "noise_textures", "window_room", "lamp_room", "lamp_options", "world_visibility", "light_path_rays"]
+               "noise_textures", "window_room", "lamp_room", "lamp_options", "world_visibility", "light_path_rays",
+               "lamp_visibility"]
 
 
 @pytest.mark.parametrize("name", COMPARED)

@@ -372,8 +372,8 @@ def test_muted_nodes_pass_through_as_in_cycles(bpy_module, scene):
 
 
 def test_lamp_node_graphs_and_ray_visibility_are_named(bpy_module, scene):
-    """A lamp's default Emission nodes say nothing; a Blackbody into its colour, or a ray visibility
-    turned off, is named with the lamp; Cast Shadow, Multiple Importance and Spread reach the core."""
+    """A lamp's default Emission nodes say nothing; a Blackbody into its colour is named with the lamp;
+    Cast Shadow, Multiple Importance, Spread and Ray Visibility reach the core."""
     from ovtigre.addon.sync import SyncLog
     from ovtigre.addon.sync.lights import sync_light
     from ovtigre.testkit import blender_scenes as bs
@@ -388,6 +388,6 @@ def test_lamp_node_graphs_and_ray_visibility_are_named(bpy_module, scene):
     tree.links.new(blackbody.outputs[0], tree.nodes["Emission"].inputs["Color"])
     lamp.visible_glossy = False
     log = SyncLog()
-    sync_light(lamp, lamp.matrix_world, log)
-    assert log.warnings == ["Softbox: ray visibility 'glossy' off is not supported for lights yet; ignored",
-                            "Softbox: lamp node graphs are not supported yet; the lamp's Color and Power are used"]
+    core = sync_light(lamp, lamp.matrix_world, log)
+    assert log.warnings == ["Softbox: lamp node graphs are not supported yet; the lamp's Color and Power are used"]
+    assert core.visible_to == ("diffuse", "transmission")

@@ -13,7 +13,8 @@ import numpy as np
 from ..closure.bsdf import material_albedo
 from ..jit import njit
 from ..math import dot3, max3, mul3, zero_rows
-from ..ray_kind import CAMERA, camera_ray
+from ..ray_flags import CAMERA
+from ..ray_kind import camera_ray
 from ..sample.sampler import pixel_hash
 from ..shader.svm import shade_point
 from .film import add_aovs, add_sample, pixel_block, write_pixel

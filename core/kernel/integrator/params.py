@@ -15,9 +15,8 @@ I_BOUNCE_PASSES = 9      # K; -1 for none
 I_TERMINAL = 10          # TERMINAL_*: the radiance cache read beyond the last vertex
 I_HAS_EMISSION = 11      # some material emits
 I_FILM_TRANSPARENT = 12  # camera rays that escape give alpha 0 and no world colour
-I_WORLD_RAYS = 13        # the rays that see the world: ray_kind.CAMERA, DIFFUSE, GLOSSY, TRANSMIT bits
-I_WORLD_LOBES = 14       # the closure lobes a light sample of the world is evaluated for
-N_INT = 15
+I_WORLD_RAYS = 13        # the rays that see the world: ray_flags.CAMERA, DIFFUSE, GLOSSY, TRANSMIT bits
+N_INT = 14
 
 RECURSE_ALL = -1
 TERMINAL_NONE, TERMINAL_FLAT, TERMINAL_SMOOTH = 0, 1, 2

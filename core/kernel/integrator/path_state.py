@@ -15,7 +15,7 @@ PREV_PDF = 13            # the BSDF pdf that chose this ray, for MIS
 PREV_DELTA = 14          # 1 when that choice was a delta lobe (or the camera)
 RAYS = 15                # closest-hit rays this path has cast, for the stats
 SHADOW_RAYS = 16
-RAY_FLAGS = 17           # the last scattering's kind (ray_kind.DIFFUSE ... TRANSMIT); 0 for a camera ray
+RAY_FLAGS = 17           # the last scattering's kind (ray_flags.DIFFUSE ... TRANSMIT); 0 for a camera ray
 DIFFUSE_DEPTH = 18       # diffuse reflections, glossy reflections and transmissions so far
 GLOSSY_DEPTH = 19
 TRANSMISSION_DEPTH = 20
@@ -36,6 +36,6 @@ def set3(s, f, v):
 
 @njit(inline="always")
 def ray_of(s, bounce):
-    """The current ray as kernel/ray_kind.py describes rays."""
+    """The current ray as kernel/ray_flags.py describes rays."""
     return (1.0 if bounce == 0 else 0.0, float(bounce), s[RAY_FLAGS], s[DIFFUSE_DEPTH], s[GLOSSY_DEPTH],
             s[TRANSMISSION_DEPTH])

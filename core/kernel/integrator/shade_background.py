@@ -3,7 +3,7 @@ not geometry, as in Cycles) and, when it leaves the scene, the world and the sun
 see the world only; the others are weighted by MIS against next-event estimation."""
 from ..jit import njit
 from ..light import pick, tree
-from ..light.layout import INF, LINK_LIGHT
+from ..light.layout import INF, LINK_LIGHT, RAYS_SEEN
 from ..math import max3, mul3, scale3
 from ..ray_kind import visible
 from ..shader.svm import world_radiance
@@ -14,7 +14,7 @@ from .path_state import PREV_DELTA, PREV_PDF, THROUGHPUT_EMISSION, get3, ray_of
 
 @njit
 def world_le(lights, shaders, world_shading, d, ray):
-    """Le of the world along d for ``ray`` (kernel/ray_kind.py): its shader's where it has one, else
+    """Le of the world along d for ``ray`` (kernel/ray_flags.py): its shader's where it has one, else
     its constant colour."""
     if lights.world_shader >= 0:
         return world_radiance(world_shading, shaders, lights.world_shader, d, ray)
@@ -23,7 +23,9 @@ def world_le(lights, shaders, world_shading, d, ray):
 
 
 @njit(inline="always")
-def _add_crossed(L, lights, iopt, fopt, s, beta_e, k, o, d, t_surface, bounce):
+def _add_crossed(L, lights, iopt, fopt, s, beta_e, ray, k, o, d, t_surface, bounce):
+    if not visible(ray, int(lights.rows[k, RAYS_SEEN])):
+        return
     Le, pdf = pick.hit(lights, k, o, d, t_surface)
     if Le[0] > 0.0 or Le[1] > 0.0 or Le[2] > 0.0:
         w = radiance.emission_weight(iopt, s[PREV_PDF], s[PREV_DELTA] != 0.0, pdf)
@@ -35,15 +37,17 @@ def shade_lights_crossed(L, lights, iopt, fopt, s, o, d, t_surface, bounce):
     """The lamps crossed before t_surface: each one a ray can meet, or with many lamps those whose
     light-tree boxes the ray crosses (pick.hit tells which of them it meets)."""
     beta_e = get3(s, THROUGHPUT_EMISSION)
+    ray = ray_of(s, bounce)
     nodes = lights.tree_nodes
     if nodes.shape[0] == 0:
         for j in range(lights.hit_rows.shape[0]):
-            _add_crossed(L, lights, iopt, fopt, s, beta_e, lights.hit_rows[j], o, d, t_surface, bounce)
+            _add_crossed(L, lights, iopt, fopt, s, beta_e, ray, lights.hit_rows[j], o, d, t_surface, bounce)
         return
     inv = (1.0 / d[0] if d[0] != 0.0 else INF, 1.0 / d[1] if d[1] != 0.0 else INF, 1.0 / d[2] if d[2] != 0.0 else INF)
     i = tree.next_crossed(nodes, lights.tree_links, 0, o, inv, t_surface)
     while i >= 0:
-        _add_crossed(L, lights, iopt, fopt, s, beta_e, lights.tree_links[i, LINK_LIGHT], o, d, t_surface, bounce)
+        _add_crossed(L, lights, iopt, fopt, s, beta_e, ray, lights.tree_links[i, LINK_LIGHT], o, d, t_surface,
+                     bounce)
         i = tree.next_crossed(nodes, lights.tree_links, i + 1, o, inv, t_surface)
 
 
@@ -57,7 +61,10 @@ def shade_background(L, lights, shaders, world_shading, iopt, fopt, s, o, d, bou
         w = radiance.emission_weight(iopt, s[PREV_PDF], s[PREV_DELTA] != 0.0, pick.world_pdf(lights, o, d))
         radiance.add(L, fopt, scale3(mul3(beta_e, Le), w), bounce)
     for j in range(lights.escape_rows.shape[0]):
-        Le, pdf = pick.escaped(lights, lights.escape_rows[j], o, d)
+        k = lights.escape_rows[j]
+        if not visible(ray, int(lights.rows[k, RAYS_SEEN])):
+            continue
+        Le, pdf = pick.escaped(lights, k, o, d)
         if Le[0] > 0.0 or Le[1] > 0.0 or Le[2] > 0.0:
             w = radiance.emission_weight(iopt, s[PREV_PDF], s[PREV_DELTA] != 0.0, pdf)
             radiance.add(L, fopt, scale3(mul3(beta_e, Le), w), bounce)

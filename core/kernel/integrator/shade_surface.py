@@ -13,7 +13,7 @@ from ..closure.bsdf import bsdf_eval, bsdf_eval_lobes, bsdf_sample
 from ..closure.layout import DIFFUSE
 from ..jit import njit
 from ..light import pick
-from ..light.layout import NO_MIS, NO_SHADOW
+from ..light.layout import LOBES_SEEN, NO_MIS, NO_SHADOW
 from ..math import dot3, max3, mul3, normalize3, orthonormal_basis, scale3, to_local, to_world
 from ..offset import shadow_segment, spawn
 from ..ray_kind import light_ray, scattered_flags
@@ -28,7 +28,7 @@ from ..sample.dimensions import (
 from ..sample.sampler import sample_2d_pixel
 from ..shader.svm import world_radiance
 from . import radiance
-from .params import I_RECURSE, I_RR_MIN, I_SAMPLER, I_USE_BSDF_EMISSION, I_USE_NEE, I_WORLD_LOBES, RECURSE_ALL
+from .params import I_RECURSE, I_RR_MIN, I_SAMPLER, I_USE_BSDF_EMISSION, I_USE_NEE, RECURSE_ALL
 from .path_state import (
     DIFFUSE_DEPTH,
     GLOSSY_DEPTH,
@@ -76,8 +76,8 @@ def next_event(L, geo, closures, lights, shaders, world_shading, iopt, fopt, bet
     t, b, n = frame
     wi_l = to_local(wi, t, b, n)
     n0, nd, nd_l = bump_normals
-    # The world's ray visibility leaves out the closures it is invisible to (as Cycles does).
-    seen = iopt[I_WORLD_LOBES] if k == lights.world_row else -1
+    # A light's ray visibility leaves out the closures it is invisible to (as Cycles does).
+    seen = int(lights.rows[k, LOBES_SEEN])
     f, pdf_bsdf = bsdf_eval(closures, mid, wo_l, wi_l, entering, nd_l, seen)
     if bumped:
         f = bump.corrected(f, bsdf_eval_lobes(closures, mid, wo_l, wi_l, entering, DIFFUSE & seen, nd_l), n0, nd, n,

@@ -36,7 +36,9 @@ NO_SHADOW = 22     # 1: Cast Shadow off, its light samples are never occluded
 NO_MIS = 23        # 1: Multiple Importance off, found by light samples only (weight 1), never by a BSDF ray
 SPREAD_TAN = 24    # area lamps: tan(spread / 2) (Cycles' tan_half_spread)
 SPREAD_NORM = 25   # 1 / (tan a - a), a = spread / 2; 0: a spread of 180 degrees (no attenuation)
-ROW_WIDTH = 26
+RAYS_SEEN = 26     # ray visibility: the ray_flags kinds of BSDF ray that find the light (lamps it can meet)
+LOBES_SEEN = 27    # the closure lobes its light samples reach (-1: all)
+ROW_WIDTH = 28
 
 # Columns of ``tris``.
 CORNER0 = 0

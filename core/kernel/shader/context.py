@@ -8,7 +8,7 @@ import math
 
 import numpy as np
 
-from .. import ray_kind as rk
+from .. import ray_flags as rk
 from ..jit import njit
 from ..math import scale3, sub3
 from .ops import (
@@ -65,7 +65,7 @@ def _attribute(ctx, table, prim, u, v, width, slot, dx_slot, dy_slot, du, dv):
 
 @njit
 def _light_path(ctx, ray, length):
-    """Light Path's outputs for ``ray`` (kernel/ray_kind.py) of that length."""
+    """Light Path's outputs for ``ray`` (kernel/ray_flags.py) of that length."""
     flags = int(ray[rk.FLAGS])
     ctx[CTX_IS_CAMERA] = ray[rk.IS_CAMERA]
     ctx[CTX_RAY_LENGTH] = length

@@ -483,7 +483,7 @@ def shade_point(shading, sh, geo, m, prim, u, v, p, ng, ns, d, back, t, spread_b
 
 @njit
 def world_radiance(shading, sh, m, d, ray):
-    """Le along d of the world's program m (its emission) for ``ray`` (kernel/ray_kind.py),
+    """Le along d of the world's program m (its emission) for ``ray`` (kernel/ray_flags.py),
     evaluated in the world's own scratch."""
     background_context(shading.ctx, d, ray)
     evaluate(sh, m, shading.ctx, shading.reg, shading.state, shading.closures.params)

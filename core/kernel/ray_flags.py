@@ -1,0 +1,43 @@
+"""What kind of ray reaches a point, as Cycles' Light Path node and ray visibility read it (plain
+Python: the host imports it; ray_kind.py holds the kernels' functions over it).
+
+A ray is described by a tuple (is camera, depth, flags, diffuse depth, glossy depth, transmission
+depth): the flags are the last scattering's, as Cycles labels it (a reflection or a transmission;
+diffuse, glossy, or singular, which also counts as glossy), and each depth counts the bounces of its
+kind before the ray (diffuse and glossy reflections, transmissions of any roughness). Light samples
+(next-event estimation) evaluate what they find with no flags, as Cycles' emission rays.
+
+A visibility is a pair of masks: the kinds of ray that see a light (CAMERA, DIFFUSE, GLOSSY and
+TRANSMIT bits, as Blender's Ray Visibility checkboxes) and the closure lobes its light samples reach.
+"""
+from .closure.layout import CONDUCTOR, GLASS, SPECULAR
+from .closure.layout import DIFFUSE as DIFFUSE_LOBE
+
+DIFFUSE = 1
+GLOSSY = 2
+SINGULAR = 4
+REFLECT = 8
+TRANSMIT = 16
+CAMERA = 32        # in visibility masks only: camera rays see it
+ALL_RAYS = CAMERA | DIFFUSE | GLOSSY | TRANSMIT
+
+IS_CAMERA = 0
+DEPTH = 1
+FLAGS = 2
+DIFFUSE_DEPTH = 3
+GLOSSY_DEPTH = 4
+TRANSMISSION_DEPTH = 5
+
+RAY_VISIBILITY = ("camera", "diffuse", "glossy", "transmission")
+
+
+def visibility_masks(visible_to):
+    """(rays, lobes) for the names of RAY_VISIBILITY that see a light: as Cycles, diffuse visibility
+    covers the diffuse lobe, glossy the glossy reflection lobes (conductor, dielectric coat),
+    transmission the glass lobe."""
+    rays = lobes = 0
+    for name, ray, lobe in (("camera", CAMERA, 0), ("diffuse", DIFFUSE, DIFFUSE_LOBE),
+                            ("glossy", GLOSSY, CONDUCTOR | SPECULAR), ("transmission", TRANSMIT, GLASS)):
+        if name in visible_to:
+            rays, lobes = rays | ray, lobes | lobe
+    return rays, lobes
