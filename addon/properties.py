@@ -54,7 +54,10 @@ def core_settings(props, table=SETTINGS, settings_class=RenderSettings, **overri
 
 
 def viewport_settings(props):
-    """The core's settings for the 3D view's Rendered mode: the Viewport panel's samples, every pixel
-    sampled alike (the passes are what refines the view), and launches a quarter of the final
-    render's, so a newer change waits less for the one in flight."""
-    return core_settings(props, samples=props.viewport_samples, use_adaptive_sampling=False, wave_size=1 << 15)
+    """The core's settings for the 3D view's Rendered mode: the Viewport panel's samples and adaptive
+    sampling, and launches a quarter of the final render's, so a newer change waits less for the one
+    in flight."""
+    return core_settings(props, samples=props.viewport_samples,
+                         use_adaptive_sampling=props.viewport_use_adaptive_sampling,
+                         adaptive_threshold=props.viewport_adaptive_threshold, adaptive_min_samples=0,
+                         wave_size=1 << 15)

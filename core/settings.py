@@ -145,6 +145,13 @@ SETTINGS = (
     Setting("viewport_samples", 1024, "Max Samples",
             "Samples per pixel the viewport's Rendered mode accumulates before it stops (Cycles' Viewport Samples)",
             min=1, soft_max=4096, core=False, panel=VIEWPORT),
+    Setting("viewport_use_adaptive_sampling", False, "Adaptive Sampling",
+            "Stop sampling each pixel of the viewport once its noise is below the Noise Threshold (Cycles' "
+            "viewport default: off)", core=False, panel=VIEWPORT, text="", heading="Noise Threshold"),
+    Setting("viewport_adaptive_threshold", 0.1, "Noise Threshold",
+            "The viewport's noise threshold (Cycles' viewport default 0.1; 0 = automatic, from the samples)",
+            min=0.0, max=1.0, soft_min=0.001, core=False, panel=VIEWPORT, text="", heading="Noise Threshold",
+            active=lambda props: props.viewport_use_adaptive_sampling),
     Setting("viewport_time_limit", 0.0, "Time Limit",
             "Stop refining the viewport after this many seconds (0 = no limit)", min=0.0, unit="TIME_ABSOLUTE",
             core=False, panel=VIEWPORT),

@@ -180,7 +180,7 @@ class ViewportSession:
                 self._publish(film_rgba(film, w, h), 0, generation)
             batch, started = 1, time.perf_counter()
             total = self.settings.samples
-            while r.next_sample < total and not stop():
+            while r.next_sample < total and not stop() and not r.converged:
                 t0 = time.perf_counter()
                 if not r.add_samples(min(batch, total - r.next_sample), stop):
                     return

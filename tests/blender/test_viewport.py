@@ -264,3 +264,21 @@ def test_viewport_denoise_runs_once_it_stops_refining(bpy_module, tmp_path):
         assert relmse(last.pixels[..., :3], reference) < 0.5 * relmse(noisy, reference)
     finally:
         session.close()
+
+
+def test_viewport_adaptive_sampling_ends_refining_early(bpy_module):
+    """With the Viewport panel's Noise Threshold on, the passes end once every pixel has stopped,
+    before Max Samples, and the pixels took different counts."""
+    from ovtigre.testkit import blender_scenes as bs
+    bpy = bpy_module
+    scene = bs.cornell()
+    session = _session(scene, 1024, viewport_use_adaptive_sampling=True, viewport_adaptive_threshold=0.03)
+    try:
+        assert session.settings.use_adaptive_sampling and session.settings.adaptive_threshold == pytest.approx(0.03)
+        session.sync(bpy.context.evaluated_depsgraph_get(), _view(bpy, scene, 32, 24))
+        last = session.wait(timeout=300)
+        count = session.renderer.film.count
+        assert session.renderer.converged and last.samples < 1024
+        assert count.min() < count.max() <= last.samples
+    finally:
+        session.close()
