@@ -74,6 +74,14 @@ class OVTIGRE_PT_film(_RenderPanel, bpy.types.Panel):
         layout = self.layout
         layout.use_property_split = True
         layout.prop(context.scene.render, "film_transparent", text="Transparent")   # Blender's own, as Cycles'
+        cycles = getattr(context.scene, "cycles", None)        # Cycles' own Transparent Glass, where it is on
+        if cycles is not None and hasattr(cycles, "film_transparent_glass"):
+            col = layout.column(heading="Transparent Glass")
+            col.active = context.scene.render.film_transparent
+            col.prop(cycles, "film_transparent_glass", text="")
+            sub = col.column()
+            sub.active = context.scene.render.film_transparent and cycles.film_transparent_glass
+            sub.prop(cycles, "film_transparent_roughness", text="Roughness Threshold")
 
 
 class OVTIGRE_PT_film_pixel_filter(_RenderPanel, bpy.types.Panel):

@@ -22,6 +22,11 @@ PIXEL_FILTER = ("PIXEL_FILTER", "filter")
 VIEWPORT = ("VIEWPORT", "viewport")      # Sampling > Viewport: the 3D view's Rendered mode
 
 
+def _cycles(props, name, default):
+    """A Cycles scene property (scene.cycles.<name>), or ``default`` where the Cycles add-on is off."""
+    return getattr(getattr(props.id_data, "cycles", None), name, default)
+
+
 @dataclass(frozen=True)
 class Setting:
     name: str
@@ -195,6 +200,14 @@ SETTINGS = (
     Setting("film_transparent", False, description="Camera rays that leave the scene give alpha 0 and no world "
                                                    "colour (the world still lights the scene)",
             blender=False, from_blender=lambda props: bool(props.id_data.render.film_transparent)),
+    # Cycles' Film > Transparent > Transparent Glass and its Roughness Threshold (scene.cycles', so a
+    # scene set up for Cycles renders the same).
+    Setting("film_transparent_glass", False, description="With Film > Transparent, glass refracting the "
+                                                          "background shows it as transparent",
+            blender=False, from_blender=lambda props: bool(_cycles(props, "film_transparent_glass", False))),
+    Setting("film_transparent_roughness", 0.1, description="Glass up to this roughness is transparent glass",
+            min=0.0, max=1.0, blender=False,
+            from_blender=lambda props: float(_cycles(props, "film_transparent_roughness", 0.1))),
     Setting("rr_min_bounces", 1, description="Russian roulette from this path vertex on (Cycles: after the "
                                              "first hit)", min=0, blender=False),
     Setting("wave_size", 1 << 17, description="Paths in flight; bounds memory", min=1, blender=False),

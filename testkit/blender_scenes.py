@@ -367,6 +367,32 @@ def transparent_film():
     return scene
 
 
+def transparent_glass():
+    """Film > Transparent with Cycles' Transparent Glass, as for compositing a product over a plate:
+    a smooth glass sphere (the background through it is transparent), a frosted one (roughness 0.5,
+    above the 0.1 threshold: it stays opaque; a sharper lobe makes the lights-only invariant's
+    estimate through it heavy-tailed) and a matte one, floating in a blue world under a key
+    light, before a backdrop card that covers the lower half of the view: the glass refracts the card
+    below and the transparent background above."""
+    scene = _empty()
+    add_mesh(scene, "Card", [(-3, 1.5, -2.5), (3, 1.5, -2.5), (3, 1.5, 0.45), (-3, 1.5, 0.45)], [(0, 1, 2, 3)],
+             diffuse_material("CardGrey", (0.6, 0.6, 0.6)))
+    p = "ShaderNodeBsdfPrincipled"
+    _sphere_row(scene, [
+        node_material("ClearGlass", p, **{"Roughness": 0.0, "Transmission Weight": 1.0, "IOR": 1.5}),
+        node_material("FrostedGlass", p, **{"Roughness": 0.5, "Transmission Weight": 1.0, "IOR": 1.5}),
+        node_material("Matte", "ShaderNodeBsdfDiffuse", Color=(0.8, 0.6, 0.4, 1))])
+    # A broad key: a small lamp's grazing reflections off the glass silhouettes are rare bright paths.
+    _light(scene, "Key", "AREA", (-1.0, -1.5, 2.5), (40, 0, -30), size=4.0, energy=300.0)
+    world = black_world(scene)
+    world.node_tree.nodes["Background"].inputs["Color"].default_value = (0.3, 0.5, 0.8, 1.0)
+    _camera(scene, (0.0, -3.0, 0.45), (90, 0, 0), lens=40)
+    scene.render.film_transparent = True
+    scene.cycles.film_transparent_glass = True
+    scene.cycles.film_transparent_roughness = 0.1
+    return scene
+
+
 ROOM = (2.0, 2.0, 2.5)          # half width, half depth, height of the rooms below
 
 
@@ -530,7 +556,7 @@ SCENES = {f.__name__: f for f in (cornell, cornell_emissive, sun_plane, uniform_
                                   cornell_clamped, point_lights, spot_lights, cornell_direct,
                                   emissive_sphere_wall, ceiling_panel, mirrored_glass_cylinder, principled_cube,
                                   transparent_film, disk_lamps, window_room, lamp_room, lamp_options,
-                                  lamp_visibility)}
+                                  lamp_visibility, transparent_glass)}
 
 from . import shader_scenes  # noqa: E402  (its scenes use the helpers above)
 

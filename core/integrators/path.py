@@ -90,6 +90,8 @@ class PathTracer:
         self.iopt = iopt
         self.fopt = np.zeros(P.N_FLOAT)
         self.fopt[P.F_CLAMP_DIRECT], self.fopt[P.F_CLAMP_INDIRECT] = settings.clamp_direct, settings.clamp_indirect
+        glass = settings.film_transparent and settings.film_transparent_glass
+        self.fopt[P.F_TRANSPARENT_ROUGHNESS] = settings.film_transparent_roughness if glass else -1.0
         self.rays_cast = 0
         self.shadow_rays_cast = 0
         self._pixels = (None, None)      # (window, its pixels in scattered order): made once

@@ -68,7 +68,7 @@ def test_compare_renders_both_engines_with_the_cycles_filter(bpy_module, tmp_pat
 
 
 @pytest.mark.blender
-def test_film_panel_draws_blenders_transparent_and_the_core_reads_it(bpy_module):
+def test_film_panel_draws_blenders_transparent_and_cycles_glass_and_the_core_reads_them(bpy_module):
     from types import SimpleNamespace
 
     from test_engine import _Layout
@@ -78,11 +78,16 @@ def test_film_panel_draws_blenders_transparent_and_the_core_reads_it(bpy_module)
     scene = bpy_module.context.scene
     seen = []
     OVTIGRE_PT_film.draw(SimpleNamespace(layout=_Layout(seen)), SimpleNamespace(scene=scene))
-    assert seen == ["film_transparent"]
-    saved = scene.render.film_transparent
+    assert seen == ["film_transparent", "film_transparent_glass", "film_transparent_roughness"]
+    saved = scene.render.film_transparent, scene.cycles.film_transparent_glass, scene.cycles.film_transparent_roughness
     try:
         for value in (True, False):
             scene.render.film_transparent = value
-            assert core_settings(scene.ovtigre).film_transparent is value
+            scene.cycles.film_transparent_glass = not value
+            scene.cycles.film_transparent_roughness = 0.25 if value else 0.05
+            core = core_settings(scene.ovtigre)
+            assert core.film_transparent is value and core.film_transparent_glass is (not value)
+            assert core.film_transparent_roughness == pytest.approx(0.25 if value else 0.05)
     finally:
-        scene.render.film_transparent = saved
+        (scene.render.film_transparent, scene.cycles.film_transparent_glass,
+         scene.cycles.film_transparent_roughness) = saved

@@ -58,7 +58,7 @@ COMPARED = ["cornell", "cornell_emissive", "sun_plane", "uniform_world", "depth_
             "transparent_film", "disk_lamps", "image_textures", "procedural_textures", "bumped_spheres", "node_zoo",
             "rough_diffuse", "hdri_spheres", "camera_backdrop",
                "noise_textures", "window_room", "lamp_room", "lamp_options", "world_visibility", "light_path_rays",
-               "lamp_visibility"]
+               "lamp_visibility", "transparent_glass"]
 
 
 @pytest.mark.parametrize("name", COMPARED)
@@ -92,21 +92,25 @@ def _alpha(path):
         return np.asarray(f.channels()["RGBA"].pixels, np.float64)[::-1, :, 3:].copy()
 
 
-def test_transparent_film_alpha_matches_cycles(bpy_module, tmp_path):
-    """Coverage is a Bernoulli mean per pixel: our variance of it is a (1 - a) / (n - 1), the
+@pytest.mark.parametrize("name", ["transparent_film", "transparent_glass"])
+def test_transparent_film_alpha_matches_cycles(bpy_module, tmp_path, name):
+    """Coverage is a mean of per-sample values in [0, 1] (0 or 1, but for paths through transparent
+    glass): its variance is at most a (1 - a), so ours is bounded by a (1 - a) / (n - 1); the
     reference's comes from its two halves; the same block test as the colours."""
     from ovtigre.addon import engine
     from ovtigre.core.metrics import block_ztest, two_seed_variance
     from ovtigre.testkit import blender_scenes as bs
     ours = []
     for seed in (1, 2):
-        scene = bs.transparent_film()
+        scene = bs.SCENES[name]()
         bs.configure_ovtigre(scene, SAMPLES, seed)
         bs.render_exr(scene, tmp_path / f"alpha_{seed}.exr")
         a = engine.last_result().film.alpha()[..., None]
         ours.append((a, a * (1 - a) / (SAMPLES - 1)))
-    ra, rb = _alpha(REFS / "transparent_film_a.exr"), _alpha(REFS / "transparent_film_b.exr")
+    ra, rb = _alpha(REFS / f"{name}_a.exr"), _alpha(REFS / f"{name}_b.exr")
     assert 0.2 < (ra == 0).mean() < 0.9                # the reference has a transparent background
+    if name == "transparent_glass":                    # and the clear glass partly transparent
+        assert ((ra > 0.02) & (ra < 0.9)).mean() > 0.02
     a = 0.5 * (ours[0][0] + ours[1][0])
     t = block_ztest(a, 0.25 * (ours[0][1] + ours[1][1]), 0.5 * (ra + rb), two_seed_variance(ra, rb))
     assert t.passed(min_fraction=0.98, mean_tolerance=0.015), f"alpha: {t}"

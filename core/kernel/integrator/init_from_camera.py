@@ -21,6 +21,7 @@ from .params import (
     CAM_ROT,
     CAM_SHIFT,
     CAM_TAN_HALF_FOV,
+    I_FILM_TRANSPARENT,
     I_HEIGHT,
     I_SAMPLER,
     I_WIDTH,
@@ -39,6 +40,7 @@ from .path_state import (
     THROUGHPUT,
     THROUGHPUT_EMISSION,
     TRANSMISSION_DEPTH,
+    TRANSPARENT_BACKGROUND,
     set3,
 )
 
@@ -102,4 +104,5 @@ def init_from_camera(s, cam, pixel_filter, iopt, pixel, sample, px, py):
     s[RAYS] = 0.0
     s[SHADOW_RAYS] = 0.0
     s[RAY_FLAGS] = s[DIFFUSE_DEPTH] = s[GLOSSY_DEPTH] = s[TRANSMISSION_DEPTH] = 0.0
+    s[TRANSPARENT_BACKGROUND] = 1.0 if iopt[I_FILM_TRANSPARENT] != 0 else 0.0
 

@@ -24,7 +24,6 @@ from .params import (
     CAM_FORWARD,
     F_PIXEL_ANGLE,
     F_PIXEL_WIDTH,
-    I_FILM_TRANSPARENT,
     I_HAS_EMISSION,
     I_MAX_BOUNCES,
     I_RECURSE,
@@ -47,6 +46,7 @@ from .path_state import (
     SHADOW_RAYS,
     THROUGHPUT,
     THROUGHPUT_EMISSION,
+    TRANSPARENT_BACKGROUND,
     get3,
     ray_of,
 )
@@ -84,18 +84,22 @@ def trace_path(L, terms, s, shading, world_shading, scene, cam, pixel_filter, io
         if bounce > 0 and collect and lights.hit_rows.shape[0] > 0:
             shade_lights_crossed(L, lights, iopt, fopt, s, o, d, t if prim >= 0 else INF, bounce)
         if prim < 0:
+            # Film > Transparent: the world the camera (or smooth glass, Transparent Glass) shows is
+            # transparent, alpha less the path's mean throughput, as Cycles counts it.
+            hidden = s[TRANSPARENT_BACKGROUND] != 0.0
+            if hidden:
+                beta_e = get3(s, THROUGHPUT_EMISSION)
+                alpha -= (beta_e[0] + beta_e[1] + beta_e[2]) / 3.0
             if bounce == 0:
                 w = world_le(lights, shaders, world_shading, d, camera_ray())
                 if iopt[I_WORLD_RAYS] & CAMERA == 0:
                     w = (0.0, 0.0, 0.0)          # the world's camera visibility off: black behind
-                if iopt[I_FILM_TRANSPARENT] != 0:
-                    alpha = 0.0                  # the film shows no world: the background is transparent
-                else:
+                if not hidden:
                     add(L, fopt, mul3(get3(s, THROUGHPUT_EMISSION), w), 0)
                 add_aovs(block, MISS_DEPTH, (0.0, 0.0, 0.0),
                          (min(max(w[0], 0.0), 1.0), min(max(w[1], 0.0), 1.0), min(max(w[2], 0.0), 1.0)))
             elif collect:
-                shade_background(L, lights, shaders, world_shading, iopt, fopt, s, o, d, bounce)
+                shade_background(L, lights, shaders, world_shading, iopt, fopt, s, o, d, bounce, hidden)
             break
         p, ng, ns, p_shadow, entering = surface(geo, prim, u, v, d)
         mid = geo.material_ids[prim]

@@ -27,7 +27,10 @@ F_CLAMP_INDIRECT = 1
 # A pixel's footprint at distance t is F_PIXEL_WIDTH + t F_PIXEL_ANGLE (where bump taps sit).
 F_PIXEL_WIDTH = 2
 F_PIXEL_ANGLE = 3
-N_FLOAT = 4
+# Cycles' Transparent Glass: refractions through glass this rough or smoother keep a camera path's
+# background transparent (-1: off).
+F_TRANSPARENT_ROUGHNESS = 4
+N_FLOAT = 5
 
 # The camera (float64): its rotation row-major, its position relative to the scene's origin shift.
 CAM_ROT = 0

@@ -19,7 +19,8 @@ RAY_FLAGS = 17           # the last scattering's kind (ray_flags.DIFFUSE ... TRA
 DIFFUSE_DEPTH = 18       # diffuse reflections, glossy reflections and transmissions so far
 GLOSSY_DEPTH = 19
 TRANSMISSION_DEPTH = 20
-N_FIELDS = 21
+TRANSPARENT_BACKGROUND = 21   # 1 while the background this path finds is transparent (Film > Transparent)
+N_FIELDS = 22
 
 
 @njit(inline="always")

@@ -52,11 +52,13 @@ def shade_lights_crossed(L, lights, iopt, fopt, s, o, d, t_surface, bounce):
 
 
 @njit
-def shade_background(L, lights, shaders, world_shading, iopt, fopt, s, o, d, bounce):
-    """A ray that left the scene after ``bounce`` > 0 scatterings (camera rays: the megakernel)."""
+def shade_background(L, lights, shaders, world_shading, iopt, fopt, s, o, d, bounce, world_hidden):
+    """A ray that left the scene after ``bounce`` > 0 scatterings (camera rays: the megakernel);
+    ``world_hidden``: the world shows as transparent there (Film > Transparent), the sun discs do not."""
     beta_e = get3(s, THROUGHPUT_EMISSION)
     ray = ray_of(s, bounce)
-    if (lights.world_shader >= 0 or max3(lights.world) > 0.0) and visible(ray, iopt[I_WORLD_RAYS]):
+    if not world_hidden and (lights.world_shader >= 0 or max3(lights.world) > 0.0) and \
+            visible(ray, iopt[I_WORLD_RAYS]):
         Le = world_le(lights, shaders, world_shading, d, ray)
         w = radiance.emission_weight(iopt, s[PREV_PDF], s[PREV_DELTA] != 0.0, pick.world_pdf(lights, o, d))
         radiance.add(L, fopt, scale3(mul3(beta_e, Le), w), bounce)

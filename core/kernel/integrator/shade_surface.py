@@ -10,7 +10,7 @@ import math
 
 from ..closure import bump
 from ..closure.bsdf import bsdf_eval, bsdf_eval_lobes, bsdf_sample
-from ..closure.layout import DIFFUSE
+from ..closure.layout import DIFFUSE, G_ROUGHNESS, GLASS
 from ..jit import njit
 from ..light import pick
 from ..light.layout import LOBES_SEEN, NO_MIS, NO_SHADOW
@@ -28,7 +28,7 @@ from ..sample.dimensions import (
 from ..sample.sampler import sample_2d_pixel
 from ..shader.svm import world_radiance
 from . import radiance
-from .params import I_RECURSE, I_RR_MIN, I_SAMPLER, I_USE_BSDF_EMISSION, I_USE_NEE, RECURSE_ALL
+from .params import F_TRANSPARENT_ROUGHNESS, I_RECURSE, I_RR_MIN, I_SAMPLER, I_USE_BSDF_EMISSION, I_USE_NEE, RECURSE_ALL
 from .path_state import (
     DIFFUSE_DEPTH,
     GLOSSY_DEPTH,
@@ -42,6 +42,7 @@ from .path_state import (
     THROUGHPUT,
     THROUGHPUT_EMISSION,
     TRANSMISSION_DEPTH,
+    TRANSPARENT_BACKGROUND,
     get3,
     set3,
 )
@@ -169,6 +170,8 @@ def shade_surface(L, geo, closures, lights, shaders, world_shading, iopt, fopt, 
     s[PREV_PDF] = pdf
     s[PREV_DELTA] = 1.0 if delta else 0.0
     transmitted = wi_l[2] < 0.0
+    if not (transmitted and lobe == GLASS and closures.params[mid, G_ROUGHNESS] <= fopt[F_TRANSPARENT_ROUGHNESS]):
+        s[TRANSPARENT_BACKGROUND] = 0.0      # only smooth enough glass keeps the background transparent
     s[RAY_FLAGS] = scattered_flags(lobe == DIFFUSE, delta, transmitted)
     depth = TRANSMISSION_DEPTH if transmitted else (DIFFUSE_DEPTH if lobe == DIFFUSE else GLOSSY_DEPTH)
     s[depth] += 1.0
