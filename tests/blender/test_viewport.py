@@ -282,3 +282,21 @@ def test_viewport_adaptive_sampling_ends_refining_early(bpy_module):
         assert count.min() < count.max() <= last.samples
     finally:
         session.close()
+
+
+def test_the_frame_draws_through_the_gpu_module(bpy_module):
+    """draw.py on whatever OpenGL this machine has (software OpenGL counts), in a process of its own:
+    two successive Frames come out of a float framebuffer as they went in, rows in order, to the
+    half-float texture's precision (2^-11 relative)."""
+    import json
+    import subprocess
+    import sys
+    from pathlib import Path
+    root = Path(__file__).resolve().parents[2]
+    r = subprocess.run([sys.executable, str(Path(__file__).parent / "gpu" / "draw_frames.py"), str(root / "tools")],
+                       capture_output=True, text=True, timeout=300)
+    assert r.returncode == 0, r.stderr[-2000:]
+    result = json.loads(r.stdout.strip().splitlines()[-1])
+    if "skip" in result:
+        pytest.skip(f"no GPU context here: {result['skip']}")
+    assert max(result["diffs"]) <= 1e-3, result
