@@ -107,6 +107,7 @@ class OvtigreRenderEngine(bpy.types.RenderEngine):
         if self.viewport is None:
             return
         self.viewport.set_view(view_of_region(context.region, context.region_data))
+        rendering = self.viewport.rendering       # read first: a frame published after it is redrawn next time
         frame = self.viewport.frame()
         if frame is not None:
             if self._texture is None:
@@ -117,7 +118,7 @@ class OvtigreRenderEngine(bpy.types.RenderEngine):
         elif frame is not None:
             self.update_stats("Ovtigre", "Coarse pass" if frame.samples == 0 else
                               f"Sample {frame.samples}{', denoised' if frame.denoised else ''}")
-        if self.viewport.rendering:
+        if rendering:
             self.tag_redraw()             # polled: the next pass's image is drawn as soon as it lands
 
     # Each report goes to the console exactly once. In background mode (``blender -b`` and bpy as a

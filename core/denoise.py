@@ -130,8 +130,14 @@ class Denoiser:
         """The denoised colour, (H, W, 3) float32. ``albedo`` and ``normal`` (same shape) guide it; both
         are prefiltered first, as OIDN recommends for final frames. OIDN asks ``should_stop()`` as it
         goes (raising DenoiseCancelled when it returns True) and reports ``progress(fraction)``."""
-        with self._lock:
+        # One image at a time; a caller that is told to stop while it waits stops waiting.
+        while not self._lock.acquire(timeout=0.05):
+            if should_stop is not None and should_stop():
+                raise DenoiseCancelled("denoising was cancelled")
+        try:
             return self._denoise(color, albedo, normal, should_stop, progress)
+        finally:
+            self._lock.release()
 
     def _denoise(self, color, albedo, normal, should_stop, progress):
         self._cancelled = False

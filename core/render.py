@@ -88,9 +88,8 @@ class Renderer:
             self.scene.camera = camera
         self.film = Film(self.window[2], self.window[3], self.settings.bounce_passes)
         self.next_sample = 0
-        if self.adaptive is not None:
-            self.adaptive = AdaptiveSampling(self.settings.adaptive_threshold, self.settings.adaptive_min_samples,
-                                             self.settings.samples)
+        self.adaptive = (AdaptiveSampling(self.settings.adaptive_threshold, self.settings.adaptive_min_samples,
+                                          self.settings.samples) if self.settings.use_adaptive_sampling else None)
 
     def resize(self, width, height):
         """Render the whole image at a new size, from sample 0."""

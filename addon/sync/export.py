@@ -100,12 +100,18 @@ class SceneExport:
     def update(self, depsgraph, width=None, height=None):
         """Take up ``depsgraph.updates`` (read them inside view_update or a depsgraph handler, before
         Blender clears them); returns the change mask, 0 when nothing we render changed."""
+        changed = self.changes(depsgraph)
+        self.apply(depsgraph, changed, width, height)
+        return changed
+
+    def changes(self, depsgraph):
+        """The change mask of ``depsgraph.updates``. Edited materials are translated again here (into
+        the material cache only); the core Scene is left alone until ``apply``."""
         changed = 0
         updates = list(depsgraph.updates)
         # A material edit also flags its users' objects as changed geometry, while their mesh data
         # reports a shading change only: such an object is not converted again.
-        shading_only = {_original(u.id).name_full for u in updates
-                        if not hasattr(u.id, "matrix_world") and not u.is_updated_geometry}
+        shading_only = {_key(u.id) for u in updates if not hasattr(u.id, "matrix_world") and not u.is_updated_geometry}
         for u in updates:
             idb = u.id
             if getattr(idb, "type", None) is not None and hasattr(idb, "matrix_world"):     # an object
@@ -121,7 +127,6 @@ class SceneExport:
             changed &= ~INSTANCES
             if self._instance_key(depsgraph) != self._instances:
                 changed |= GEOMETRY | LIGHTS | CAMERA
-        self.apply(depsgraph, changed, width, height)
         return changed
 
     def _object_change(self, obj, u, shading_only):
@@ -129,10 +134,10 @@ class SceneExport:
             return LIGHTS if (u.is_updated_transform or u.is_updated_geometry or u.is_updated_shading) else 0
         if obj.type == "CAMERA":
             return CAMERA
-        if obj.type not in MeshCollector.TYPES:
-            return 0
+        if obj.type not in MeshCollector.TYPES:      # an empty instancing a collection, say: its instances move
+            return GEOMETRY | LIGHTS if (u.is_updated_transform or u.is_updated_geometry) else 0
         data = getattr(_original(obj), "data", None)
-        if u.is_updated_geometry and (data is None or data.name_full not in shading_only):
+        if u.is_updated_geometry and (data is None or _key(data) not in shading_only):
             self.meshes.forget(obj.name_full)         # modifiers, mesh edits, material slots
             return GEOMETRY
         return GEOMETRY if u.is_updated_transform else 0
@@ -176,6 +181,12 @@ class SceneExport:
 
 def _original(idb):
     return getattr(idb, "original", None) or idb
+
+
+def _key(idb):
+    """A datablock's identity across kinds: a mesh and a material may share a name."""
+    idb = _original(idb)
+    return type(idb).__name__, idb.name_full
 
 
 def _scene(depsgraph):

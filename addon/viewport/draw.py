@@ -14,7 +14,7 @@ class FrameTexture:
         import gpu
         from gpu_extras.presets import draw_texture_2d
         h, w = frame.pixels.shape[:2]
-        key = (frame.generation, frame.samples, w, h)
+        key = (frame.generation, frame.samples, frame.denoised, w, h)
         if key != self.key:
             data = gpu.types.Buffer("FLOAT", w * h * 4, frame.pixels.ravel())
             self.texture = gpu.types.GPUTexture((w, h), format="RGBA16F", data=data)

@@ -24,6 +24,19 @@ from ..sync.export import CAMERA
 from .view import camera_from_view
 
 
+def _scene_lens(scene, view):
+    """The scene camera as a core Camera (for its depth of field), or None without one."""
+    obj = scene.camera
+    if obj is None or obj.type != "CAMERA":
+        return None
+    return sync_camera(scene, view.width, view.height, SyncLog())
+
+
+def _lens_key(camera):
+    return None if camera is None else (camera.aperture_radius, camera.focus_distance, camera.blades,
+                                        camera.blade_rotation)
+
+
 @dataclass
 class Frame:
     """One image the viewport can draw: (H, W, 4) float32 RGBA, bottom row first."""
@@ -72,27 +85,42 @@ class ViewportSession:
         restart; new ``settings``, ``time_limit``, ``coarse_scale`` and ``denoiser`` (the Viewport
         panel's; a denoiser of None turns denoising off) are taken up too."""
         start = time.perf_counter()
-        self._stop()
         scene = depsgraph.scene_eval if hasattr(depsgraph, "scene_eval") else depsgraph.scene
-        self._lens = sync_camera(scene, view.width, view.height, SyncLog()) if view.camera_view else None
+        lens = _scene_lens(scene, view)
+        options = (self.time_limit if time_limit is None else float(time_limit),
+                   self.coarse_scale if coarse_scale is None else int(coarse_scale),
+                   self.denoiser if denoiser is False else denoiser)
+        settings = self.settings if settings is None else settings
         if self.renderer is None:
-            self.export.build(depsgraph, view.width, view.height, camera_from_view(view, self._lens))
+            self.time_limit, self.coarse_scale, self.denoiser = options
+            self.settings, self._lens = settings, lens
+            self.export.build(depsgraph, view.width, view.height, camera_from_view(view, self._view_lens(view)))
             self.renderer = Renderer(self.export.scene, self.settings, view.width, view.height, stop_anywhere=True)
-            changed = 0
-        else:
-            changed = self.export.update(depsgraph)     # the camera is the view's: only restart for it
+            self.stats["export_seconds"] = time.perf_counter() - start
+            self.set_view(view)
+            return
+        # The updates are read (and edited materials translated) while the pass in flight goes on;
+        # nothing we render changed (a selection, say): it is not restarted.
+        changed = self.export.changes(depsgraph)       # the camera is the view's: only restart for it
+        new_settings = settings != self.settings
+        if not changed and not new_settings and options == (self.time_limit, self.coarse_scale, self.denoiser) \
+                and _lens_key(lens) == _lens_key(self._lens):
+            self.set_view(view)
+            return
+        self._stop()
+        self.export.apply(depsgraph, changed)
         self.stats["export_seconds"] = time.perf_counter() - start
-        self.time_limit = self.time_limit if time_limit is None else float(time_limit)
-        self.coarse_scale = self.coarse_scale if coarse_scale is None else int(coarse_scale)
-        self.denoiser = self.denoiser if denoiser is False else denoiser
-        new_settings = settings is not None and settings != self.settings
-        if new_settings:
-            self.settings = settings
+        self.time_limit, self.coarse_scale, self.denoiser = options
+        self.settings, self._lens = settings, lens
         if changed & ~CAMERA or new_settings:
             self.renderer.refresh(self.settings)
         self.stats["update_seconds"] = time.perf_counter() - start
         self.view = None            # set_view restarts with the camera of this view
         self.set_view(view)
+
+    def _view_lens(self, view):
+        """The scene camera's depth of field, in camera view only."""
+        return self._lens if view.camera_view else None
 
     def set_view(self, view):
         """Render ``view`` (restarting from sample 0) unless it is the one being rendered."""
@@ -101,7 +129,7 @@ class ViewportSession:
         self._stop()
         if self.view is None or (view.width, view.height) != (self.view.width, self.view.height):
             self.renderer.resize(view.width, view.height)
-        self.renderer.restart(camera_from_view(view, self._lens))
+        self.renderer.restart(camera_from_view(view, self._view_lens(view)))
         self.view = view
         self._start()
 

@@ -33,11 +33,12 @@ RAY_VISIBILITY = ("camera", "diffuse", "glossy", "transmission")
 
 def visibility_masks(visible_to):
     """(rays, lobes) for the names of RAY_VISIBILITY that see a light: as Cycles, diffuse visibility
-    covers the diffuse lobe, glossy the glossy reflection lobes (conductor, dielectric coat),
-    transmission the glass lobe."""
+    covers the diffuse lobe, glossy the glossy reflection lobes (conductor, dielectric coat); the
+    glass lobe, glossy and transmissive at once, is left out only when both are off (Cycles leaves a
+    refraction-only closure out with Transmission alone; here it is the glass lobe's too)."""
     rays = lobes = 0
     for name, ray, lobe in (("camera", CAMERA, 0), ("diffuse", DIFFUSE, DIFFUSE_LOBE),
-                            ("glossy", GLOSSY, CONDUCTOR | SPECULAR), ("transmission", TRANSMIT, GLASS)):
+                            ("glossy", GLOSSY, CONDUCTOR | SPECULAR | GLASS), ("transmission", TRANSMIT, GLASS)):
         if name in visible_to:
             rays, lobes = rays | ray, lobes | lobe
     return rays, lobes

@@ -14,6 +14,7 @@ import numpy as np
 import pytest
 
 pytestmark = pytest.mark.blender
+WAIT = 900          # seconds a test waits for frames: the first render of a process may compile the kernels
 
 
 def _view(bpy, scene, width, height, matrix_world=None, camera_view=False):
@@ -60,25 +61,25 @@ def _edit(bpy, fn):
 
 def test_a_view_change_restarts_and_exports_nothing(live):
     bpy, scene, session, view = live
-    first = session.wait(samples=4)
+    first = session.wait(samples=4, timeout=WAIT)
     assert first.samples == 4 and first.pixels.shape == (24, 32, 4)
     exports = dict(session.export.exports)
     moved = scene.camera.matrix_world.copy()
     moved.translation.x += 0.3
     session.set_view(_view(bpy, scene, 32, 24, moved))
     assert session.frame().generation <= first.generation or session.frame().samples <= 4
-    again = session.wait(samples=4)
+    again = session.wait(samples=4, timeout=WAIT)
     assert again.generation > first.generation and again.samples == 4
     assert dict(session.export.exports) == exports
     assert np.abs(again.pixels - first.pixels).max() > 0.05         # it is the moved view
     session.set_view(_view(bpy, scene, 40, 30, moved))                # a resized view: the new size
-    assert session.wait(samples=1).pixels.shape == (30, 40, 4)
+    assert session.wait(samples=1, timeout=WAIT).pixels.shape == (30, 40, 4)
     assert dict(session.export.exports) == exports
 
 
 def test_a_material_edit_translates_that_material_only(live):
     bpy, scene, session, view = live
-    before = session.wait(samples=4).pixels
+    before = session.wait(samples=4, timeout=WAIT).pixels
     exports, accelerator = dict(session.export.exports), session.renderer.embree_scene
     red = bpy.data.materials["Red"].node_tree.nodes["Diffuse BSDF"].inputs["Color"]
     _edit(bpy, lambda: setattr(red, "default_value", (0.1, 0.1, 0.9, 1.0)))
@@ -88,13 +89,13 @@ def test_a_material_edit_translates_that_material_only(live):
     assert session.renderer.embree_scene is accelerator
     slot = session.export.materials._index["Red"]
     assert np.allclose(session.renderer.scene.materials[slot].diffuse, (0.1, 0.1, 0.9))
-    after = session.wait(samples=4).pixels                             # the red wall is now blue
+    after = session.wait(samples=4, timeout=WAIT).pixels          # the red wall is now blue
     assert after[..., 0].sum() < 0.9 * before[..., 0].sum() and after[..., 2].sum() > 1.1 * before[..., 2].sum()
 
 
 def test_a_transform_converts_no_mesh_and_a_lamp_edit_touches_only_lamps(live):
     bpy, scene, session, view = live
-    session.wait(samples=1)
+    session.wait(samples=1, timeout=WAIT)
     exports, revision = dict(session.export.exports), session.renderer.scene.geometry_revision
     block = scene.objects["TallBlock"]
     before = session.renderer.scene.vertices.copy()
@@ -128,7 +129,7 @@ def test_accumulated_passes_converge_to_the_final_render(bpy_module, tmp_path):
     session = _session(scene, 96, seed=2)
     try:
         session.sync(bpy.context.evaluated_depsgraph_get(), _view(bpy, scene, w, h, camera_view=True))
-        frame = session.wait(samples=96, timeout=600)
+        frame = session.wait(samples=96, timeout=WAIT)
         assert frame.samples == 96
         film = session.renderer.film
         test = block_ztest(film.mean(), film.variance_of_mean(), final.mean(), final.variance_of_mean())
@@ -150,7 +151,7 @@ def test_a_newer_change_stops_the_pass_in_flight(bpy_module):
     session.settings.wave_size = 1 << 12          # a pass of 320 x 240 pixels is then 19 launches or more
     try:
         session.sync(bpy.context.evaluated_depsgraph_get(), _view(bpy, scene, 320, 240))
-        session.wait(samples=1)
+        session.wait(samples=1, timeout=WAIT)
         renderer, in_pass = session.renderer, threading.Event()
         original = renderer.add_samples
 
@@ -158,14 +159,14 @@ def test_a_newer_change_stops_the_pass_in_flight(bpy_module):
             in_pass.set()
             return original(count, should_stop)
         renderer.add_samples = add_samples
-        in_pass.wait(timeout=60)
+        in_pass.wait(timeout=WAIT)
         film = renderer.film
         moved = scene.camera.matrix_world.copy()
         moved.translation.z += 0.1
         session.set_view(_view(bpy, scene, 320, 240, moved))
         assert "stop_seconds" in session.stats
         assert film.count.min() < film.count.max()            # stopped inside the pass
-        assert session.wait(samples=1).samples >= 1
+        assert session.wait(samples=1, timeout=WAIT).samples >= 1
     finally:
         session.close()
 
@@ -257,7 +258,7 @@ def test_viewport_denoise_runs_once_it_stops_refining(bpy_module, tmp_path):
     try:
         session.sync(bpy.context.evaluated_depsgraph_get(), _view(bpy, scene, w, h, camera_view=True),
                      denoiser=denoising.denoiser())
-        last = session.wait(timeout=300)
+        last = session.wait(timeout=WAIT)
         assert last.denoised and last.samples == 8
         assert not any(f.denoised for f in seen[:-1])
         noisy = session.renderer.film.mean()
@@ -276,7 +277,7 @@ def test_viewport_adaptive_sampling_ends_refining_early(bpy_module):
     try:
         assert session.settings.use_adaptive_sampling and session.settings.adaptive_threshold == pytest.approx(0.03)
         session.sync(bpy.context.evaluated_depsgraph_get(), _view(bpy, scene, 32, 24))
-        last = session.wait(timeout=300)
+        last = session.wait(timeout=WAIT)
         count = session.renderer.film.count
         assert session.renderer.converged and last.samples < 1024
         assert count.min() < count.max() <= last.samples
@@ -300,3 +301,41 @@ def test_the_frame_draws_through_the_gpu_module(bpy_module):
     if "skip" in result:
         pytest.skip(f"no GPU context here: {result['skip']}")
     assert max(result["diffs"]) <= 1e-3, result
+
+
+def test_an_update_that_changes_nothing_rendered_keeps_the_pass_going(live):
+    """A selection (an update nothing rendered depends on) neither exports nor restarts; leaving
+    camera view restarts without the scene camera's depth of field, and entering it with it."""
+    bpy, scene, session, view = live
+    session.wait(samples=4, timeout=WAIT)
+    generation, exports = session.frame().generation, dict(session.export.exports)
+    _edit(bpy, lambda: scene.objects["TallBlock"].select_set(True))
+    assert session.frame().generation == generation and dict(session.export.exports) == exports
+    scene.camera.data.dof.use_dof, scene.camera.data.dof.aperture_fstop = True, 1.0
+    _edit(bpy, lambda: scene.camera.data.update_tag())
+    through = _view(bpy, scene, 32, 24, camera_view=True)
+    session.sync(bpy.context.evaluated_depsgraph_get(), through)
+    assert session.renderer.scene.camera.aperture_radius > 0
+    session.set_view(view)                              # the same matrices, out of camera view
+    assert session.renderer.scene.camera.aperture_radius == 0
+
+
+def test_moving_a_collection_instance_moves_its_geometry(live):
+    """An empty instancing a collection is no mesh of its own: moving it re-places its instances
+    (their meshes are not converted again)."""
+    bpy, scene, session, view = live
+    from ovtigre.testkit import blender_scenes as bs
+    collection = bpy.data.collections.new("Props")
+    cube = bs._cube(scene, "Prop", 0.2, (0.0, 0.0, 0.0), (0.2, 0.8, 0.2))
+    scene.collection.objects.unlink(cube)
+    collection.objects.link(cube)
+    empty = bpy.data.objects.new("PropInstance", None)
+    empty.instance_type, empty.instance_collection = "COLLECTION", collection
+    empty.location = (0.0, 0.0, 0.5)
+    _edit(bpy, lambda: scene.collection.objects.link(empty))
+    before = session.renderer.scene.vertices.copy()
+    conversions = session.export.exports["mesh"]
+    _edit(bpy, lambda: setattr(empty, "location", (0.1, 0.0, 0.5)))
+    after = session.renderer.scene.vertices
+    assert session.export.exports["mesh"] == conversions
+    assert len(after) == len(before) and 0 < (np.abs(after - before).max(axis=1) > 0).sum() == 8
