@@ -29,11 +29,10 @@ def write_passes(result, film, passes, denoised=None):
     """Copy the film's mean and AOVs into the passes of Blender's render ``result``; with ``denoised``
     ((H, W, 3)), Combined is that and the Noisy Image pass the film's mean."""
     layer = result.layers[0]
-    alpha = film.alpha().reshape(-1, 1)
-    mean = np.concatenate([film.mean().reshape(-1, 3), alpha], 1)
+    mean = film.rgba().reshape(-1, 4)
     values = {"Combined": mean, "Noisy Image": mean}
     if denoised is not None:
-        values["Combined"] = np.concatenate([denoised.reshape(-1, 3), alpha], 1)
+        values["Combined"] = np.concatenate([denoised.reshape(-1, 3), mean[:, 3:]], 1)
     names = {p[0] for p in passes}
     if "Sample Count" in names:
         values["Sample Count"] = film.count.reshape(-1, 1)

@@ -143,6 +143,10 @@ class Film:
             m = self.sum / np.maximum(self.count, 1)[:, None]
         return self._image(m)
 
+    def rgba(self):
+        """(H, W, 4): the mean radiance and the alpha, bottom row first."""
+        return np.concatenate([self.mean(), self.alpha()[..., None]], axis=-1)
+
     def bounce(self, i):
         """(H, W, 3) mean of Neumann term i (i = K+1 is everything beyond K)."""
         return self._image(self.bounce_sum[i] / np.maximum(self.count, 1)[:, None])
@@ -177,7 +181,7 @@ class Film:
         def top_first(img):
             return np.ascontiguousarray(img[::-1].astype(np.float32))
 
-        rgba = top_first(np.concatenate([self.mean(), self.alpha()[..., None]], axis=-1))
+        rgba = top_first(self.rgba())
         channels = {"RGBA": rgba,
                     "variance.RGB": top_first(self.variance_of_mean()),
                     "depth.Z": top_first(self.aov("depth"))[..., 0],

@@ -39,10 +39,7 @@ class Renderer:
         if flattened:
             self.warnings.append("radiosity treats glossy and transmissive materials as diffuse of their "
                                  "albedo: " + ", ".join(sorted(set(flattened))))
-        self.film = Film(w, h, self.settings.bounce_passes)
-        self.next_sample = 0
-        self.adaptive = (AdaptiveSampling(self.settings.adaptive_threshold, self.settings.adaptive_min_samples,
-                                          self.settings.samples) if self.settings.use_adaptive_sampling else None)
+        self.restart()                      # the film, sample 0 and adaptive sampling's state
         self.radiosity = None
         self._should_stop, self._progress = should_stop, progress
         self.stop_anywhere = stop_anywhere

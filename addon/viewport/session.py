@@ -49,7 +49,7 @@ class Frame:
 
 def film_rgba(film, width=None, height=None):
     """The film's mean and alpha as RGBA float32, scaled up (nearest pixel) to width x height."""
-    rgba = np.concatenate([film.mean(), film.alpha()[..., None]], axis=2).astype(np.float32)
+    rgba = film.rgba().astype(np.float32)
     if width is None or (width, height) == (film.width, film.height):
         return np.ascontiguousarray(rgba)
     rows = np.minimum(np.arange(height) * film.height // height, film.height - 1)
