@@ -70,7 +70,8 @@ def _match_cycles(scene, samples, seed, time_limit):
     c.use_adaptive_sampling = c.use_denoising = False
     c.sample_clamp_direct = c.sample_clamp_indirect = 0.0
     c.light_sampling_threshold = c.blur_glossy = 0.0
-    c.max_bounces = c.transparent_max_bounces = bounces
+    c.max_bounces = bounces
+    c.transparent_max_bounces = scene.ovtigre.transparent_max_bounces
     for kind in ("diffuse", "glossy", "transmission", "volume"):
         setattr(c, f"{kind}_bounces", bounces)
     scene.render.engine = "CYCLES"

@@ -607,6 +607,7 @@ def configure_ovtigre(scene, samples, seed, sampler="random"):
     o.sampler = sampler
     o.variance_pass = True
     o.samples, o.seed, o.max_bounces = samples, seed, max_bounces(scene)
+    o.transparent_max_bounces = MAX_BOUNCES       # as configure_cycles sets Cycles'
     o.use_adaptive_sampling = False         # every pixel takes every sample: the variance test's premise
     o.clamp_direct, o.clamp_indirect = CLAMPS.get(_scene_name(scene), (0.0, 0.0))
     o.light_sampling = "MIS"

@@ -485,3 +485,80 @@ def rough_diffuse():
 
 
 SCENES["rough_diffuse"] = rough_diffuse
+
+
+def _leaf_image(n=48):
+    """A leaf's RGBA: opaque inside a pointed outline (darker along the midrib), alpha 0 outside;
+    the colour runs on outside the outline, so the filtered edge mixes alpha only."""
+    y, x = (np.mgrid[0:n, 0:n] + 0.5) / n * 2.0 - 1.0
+    width = 0.55 * np.clip(1.0 - y * y, 0.0, None) ** 0.8 * (1.0 - 0.25 * y)
+    inside = np.abs(x) < width
+    rib = np.exp(-(x / 0.05) ** 2)
+    green = np.stack([0.25 - 0.1 * rib, 0.55 - 0.2 * rib, 0.12 + 0 * x], axis=2)
+    return np.concatenate([green, inside[..., None].astype(float)], axis=2)
+
+
+def transparent_cards():
+    """Transparency as artists use it, in the studio: a leaf card (an 8-bit RGBA image on Principled
+    Base Color and Alpha) casting a leaf-shaped shadow; a card mixing a diffuse and a tinted
+    Transparent BSDF by a Checker (coloured checker shadows)."""
+    scene = bs._empty()
+    bs._studio(scene)
+    leaf, tree, out = _material("Leaf")
+    bsdf = _principled(tree, out, Roughness=0.5)
+    tex = tree.nodes.new("ShaderNodeTexImage")
+    tex.image = _image("leaf", _leaf_image())
+    coord = tree.nodes.new("ShaderNodeTexCoord")
+    tree.links.new(coord.outputs["UV"], tex.inputs["Vector"])
+    tree.links.new(tex.outputs["Color"], bsdf.inputs["Base Color"])
+    tree.links.new(tex.outputs["Alpha"], bsdf.inputs["Alpha"])
+    card = _card(scene, "LeafCard", (-0.7, 0.2, 0.75), 1.2, leaf)
+    card.rotation_euler = (math.radians(35), 0.0, math.radians(-15))
+
+    tinted, tree, out = _material("CheckerGel")
+    matte = tree.nodes.new("ShaderNodeBsdfDiffuse")
+    matte.inputs["Color"].default_value = (0.8, 0.8, 0.8, 1)
+    gel = tree.nodes.new("ShaderNodeBsdfTransparent")
+    gel.inputs["Color"].default_value = (0.9, 0.45, 0.15, 1)
+    checker = tree.nodes.new("ShaderNodeTexChecker")
+    checker.inputs["Scale"].default_value = 3.0
+    mix = tree.nodes.new("ShaderNodeMixShader")
+    tree.links.new(checker.outputs["Fac"], mix.inputs["Fac"])
+    tree.links.new(matte.outputs[0], mix.inputs[1])
+    tree.links.new(gel.outputs[0], mix.inputs[2])
+    tree.links.new(mix.outputs[0], out.inputs["Surface"])
+    gel_card = _card(scene, "GelCard", (0.75, 0.4, 0.75), 1.0, tinted)
+    gel_card.rotation_euler = (math.radians(40), 0.0, math.radians(20))
+    return scene
+
+
+def shadowless_sphere():
+    """The artist's trick for an object that casts no shadow: a Mix Shader by Light Path's Is Shadow
+    Ray into a Transparent BSDF, on a floating sphere beside an ordinary one. Shadow rays see the
+    first as clear, BSDF rays as blue: the picture depends on how a renderer mixes the two (Cycles'
+    MIS), so this scene is compared with Cycles but left out of the estimators' agreement."""
+    scene = bs._empty()
+    bs._studio(scene)
+    ghost, tree, out = _material("NoShadow")
+    blue = tree.nodes.new("ShaderNodeBsdfDiffuse")
+    blue.inputs["Color"].default_value = (0.2, 0.4, 0.8, 1)
+    clear = tree.nodes.new("ShaderNodeBsdfTransparent")
+    path = tree.nodes.new("ShaderNodeLightPath")
+    mix = tree.nodes.new("ShaderNodeMixShader")
+    tree.links.new(path.outputs["Is Shadow Ray"], mix.inputs["Fac"])
+    tree.links.new(blue.outputs[0], mix.inputs[1])
+    tree.links.new(clear.outputs[0], mix.inputs[2])
+    tree.links.new(mix.outputs[0], out.inputs["Surface"])
+    bpy.ops.mesh.primitive_uv_sphere_add(segments=32, ring_count=16, radius=0.3, location=(0.0, -0.3, 0.6))
+    sphere = bpy.context.active_object
+    bpy.ops.object.shade_smooth()
+    sphere.data.materials.append(ghost)
+    plain = bs.diffuse_material("Plain", (0.8, 0.4, 0.2))
+    bpy.ops.mesh.primitive_uv_sphere_add(segments=32, ring_count=16, radius=0.3, location=(0.8, -0.3, 0.6))
+    bpy.ops.object.shade_smooth()
+    bpy.context.active_object.data.materials.append(plain)
+    return scene
+
+
+SCENES["transparent_cards"] = transparent_cards
+SCENES["shadowless_sphere"] = shadowless_sphere

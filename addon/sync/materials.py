@@ -174,12 +174,24 @@ class _Walker(ValueCompiler):
 
     def emission(self, node, color, strength, weight):
         if self.b.is_varying(weight):
-            self.warn(node, "emission whose weight varies over the surface (a Mix Shader driven by a "
-                            "texture) is not supported yet; using its value at the texture's origin")
+            self.warn(node, "emission whose weight varies over the surface (a texture drives a Mix Shader "
+                            "or an Alpha above it) is not supported yet; using its value at the texture's origin")
         self.b.emission(self.b.const(*color), self.b.const(strength), weight)
 
     def node_ShaderNodeEmission(self, node, weight):
         self.emission(node, self.constant(node, "Color"), self.constant(node, "Strength", color=False), weight)
+
+    def node_ShaderNodeBsdfTransparent(self, node, weight):
+        self.lobe("transparent", weight, weight=self.value(node, "Color"))
+
+    def transparency(self, node, weight):
+        """Principled Alpha, as Cycles applies it before any layer: a transparent closure of weight
+        1 - alpha, and what the node adds after it (its emission too) weighted by alpha."""
+        alpha = self.clamp01(self.value(node, "Alpha", color=False))
+        if self.b.constant_value(alpha) == 1.0:
+            return weight
+        self.lobe("transparent", weight, weight=self.grey(self.one_minus(alpha)))
+        return self.mul(weight, alpha)
 
     def node_ShaderNodeAddShader(self, node, weight):
         self.shader(node.inputs[0], weight)
@@ -238,6 +250,7 @@ class _Walker(ValueCompiler):
         self.normal(node)
 
     def node_ShaderNodeBsdfPrincipled(self, node, weight):
+        weight = self.transparency(node, weight)
         base = self.value(node, "Base Color")
         metallic = self.clamp01(self.value(node, "Metallic", color=False))
         roughness = self.value(node, "Roughness", color=False)
@@ -251,7 +264,7 @@ class _Walker(ValueCompiler):
                             ("Subsurface Weight", 0.0, "Subsurface Radius", "Subsurface Scale", "Subsurface IOR",
                              "Subsurface Anisotropy"),
                             ("Anisotropic", 0.0, "Anisotropic Rotation", "Tangent"),
-                            ("Alpha", 1.0), ("Thin Wall", False),
+                            ("Thin Wall", False),
                             ("Transmission Dispersion Scale", 0.0, "Transmission Dispersion Abbe Number"),
                             self._THIN_FILM))
         ms = self._multiscatter(node)

@@ -188,17 +188,17 @@ class ValueCompiler:
 
     def val_ShaderNodeLightPath(self, node, groups):
         """The outputs a path's state gives here (kernel/ray_flags.py: the last scattering's kind and
-        the bounces of each kind). Shaders are not evaluated on shadow rays (shadows are opaque), there
-        are no transparent bounces and no volumes: Is Shadow Ray, Transparent Depth and Is Volume
-        Scatter Ray are 0."""
-        zero = (self.b.const(0.0), 1)
-        outputs = {"Is Shadow Ray": zero, "Transparent Depth": zero, "Is Volume Scatter Ray": zero}
-        for name, slot in (("Is Camera Ray", O.CTX_IS_CAMERA), ("Is Diffuse Ray", O.CTX_IS_DIFFUSE),
+        the bounces of each kind; Is Shadow Ray where a shadow ray crosses a transparent surface).
+        There are no volumes: Is Volume Scatter Ray is 0."""
+        outputs = {"Is Volume Scatter Ray": (self.b.const(0.0), 1)}
+        for name, slot in (("Is Camera Ray", O.CTX_IS_CAMERA), ("Is Shadow Ray", O.CTX_IS_SHADOW),
+                           ("Is Diffuse Ray", O.CTX_IS_DIFFUSE),
                            ("Is Glossy Ray", O.CTX_IS_GLOSSY), ("Is Singular Ray", O.CTX_IS_SINGULAR),
                            ("Is Reflection Ray", O.CTX_IS_REFLECTION), ("Is Transmission Ray", O.CTX_IS_TRANSMISSION),
                            ("Ray Length", O.CTX_RAY_LENGTH), ("Ray Depth", O.CTX_RAY_DEPTH),
                            ("Diffuse Depth", O.CTX_DIFFUSE_DEPTH), ("Glossy Depth", O.CTX_GLOSSY_DEPTH),
-                           ("Transmission Depth", O.CTX_TRANSMISSION_DEPTH)):
+                           ("Transmission Depth", O.CTX_TRANSMISSION_DEPTH),
+                           ("Transparent Depth", O.CTX_TRANSPARENT_DEPTH)):
             outputs[name] = self._context(slot, 1)
         return outputs
 

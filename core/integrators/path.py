@@ -87,6 +87,8 @@ class PathTracer:
         iopt[P.I_HAS_EMISSION] = self.materials.has_emission
         iopt[P.I_FILM_TRANSPARENT] = settings.film_transparent
         iopt[P.I_WORLD_RAYS] = visibility_masks(scene.background.visible_to)[0]
+        iopt[P.I_HAS_TRANSPARENT] = "transparent" in self.materials.lobes
+        iopt[P.I_MAX_TRANSPARENT] = settings.transparent_max_bounces
         self.iopt = iopt
         self.fopt = np.zeros(P.N_FLOAT)
         self.fopt[P.F_CLAMP_DIRECT], self.fopt[P.F_CLAMP_INDIRECT] = settings.clamp_direct, settings.clamp_indirect

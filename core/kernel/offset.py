@@ -15,6 +15,7 @@ from .math import dot3, round_f32, scale3, sub3
 _INT_SCALE = 256.0
 _FLOAT_SCALE = np.float32(1.0 / 65536.0)
 _ORIGIN = 1.0 / 32.0
+_PAST_ULPS = 8
 INF = float("inf")
 
 
@@ -55,6 +56,14 @@ def spawn(p, p_lifted, ng, above):
     if above:
         return offset_origin(p_lifted, ng)
     return offset_origin(p, scale3(ng, -1.0))
+
+
+@njit(inline="always")
+def past(t):
+    """The ray distance a few float32 ULPs beyond t > 0: where a ray that passed through a surface at t
+    resumes, from its own origin (Cycles' intersection_t_offset, with a margin for Embree's
+    scaled compare)."""
+    return np.float64(_bits_f32(np.int32(_f32_bits(np.float32(t)) + _PAST_ULPS)))
 
 
 @njit(inline="always")

@@ -2,10 +2,12 @@
 Python: the host imports it; ray_kind.py holds the kernels' functions over it).
 
 A ray is described by a tuple (is camera, depth, flags, diffuse depth, glossy depth, transmission
-depth): the flags are the last scattering's, as Cycles labels it (a reflection or a transmission;
+depth, transparent depth): the flags are the last scattering's, as Cycles labels it (a reflection or a transmission;
 diffuse, glossy, or singular, which also counts as glossy), and each depth counts the bounces of its
-kind before the ray (diffuse and glossy reflections, transmissions of any roughness). Light samples
-(next-event estimation) evaluate what they find with no flags, as Cycles' emission rays.
+kind before the ray (diffuse and glossy reflections, transmissions of any roughness), and the
+transparent depth the transparent surfaces it passed through (no bounces). Light samples
+(next-event estimation) evaluate what they find with no flags, as Cycles' emission rays; a shadow
+ray's SHADOW flag is what a surface it crosses sees (Light Path's Is Shadow Ray).
 
 A visibility is a pair of masks: the kinds of ray that see a light (CAMERA, DIFFUSE, GLOSSY and
 TRANSMIT bits, as Blender's Ray Visibility checkboxes) and the closure lobes its light samples reach.
@@ -19,6 +21,7 @@ SINGULAR = 4
 REFLECT = 8
 TRANSMIT = 16
 CAMERA = 32        # in visibility masks only: camera rays see it
+SHADOW = 64        # a shadow ray, at the transparent surfaces it crosses
 ALL_RAYS = CAMERA | DIFFUSE | GLOSSY | TRANSMIT
 
 IS_CAMERA = 0
@@ -27,6 +30,7 @@ FLAGS = 2
 DIFFUSE_DEPTH = 3
 GLOSSY_DEPTH = 4
 TRANSMISSION_DEPTH = 5
+TRANSPARENT_DEPTH = 6
 
 RAY_VISIBILITY = ("camera", "diffuse", "glossy", "transmission")
 

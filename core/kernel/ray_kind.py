@@ -1,17 +1,24 @@
 """The kernels' functions over ray kinds (ray_flags.py: the flags, the ray tuple's layout)."""
 from .jit import njit
-from .ray_flags import CAMERA, DIFFUSE, FLAGS, GLOSSY, IS_CAMERA, REFLECT, SINGULAR, TRANSMIT
+from .ray_flags import CAMERA, DIFFUSE, FLAGS, GLOSSY, IS_CAMERA, REFLECT, SHADOW, SINGULAR, TRANSMIT
 
 
 @njit(inline="always")
 def camera_ray():
-    return (1.0, 0.0, 0.0, 0.0, 0.0, 0.0)
+    return (1.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0)
 
 
 @njit(inline="always")
 def light_ray(depth):
     """A light sample's ray after ``depth`` bounces."""
-    return (0.0, float(depth), 0.0, 0.0, 0.0, 0.0)
+    return (0.0, float(depth), 0.0, 0.0, 0.0, 0.0, 0.0)
+
+
+@njit(inline="always")
+def shadow_ray(depth, transparent_depth):
+    """A shadow ray from the vertex after ``depth`` bounces, where it meets its ``transparent_depth``-th
+    transparent surface counting the path's."""
+    return (0.0, float(depth), float(SHADOW), 0.0, 0.0, 0.0, float(transparent_depth))
 
 
 @njit(inline="always")

@@ -78,6 +78,10 @@ class MaterialTable:
         self.materials = list(materials)
         self.emission = np.array([m.emission for m in materials], np.float64).reshape(-1, 3)
         params, masks = _closure_rows(materials)
+        for i, m in enumerate(materials):
+            # Shadow rays evaluate the programs that may be transparent somewhere (integrator/transparency.py).
+            if m.program is not None and m.program.may_add(LOBES["transparent"].bit):
+                masks[i] |= LOBES["transparent"].bit
         used = np.bitwise_or.reduce(masks) if len(masks) else 0
         self.lobes = tuple(n for n, lobe in LOBES.items() if used & lobe.bit)
         self.has_emission = bool(self.emission.max() > 0) if len(self.emission) else False

@@ -25,6 +25,10 @@ class ShaderProgram:
     emission_varying: bool = False   # the emission varies (over the surface, or the world's directions)
     needs: frozenset = field(default_factory=frozenset)   # per-corner attributes it reads
 
+    def may_add(self, bit):
+        """Whether some instruction adds lobe ``bit`` (closure/layout.py), whatever its weight here."""
+        return bool(np.any((self.code[:, 0] == O.OP_LOBE) & (self.code[:, 1] == bit)))
+
 
 class ProgramBuilder:
     def __init__(self, library):

@@ -80,7 +80,7 @@ def _layer_blend(programs):
     n_mu = len(fresnel_blend_curve(0.5, 1.5)[0])
     out = np.zeros((len(programs), LAYER_ROUGHNESS_NODES if any(programs) else 1, n_mu))
     for i, p in enumerate(programs):
-        if p is None or not np.any((p.code[:, 0] == O.OP_LOBE) & (p.code[:, 1] == SPECULAR)):
+        if p is None or not p.may_add(SPECULAR):
             continue
         row, _, _ = evaluate(p)
         eta = float(row[S_ETA])

@@ -20,13 +20,15 @@ SCENE_NAMES = ["cornell", "cornell_emissive", "sun_plane", "uniform_world", "dep
                "principled_cube", "transparent_film", "disk_lamps", "image_textures", "procedural_textures",
                "bumped_spheres", "node_zoo", "rough_diffuse", "hdri_spheres", "camera_backdrop",
                "noise_textures", "window_room", "lamp_room", "lamp_options", "world_visibility", "light_path_rays",
-               "lamp_visibility", "transparent_glass"]
+               "lamp_visibility", "transparent_glass", "transparent_cards",
+               "shadowless_sphere"]
 # Scenes whose strategies differ by Cycles' own definition, left out of the estimators' agreement
 # (the mirror check still runs): a light sample of a world invisible to glossy rays leaves the glossy
 # lobes out of its evaluation, while a BSDF ray is judged by the lobe that sampled it and carries the
 # whole mixture's weight, so a diffuse-sampled ray off a coated surface still sees the world (and a
-# lamp invisible to glossy rays still lights the coat through it).
-STRATEGY_DEPENDENT = {"world_visibility", "lamp_visibility"}
+# lamp invisible to glossy rays still lights the coat through it). Likewise a shader that is
+# transparent to shadow rays only (Is Shadow Ray) is a different surface to each strategy.
+STRATEGY_DEPENDENT = {"world_visibility", "lamp_visibility", "shadowless_sphere"}
 
 
 _RENDERS = {}

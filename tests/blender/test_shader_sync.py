@@ -59,3 +59,50 @@ def test_generated_object_and_tangents_are_exported_for_the_programs_that_read_t
     g = scene.attributes["generated"]
     floor = np.flatnonzero(np.abs(scene.geometric_normals[:, 2]) > 0.99)
     assert g[floor].min() == pytest.approx(0.0) and g[floor].max() == pytest.approx(1.0)   # the floor's texture space
+
+
+def _principled_material(bpy, **inputs):
+    mat = bpy.data.materials.new("Alpha")
+    mat.use_nodes = True
+    bsdf = mat.node_tree.nodes["Principled BSDF"]
+    for key, value in inputs.items():
+        bsdf.inputs[key].default_value = value
+    return mat, bsdf
+
+
+def test_principled_alpha_is_a_transparency_before_every_other_closure(bpy_module):
+    """Cycles' Principled Alpha a: a transparent closure of weight 1 - a, every other closure (and the
+    emission) times a; alpha 1 adds nothing. The translation's constant row says so."""
+    from ovtigre.addon.sync.log import SyncLog
+    from ovtigre.addon.sync.materials import translate
+    bpy = bpy_module
+    base = (0.8, 0.4, 0.2, 1.0)
+    opaque, _ = _principled_material(bpy, **{"Base Color": base})
+    half, _ = _principled_material(bpy, **{"Base Color": base, "Alpha": 0.3, "Emission Color": (1, 1, 1, 1),
+                                            "Emission Strength": 2.0})
+    log = SyncLog()
+    a, b = translate(opaque, log), translate(half, log)
+    assert log.warnings == []
+    assert "transparent" not in a.lobes
+    assert np.allclose(b.lobes["transparent"]["weight"], 0.7)
+    assert np.allclose(np.asarray(b.diffuse), 0.3 * np.asarray(a.diffuse))
+    assert np.allclose(b.lobes["specular"]["weight"], 0.3 * np.asarray(a.lobes["specular"]["weight"]))
+    assert np.allclose(b.emission, 0.3 * 2.0)
+
+
+def test_a_textured_alpha_makes_the_material_transparent_where_the_texture_says(bpy_module):
+    """A texture on Alpha: the material is a program whose mask carries the transparency bit (so
+    shadow rays evaluate it), and the Transparent BSDF's colour is its weight."""
+    from ovtigre.core.kernel.closure.layout import TRANSPARENT
+    from ovtigre.core.materials import MaterialTable
+    from ovtigre.testkit import blender_scenes as bs
+    bs.SCENES["transparent_cards"]()
+    scene, log = _sync(bpy_module)
+    assert log.warnings == []
+    by_name = {m.name: i for i, m in enumerate(scene.materials)}
+    table = MaterialTable(scene.materials)
+    for name in ("Leaf", "CheckerGel", "NoShadow"):
+        m = scene.materials[by_name[name]]
+        assert m.program is not None, name
+        assert table.closures.lobes[by_name[name]] & TRANSPARENT, name
+    assert "lobe:transparent" in table.features

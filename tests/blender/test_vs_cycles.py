@@ -58,7 +58,8 @@ COMPARED = ["cornell", "cornell_emissive", "sun_plane", "uniform_world", "depth_
             "transparent_film", "disk_lamps", "image_textures", "procedural_textures", "bumped_spheres", "node_zoo",
             "rough_diffuse", "hdri_spheres", "camera_backdrop",
                "noise_textures", "window_room", "lamp_room", "lamp_options", "world_visibility", "light_path_rays",
-               "lamp_visibility", "transparent_glass"]
+               "lamp_visibility", "transparent_glass", "transparent_cards",
+               "shadowless_sphere"]
 
 
 @pytest.mark.parametrize("name", COMPARED)

@@ -101,15 +101,21 @@ def test_bump_and_normal_map_compile_and_name_what_they_drop(bpy_module, scene):
         "own value 1"]
 
 
-def test_mix_shader_with_a_transparent_bsdf(bpy_module, scene):
-    bpy = bpy_module
+def _mix_with_diffuse(bpy, other):
     mat, tree, mix, _ = _material(bpy, shader="ShaderNodeMixShader")
-    transparent = tree.nodes.new("ShaderNodeBsdfTransparent")
     diffuse = tree.nodes.new("ShaderNodeBsdfDiffuse")
     tree.links.new(diffuse.outputs[0], mix.inputs[1])
-    tree.links.new(transparent.outputs[0], mix.inputs[2])
-    assert _warnings(bpy, scene, mat) == [
-        f"{WHERE}, Transparent BSDF: this node is not supported yet; rendering it as grey diffuse"]
+    tree.links.new(tree.nodes.new(other).outputs[0], mix.inputs[2])
+    return mat
+
+
+def test_mix_shader_with_a_transparent_bsdf_is_supported(bpy_module, scene):
+    assert _warnings(bpy_module, scene, _mix_with_diffuse(bpy_module, "ShaderNodeBsdfTransparent")) == []
+
+
+def test_mix_shader_with_an_unsupported_bsdf(bpy_module, scene):
+    assert _warnings(bpy_module, scene, _mix_with_diffuse(bpy_module, "ShaderNodeBsdfSheen")) == [
+        f"{WHERE}, Sheen BSDF: this node is not supported yet; rendering it as grey diffuse"]
 
 
 def test_texture_inside_a_node_group_is_found(bpy_module, scene):

@@ -133,15 +133,15 @@ def _crossed(lights, o, d, tmax):
     for r in range(o.shape[0]):
         oi, di = (o[r, 0], o[r, 1], o[r, 2]), (d[r, 0], d[r, 1], d[r, 2])
         for j in range(lights.hit_rows.shape[0]):
-            if pick.hit(lights, lights.hit_rows[j], oi, di, tmax[r])[1] > 0.0:
+            if pick.hit(lights, lights.hit_rows[j], oi, di, 0.0, tmax[r])[1] > 0.0:
                 out[r, 0] += 1
         inv = (1.0 / di[0], 1.0 / di[1], 1.0 / di[2])
-        i = tree.next_crossed(lights.tree_nodes, lights.tree_links, 0, oi, inv, tmax[r])
+        i = tree.next_crossed(lights.tree_nodes, lights.tree_links, 0, oi, inv, 0.0, tmax[r])
         while i >= 0:
             k = lights.tree_links[i, 3]
-            if pick.hit(lights, k, oi, di, tmax[r])[1] > 0.0:
+            if pick.hit(lights, k, oi, di, 0.0, tmax[r])[1] > 0.0:
                 out[r, 1] += 1
-            i = tree.next_crossed(lights.tree_nodes, lights.tree_links, i + 1, oi, inv, tmax[r])
+            i = tree.next_crossed(lights.tree_nodes, lights.tree_links, i + 1, oi, inv, 0.0, tmax[r])
     return out
 
 

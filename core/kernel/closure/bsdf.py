@@ -7,7 +7,8 @@ produce) scores 0. The pick spends the direction's first random number and resca
 samples each lobe gets keep their 2-D stratification. A lobe that is a delta at the point (a
 mirror) is returned as such, without MIS. A material of one lobe returns that lobe's own sample.
 The diffuse under a specular layer is weighted by 1 - the layer's albedo from wo (Cycles'
-Principled layering).
+Principled layering). A material's transparency (layout.TRANSPARENT) is no lobe here: the
+integrator passes through it (integrator/transparency.py).
 
 ``entering`` tells the glass which side the path arrives from (eta or 1/eta). ``nd`` is the
 diffuse lobe's normal in the local frame: (0, 0, 1), except where a bump lifts the frame of the
@@ -22,6 +23,7 @@ from .dielectric import specular_albedo_hint, specular_eval, specular_layer_albe
 from .diffuse import diffuse_eval, diffuse_sample, is_rough
 from .glass import glass_eval, glass_sample
 from .layout import (
+    BSDF_LOBES,
     C_F0,
     C_F82,
     C_MULTISCATTER,
@@ -157,7 +159,7 @@ def _albedo_hint(c, m, bit, wo):
 @njit
 def _selection(c, m, wo):
     """Probabilities of choosing each lobe (in bit order; 0 for lobes the material lacks)."""
-    mask = c.lobes[m]
+    mask = c.lobes[m] & BSDF_LOBES
     l0 = _albedo_hint(c, m, DIFFUSE, wo) if mask & DIFFUSE else 0.0
     l1 = _albedo_hint(c, m, CONDUCTOR, wo) if mask & CONDUCTOR else 0.0
     l2 = _albedo_hint(c, m, SPECULAR, wo) if mask & SPECULAR else 0.0
@@ -176,7 +178,7 @@ def bsdf_eval(c, m, wo, wi, entering, nd, lobes=-1):
     """f_r |cos theta_i| summed over the material's lobes and the mixture pdf (0 and 0 for none).
     ``lobes`` leaves out the lobes not in that bit mask from both (a light that some kinds of
     closure do not see, as Cycles excludes them); the pdf keeps every lobe's selection share."""
-    mask = c.lobes[m]
+    mask = c.lobes[m] & BSDF_LOBES
     f, pdf = ZERO3, 0.0
     if mask & lobes == 0:
         return f, pdf
@@ -195,7 +197,7 @@ def bsdf_eval(c, m, wo, wi, entering, nd, lobes=-1):
 @njit
 def bsdf_eval_lobes(c, m, wo, wi, entering, lobes, nd):
     """f_r |cos theta_i| of the lobes in the bit mask ``lobes`` only."""
-    mask = c.lobes[m] & lobes
+    mask = c.lobes[m] & lobes & BSDF_LOBES
     f = ZERO3
     for k in range(N_LOBES):
         if mask & (1 << k):
@@ -208,7 +210,7 @@ def bsdf_sample(c, m, wo, entering, u0, u1, u3, nd):
     """(wi, weight f cos / pdf, pdf, delta, the lobe's bit); u0, u1 the direction (u0 also picks the
     lobe), u3 a lobe's own discrete choice. pdf 0 marks a failed sample (also where the material has
     no lobe)."""
-    mask = c.lobes[m]
+    mask = c.lobes[m] & BSDF_LOBES
     if mask == 0:
         return ZERO3, ZERO3, 0.0, False, 0
     if mask & (mask - 1) == 0:
@@ -268,7 +270,7 @@ def bsdf_batch(op, c, mid, entering, wo, wi, u, lobes, out_f, out_pdf, out_wi, o
             out_pdf[i] = pdf
             out_delta[i] = delta
         elif op == OP_LOBE_WEIGHT:
-            w = lobe_weight(c, m, lobes, wo_i) if c.lobes[m] & lobes else ZERO3
+            w = lobe_weight(c, m, lobes, wo_i) if c.lobes[m] & lobes & BSDF_LOBES else ZERO3
             out_f[i, 0], out_f[i, 1], out_f[i, 2] = w[0], w[1], w[2]
         else:
             wi_i = (wi[i, 0], wi[i, 1], wi[i, 2])

@@ -8,7 +8,13 @@ constants below are what kernels read (numba folds module-level ints into the co
 from collections import namedtuple
 
 DIFFUSE, CONDUCTOR, SPECULAR, GLASS = 1, 2, 4, 8
-LOBE_BITS = {"diffuse": DIFFUSE, "conductor": CONDUCTOR, "specular": SPECULAR, "glass": GLASS}
+# Transparent BSDF (and Principled Alpha): light passes straight through with this weight. It is no
+# BSDF lobe: the path tracer passes through it (a transparent bounce) and shadow rays carry it, so the
+# BSDF kernels read a mask without it (BSDF_LOBES).
+TRANSPARENT = 16
+BSDF_LOBES = DIFFUSE | CONDUCTOR | SPECULAR | GLASS
+LOBE_BITS = {"diffuse": DIFFUSE, "conductor": CONDUCTOR, "specular": SPECULAR, "glass": GLASS,
+             "transparent": TRANSPARENT}
 
 LOBE_PARAMS = {
     "diffuse": {"weight": (0.0, 0.0, 0.0), "roughness": (0.0,),     # Oren-Nayar above 1e-5
@@ -20,6 +26,7 @@ LOBE_PARAMS = {
     "glass": {"weight": (0.0, 0.0, 0.0), "roughness": (0.0,), "eta": (1.45,), "refract_only": (0.0,),
               "tint_reflection": (1.0,),          # 0: the weight tints refraction only (Principled)
               "multiscatter": (0.0,), "multiscatter_color": (1.0, 1.0, 1.0)},
+    "transparent": {"weight": (0.0, 0.0, 0.0)},
 }
 
 
@@ -56,6 +63,7 @@ G_REFRACT_ONLY = COLUMNS["glass"]["refract_only"]
 G_TINT_REFLECTION = COLUMNS["glass"]["tint_reflection"]
 G_MULTISCATTER = COLUMNS["glass"]["multiscatter"]
 G_MULTISCATTER_COLOR = COLUMNS["glass"]["multiscatter_color"]
+T_WEIGHT = COLUMNS["transparent"]["weight"]
 
 # What the kernels get: the table, the masks, each layered material's Fresnel-blend curve over mu
 # (M, n_mu; zeros where there is no layer) and the microfacet albedo tables:

@@ -35,12 +35,14 @@ from .path_state import (
     RAY_FLAGS,
     RAY_ORIGIN,
     RAY_TMAX,
+    RAY_TMIN,
     RAYS,
     SHADOW_RAYS,
     THROUGHPUT,
     THROUGHPUT_EMISSION,
     TRANSMISSION_DEPTH,
     TRANSPARENT_BACKGROUND,
+    TRANSPARENT_DEPTH,
     set3,
 )
 
@@ -105,4 +107,6 @@ def init_from_camera(s, cam, pixel_filter, iopt, pixel, sample, px, py):
     s[SHADOW_RAYS] = 0.0
     s[RAY_FLAGS] = s[DIFFUSE_DEPTH] = s[GLOSSY_DEPTH] = s[TRANSMISSION_DEPTH] = 0.0
     s[TRANSPARENT_BACKGROUND] = 1.0 if iopt[I_FILM_TRANSPARENT] != 0 else 0.0
+    s[TRANSPARENT_DEPTH] = 0.0
+    s[RAY_TMIN] = 0.0
 

@@ -33,10 +33,10 @@ def hit_point(corners, prim, u, v):
 
 
 @njit
-def intersect(geo, o, d, tmax, camera_ray):
-    """(prim or -1, t, u, v) of the closest hit along (o, d) within tmax. Camera rays pass through
-    triangles hidden from the camera (visible to other rays), up to 64 of them."""
-    prim, t32, u32, v32, _ = intersect1(geo.scene, o, d, 0.0, tmax)
+def intersect(geo, o, d, tmin, tmax, camera_ray):
+    """(prim or -1, t, u, v) of the closest hit along (o, d) between tmin and tmax. Camera rays pass
+    through triangles hidden from the camera (visible to other rays), up to 64 of them."""
+    prim, t32, u32, v32, _ = intersect1(geo.scene, o, d, tmin, tmax)
     t, u, v = np.float64(t32), np.float64(u32), np.float64(v32)
     if not camera_ray or geo.camera_visible.shape[0] == 0:
         return prim, t, u, v

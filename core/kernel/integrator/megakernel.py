@@ -4,6 +4,9 @@ one pixel after another, through the stages
   init_from_camera -> [intersect -> lamps crossed -> shade_background | surface emission -> AOVs
                        -> (radiance cache at the end) -> shade_surface] -> film
 
+where shade_surface scatters (the next bounce) or passes through a transparent surface (the same
+bounce, transparency.py).
+
 ``render_pixels`` is the launch: a loop over a batch of pixels that releases the GIL, so the host
 (core/integrators/path.py) runs one batch per thread, and honours Esc and updates the image between
 batches. The scene comes as named tuples of flat arrays (core/device/tables.py).
@@ -13,6 +16,7 @@ import numpy as np
 from ..closure.bsdf import material_albedo
 from ..jit import njit
 from ..math import dot3, max3, mul3, zero_rows
+from ..offset import past
 from ..ray_flags import CAMERA
 from ..ray_kind import camera_ray
 from ..sample.sampler import pixel_hash
@@ -26,6 +30,7 @@ from .params import (
     F_PIXEL_WIDTH,
     I_HAS_EMISSION,
     I_MAX_BOUNCES,
+    I_MAX_TRANSPARENT,
     I_RECURSE,
     I_SEED,
     I_TERMINAL,
@@ -42,18 +47,24 @@ from .path_state import (
     RAY_DIRECTION,
     RAY_ORIGIN,
     RAY_TMAX,
+    RAY_TMIN,
     RAYS,
     SHADOW_RAYS,
     THROUGHPUT,
     THROUGHPUT_EMISSION,
     TRANSPARENT_BACKGROUND,
+    TRANSPARENT_DEPTH,
     get3,
     ray_of,
 )
 from .radiance import add, add_terms
 from .radiance_cache import lookup
 from .shade_background import shade_background, shade_lights_crossed, world_le
-from .shade_surface import shade_surface, surface_emission
+from .shade_surface import PASSED, SCATTERED, shade_surface, surface_emission
+from .transparency import transparency
+
+# Cycles writes the camera ray's data passes at the first surface at least this opaque.
+AOV_ALPHA_THRESHOLD = 0.5
 
 INF = float("inf")
 
@@ -76,13 +87,15 @@ def trace_path(L, terms, s, shading, world_shading, scene, cam, pixel_filter, io
     has_emission = iopt[I_HAS_EMISSION] != 0
     bsdf_emission = iopt[I_USE_BSDF_EMISSION] != 0
     alpha = 1.0
-    for bounce in range(max_bounces + 2):
-        o, d = get3(s, RAY_ORIGIN), get3(s, RAY_DIRECTION)
-        prim, t, u, v = intersect(geo, o, d, s[RAY_TMAX], bounce == 0)
+    aovs_pending = True
+    bounce = 0
+    while True:
+        o, d, tmin = get3(s, RAY_ORIGIN), get3(s, RAY_DIRECTION), s[RAY_TMIN]
+        prim, t, u, v = intersect(geo, o, d, tmin, s[RAY_TMAX], bounce == 0)
         s[RAYS] += 1.0
         collect = bsdf_emission or s[PREV_DELTA] != 0.0
         if bounce > 0 and collect and lights.hit_rows.shape[0] > 0:
-            shade_lights_crossed(L, lights, iopt, fopt, s, o, d, t if prim >= 0 else INF, bounce)
+            shade_lights_crossed(L, lights, iopt, fopt, s, o, d, tmin, t if prim >= 0 else INF, bounce)
         if prim < 0:
             # Film > Transparent: the world the camera (or smooth glass, Transparent Glass) shows is
             # transparent, alpha less the path's mean throughput, as Cycles counts it.
@@ -96,8 +109,9 @@ def trace_path(L, terms, s, shading, world_shading, scene, cam, pixel_filter, io
                     w = (0.0, 0.0, 0.0)          # the world's camera visibility off: black behind
                 if not hidden:
                     add(L, fopt, mul3(get3(s, THROUGHPUT_EMISSION), w), 0)
-                add_aovs(block, MISS_DEPTH, (0.0, 0.0, 0.0),
-                         (min(max(w[0], 0.0), 1.0), min(max(w[1], 0.0), 1.0), min(max(w[2], 0.0), 1.0)))
+                if aovs_pending:
+                    add_aovs(block, MISS_DEPTH, (0.0, 0.0, 0.0),
+                             (min(max(w[0], 0.0), 1.0), min(max(w[1], 0.0), 1.0), min(max(w[2], 0.0), 1.0)))
             elif collect:
                 shade_background(L, lights, shaders, world_shading, iopt, fopt, s, o, d, bounce, hidden)
             break
@@ -110,19 +124,29 @@ def trace_path(L, terms, s, shading, world_shading, scene, cam, pixel_filter, io
             c, m = shading.closures, 0
         if has_emission and collect:
             surface_emission(L, emission, lights, iopt, fopt, s, mid, prim, o, t, d, ng, bounce)
-        if bounce == 0:
-            add_aovs(block, dot3(p, (cam[CAM_FORWARD], cam[CAM_FORWARD + 1], cam[CAM_FORWARD + 2])), ns,
-                     material_albedo(c, m))
+        if bounce == 0 and aovs_pending:
+            T = transparency(c, m)
+            if (T[0] + T[1] + T[2]) / 3.0 <= 1.0 - AOV_ALPHA_THRESHOLD:
+                aovs_pending = False
+                add_aovs(block, dot3(p, (cam[CAM_FORWARD], cam[CAM_FORWARD + 1], cam[CAM_FORWARD + 2])), ns,
+                         material_albedo(c, m))
         if bounce > max_bounces:
             if iopt[I_TERMINAL] != TERMINAL_NONE:
                 lookup(cache, iopt[I_TERMINAL], prim, u, v, not entering, terms)
                 add_terms(L, fopt, get3(s, THROUGHPUT_EMISSION), terms, bounce, bounce + 1)
             break
+        if s[TRANSPARENT_DEPTH] > 0.0 and s[TRANSPARENT_DEPTH] >= iopt[I_MAX_TRANSPARENT]:
+            break                                # Cycles: the surface after the last transparent bounce ends it
         if iopt[I_RECURSE] != RECURSE_ALL:
             if not max3(get3(s, THROUGHPUT)) > 0.0:
                 break
-        if not shade_surface(L, geo, c, lights, shaders, world_shading, iopt, fopt, s, p, ng, ns, nd, n0, p_shadow,
-                             entering, m, pixel, sample, bounce):
+        step = shade_surface(L, geo, c, lights, shaders, world_shading, iopt, fopt, s, p, ng, ns, nd, n0, p_shadow,
+                             entering, m, pixel, sample, bounce)
+        if step == PASSED:
+            s[RAY_TMIN] = past(t)
+        elif step == SCATTERED:
+            bounce += 1
+        else:
             break
     add_sample(block, L, alpha, s[RAYS], s[SHADOW_RAYS])
 

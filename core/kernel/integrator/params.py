@@ -16,7 +16,9 @@ I_TERMINAL = 10          # TERMINAL_*: the radiance cache read beyond the last v
 I_HAS_EMISSION = 11      # some material emits
 I_FILM_TRANSPARENT = 12  # camera rays that escape give alpha 0 and no world colour
 I_WORLD_RAYS = 13        # the rays that see the world: ray_flags.CAMERA, DIFFUSE, GLOSSY, TRANSMIT bits
-N_INT = 14
+I_HAS_TRANSPARENT = 14   # some material may be transparent: shadow rays pass through such surfaces
+I_MAX_TRANSPARENT = 15   # Cycles' Transparent max bounces: surfaces a path or a shadow ray passes through
+N_INT = 16
 
 RECURSE_ALL = -1
 TERMINAL_NONE, TERMINAL_FLAT, TERMINAL_SMOOTH = 0, 1, 2

@@ -20,7 +20,9 @@ DIFFUSE_DEPTH = 18       # diffuse reflections, glossy reflections and transmiss
 GLOSSY_DEPTH = 19
 TRANSMISSION_DEPTH = 20
 TRANSPARENT_BACKGROUND = 21   # 1 while the background this path finds is transparent (Film > Transparent)
-N_FIELDS = 22
+TRANSPARENT_DEPTH = 22   # transparent surfaces passed through (they are no bounce)
+RAY_TMIN = 23            # the ray starts here: past a transparent surface, the ray keeps its origin
+N_FIELDS = 24
 
 
 @njit(inline="always")
@@ -39,4 +41,4 @@ def set3(s, f, v):
 def ray_of(s, bounce):
     """The current ray as kernel/ray_flags.py describes rays."""
     return (1.0 if bounce == 0 else 0.0, float(bounce), s[RAY_FLAGS], s[DIFFUSE_DEPTH], s[GLOSSY_DEPTH],
-            s[TRANSMISSION_DEPTH])
+            s[TRANSMISSION_DEPTH], s[TRANSPARENT_DEPTH])

@@ -23,32 +23,33 @@ def world_le(lights, shaders, world_shading, d, ray):
 
 
 @njit(inline="always")
-def _add_crossed(L, lights, iopt, fopt, s, beta_e, ray, k, o, d, t_surface, bounce):
+def _add_crossed(L, lights, iopt, fopt, s, beta_e, ray, k, o, d, t_min, t_surface, bounce):
     if not visible(ray, int(lights.rows[k, RAYS_SEEN])):
         return
-    Le, pdf = pick.hit(lights, k, o, d, t_surface)
+    Le, pdf = pick.hit(lights, k, o, d, t_min, t_surface)
     if Le[0] > 0.0 or Le[1] > 0.0 or Le[2] > 0.0:
         w = radiance.emission_weight(iopt, s[PREV_PDF], s[PREV_DELTA] != 0.0, pdf)
         radiance.add(L, fopt, scale3(mul3(beta_e, Le), w), bounce)
 
 
 @njit
-def shade_lights_crossed(L, lights, iopt, fopt, s, o, d, t_surface, bounce):
-    """The lamps crossed before t_surface: each one a ray can meet, or with many lamps those whose
+def shade_lights_crossed(L, lights, iopt, fopt, s, o, d, t_min, t_surface, bounce):
+    """The lamps crossed between t_min (past a transparent surface: integrator/transparency.py) and
+    t_surface: each one a ray can meet, or with many lamps those whose
     light-tree boxes the ray crosses (pick.hit tells which of them it meets)."""
     beta_e = get3(s, THROUGHPUT_EMISSION)
     ray = ray_of(s, bounce)
     nodes = lights.tree_nodes
     if nodes.shape[0] == 0:
         for j in range(lights.hit_rows.shape[0]):
-            _add_crossed(L, lights, iopt, fopt, s, beta_e, ray, lights.hit_rows[j], o, d, t_surface, bounce)
+            _add_crossed(L, lights, iopt, fopt, s, beta_e, ray, lights.hit_rows[j], o, d, t_min, t_surface, bounce)
         return
     inv = (1.0 / d[0] if d[0] != 0.0 else INF, 1.0 / d[1] if d[1] != 0.0 else INF, 1.0 / d[2] if d[2] != 0.0 else INF)
-    i = tree.next_crossed(nodes, lights.tree_links, 0, o, inv, t_surface)
+    i = tree.next_crossed(nodes, lights.tree_links, 0, o, inv, t_min, t_surface)
     while i >= 0:
-        _add_crossed(L, lights, iopt, fopt, s, beta_e, ray, lights.tree_links[i, LINK_LIGHT], o, d, t_surface,
+        _add_crossed(L, lights, iopt, fopt, s, beta_e, ray, lights.tree_links[i, LINK_LIGHT], o, d, t_min, t_surface,
                      bounce)
-        i = tree.next_crossed(nodes, lights.tree_links, i + 1, o, inv, t_surface)
+        i = tree.next_crossed(nodes, lights.tree_links, i + 1, o, inv, t_min, t_surface)
 
 
 @njit

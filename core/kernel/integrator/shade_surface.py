@@ -1,6 +1,7 @@
 """The surface stage at a path vertex x: the emission Le(x) that the ray found, then
 next-event estimation (a light sample, its BSDF value and a shadow ray), then a BSDF sample that
-continues the path, with Russian roulette.
+continues the path, with Russian roulette, or a pass through the surface's transparency
+(transparency.py).
 
 Cycles' convention for depth: max_bounces = N does NEE at vertices 0..N and only collects emission
 at vertex N+1. The solution methods restrict which lobes a path continues through (I_RECURSE); the
@@ -17,7 +18,6 @@ from ..light.layout import LOBES_SEEN, NO_MIS, NO_SHADOW
 from ..math import dot3, max3, mul3, normalize3, orthonormal_basis, scale3, to_local, to_world
 from ..offset import shadow_segment, spawn
 from ..ray_kind import light_ray, scattered_flags
-from ..raycast import occluded1
 from ..sample.dimensions import (
     DIM_BOUNCE0,
     DIM_BSDF,
@@ -38,16 +38,20 @@ from .path_state import (
     RAY_FLAGS,
     RAY_ORIGIN,
     RAY_TMAX,
+    RAY_TMIN,
     SHADOW_RAYS,
     THROUGHPUT,
     THROUGHPUT_EMISSION,
     TRANSMISSION_DEPTH,
     TRANSPARENT_BACKGROUND,
+    TRANSPARENT_DEPTH,
     get3,
     set3,
 )
+from .transparency import pass_probability, shadow_transmittance, transparency
 
 FAR = 1e30
+ENDED, SCATTERED, PASSED = 0, 1, 2         # what shade_surface did with the path
 
 
 @njit
@@ -67,10 +71,12 @@ def surface_emission(L, emission, lights, iopt, fopt, s, mid, prim, o, t, d, ng,
 
 @njit
 def next_event(L, geo, closures, lights, shaders, world_shading, iopt, fopt, beta, p, ng, p_shadow, frame,
-               bump_normals, bumped, wo_l, entering, mid, u0, u1, bounce):
+               bump_normals, bumped, wo_l, entering, mid, u0, u1, bounce, bsdf_share, transparent_depth):
     """A light sample in the area form with its shadow ray: light that scatters once more at x.
     Returns whether a shadow ray was cast. ``bump_normals``: (the shading normal before a bump, the
-    diffuse lobe's normal (world), the same in the frame), read where ``bumped``."""
+    diffuse lobe's normal (world), the same in the frame), read where ``bumped``. ``bsdf_share``: the
+    chance the path scatters by the BSDF here rather than pass through (transparency.py), which
+    scales the BSDF strategy's density in the MIS weight."""
     wi, dist, q, nq, Le, pdf, delta, k = pick.sample(lights, p, u0, u1)
     if not pdf > 0.0:
         return False
@@ -85,7 +91,7 @@ def next_event(L, geo, closures, lights, shaders, world_shading, iopt, fopt, bet
                            wi)
     w = 1.0
     if iopt[I_USE_BSDF_EMISSION] != 0 and not delta and lights.rows[k, NO_MIS] == 0.0:
-        w = radiance.power_heuristic(pdf, pdf_bsdf)
+        w = radiance.power_heuristic(pdf, pdf_bsdf * bsdf_share)
     beta_f = mul3(beta, f)
     # A world shader's radiance is evaluated only where the shadow ray finds the sky unblocked.
     world = k == lights.world_row and lights.world_shader >= 0
@@ -96,8 +102,13 @@ def next_event(L, geo, closures, lights, shaders, world_shading, iopt, fopt, bet
     # the lifted point decides (no black facets at the terminator).
     origin = spawn(p, p_shadow, ng, wi_l[2] >= 0.0)
     direction, length = shadow_segment(origin, wi, dist, q, nq)
-    if length > 0.0 and lights.rows[k, NO_SHADOW] == 0.0 and occluded1(geo.scene, origin, direction, 0.0, length):
-        return True
+    if length > 0.0 and lights.rows[k, NO_SHADOW] == 0.0:
+        tr = shadow_transmittance(geo, closures, shaders, world_shading, iopt, fopt, origin, direction, length,
+                                  bounce, transparent_depth)
+        if not max3(tr) > 0.0:
+            return True
+        beta_f = mul3(beta_f, tr)
+        c = mul3(c, tr)
     if world:
         c = scale3(mul3(beta_f, world_radiance(world_shading, shaders, lights.world_shader, wi, light_ray(bounce + 1))),
                    w / pdf)
@@ -110,11 +121,12 @@ def next_event(L, geo, closures, lights, shaders, world_shading, iopt, fopt, bet
 @njit
 def shade_surface(L, geo, closures, lights, shaders, world_shading, iopt, fopt, s, p, ng, ns, nd, n0, p_shadow,
                   entering, mid, pixel, sample, bounce):
-    """NEE, then the BSDF sample that continues the path (written to s); False when the path ends.
-    ``ns`` is the shading frame's normal, ``nd`` the diffuse lobe's and ``n0`` the shading normal
-    before a shader's bump or normal map (all three ns where it has none)."""
+    """NEE, then the BSDF sample that continues the path or the pass through the surface (written to
+    s): ENDED, SCATTERED or PASSED. ``ns`` is the shading frame's normal, ``nd`` the diffuse lobe's and
+    ``n0`` the shading normal before a shader's bump or normal map (all three ns where it has none)."""
     kind = iopt[I_SAMPLER]
-    dim = DIM_BOUNCE0 + DIMS_PER_BOUNCE * bounce
+    transparent_depth = s[TRANSPARENT_DEPTH]
+    dim = DIM_BOUNCE0 + DIMS_PER_BOUNCE * (bounce + int(transparent_depth))     # each vertex its own numbers
     u_rr, u3 = sample_2d_pixel(kind, pixel, sample, dim + DIM_RR_CHOICE)
     d = get3(s, RAY_DIRECTION)
     t, b = orthonormal_basis(ns)
@@ -125,17 +137,28 @@ def shade_surface(L, geo, closures, lights, shaders, world_shading, iopt, fopt, 
     bumped = n0[0] != ns[0] or n0[1] != ns[1] or n0[2] != ns[2] or nd[0] != ns[0] or nd[1] != ns[1] or nd[2] != ns[2]
     nd_l = to_local(nd, t, b, ns) if bumped else (0.0, 0.0, 1.0)
     bump_normals = (n0, nd, nd_l)
+    T = transparency(closures, mid)
+    q = pass_probability(closures, mid, T)
 
-    if iopt[I_USE_NEE] != 0:
+    if iopt[I_USE_NEE] != 0 and q < 1.0:
         u0, u1 = sample_2d_pixel(kind, pixel, sample, dim + DIM_LIGHT)
         if next_event(L, geo, closures, lights, shaders, world_shading, iopt, fopt, beta, p, ng, p_shadow, frame,
-                      bump_normals, bumped, wo_l, entering, mid, u0, u1, bounce):
+                      bump_normals, bumped, wo_l, entering, mid, u0, u1, bounce, 1.0 - q, transparent_depth):
             s[SHADOW_RAYS] += 1.0
+
+    if q > 0.0:
+        if u_rr < q:
+            set3(s, THROUGHPUT, mul3(beta, scale3(T, 1.0 / q)))
+            set3(s, THROUGHPUT_EMISSION, mul3(get3(s, THROUGHPUT_EMISSION), scale3(T, 1.0 / q)))
+            s[TRANSPARENT_DEPTH] = transparent_depth + 1.0
+            return PASSED
+        u_rr = (u_rr - q) / (1.0 - q)            # the pick's number, rescaled, for Russian roulette
+        beta = scale3(beta, 1.0 / (1.0 - q))
 
     u0, u1 = sample_2d_pixel(kind, pixel, sample, dim + DIM_BSDF)
     wi_l, weight, pdf, delta, lobe = bsdf_sample(closures, mid, wo_l, entering, u0, u1, u3, nd_l)
     if not pdf > 0.0:
-        return False
+        return ENDED
     wi = to_world(wi_l, t, b, ns)
     if bumped and not delta:
         f = bump.corrected(scale3(weight, pdf), bsdf_eval_lobes(closures, mid, wo_l, wi_l, entering, DIFFUSE, nd_l),
@@ -155,19 +178,20 @@ def shade_surface(L, geo, closures, lights, shaders, world_shading, iopt, fopt, 
     # Reflection must stay above the geometric surface; refraction is trusted, as in Cycles, and
     # leaves on whichever geometric side it points to.
     if not (above or wi_l[2] < 0.0) or not max3(beta_e) > 0.0:
-        return False
+        return ENDED
     if bounce >= iopt[I_RR_MIN]:
         # Cycles' rule: survive with sqrt of the throughput (terminates a bit later on average).
-        q = min(math.sqrt(max3(beta_e)), 1.0)
-        if not u_rr < q:
-            return False
-        beta, beta_e = scale3(beta, 1.0 / q), scale3(beta_e, 1.0 / q)
+        survive = min(math.sqrt(max3(beta_e)), 1.0)
+        if not u_rr < survive:
+            return ENDED
+        beta, beta_e = scale3(beta, 1.0 / survive), scale3(beta_e, 1.0 / survive)
     set3(s, RAY_ORIGIN, spawn(p, p, ng, above))
     set3(s, RAY_DIRECTION, normalize3(wi))
+    s[RAY_TMIN] = 0.0
     s[RAY_TMAX] = FAR
     set3(s, THROUGHPUT, beta)
     set3(s, THROUGHPUT_EMISSION, beta_e)
-    s[PREV_PDF] = pdf
+    s[PREV_PDF] = pdf * (1.0 - q)
     s[PREV_DELTA] = 1.0 if delta else 0.0
     transmitted = wi_l[2] < 0.0
     if not (transmitted and lobe == GLASS and closures.params[mid, G_ROUGHNESS] <= fopt[F_TRANSPARENT_ROUGHNESS]):
@@ -175,4 +199,4 @@ def shade_surface(L, geo, closures, lights, shaders, world_shading, iopt, fopt, 
     s[RAY_FLAGS] = scattered_flags(lobe == DIFFUSE, delta, transmitted)
     depth = TRANSMISSION_DEPTH if transmitted else (DIFFUSE_DEPTH if lobe == DIFFUSE else GLOSSY_DEPTH)
     s[depth] += 1.0
-    return True
+    return SCATTERED

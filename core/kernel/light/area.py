@@ -32,11 +32,11 @@ def area_pdf(area, t, cos_l):
 
 
 @njit(inline="always")
-def lamp_front_hit(rows, k, o, d, tmax):
+def lamp_front_hit(rows, k, o, d, tmin, tmax):
     """Where the ray meets the front of area lamp k's plane (centre POS, emitting normal DIR):
     (t, cos_l, a, b) with the hit at POS + a EDGE_U + b EDGE_V, edges of any angle; t = -1 where it
     does not."""
-    t, cos_l, q = front_hit(o, d, col3(rows, k, POS), col3(rows, k, DIR), tmax)
+    t, cos_l, q = front_hit(o, d, col3(rows, k, POS), col3(rows, k, DIR), tmin, tmax)
     u, v = col3(rows, k, EDGE_U), col3(rows, k, EDGE_V)
     uu, uv, vv = dot3(u, u), dot3(u, v), dot3(v, v)
     det = uu * vv - uv * uv
@@ -47,13 +47,13 @@ def lamp_front_hit(rows, k, o, d, tmax):
 
 
 @njit(inline="always")
-def front_hit(o, d, c, n, tmax):
-    """Where the ray (o, d) meets, before tmax, the front (the side n faces) of the plane through c:
+def front_hit(o, d, c, n, tmin, tmax):
+    """Where the ray (o, d) meets, between tmin and tmax, the front (the side n faces) of the plane through c:
     (t, cos_l, hit point relative to c), and t = -1 where it does not."""
     denom = dot3(d, n)
     if not denom < 0.0:
         return -1.0, 0.0, (0.0, 0.0, 0.0)
     t = dot3(sub3(c, o), n) / denom
-    if not (t > 0.0 and t < tmax):
+    if not (t > tmin and t < tmax):
         return -1.0, 0.0, (0.0, 0.0, 0.0)
     return t, -denom, sub3(madd3(o, d, t), c)

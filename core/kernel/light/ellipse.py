@@ -21,9 +21,9 @@ def sample(rows, k, p, u0, u1):
 
 
 @njit
-def hit(rows, k, o, d, tmax):
-    """(Le, pdf) of the ellipse's front met by the ray (o, d) before tmax; pdf 0 on a miss."""
-    t, cos_l, a, b = lamp_front_hit(rows, k, o, d, tmax)      # a, b in diameters
+def hit(rows, k, o, d, tmin, tmax):
+    """(Le, pdf) of the ellipse's front met by the ray (o, d) between tmin and tmax; pdf 0 on a miss."""
+    t, cos_l, a, b = lamp_front_hit(rows, k, o, d, tmin, tmax)      # a, b in diameters
     if t < 0.0 or 4.0 * (a * a + b * b) > 1.0:
         return ZERO3, 0.0
     return col3(rows, k, LE), area_pdf(rows[k, AREA], t, cos_l)

@@ -67,22 +67,22 @@ def sample(lights, p, u0, u1):
 
 
 @njit
-def hit(lights, k, o, d, tmax):
-    """(Le, pdf) of analytic light k (sphere, disk or rectangle) met by the ray (o, d) before tmax; 0 for
+def hit(lights, k, o, d, tmin, tmax):
+    """(Le, pdf) of analytic light k (sphere, disk or rectangle) met by the ray (o, d) between tmin and tmax; 0 for
     any other light, and for a lamp whose Multiple Importance is off."""
     rows = lights.rows
     kind = lights.tag[k]
     if rows[k, NO_MIS] != 0.0:
         return ZERO3, 0.0
     if kind == POINT:
-        Le, pdf = point.hit(rows, k, o, d, tmax)
+        Le, pdf = point.hit(rows, k, o, d, tmin, tmax)
     elif kind == SPOT:
-        Le, pdf = spot.hit(rows, k, o, d, tmax)
+        Le, pdf = spot.hit(rows, k, o, d, tmin, tmax)
     elif kind == RECT:
-        Le, pdf = rect.hit(rows, k, o, d, tmax)
+        Le, pdf = rect.hit(rows, k, o, d, tmin, tmax)
         Le = scale3(Le, spread_attenuation(rows, k, d))
     elif kind == ELLIPSE:
-        Le, pdf = ellipse.hit(rows, k, o, d, tmax)
+        Le, pdf = ellipse.hit(rows, k, o, d, tmin, tmax)
         Le = scale3(Le, spread_attenuation(rows, k, d))
     else:
         Le, pdf = ZERO3, 0.0

@@ -71,8 +71,8 @@ def sample(rows, k, p, u0, u1):
 
 
 @njit
-def hit(rows, k, o, d, tmax):
-    """(Le, pdf) of the sphere or disk met by the ray (o, d) before tmax; pdf 0 on a miss (and for
+def hit(rows, k, o, d, tmin, tmax):
+    """(Le, pdf) of the sphere or disk met by the ray (o, d) between tmin and tmax; pdf 0 on a miss (and for
     the delta point, which no ray meets). A ray from inside the sphere collects nothing."""
     r = rows[k, RADIUS]
     if r <= 0.0:
@@ -80,7 +80,7 @@ def hit(rows, k, o, d, tmax):
     Le = col3(rows, k, LE)
     if rows[k, SOFT] != 0.0:
         c, r, n = _facing_disk(rows, k, o)
-        t, cos_l, q = front_hit(o, d, c, n, tmax)
+        t, cos_l, q = front_hit(o, d, c, n, tmin, tmax)
         if t < 0.0 or dot3(q, q) > r * r:
             return ZERO3, 0.0
         return Le, area_pdf(rows[k, AREA], t, cos_l)
@@ -91,6 +91,6 @@ def hit(rows, k, o, d, tmax):
     if perp2 > r * r or c2 <= r * r:
         return ZERO3, 0.0
     t = proj - math.sqrt(max(r * r - perp2, 0.0))
-    if not (t > 0.0 and t < tmax):
+    if not (t > tmin and t < tmax):
         return ZERO3, 0.0
     return Le, uniform_cone_pdf(max(sphere_one_minus_cos(r * r, c2), 1e-300))

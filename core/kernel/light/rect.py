@@ -101,9 +101,9 @@ def sample(rows, k, p, u0, u1):
 
 
 @njit
-def hit(rows, k, o, d, tmax):
-    """(Le, pdf) of the rectangle's front met by the ray (o, d) before tmax; pdf 0 on a miss."""
-    t, cos_l, a, b = lamp_front_hit(rows, k, o, d, tmax)
+def hit(rows, k, o, d, tmin, tmax):
+    """(Le, pdf) of the rectangle's front met by the ray (o, d) between tmin and tmax; pdf 0 on a miss."""
+    t, cos_l, a, b = lamp_front_hit(rows, k, o, d, tmin, tmax)
     if t < 0.0 or abs(a) > 0.5 or abs(b) > 0.5:
         return ZERO3, 0.0
     _, S, use = _seen_from(rows, k, o)

@@ -28,6 +28,6 @@ def sample(rows, k, p, u0, u1):
 
 
 @njit
-def hit(rows, k, o, d, tmax):
-    Le, pdf = point.hit(rows, k, o, d, tmax)
+def hit(rows, k, o, d, tmin, tmax):
+    Le, pdf = point.hit(rows, k, o, d, tmin, tmax)
     return scale3(Le, falloff(rows, k, neg3(d))), pdf

@@ -101,9 +101,9 @@ def probability(nodes, links, leaf, p):
 
 
 @njit(inline="always")
-def _box_crossed(nodes, i, o, inv, tmax):
-    """Whether the ray o + t d, t in [0, tmax], meets node i's box (slabs; inv = 1 / d)."""
-    t0, t1 = 0.0, tmax
+def _box_crossed(nodes, i, o, inv, tmin, tmax):
+    """Whether the ray o + t d, t in [tmin, tmax], meets node i's box (slabs; inv = 1 / d)."""
+    t0, t1 = tmin, tmax
     for a in range(3):
         near = (nodes[i, NODE_MIN + a] - o[a]) * inv[a]
         far = (nodes[i, NODE_MAX + a] - o[a]) * inv[a]
@@ -116,14 +116,14 @@ def _box_crossed(nodes, i, o, inv, tmax):
 
 
 @njit
-def next_crossed(nodes, links, i, o, inv, tmax):
-    """The next leaf at or after node i (pre-order) whose box the ray crosses before tmax, or -1.
+def next_crossed(nodes, links, i, o, inv, tmin, tmax):
+    """The next leaf at or after node i (pre-order) whose box the ray crosses between tmin and tmax, or -1.
 
     The builder lays nodes out in pre-order: a node's left child follows it, and its subtree spans
     2 x NODE_COUNT - 1 entries, so a missed box is skipped without a stack."""
     m = nodes.shape[0]
     while i < m:
-        if _box_crossed(nodes, i, o, inv, tmax):
+        if _box_crossed(nodes, i, o, inv, tmin, tmax):
             if links[i, LINK_LEFT] < 0:
                 return i
             i += 1

@@ -29,6 +29,7 @@ from .ops import (
     CTX_IS_DIFFUSE,
     CTX_IS_GLOSSY,
     CTX_IS_REFLECTION,
+    CTX_IS_SHADOW,
     CTX_IS_SINGULAR,
     CTX_IS_TRANSMISSION,
     CTX_N,
@@ -40,6 +41,7 @@ from .ops import (
     CTX_TANGENT,
     CTX_TANGENT_SIGN,
     CTX_TRANSMISSION_DEPTH,
+    CTX_TRANSPARENT_DEPTH,
     CTX_UV,
 )
 
@@ -78,6 +80,8 @@ def _light_path(ctx, ray, length):
     ctx[CTX_DIFFUSE_DEPTH] = ray[rk.DIFFUSE_DEPTH]
     ctx[CTX_GLOSSY_DEPTH] = ray[rk.GLOSSY_DEPTH]
     ctx[CTX_TRANSMISSION_DEPTH] = ray[rk.TRANSMISSION_DEPTH]
+    ctx[CTX_IS_SHADOW] = 1.0 if flags & rk.SHADOW else 0.0
+    ctx[CTX_TRANSPARENT_DEPTH] = ray[rk.TRANSPARENT_DEPTH]
 
 
 @njit

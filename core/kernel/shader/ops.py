@@ -80,7 +80,9 @@ CTX_IS_TRANSMISSION = 57
 CTX_DIFFUSE_DEPTH = 58
 CTX_GLOSSY_DEPTH = 59
 CTX_TRANSMISSION_DEPTH = 60
-N_CTX = 61
+CTX_IS_SHADOW = 61
+CTX_TRANSPARENT_DEPTH = 62
+N_CTX = 63
 
 # Math node operations (Blender's order of its enum is not relied on: the compiler maps names).
 MATH_NAMES = ("ADD", "SUBTRACT", "MULTIPLY", "DIVIDE", "MULTIPLY_ADD", "POWER", "LOGARITHM", "SQRT",

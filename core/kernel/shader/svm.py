@@ -79,11 +79,12 @@ from .voronoi import voronoi_texture
 
 # The evaluation's state row: each lobe's summed weight (parameters of two lobes of one kind
 # average by weight), the emission, the shading normal and whether one was set.
-ST_LOBE_WEIGHT = 0
-ST_EMISSION = 4
-ST_NORMAL = 7
-ST_HAS_NORMAL = 10
-N_STATE = 11
+ST_LOBE_WEIGHT = 0          # the four BSDF lobes, then the transparency (closure/layout.py bits)
+ST_EMISSION = 5
+ST_NORMAL = 8
+ST_HAS_NORMAL = 11
+N_STATE = 12
+N_WEIGHTS = 5
 
 
 @njit(inline="always")
@@ -278,7 +279,7 @@ def _fresnel(ior, n, ctx):
 def _lobe(row, state, bit, col, reg, block, ncols, w):
     """Add a lobe: weight block[0:3] x w to the row's weight, and its parameters averaged into the
     row's by weight (a lobe's first parameters replace the defaults)."""
-    k = 0 if bit == 1 else (1 if bit == 2 else (2 if bit == 4 else 3))
+    k = 0 if bit == 1 else (1 if bit == 2 else (2 if bit == 4 else (3 if bit == 8 else 4)))
     weight = (max(reg[block] * w, 0.0), max(reg[block + 1] * w, 0.0), max(reg[block + 2] * w, 0.0))
     wb = weight[0] + weight[1] + weight[2]
     if not wb > 0.0:
@@ -449,7 +450,7 @@ def evaluate(sh, m, ctx, reg, state, row):
                 _put3(state, ST_NORMAL, n)
                 state[ST_HAS_NORMAL] = 1.0
     mask = 0
-    for k in range(4):
+    for k in range(N_WEIGHTS):
         if state[ST_LOBE_WEIGHT + k] > 0.0:
             mask |= 1 << k
     return mask
