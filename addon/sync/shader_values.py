@@ -499,18 +499,34 @@ class ValueCompiler:
         d = self.input_value(node, 2, 1, groups) if ins[2].enabled else None
         return {"Value": (self.b.math(node.operation, a, c, d, clamp=node.use_clamp), 1)}
 
+    def _map_range(self, kind, value, lo, hi, to_lo, to_hi, steps, flags):
+        block = self.b.block([(hi, 1), (to_lo, 1), (to_hi, 1), (steps, 1)])
+        return self.b.scalar_op(O.OP_MAP_RANGE, (kind, value, lo, block), ins=[(value, 1), (lo, 1), (block, 4)],
+                                out_width=1, after=(flags,))
+
     def val_ShaderNodeMapRange(self, node, groups):
-        if node.data_type != "FLOAT":
-            self.warn(node, "vector map range is not supported yet")
-            return {}
+        """Float: inputs 0-5 (Value, From Min, From Max, To Min, To Max, Steps). Vector: inputs 6-11,
+        each channel mapped on its own, as Cycles' vector node (an empty range gives To Min)."""
+        kind, clamp = O.RANGE[node.interpolation_type], 1 if node.clamp else 0
+        if node.data_type == "FLOAT_VECTOR":
+            ins = [self.input_value(node, k, 3, groups) for k in range(6, 12)]
+            return {"Vector": (self.b.block([(self._map_range(kind, *(r + c for r in ins), clamp | 2), 1)
+                                             for c in range(3)]), 3)}
+        ins = [self.input_value(node, k, 1, groups) for k in range(5)]
+        steps = self.input_value(node, 5, 1, groups) if node.inputs[5].enabled else self.b.const(4.0)
+        return {"Result": (self._map_range(kind, *ins, steps, clamp), 1)}
+
+    def val_ShaderNodeVectorRotate(self, node, groups):
         b = self.b
-        value, lo = self.input_value(node, 0, 1, groups), self.input_value(node, 1, 1, groups)
-        rest = [(self.input_value(node, k, 1, groups), 1) for k in (2, 3, 4)]
-        steps = self.input_value(node, 5, 1, groups) if node.inputs[5].enabled else b.const(4.0)
-        block = b.block(rest + [(steps, 1)])
-        out = b.scalar_op(O.OP_MAP_RANGE, (O.RANGE[node.interpolation_type], value, lo, block),
-                          ins=[(value, 1), (lo, 1), (block, 4)], out_width=1, after=(1 if node.clamp else 0,))
-        return {"Result": (out, 1)}
+        kind = node.rotation_type
+        vec, centre = self._in(node, groups, "Vector", 3), self._in(node, groups, "Center", 3)
+        axis = self._in(node, groups, "Axis", 3) if kind == "AXIS_ANGLE" else b.const(0.0, 0.0, 1.0)
+        angle = self._in(node, groups, "Angle", 1) if kind != "EULER_XYZ" else b.const(0.0)
+        rotation = self._in(node, groups, "Rotation", 3) if kind == "EULER_XYZ" else b.const(0.0, 0.0, 0.0)
+        block = b.block([(axis, 3), (angle, 1), (rotation, 3)])
+        out = b.scalar_op(O.OP_VECTOR_ROTATE, (O.ROTATE[kind], vec, centre, block),
+                          ins=[(vec, 3), (centre, 3), (block, 7)], after=(1 if node.invert else 0,))
+        return {"Vector": (out, 3)}
 
     def val_ShaderNodeClamp(self, node, groups):
         b = self.b
@@ -531,22 +547,18 @@ class ValueCompiler:
     def val_ShaderNodeCombineXYZ(self, node, groups):
         return {"Vector": (self._combine(node, groups, ("X", "Y", "Z")), 3)}
 
-    def _color_mode(self, node):
-        mode = getattr(node, "mode", "RGB")
-        if mode == "HSL":
-            self.warn(node, "mode HSL is not supported yet; using HSV")
-        return mode
-
     def val_ShaderNodeSeparateColor(self, node, groups):
         col = self._in(node, groups, "Color", 3)
-        if self._color_mode(node) != "RGB":
-            col = self.b.scalar_op(O.OP_SEPARATE_HSV, (col,), ins=[(col, 3)])
+        mode = getattr(node, "mode", "RGB")
+        if mode != "RGB":
+            col = self.b.scalar_op(O.OP_SEPARATE_HSV, (col,), ins=[(col, 3)], after=(1 if mode == "HSL" else 0,))
         return self._separate(col, ("Red", "Green", "Blue"))
 
     def val_ShaderNodeCombineColor(self, node, groups):
         col = self._combine(node, groups, ("Red", "Green", "Blue"))
-        if self._color_mode(node) != "RGB":
-            col = self.b.scalar_op(O.OP_COMBINE_HSV, (col,), ins=[(col, 3)])
+        mode = getattr(node, "mode", "RGB")
+        if mode != "RGB":
+            col = self.b.scalar_op(O.OP_COMBINE_HSV, (col,), ins=[(col, 3)], after=(1 if mode == "HSL" else 0,))
         return {"Color": (col, 3)}
 
     def val_ShaderNodeSeparateRGB(self, node, groups):

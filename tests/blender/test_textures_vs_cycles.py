@@ -218,3 +218,82 @@ PATTERN_CASES = {
 def test_pattern_texture_is_cycles_pattern(bpy_module, tmp_path, case):
     kind, output, props = PATTERN_CASES[case]
     _agree(bpy_module, lambda shift: _pattern(kind, output, **props), "3D", tmp_path)
+
+
+def _converter(kind, output, setup):
+    """A converter node fed the direction (through ``setup(tree, node, direction)``), its output made
+    positive; Vector Rotate, Separate/Combine Color in HSL and the vector Map Range."""
+    def build(tree, direction):
+        n = tree.nodes.new(kind)
+        setup(tree, n, direction)
+        out = n.outputs[output]
+        if out.type != "VECTOR" and out.type != "RGBA":
+            combine = tree.nodes.new("ShaderNodeCombineXYZ")
+            for k, name in enumerate(("X", "Y", "Z")):
+                tree.links.new(n.outputs[k], combine.inputs[name])
+            out = combine.outputs[0]
+        return _positive(tree, out)
+    return build
+
+
+def _rotate(kind, invert=False):
+    def setup(tree, n, direction):
+        n.rotation_type, n.invert = kind, invert
+        _sock(n, "Center").default_value = (0.2, -0.1, 0.3)
+        _sock(n, "Axis").default_value = (1.0, 2.0, -0.5)
+        _sock(n, "Angle").default_value = 1.1
+        _sock(n, "Rotation").default_value = (0.4, -0.7, 1.3)
+        tree.links.new(direction, _sock(n, "Vector"))
+    return setup
+
+
+def _hsl(separate):
+    def setup(tree, n, direction):
+        n.mode = "HSL"
+        if separate:
+            tree.links.new(_positive(tree, direction), n.inputs[0])
+        else:
+            sep = tree.nodes.new("ShaderNodeSeparateXYZ")
+            tree.links.new(_positive(tree, direction), sep.inputs[0])
+            for k in range(3):
+                tree.links.new(sep.outputs[k], n.inputs[k])
+    return setup
+
+
+def _map_range_vector(kind, clamp, degenerate=False):
+    def setup(tree, n, direction):
+        n.data_type, n.interpolation_type, n.clamp = "FLOAT_VECTOR", kind, clamp
+        ins = {s.identifier: s for s in n.inputs}
+        ins["From_Min_FLOAT3"].default_value = (-0.5, 0.2, -1.0)
+        ins["From_Max_FLOAT3"].default_value = (0.5, 0.2 if degenerate else 0.9, 0.3)
+        ins["To_Min_FLOAT3"].default_value = (0.1, 0.7, 2.0)
+        ins["To_Max_FLOAT3"].default_value = (1.5, -0.4, 0.5)
+        ins["Steps_FLOAT3"].default_value = (3.0, 5.0, 0.0)
+        tree.links.new(direction, ins["Vector"])
+    return setup
+
+
+CONVERTER_CASES = {
+    "rotate-axis-angle": ("ShaderNodeVectorRotate", "Vector", _rotate("AXIS_ANGLE")),
+    "rotate-axis-angle-inverted": ("ShaderNodeVectorRotate", "Vector", _rotate("AXIS_ANGLE", True)),
+    "rotate-x": ("ShaderNodeVectorRotate", "Vector", _rotate("X_AXIS")),
+    "rotate-y-inverted": ("ShaderNodeVectorRotate", "Vector", _rotate("Y_AXIS", True)),
+    "rotate-z": ("ShaderNodeVectorRotate", "Vector", _rotate("Z_AXIS")),
+    "rotate-euler": ("ShaderNodeVectorRotate", "Vector", _rotate("EULER_XYZ")),
+    "rotate-euler-inverted": ("ShaderNodeVectorRotate", "Vector", _rotate("EULER_XYZ", True)),
+    "separate-hsl": ("ShaderNodeSeparateColor", "Red", _hsl(True)),
+    "combine-hsl": ("ShaderNodeCombineColor", "Color", _hsl(False)),
+    "map-range-vector-linear-clamped": ("ShaderNodeMapRange", "Vector", _map_range_vector("LINEAR", True)),
+    "map-range-vector-stepped": ("ShaderNodeMapRange", "Vector", _map_range_vector("STEPPED", False)),
+    "map-range-vector-smoothstep": ("ShaderNodeMapRange", "Vector", _map_range_vector("SMOOTHSTEP", True)),
+    "map-range-vector-smootherstep-empty-range": ("ShaderNodeMapRange", "Vector",
+                                                  _map_range_vector("SMOOTHERSTEP", False, True)),
+}
+
+
+@pytest.mark.parametrize("case", list(CONVERTER_CASES))
+def test_converter_is_cycles_converter(bpy_module, tmp_path, case):
+    """Vector Rotate (each type, inverted), HSL colours and the vector Map Range against Cycles, as
+    the textures: one sample per pixel of the world's colour."""
+    kind, output, setup = CONVERTER_CASES[case]
+    _agree(bpy_module, lambda shift: _converter(kind, output, setup), "3D", tmp_path)

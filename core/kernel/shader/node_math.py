@@ -348,6 +348,35 @@ def rgb_to_hsv(c):
 
 
 @njit
+def rgb_to_hsl(c):
+    r, g, b = c
+    cmax = max(r, max(g, b))
+    cmin = min(r, min(g, b))
+    light = min(1.0, (cmax + cmin) / 2.0)
+    if cmax == cmin:
+        return (0.0, 0.0, light)
+    d = cmax - cmin
+    s = d / (2.0 - cmax - cmin) if light > 0.5 else d / (cmax + cmin)
+    if cmax == r:
+        h = (g - b) / d + (6.0 if g < b else 0.0)
+    elif cmax == g:
+        h = (b - r) / d + 2.0
+    else:
+        h = (r - g) / d + 4.0
+    return (h / 6.0, s, light)
+
+
+@njit
+def hsl_to_rgb(hsl):
+    h, s, light = hsl
+    chroma = (1.0 - abs(2.0 * light - 1.0)) * s
+    r = min(max(abs(h * 6.0 - 3.0) - 1.0, 0.0), 1.0)
+    g = min(max(2.0 - abs(h * 6.0 - 2.0), 0.0), 1.0)
+    b = min(max(2.0 - abs(h * 6.0 - 4.0), 0.0), 1.0)
+    return ((r - 0.5) * chroma + light, (g - 0.5) * chroma + light, (b - 0.5) * chroma + light)
+
+
+@njit
 def hsv_to_rgb(hsv):
     h, s, v = hsv
     if s == 0.0:

@@ -20,7 +20,8 @@ OP_MAPPING = 9       # a: MAPPING_*, b: vector, c: location, d: rotation, e: sca
 OP_TABLE = 10        # a: table offset, b: input, c: out colour, d: out alpha, e: TABLE_*
 OP_RGB_TO_BW = 11    # a: colour, b: out
 OP_INVERT = 12       # a: factor, b: colour, c: out
-OP_MAP_RANGE = 13    # a: RANGE_*, b: value, c: from min, d: block (from max, to min, to max, steps), e: out, f: clamp
+OP_MAP_RANGE = 13    # a: RANGE_*, b: value, c: from min, d: block (from max, to min, to max, steps), e: out,
+                     # f: 1 clamp | 2 a channel of the vector node (an empty range gives to min, not 0)
 OP_BUMP = 14         # a: block (strength, distance, h_center, h_x, h_y, filter width), b: normal in, c: out, d: invert
 OP_NORMAL_MAP = 15   # a: NMAP_*, b: strength, c: colour, d: out
 OP_OFFSET = 16       # a: 0 centre, 1 x, 2 y: where the next instructions read coordinates (bump's taps), b: scale
@@ -28,8 +29,8 @@ OP_LOBE = 17         # a: lobe bit, b: first column, c: parameter block, d: colu
 OP_EMIT = 18         # a: colour, b: strength, c: mix weight
 OP_SET_NORMAL = 19   # a: normal
 OP_CURVES = 20       # a: table offset, b: factor, c: input (vector or colour), d: out, e: TABLE_* (RGB or vector)
-OP_SEPARATE_HSV = 21  # a: colour, b: out (h, s, v)
-OP_COMBINE_HSV = 22   # a: (h, s, v), b: out colour
+OP_SEPARATE_HSV = 21  # a: colour, b: out (h, s, v), c: 1 for (h, s, l)
+OP_COMBINE_HSV = 22   # a: (h, s, v), b: out colour, c: 1 from (h, s, l)
 OP_HUE_SAT = 23      # a: block (hue, saturation, value, factor), b: colour, c: out
 OP_BRIGHT_CONTRAST = 24  # a: colour, b: bright, c: contrast, d: out
 OP_GAMMA = 25        # a: colour, b: gamma, c: out
@@ -49,6 +50,7 @@ OP_MAGIC = 34        # a: vector, b: block (scale, distortion), c: depth, d: out
 OP_BRICK = 35        # a: block (vector, colour 1, colour 2, mortar, scale, mortar size, mortar smooth, bias,
                      # brick width, row height, offset, squash), b: offset frequency, c: squash frequency,
                      # d: out colour, e: out factor
+OP_VECTOR_ROTATE = 36  # a: ROTATE_*, b: vector, c: centre, d: block (axis, angle, rotation), e: out, f: invert
 
 # The shading point's context: what OP_CONTEXT reads (world space, camera-relative).
 CTX_P = 0            # position
@@ -107,6 +109,7 @@ INTERP = {"Closest": 0, "Linear": 1, "Cubic": 2, "Smart": 2}
 EXTEND = {"REPEAT": 0, "EXTEND": 1, "CLIP": 2, "MIRROR": 3}
 MAPPING = {"POINT": 0, "TEXTURE": 1, "VECTOR": 2, "NORMAL": 3}
 RANGE = {"LINEAR": 0, "STEPPED": 1, "SMOOTHSTEP": 2, "SMOOTHERSTEP": 3}
+ROTATE = {"AXIS_ANGLE": 0, "X_AXIS": 1, "Y_AXIS": 2, "Z_AXIS": 3, "EULER_XYZ": 4}
 NMAP = {"TANGENT": 0, "OBJECT": 1, "WORLD": 2}
 ENV = {"EQUIRECTANGULAR": 0, "MIRROR_BALL": 1}
 NOISE = {"MULTIFRACTAL": 0, "FBM": 1, "HYBRID_MULTIFRACTAL": 2, "RIDGED_MULTIFRACTAL": 3, "HETERO_TERRAIN": 4}

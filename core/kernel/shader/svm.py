@@ -13,7 +13,7 @@ from ..light.world import map_direction
 from ..math import add3, cross3, dot3, normalize3, scale3
 from ..ray_kind import light_ray
 from .context import background_context, fill_context
-from .node_math import blend, hsv_to_rgb, math_op, rgb_to_hsv, vector_math
+from .node_math import blend, hsl_to_rgb, hsv_to_rgb, math_op, rgb_to_hsl, rgb_to_hsv, vector_math
 from .noise import noise_texture, white_noise
 from .ops import (
     CTX_BACKFACING,
@@ -66,6 +66,7 @@ from .ops import (
     OP_SET_NORMAL,
     OP_TABLE,
     OP_VECTOR_MATH,
+    OP_VECTOR_ROTATE,
     OP_VORONOI,
     OP_WAVE,
     OP_WHITE_NOISE,
@@ -191,10 +192,34 @@ def _curve(tables, block, channel, x):
 
 
 @njit
-def _map_range(kind, x, from_min, from_max, to_min, to_max, steps, clamp):
-    if from_max == from_min:
+def _rotate_about(p, axis, angle):
+    """p turned by ``angle`` about the unit ``axis`` (Rodrigues' formula)."""
+    c, s = math.cos(angle), math.sin(angle)
+    k = dot3(axis, p) * (1.0 - c)
+    x = cross3(axis, p)
+    return (p[0] * c + x[0] * s + axis[0] * k, p[1] * c + x[1] * s + axis[1] * k, p[2] * c + x[2] * s + axis[2] * k)
+
+
+@njit
+def _vector_rotate(kind, v, centre, axis, angle, rotation, invert):
+    """Cycles' Vector Rotate: v turned about centre by an axis and angle, a fixed axis, or an XYZ Euler."""
+    p = (v[0] - centre[0], v[1] - centre[1], v[2] - centre[2])
+    if kind == 4:
+        m = _euler(rotation)
+        return add3(_rotate_inverse(m, p) if invert else _rotate(m, p), centre)
+    if kind != 0:
+        axis = (1.0 if kind == 1 else 0.0, 1.0 if kind == 2 else 0.0, 1.0 if kind == 3 else 0.0)
+    length = math.sqrt(dot3(axis, axis))
+    if length == 0.0:
+        return v
+    return add3(_rotate_about(p, scale3(axis, 1.0 / length), -angle if invert else angle), centre)
+
+
+@njit
+def _map_range(kind, x, from_min, from_max, to_min, to_max, steps, clamp, vector):
+    if from_max == from_min and not vector:
         return 0.0
-    f = (x - from_min) / (from_max - from_min)
+    f = (x - from_min) / (from_max - from_min) if from_max != from_min else 0.0
     if kind == 1:
         f = math.floor(f * (steps + 1.0)) / steps if steps > 0.0 else 0.0
     elif kind == 2:
@@ -403,7 +428,7 @@ def evaluate(sh, m, ctx, reg, state, row):
             for k in range(3):
                 reg[c + k] = (1.0 - t) * reg[b + k] + t * (1.0 - reg[b + k])
         elif op == OP_MAP_RANGE:
-            reg[e] = _map_range(a, reg[b], reg[c], reg[d], reg[d + 1], reg[d + 2], reg[d + 3], f != 0)
+            reg[e] = _map_range(a, reg[b], reg[c], reg[d], reg[d + 1], reg[d + 2], reg[d + 3], f & 1 != 0, f & 2 != 0)
         elif op == OP_OFFSET:
             tap, tap_scale = a, max(reg[b], 1e-6)
         elif op == OP_BUMP:
@@ -412,9 +437,11 @@ def evaluate(sh, m, ctx, reg, state, row):
         elif op == OP_NORMAL_MAP:
             _put3(reg, d, _normal_map(a, reg[b], _v3(reg, c), ctx))
         elif op == OP_SEPARATE_HSV:
-            _put3(reg, b, rgb_to_hsv(_v3(reg, a)))
+            _put3(reg, b, rgb_to_hsl(_v3(reg, a)) if c else rgb_to_hsv(_v3(reg, a)))
         elif op == OP_COMBINE_HSV:
-            _put3(reg, b, hsv_to_rgb(_v3(reg, a)))
+            _put3(reg, b, hsl_to_rgb(_v3(reg, a)) if c else hsv_to_rgb(_v3(reg, a)))
+        elif op == OP_VECTOR_ROTATE:
+            _put3(reg, e, _vector_rotate(a, _v3(reg, b), _v3(reg, c), _v3(reg, d), reg[d + 3], _v3(reg, d + 4), f != 0))
         elif op == OP_HUE_SAT:
             col = _v3(reg, b)
             h, s, v = rgb_to_hsv(col)
