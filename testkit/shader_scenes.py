@@ -562,3 +562,73 @@ def shadowless_sphere():
 
 SCENES["transparent_cards"] = transparent_cards
 SCENES["shadowless_sphere"] = shadowless_sphere
+
+
+def _painted(obj, seed):
+    """Mesh attributes as painting and geometry nodes leave them: a corner byte colour (the render
+    colour attribute), a point float colour, a face float and a point vector."""
+    mesh = obj.data
+    rng = np.random.default_rng(seed)
+    col = mesh.color_attributes.new("Col", "BYTE_COLOR", "CORNER")
+    col.data.foreach_set("color", rng.random(4 * len(col.data)).astype(np.float32))
+    mesh.color_attributes.render_color_index = mesh.color_attributes.active_color_index = 0
+    paint = mesh.color_attributes.new("Paint", "FLOAT_COLOR", "POINT")
+    co = np.array([v.co[:] for v in mesh.vertices])
+    rgba = np.concatenate([0.5 + 0.5 * np.sin(3 * co), np.ones((len(co), 1))], axis=1)
+    paint.data.foreach_set("color", rgba.astype(np.float32).ravel())
+    mask = mesh.attributes.new("Mask", "FLOAT", "FACE")
+    mask.data.foreach_set("value", (rng.random(len(mask.data)) > 0.5).astype(np.float32))
+    offset = mesh.attributes.new("Offset", "FLOAT_VECTOR", "POINT")
+    offset.data.foreach_set("vector", (co * np.array([1.0, -0.5, 2.0])).astype(np.float32).ravel())
+
+
+def _attribute_node(tree, name, output):
+    node = tree.nodes.new("ShaderNodeAttribute")
+    node.attribute_name = name
+    return node.outputs[output]
+
+
+def mesh_attributes():
+    """Mesh attributes driving materials, in the studio: a card whose Base Color is its Color Attribute
+    (the render colour, no name given), a sphere coloured by a point colour through an Attribute
+    node and a card mixing a diffuse and a glossy by a face mask, its colour a point vector."""
+    scene = bs._empty()
+    _lit_stage(scene)
+    card_mat, tree, out = _material("VertexColour")
+    bsdf = _principled(tree, out, Roughness=0.7)
+    tree.links.new(tree.nodes.new("ShaderNodeVertexColor").outputs["Color"], bsdf.inputs["Base Color"])
+    bpy.ops.mesh.primitive_grid_add(x_subdivisions=7, y_subdivisions=7, size=1.0, location=(-0.55, 0.0, 1.7),
+                                    rotation=(math.radians(90), 0, 0))
+    _painted(bpy.context.active_object, 1)
+    bpy.context.active_object.data.materials.append(card_mat)
+
+    sphere_mat, tree, out = _material("PaintedSphere")
+    diffuse = tree.nodes.new("ShaderNodeBsdfDiffuse")
+    tree.links.new(_attribute_node(tree, "Paint", "Color"), diffuse.inputs["Color"])
+    tree.links.new(diffuse.outputs[0], out.inputs["Surface"])
+    bpy.ops.mesh.primitive_uv_sphere_add(segments=24, ring_count=12, radius=0.45, location=(0.55, 0.0, 0.6))
+    bpy.ops.object.shade_smooth()
+    _painted(bpy.context.active_object, 2)
+    bpy.context.active_object.data.materials.append(sphere_mat)
+
+    mix_mat, tree, out = _material("MaskMix")
+    red = tree.nodes.new("ShaderNodeBsdfDiffuse")
+    absolute = tree.nodes.new("ShaderNodeVectorMath")
+    absolute.operation = "ABSOLUTE"
+    tree.links.new(_attribute_node(tree, "Offset", "Vector"), absolute.inputs[0])
+    tree.links.new(absolute.outputs[0], red.inputs["Color"])
+    shiny = tree.nodes.new("ShaderNodeBsdfGlossy")
+    shiny.inputs["Roughness"].default_value = 0.3
+    mix = tree.nodes.new("ShaderNodeMixShader")
+    tree.links.new(_attribute_node(tree, "Mask", "Fac"), mix.inputs["Fac"])
+    tree.links.new(red.outputs[0], mix.inputs[1])
+    tree.links.new(shiny.outputs[0], mix.inputs[2])
+    tree.links.new(mix.outputs[0], out.inputs["Surface"])
+    bpy.ops.mesh.primitive_grid_add(x_subdivisions=5, y_subdivisions=5, size=1.0, location=(-0.55, 0.0, 0.6),
+                                    rotation=(math.radians(90), 0, 0))
+    _painted(bpy.context.active_object, 3)
+    bpy.context.active_object.data.materials.append(mix_mat)
+    return scene
+
+
+SCENES["mesh_attributes"] = mesh_attributes

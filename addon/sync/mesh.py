@@ -24,8 +24,40 @@ def _texspace(mesh, vertices):
     return loc, size
 
 
+_VALUE = {"FLOAT_COLOR": ("color", 4), "BYTE_COLOR": ("color", 4), "FLOAT_VECTOR": ("vector", 3),
+          "FLOAT2": ("vector", 2), "FLOAT": ("value", 1), "INT": ("value", 1), "INT8": ("value", 1),
+          "BOOLEAN": ("value", 1)}
+
+
+def _mesh_attribute(mesh, name, triangles, loops, polygons):
+    """Mesh attribute ``name`` ("" the render colour attribute) at each triangle corner as RGBA
+    (scene-linear colours; vectors and values with alpha 1), or None where the mesh has none that
+    can be read so (Cycles then reads 0)."""
+    if name == "":
+        colors = mesh.color_attributes
+        index = getattr(colors, "render_color_index", -1)
+        attr = colors[index] if 0 <= index < len(colors) else None
+    else:
+        attr = mesh.attributes.get(name)
+    if attr is None or attr.data_type not in _VALUE or attr.domain not in ("POINT", "CORNER", "FACE"):
+        return None
+    key, width = _VALUE[attr.data_type]
+    values = _get(attr.data, key, len(attr.data), width, np.float32).reshape(len(attr.data), width)
+    rgba = np.ones((len(values), 4), np.float32)
+    rgba[:, :width] = values
+    if width == 1:
+        rgba[:, 1:3] = values
+    elif width == 2:
+        rgba[:, 2] = 0.0
+    if attr.domain == "POINT":
+        return rgba[triangles]
+    if attr.domain == "CORNER":
+        return rgba[loops]
+    return np.repeat(rgba[polygons][:, None], 3, axis=1)
+
+
 class _LocalMesh:
-    def __init__(self, mesh, slots, needs=frozenset()):
+    def __init__(self, mesh, slots, needs=frozenset(), attribute_names=()):
         mesh.calc_loop_triangles()
         tris = mesh.loop_triangles
         n_t = len(tris)
@@ -50,6 +82,14 @@ class _LocalMesh:
         if "generated" in needs:
             loc, size = _texspace(mesh, self.vertices)
             self.attributes["generated"] = (corners - loc) / size * 0.5 + 0.5
+        if "attributes" in needs and n_t:
+            polygons = _get(tris, "polygon_index", n_t, 1, np.int32)
+            table = np.zeros((n_t, 3, 4 * len(attribute_names)), np.float32)
+            for k, name in enumerate(attribute_names):
+                a = _mesh_attribute(mesh, name, self.triangles, loops, polygons)
+                if a is not None:
+                    table[:, :, 4 * k:4 * k + 4] = a
+            self.attributes["attributes"] = table
         if "tangent" in needs and uv_layer is not None and n_t:
             try:
                 mesh.calc_tangents(uvmap=uv_layer.name)
@@ -95,7 +135,7 @@ class MeshCollector:
         if mesh is not None:
             mats = [s.material for s in obj.material_slots] or list(mesh.materials) or [None]
             slots = [self.materials.index(m, obj) for m in mats]
-            local = _LocalMesh(mesh, slots, self.materials.needs(slots))
+            local = _LocalMesh(mesh, slots, self.materials.needs(slots), list(self.materials.library.attributes))
             obj.to_mesh_clear()
             if len(local.triangles) == 0:
                 local = None
@@ -158,10 +198,13 @@ class MeshCollector:
         out = {}
         for name in sorted(names):
             parts = []
+            width = max(local.attributes[name].shape[2] for local, _, _ in self._parts if name in local.attributes)
             for local, m, _ in self._parts:
                 a = local.attributes.get(name)
                 if a is None:
-                    a = np.zeros((len(local.triangles), 3, 4 if name == "tangent" else 3))
+                    a = np.zeros((len(local.triangles), 3, width))
+                elif a.shape[2] < width:           # exported before a later material named more attributes
+                    a = np.concatenate([a, np.zeros(a.shape[:2] + (width - a.shape[2],), a.dtype)], axis=2)
                 elif name == "tangent":
                     r = m[:3, :3]
                     t = a[..., :3] @ r.T

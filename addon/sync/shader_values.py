@@ -9,7 +9,7 @@ Cycles: a colour becomes a float by its luminance, a vector by its average, a fl
 import numpy as np
 
 from ...core.kernel.shader import ops as O
-from .node_graph import link, muted_input, node_title, show
+from .node_graph import enum_name, link, muted_input, node_title, show
 
 # Cycles' luminance for colour -> float links (Rec. 709, the scene's working space).
 _LUMINANCE = (0.2126, 0.7152, 0.0722)
@@ -201,6 +201,39 @@ class ValueCompiler:
                            ("Transparent Depth", O.CTX_TRANSPARENT_DEPTH)):
             outputs[name] = self._context(slot, 1)
         return outputs
+
+    def _mesh_attribute(self, node, name):
+        """(colour, alpha) registers of mesh attribute ``name`` at the hit (zero where a mesh lacks it,
+        as in Cycles); None, with a warning, past the scene's attribute budget."""
+        k = self.library.attribute(name)
+        if k is None:
+            self.warn(node, f"more than {O.MAX_ATTRIBUTES} mesh attributes in one scene are not supported; "
+                            f"'{name}' reads as 0")
+            return None
+        self.b.needs.add("attributes")
+        slot = O.CTX_ATTRIBUTES + 4 * k
+        return self.b.context(slot, 3), self.b.context(slot + 3, 1)
+
+    def val_ShaderNodeVertexColor(self, node, groups):
+        """Color Attribute: the named colour attribute, or with no name the mesh's render colour attribute."""
+        found = self._mesh_attribute(node, node.layer_name)
+        if found is None:
+            return {}
+        return {"Color": (found[0], 3), "Alpha": (found[1], 1)}
+
+    def val_ShaderNodeAttribute(self, node, groups):
+        """Attribute (Geometry): a mesh attribute by name; Fac is the mean of its channels (a float
+        attribute's own value), Alpha a colour's alpha and 1 for the others (as Cycles)."""
+        if node.attribute_type != "GEOMETRY":
+            self.warn(node, f"attribute type {enum_name(node, 'attribute_type')} is not supported yet")
+            return {}
+        found = self._mesh_attribute(node, node.attribute_name)
+        if found is None:
+            return {}
+        color, alpha = found
+        fac = self.b.math("MULTIPLY", self.b.math("ADD", self.b.math("ADD", color, color + 1), color + 2),
+                          self.b.const(1.0 / 3.0))
+        return {"Color": (color, 3), "Vector": (color, 3), "Fac": (fac, 1), "Alpha": (alpha, 1)}
 
     def val_ShaderNodeNewGeometry(self, node, groups):
         return {"Position": self._context(O.CTX_P), "Normal": self._context(O.CTX_N),

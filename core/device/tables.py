@@ -11,7 +11,7 @@ from ..kernel.integrator import params as P
 
 # The per-corner attributes shader programs read are empty (0, 3, k) where no program needs them.
 Geometry = namedtuple("Geometry", "scene corners ng normals material_ids camera_visible uvs generated "
-                                  "object_position tangents")
+                                  "object_position tangents attributes")
 # world_row: the world's row in the table (-1: not sampled); world_shader: its program's index in the
 # Shaders table (-1: a constant world, radiance ``world``).
 Lights = namedtuple("Lights", "tag rows tris prim_prob prim_area hit_rows escape_rows world world_row world_shader "
@@ -28,6 +28,11 @@ def _f64(a, shape=None):
     return a if shape is None else a.reshape(shape)
 
 
+def _width(scene, name):
+    a = scene.attributes.get(name)
+    return 0 if a is None else a.shape[2]
+
+
 def _attribute(scene, name, needs, width, dtype):
     a = scene.uvs if name == "uv" else scene.attributes.get(name)
     if name not in needs or a is None:
@@ -36,7 +41,8 @@ def _attribute(scene, name, needs, width, dtype):
 
 
 def geometry(scene, embree_scene, origin_shift, needs=frozenset()):
-    """``needs``: the per-corner attributes the shader programs read (uv, generated, object, tangent)."""
+    """``needs``: the per-corner attributes the shader programs read (uv, generated, object, tangent,
+    and "attributes": the mesh attributes of Attribute and Color Attribute nodes, RGBA each)."""
     n = scene.triangle_count
     corners = np.ascontiguousarray(scene.corners - origin_shift, np.float32).reshape(n, 3, 3)
     normals = np.zeros((0, 3, 3)) if scene.normals is None else _f64(scene.normals, (n, 3, 3))
@@ -47,7 +53,8 @@ def geometry(scene, embree_scene, origin_shift, needs=frozenset()):
                     _attribute(scene, "uv", needs, 2, np.float64),
                     _attribute(scene, "generated", needs, 3, np.float32),
                     _attribute(scene, "object", needs, 3, np.float32),
-                    _attribute(scene, "tangent", needs, 4, np.float32))
+                    _attribute(scene, "tangent", needs, 4, np.float32),
+                    _attribute(scene, "attributes", needs, _width(scene, "attributes"), np.float32))
 
 
 def lights(light_set, world_shader=-1):

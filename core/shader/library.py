@@ -4,7 +4,7 @@ Images keep their bit depth: 8-bit images stay bytes (sRGB ones decoded on looku
 as Cycles does), float images are float32. Pixels are RGBA rows from the bottom row up."""
 import numpy as np
 
-from ..kernel.shader.ops import N_TEX, TABLE_SIZE, TEX_HEIGHT, TEX_OFFSET, TEX_POOL, TEX_SRGB, TEX_WIDTH
+from ..kernel.shader.ops import MAX_ATTRIBUTES, N_TEX, TABLE_SIZE, TEX_HEIGHT, TEX_OFFSET, TEX_POOL, TEX_SRGB, TEX_WIDTH
 
 
 class ShaderLibrary:
@@ -14,6 +14,16 @@ class ShaderLibrary:
         self._tex_rows = []
         self._keys = {}
         self.names = []
+        self.attributes = []        # mesh attribute names the programs read, in CTX_ATTRIBUTES order
+
+    def attribute(self, name):
+        """The index of mesh attribute ``name`` ("" the render colour attribute), or None past
+        MAX_ATTRIBUTES."""
+        if name not in self.attributes:
+            if len(self.attributes) >= MAX_ATTRIBUTES:
+                return None
+            self.attributes.append(name)
+        return self.attributes.index(name)
 
     def find(self, key):
         """The texture id of the image stored under ``key``, or None."""

@@ -106,3 +106,45 @@ def test_a_textured_alpha_makes_the_material_transparent_where_the_texture_says(
         assert m.program is not None, name
         assert table.closures.lobes[by_name[name]] & TRANSPARENT, name
     assert "lobe:transparent" in table.features
+
+
+def test_mesh_attributes_are_exported_per_corner_as_rgba_where_a_program_reads_them(bpy_module):
+    """Each named attribute the programs read has four columns (RGBA; a float attribute (f, f, f, 1),
+    a vector (x, y, z, 1)); a corner colour is read per corner, a point one per vertex, a face one
+    per face; an attribute a mesh lacks reads 0."""
+    from ovtigre.testkit import blender_scenes as bs
+    bs.SCENES["mesh_attributes"]()
+    bpy = bpy_module
+    scene, log = _sync(bpy)
+    assert log.warnings == []
+    library = next(m.program.library for m in scene.materials if m.program is not None)
+    assert library.attributes == ["", "Paint", "Mask", "Offset"]        # in the order materials read them
+    table = scene.attributes["attributes"]
+    assert table.shape == (scene.triangle_count, 3, 16)
+    names = [m.name for m in scene.materials]
+    reads = {name: scene.material_ids == names.index(name) for name in ("Ground", "PaintedSphere", "MaskMix")}
+    assert np.all(table[reads["Ground"]] == 0.0)                     # the floor has none: 0, as Cycles reads
+    sphere = bpy.data.objects["Sphere"]
+    paint = np.array([d.color[:] for d in sphere.data.color_attributes["Paint"].data])
+    painted = table[reads["PaintedSphere"]][:, :, 4:8].reshape(-1, 4)
+    assert np.allclose(np.sort(np.unique(np.round(painted, 5), axis=0), axis=0),
+                       np.sort(np.unique(np.round(paint, 5), axis=0), axis=0))     # per vertex: every colour
+    mask = table[reads["MaskMix"]][:, :, 8:12]
+    assert set(np.unique(mask[..., 0])) == {0.0, 1.0} and np.all(mask[..., 0] == mask[..., 1])
+    assert np.all(mask[..., 3] == 1.0)
+    assert np.all(mask[:, 0] == mask[:, 1]) and np.all(mask[:, 0] == mask[:, 2])     # one value per face
+
+
+def test_an_attribute_type_other_than_geometry_warns(bpy_module):
+    from ovtigre.addon.sync.log import SyncLog
+    from ovtigre.addon.sync.materials import translate
+    bpy = bpy_module
+    mat = bpy.data.materials.new("Instancer")
+    mat.use_nodes = True
+    tree = mat.node_tree
+    attr = tree.nodes.new("ShaderNodeAttribute")
+    attr.attribute_type, attr.attribute_name = "INSTANCER", "colour"
+    tree.links.new(attr.outputs["Color"], tree.nodes["Principled BSDF"].inputs["Base Color"])
+    log = SyncLog()
+    translate(mat, log)
+    assert any("attribute type Instancer is not supported yet" in w for w in log.warnings), log.warnings

@@ -12,6 +12,7 @@ from .. import ray_flags as rk
 from ..jit import njit
 from ..math import scale3, sub3
 from .ops import (
+    CTX_ATTRIBUTES,
     CTX_BACKFACING,
     CTX_DGEN_DX,
     CTX_DGEN_DY,
@@ -107,6 +108,8 @@ def fill_context(ctx, geo, prim, u, v, p, ng, ns, d, back, t, spread_base, sprea
         _attribute(ctx, geo.generated, prim, u, v, 3, CTX_GENERATED, CTX_DGEN_DX, CTX_DGEN_DY, du, dv)
     if geo.object_position.shape[0] > 0:
         _attribute(ctx, geo.object_position, prim, u, v, 3, CTX_OBJECT, CTX_DOBJ_DX, CTX_DOBJ_DY, du, dv)
+    if geo.attributes.shape[0] > 0:
+        _attribute(ctx, geo.attributes, prim, u, v, geo.attributes.shape[2], CTX_ATTRIBUTES, -1, -1, 0.0, 0.0)
     if geo.tangents.shape[0] > 0:
         _attribute(ctx, geo.tangents, prim, u, v, 3, CTX_TANGENT, -1, -1, 0.0, 0.0)
         w = 1.0 - u - v

@@ -84,7 +84,11 @@ CTX_GLOSSY_DEPTH = 59
 CTX_TRANSMISSION_DEPTH = 60
 CTX_IS_SHADOW = 61
 CTX_TRANSPARENT_DEPTH = 62
-N_CTX = 63
+# Mesh attributes (Attribute and Color Attribute nodes): attribute k of the scene's ShaderLibrary
+# interpolated at the hit as RGBA at CTX_ATTRIBUTES + 4 k (0 where a mesh lacks it).
+CTX_ATTRIBUTES = 63
+MAX_ATTRIBUTES = 8
+N_CTX = CTX_ATTRIBUTES + 4 * MAX_ATTRIBUTES
 
 # Math node operations (Blender's order of its enum is not relied on: the compiler maps names).
 MATH_NAMES = ("ADD", "SUBTRACT", "MULTIPLY", "DIVIDE", "MULTIPLY_ADD", "POWER", "LOGARITHM", "SQRT",
