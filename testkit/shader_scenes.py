@@ -591,7 +591,8 @@ def _attribute_node(tree, name, output):
 def mesh_attributes():
     """Mesh attributes driving materials, in the studio: a card whose Base Color is its Color Attribute
     (the render colour, no name given), a sphere coloured by a point colour through an Attribute
-    node and a card mixing a diffuse and a glossy by a face mask, its colour a point vector."""
+    node and a card mixing a diffuse and a glossy by a face mask, its colour a point vector (turned
+    by a Vector Rotate, mapped by a vector Map Range)."""
     scene = bs._empty()
     _lit_stage(scene)
     card_mat, tree, out = _material("VertexColour")
@@ -613,10 +614,20 @@ def mesh_attributes():
 
     mix_mat, tree, out = _material("MaskMix")
     red = tree.nodes.new("ShaderNodeBsdfDiffuse")
+    rotate = tree.nodes.new("ShaderNodeVectorRotate")
+    rotate.rotation_type = "Z_AXIS"
+    rotate.inputs["Angle"].default_value = 0.7
+    tree.links.new(_attribute_node(tree, "Offset", "Vector"), rotate.inputs["Vector"])
     absolute = tree.nodes.new("ShaderNodeVectorMath")
     absolute.operation = "ABSOLUTE"
-    tree.links.new(_attribute_node(tree, "Offset", "Vector"), absolute.inputs[0])
-    tree.links.new(absolute.outputs[0], red.inputs["Color"])
+    tree.links.new(rotate.outputs[0], absolute.inputs[0])
+    to_colour = tree.nodes.new("ShaderNodeMapRange")
+    to_colour.data_type, to_colour.interpolation_type = "FLOAT_VECTOR", "SMOOTHSTEP"
+    sockets = {sock.identifier: sock for sock in to_colour.inputs}
+    sockets["To_Min_FLOAT3"].default_value = (0.1, 0.05, 0.02)
+    sockets["To_Max_FLOAT3"].default_value = (0.9, 0.6, 0.3)
+    tree.links.new(absolute.outputs[0], to_colour.inputs["Vector"])
+    tree.links.new(to_colour.outputs["Vector"], red.inputs["Color"])
     shiny = tree.nodes.new("ShaderNodeBsdfGlossy")
     shiny.inputs["Roughness"].default_value = 0.3
     mix = tree.nodes.new("ShaderNodeMixShader")

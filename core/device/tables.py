@@ -10,8 +10,11 @@ import numpy as np
 from ..kernel.integrator import params as P
 
 # The per-corner attributes shader programs read are empty (0, 3, k) where no program needs them.
+# object_attributes: the object-space position (3 columns), then the mesh attributes the programs
+# read, RGBA each. One field for both: each field of this tuple costs every kernel speed (the
+# megakernel lost a third of its samples/s to an eleventh field).
 Geometry = namedtuple("Geometry", "scene corners ng normals material_ids camera_visible uvs generated "
-                                  "object_position tangents attributes")
+                                  "object_attributes tangents")
 # world_row: the world's row in the table (-1: not sampled); world_shader: its program's index in the
 # Shaders table (-1: a constant world, radiance ``world``).
 Lights = namedtuple("Lights", "tag rows tris prim_prob prim_area hit_rows escape_rows world world_row world_shader "
@@ -28,9 +31,17 @@ def _f64(a, shape=None):
     return a if shape is None else a.reshape(shape)
 
 
-def _width(scene, name):
-    a = scene.attributes.get(name)
-    return 0 if a is None else a.shape[2]
+def _object_attributes(scene, needs):
+    """Geometry.object_attributes: the object position (zeros where only attributes are read), then
+    the mesh attributes."""
+    position = _attribute(scene, "object", needs, 3, np.float32)
+    a = scene.attributes.get("attributes")
+    if "attributes" not in needs or a is None or a.shape[2] == 0:
+        return position
+    if position.shape[0] == 0:
+        position = np.zeros((scene.triangle_count, 3, 3), np.float32)
+    return np.ascontiguousarray(np.concatenate([position, a.reshape(scene.triangle_count, 3, -1)], axis=2),
+                                np.float32)
 
 
 def _attribute(scene, name, needs, width, dtype):
@@ -52,9 +63,8 @@ def geometry(scene, embree_scene, origin_shift, needs=frozenset()):
                     np.ascontiguousarray(scene.material_ids, np.int64), visible,
                     _attribute(scene, "uv", needs, 2, np.float64),
                     _attribute(scene, "generated", needs, 3, np.float32),
-                    _attribute(scene, "object", needs, 3, np.float32),
-                    _attribute(scene, "tangent", needs, 4, np.float32),
-                    _attribute(scene, "attributes", needs, _width(scene, "attributes"), np.float32))
+                    _object_attributes(scene, needs),
+                    _attribute(scene, "tangent", needs, 4, np.float32))
 
 
 def lights(light_set, world_shader=-1):

@@ -96,16 +96,17 @@ def test_a_textured_alpha_makes_the_material_transparent_where_the_texture_says(
     from ovtigre.core.kernel.closure.layout import TRANSPARENT
     from ovtigre.core.materials import MaterialTable
     from ovtigre.testkit import blender_scenes as bs
-    bs.SCENES["transparent_cards"]()
-    scene, log = _sync(bpy_module)
-    assert log.warnings == []
-    by_name = {m.name: i for i, m in enumerate(scene.materials)}
-    table = MaterialTable(scene.materials)
-    for name in ("Leaf", "CheckerGel", "NoShadow"):
-        m = scene.materials[by_name[name]]
-        assert m.program is not None, name
-        assert table.closures.lobes[by_name[name]] & TRANSPARENT, name
-    assert "lobe:transparent" in table.features
+    for scene_name, materials in (("transparent_cards", ("Leaf", "CheckerGel")), ("shadowless_sphere", ("NoShadow",))):
+        bs.SCENES[scene_name]()
+        scene, log = _sync(bpy_module)
+        assert log.warnings == []
+        by_name = {m.name: i for i, m in enumerate(scene.materials)}
+        table = MaterialTable(scene.materials)
+        for name in materials:
+            m = scene.materials[by_name[name]]
+            assert m.program is not None, name
+            assert table.closures.lobes[by_name[name]] & TRANSPARENT, name
+        assert "lobe:transparent" in table.features
 
 
 def test_mesh_attributes_are_exported_per_corner_as_rgba_where_a_program_reads_them(bpy_module):

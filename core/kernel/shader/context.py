@@ -55,11 +55,13 @@ def _put(ctx, slot, v):
 
 
 @njit
-def _attribute(ctx, table, prim, u, v, width, slot, dx_slot, dy_slot, du, dv):
-    """Interpolate a per-corner attribute (F, 3, >= width) at (u, v), and its steps for the taps."""
+def _attribute(ctx, table, prim, u, v, width, slot, dx_slot, dy_slot, du, dv, first=0):
+    """Interpolate columns first .. first + width - 1 of a per-corner attribute (F, 3, >= first + width)
+    at (u, v), and their steps for the taps."""
     w = 1.0 - u - v
     for k in range(width):
-        a0, a1, a2 = np.float64(table[prim, 0, k]), np.float64(table[prim, 1, k]), np.float64(table[prim, 2, k])
+        c = first + k
+        a0, a1, a2 = np.float64(table[prim, 0, c]), np.float64(table[prim, 1, c]), np.float64(table[prim, 2, c])
         ctx[slot + k] = w * a0 + u * a1 + v * a2
         if dx_slot >= 0:
             ctx[dx_slot + k] = (a1 - a0) * du
@@ -106,10 +108,11 @@ def fill_context(ctx, geo, prim, u, v, p, ng, ns, d, back, t, spread_base, sprea
         _attribute(ctx, geo.uvs, prim, u, v, 2, CTX_UV, CTX_DUV_DX, CTX_DUV_DY, du, dv)
     if geo.generated.shape[0] > 0:
         _attribute(ctx, geo.generated, prim, u, v, 3, CTX_GENERATED, CTX_DGEN_DX, CTX_DGEN_DY, du, dv)
-    if geo.object_position.shape[0] > 0:
-        _attribute(ctx, geo.object_position, prim, u, v, 3, CTX_OBJECT, CTX_DOBJ_DX, CTX_DOBJ_DY, du, dv)
-    if geo.attributes.shape[0] > 0:
-        _attribute(ctx, geo.attributes, prim, u, v, geo.attributes.shape[2], CTX_ATTRIBUTES, -1, -1, 0.0, 0.0)
+    table = geo.object_attributes
+    if table.shape[0] > 0:
+        _attribute(ctx, table, prim, u, v, 3, CTX_OBJECT, CTX_DOBJ_DX, CTX_DOBJ_DY, du, dv)
+        if table.shape[2] > 3:
+            _attribute(ctx, table, prim, u, v, table.shape[2] - 3, CTX_ATTRIBUTES, -1, -1, 0.0, 0.0, 3)
     if geo.tangents.shape[0] > 0:
         _attribute(ctx, geo.tangents, prim, u, v, 3, CTX_TANGENT, -1, -1, 0.0, 0.0)
         w = 1.0 - u - v
