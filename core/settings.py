@@ -140,7 +140,7 @@ SETTINGS = (
     Setting("transparent_max_bounces", 8, "Transparent Max Bounces",
             "Cycles' Transparent: the transparent surfaces (Transparent BSDF, Principled Alpha) a path or a "
             "shadow ray passes through; at the next surface the path ends and the shadow is opaque", min=0,
-            soft_max=1024, panel=SAMPLING, active=_not_direct_or_radiosity),
+            soft_max=1024, panel=SAMPLING),
     Setting("clamp_direct", 0.0, "Clamp Direct",
             "Cycles' Clamp Direct: the largest mean of |RGB| of a sample's direct light (0 = off)", min=0.0,
             panel=SAMPLING_CLAMP),

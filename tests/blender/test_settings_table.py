@@ -60,7 +60,8 @@ def test_sampling_panel_draws_as_before(bpy_module, method, bounce_passes):
                 + ["samples", ("heading", "Noise Threshold"), ("use_adaptive_sampling", ""),
                    ("adaptive_threshold", ""), "adaptive_min_samples", "time_limit", "seed", "sampler",
                    "light_sampling", "use_light_tree"]
-                + (["inactive"] if method in ("DIRECT", "RADIOSITY") else []) + ["max_bounces", "|",
+                + (["inactive"] if method in ("DIRECT", "RADIOSITY") else []) + ["max_bounces"]
+                + ["transparent_max_bounces", "|",
                    "clamp_direct", "clamp_indirect", "|", "use_denoising", "|", "threads", "denoising_passes",
                    "variance_pass", "sample_count_pass",
                    ("heading", "Bounce Passes"), ("bounce_passes", "")]
