@@ -643,3 +643,36 @@ def mesh_attributes():
 
 
 SCENES["mesh_attributes"] = mesh_attributes
+
+
+def coated_spheres():
+    """The Principled coat, in the studio: a clear-coated red plastic (a car paint's gloss), a coated
+    rough gold, a tinted coat over white, and a coat whose weight a checker sets through a Mix node
+    (coated and bare squares) with its roughness from a Math node."""
+    scene = bs._empty()
+    bs._studio(scene)
+    paint, tree, out = _material("CarPaint")
+    _principled(tree, out, **{"Base Color": (0.6, 0.05, 0.04, 1), "Roughness": 0.5, "Coat Weight": 1.0,
+                              "Coat Roughness": 0.05})
+    gold, tree, out = _material("CoatedGold")
+    _principled(tree, out, **{"Base Color": (1.0, 0.78, 0.34, 1), "Metallic": 1.0, "Roughness": 0.45,
+                              "Coat Weight": 0.8, "Coat Roughness": 0.15, "Coat IOR": 1.6})
+    tinted, tree, out = _material("TintedCoat")
+    _principled(tree, out, **{"Base Color": (0.9, 0.9, 0.9, 1), "Roughness": 0.6, "Coat Weight": 1.0,
+                              "Coat Roughness": 0.25, "Coat Tint": (0.9, 0.45, 0.1, 1)})
+    patchy, tree, out = _material("PatchyCoat")
+    bsdf = _principled(tree, out, **{"Base Color": (0.1, 0.25, 0.7, 1), "Roughness": 0.7})
+    checker = _node(tree, "ShaderNodeTexChecker", in_3=5.0)
+    mix = _node(tree, "ShaderNodeMix", data_type="FLOAT")
+    _sock(mix.inputs, "A_Float").default_value = 0.15
+    _sock(mix.inputs, "B_Float").default_value = 1.0
+    _link(tree, checker.outputs["Fac"], _sock(mix.inputs, "Factor_Float"))
+    _link(tree, _sock(mix.outputs, "Result_Float"), bsdf.inputs["Coat Weight"])
+    rough = _node(tree, "ShaderNodeMath", operation="MULTIPLY_ADD", in_1=0.3, in_2=0.02)
+    _link(tree, checker.outputs["Fac"], rough.inputs[0])
+    _link(tree, rough.outputs[0], bsdf.inputs["Coat Roughness"])
+    bs._sphere_row(scene, [paint, gold, tinted, patchy])
+    return scene
+
+
+SCENES["coated_spheres"] = coated_spheres

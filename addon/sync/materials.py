@@ -37,6 +37,7 @@ class _Walker(ValueCompiler):
         self._read = {}          # node pointer -> identifiers of the inputs its translator accounted for
         self._checked = set()
         self._bsdfs = []         # (node, whether its Normal is linked), for the one-normal warning
+        self._coats = []         # the Principled BSDFs with a coat, for the one-stack warning
         self._init_values()
 
     def warn(self, node, message, groups=()):
@@ -257,10 +258,8 @@ class _Walker(ValueCompiler):
         ior = max(self.constant(node, "IOR", color=False), 1.0)
         level = self.constant(node, "Specular IOR Level", color=False) if "Specular IOR Level" in node.inputs else 0.5
         tint = self.value(node, "Specular Tint") if "Specular Tint" in node.inputs else None
-        emission = self.constant(node, "Emission Color") * self.constant(node, "Emission Strength", color=False)
         transmission = self.clamp01(self.value(node, "Transmission Weight", color=False))
-        self.ignored(node, (("Coat Weight", 0.0, "Coat Roughness", "Coat IOR", "Coat Tint", "Coat Normal"),
-                            ("Sheen Weight", 0.0, "Sheen Roughness", "Sheen Tint"),
+        self.ignored(node, (("Sheen Weight", 0.0, "Sheen Roughness", "Sheen Tint"),
                             ("Subsurface Weight", 0.0, "Subsurface Radius", "Subsurface Scale", "Subsurface IOR",
                              "Subsurface Anisotropy"),
                             ("Anisotropic", 0.0, "Anisotropic Rotation", "Tangent"),
@@ -283,9 +282,34 @@ class _Walker(ValueCompiler):
                   refract_only=0.0, tint_reflection=0.0, multiscatter=ms, multiscatter_color=t)
         roughness_d = self.value(node, "Diffuse Roughness", color=False) if "Diffuse Roughness" in node.inputs else 0.0
         self.lobe("diffuse", weight, weight=self.each(self.mul, base, dielectric), roughness=roughness_d, color=base)
+        coated = self.coat(node, weight)
+        emission = self.constant(node, "Emission Color") * self.constant(node, "Emission Strength", color=False)
         if np.max(emission) > 0:
+            if coated:
+                self.warn(node, "emission under a coat is not dimmed or tinted by it yet")
             self.emission(node, emission, 1.0, weight)
         self.normal(node)
+
+    def coat(self, node, weight):
+        """The Principled coat, as Cycles layers it over the node's other closures (closure/coat.py);
+        whether the node has one."""
+        if "Coat Weight" not in node.inputs:
+            return False
+        amount = self.clamp01(self.value(node, "Coat Weight", color=False))
+        if self.b.constant_value(amount) == 0.0 and not self.is_linked(node, "Coat Weight"):
+            for name in ("Coat Roughness", "Coat IOR", "Coat Tint", "Coat Normal"):
+                self._mark(node.inputs[name])
+            return False
+        roughness = self.clamp01(self.value(node, "Coat Roughness", color=False))
+        tint = self.each(lambda r: self._fold("MAXIMUM", max, r, self.b.const(0.0)), self.value(node, "Coat Tint"))
+        self.lobe("coat", weight, weight=self.grey(amount), amount=amount, roughness=roughness, tint=tint,
+                  eta=max(self.constant(node, "Coat IOR", color=False), 1.0))
+        self._mark(node.inputs["Coat Normal"])
+        if self.is_linked(node, "Coat Normal"):
+            self.warn(node, f"Coat Normal (driven by {describe_drivers(node.inputs['Coat Normal'])[0]}) is not "
+                            "supported yet; the coat uses the BSDF's Normal (one shading normal per material)")
+        self._coats.append(node)
+        return True
 
     def output(self, node):
         """The Material Output: its Surface, and a warning for a linked Volume or Displacement."""
@@ -294,6 +318,9 @@ class _Walker(ValueCompiler):
         if normals and len(self._bsdfs) > 1:
             self.warn(normals[-1], "its Normal applies to every BSDF of the material (only one shading normal "
                                    "per material is supported yet)")
+        if self._coats and len(self._bsdfs) > 1:
+            self.warn(self._coats[-1], "its coat lies over every BSDF of the material (one layer stack per "
+                                       "material is supported yet)")
         if "Thickness" in node.inputs:          # read by EEVEE only, not by Cycles
             self._mark(node.inputs["Thickness"])
         self.check_inputs(node)

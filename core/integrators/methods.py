@@ -23,7 +23,7 @@ from dataclasses import dataclass, replace
 from ..scene import AreaLight, PointLight, SunLight
 
 RECURSE_ALL, RECURSE_DELTA = "all", "delta"
-GLOSSY_LOBES = frozenset({"conductor", "specular", "glass"})
+GLOSSY_LOBES = frozenset({"conductor", "specular", "glass", "coat"})
 # An area lamp shrunk to its centre keeps its power and its cosine emission: the limit of a point.
 LAMP_POINT_SCALE = 1e-6
 

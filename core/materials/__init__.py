@@ -10,7 +10,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from ..kernel.closure.layout import COLUMNS, N_COLUMNS, OP_ALBEDO, Closures
+from ..kernel.closure.layout import COLUMNS, LAYER_COAT, LAYER_SPECULAR, N_COLUMNS, OP_ALBEDO, Closures
 from .bsdf import BSDF, launch
 from .lobe import LOBES, Lobe
 from .microfacet import AlbedoTable, GlassAlbedoTable, fresnel_blend_curve
@@ -23,7 +23,8 @@ class Material:
     """``diffuse`` is a Lambertian albedo; ``lobes`` adds others by name with their parameters,
     e.g. {"conductor": {"weight": (1, 1, 1), "roughness": 0.3, "f0": (0.9, 0.6, 0.3)}}. A
     "specular" lobe is a dielectric layer over the diffuse: the diffuse is attenuated by the layer's
-    albedo (of its tinted Fresnel; ``weight`` only scales how much of the surface it covers)."""
+    albedo (of its tinted Fresnel; ``weight`` only scales how much of the surface it covers). A
+    "coat" lies over every other lobe, its "amount" of them dimmed by its albedo and tinted."""
     name: str = "Material"
     diffuse: tuple = (0.8, 0.8, 0.8)
     emission: tuple = (0.0, 0.0, 0.0)     # emitted radiance, W/(m^2 sr), both sides
@@ -110,13 +111,15 @@ class MaterialTable:
 
     @staticmethod
     def _layer_blend(params, masks):
-        """Per material, fresnel_blend over mu for its specular layer's roughness and IOR (once per
-        pair); zeros where no layer lies over a diffuse base."""
-        blend = np.zeros((len(masks), _BLEND_NODES))
-        layered = ((masks & LOBES["specular"].bit) != 0) & ((masks & LOBES["diffuse"].bit) != 0)
-        for i in np.flatnonzero(layered):
-            key = (float(params[i, COLUMNS["specular"]["roughness"]]), float(params[i, COLUMNS["specular"]["eta"]]))
-            blend[i] = fresnel_blend_curve(*key)[1]
+        """Per material, fresnel_blend over mu of its specular layer over a diffuse base and of its
+        coat, each for its roughness and IOR (once per pair); zeros where there is none."""
+        blend = np.zeros((len(masks), 2, _BLEND_NODES))
+        has = lambda name: (masks & LOBES[name].bit) != 0     # noqa: E731
+        for layer, lobe, on in ((LAYER_SPECULAR, "specular", has("specular") & has("diffuse")),
+                                (LAYER_COAT, "coat", has("coat"))):
+            for i in np.flatnonzero(on):
+                key = (float(params[i, COLUMNS[lobe]["roughness"]]), float(params[i, COLUMNS[lobe]["eta"]]))
+                blend[i, layer] = fresnel_blend_curve(*key)[1]
         return blend
 
     def bsdf(self, material_ids, wo, entering=None):

@@ -5,7 +5,18 @@ that gives the material's constant closure row, its emission, and for a programm
 that host code (radiosity, the albedo of a material) reads in place of a per-hit evaluation."""
 import numpy as np
 
-from ..kernel.closure.layout import COLUMNS, LOBE_BITS, LOBE_PARAMS, N_COLUMNS, S_ETA, SPECULAR
+from ..kernel.closure.layout import (
+    COAT,
+    COLUMNS,
+    K_ETA,
+    LAYER_COAT,
+    LAYER_SPECULAR,
+    LOBE_BITS,
+    LOBE_PARAMS,
+    N_COLUMNS,
+    S_ETA,
+    SPECULAR,
+)
 from ..kernel.shader import ops as O
 from ..kernel.shader.layout import Shaders, Shading
 from .library import ShaderLibrary
@@ -52,7 +63,7 @@ def table(programs, library=None, shift=(0.0, 0.0, 0.0), layer_blend=True):
         n_code += p.code.size
         n_reg += len(p.registers)
     info, tex_bytes, tex_floats, tables = library.arrays()
-    blend = _layer_blend(programs) if layer_blend else np.zeros((m, 1, 1))
+    blend = _layer_blend(programs) if layer_blend else np.zeros((m, 2, 1, 1))
     return Shaders(programmed, np.concatenate(code), code_start, code_count, np.concatenate(registers), reg_start,
                    reg_count, tables, info, tex_bytes, tex_floats, defaults_row(), blend,
                    np.asarray(shift, np.float64).reshape(3))
@@ -66,26 +77,28 @@ def scratch(shaders, closures=None):
     if closures is None:
         from ..kernel.closure.layout import Closures
         from ..materials.microfacet import AlbedoTable, GlassAlbedoTable
-        closures = Closures(np.zeros((1, N_COLUMNS)), np.zeros(1, np.int64), np.zeros((1, 1)), AlbedoTable.table(),
+        closures = Closures(np.zeros((1, N_COLUMNS)), np.zeros(1, np.int64), np.zeros((1, 2, 1)), AlbedoTable.table(),
                             AlbedoTable.average(), *GlassAlbedoTable.tables())
     row = closures._replace(params=np.zeros((1, N_COLUMNS)), lobes=np.zeros(1, np.int64),
-                            layer_blend=np.zeros((1, closures.layer_blend.shape[1])))
+                            layer_blend=np.zeros((1, 2, closures.layer_blend.shape[2])))
     return Shading(neutral_context(), np.zeros(size), np.zeros(N_STATE), row)
 
 
 def _layer_blend(programs):
-    """Per programmed material that can have a specular layer, the layer's Fresnel-blend curve at
-    each roughness node, for its IOR where nothing varies."""
+    """Per programmed material that can have a specular layer or a coat, each one's Fresnel-blend
+    curve at each roughness node, for its IOR where nothing varies."""
     from ..materials.microfacet import fresnel_blend_curve
     n_mu = len(fresnel_blend_curve(0.5, 1.5)[0])
-    out = np.zeros((len(programs), LAYER_ROUGHNESS_NODES if any(programs) else 1, n_mu))
+    out = np.zeros((len(programs), 2, LAYER_ROUGHNESS_NODES if any(programs) else 1, n_mu))
     for i, p in enumerate(programs):
-        if p is None or not p.may_add(SPECULAR):
+        layers = [] if p is None else [(lay, col) for lay, bit, col in ((LAYER_SPECULAR, SPECULAR, S_ETA),
+                                                                      (LAYER_COAT, COAT, K_ETA)) if p.may_add(bit)]
+        if not layers:
             continue
         row, _, _ = evaluate(p)
-        eta = float(row[S_ETA])
-        for k, r in enumerate(np.linspace(0.0, 1.0, LAYER_ROUGHNESS_NODES)):
-            out[i, k] = fresnel_blend_curve(float(r), eta)[1]
+        for layer, col in layers:
+            for k, r in enumerate(np.linspace(0.0, 1.0, LAYER_ROUGHNESS_NODES)):
+                out[i, layer, k] = fresnel_blend_curve(float(r), float(row[col]))[1]
     return out
 
 

@@ -1,12 +1,12 @@
-"""Principled BSDF layering against Cycles itself: our diffuse weight under the dielectric layer equals
-Cycles' Diffuse Color pass, pixel by pixel."""
+"""Principled BSDF layering against Cycles itself: our diffuse weight under the dielectric layer (and
+under the coat above it) equals Cycles' Diffuse Color pass, pixel by pixel."""
 import numpy as np
 import pytest
 
 from ovtigre.core.materials import MaterialTable
 
 
-def _cycles_sphere(tmp_path, roughness, ior, tint, size=256):
+def _cycles_sphere(tmp_path, roughness, ior, tint, coat=None, size=256):
     import bpy
     import OpenEXR
     bpy.ops.wm.read_factory_settings(use_empty=True)
@@ -23,6 +23,8 @@ def _cycles_sphere(tmp_path, roughness, ior, tint, size=256):
     p.inputs["Roughness"].default_value = roughness
     p.inputs["IOR"].default_value = ior
     p.inputs["Specular Tint"].default_value = (*tint, 1)
+    for name, value in (coat or {}).items():
+        p.inputs[name].default_value = (*value, 1) if name == "Coat Tint" else value
     mat.node_tree.links.new(p.outputs[0], nodes.new("ShaderNodeOutputMaterial").inputs["Surface"])
     sphere.data.materials.append(mat)
     cam = bpy.data.cameras.new("Camera")
@@ -63,12 +65,32 @@ def test_base_weight_matches_cycles_diffuse_color_pass(bpy_module, tmp_path, rou
     """Pixel by pixel, with mu from Cycles' own normal pass: within 1e-3, our budget (E table 3e-4,
     the layer's Fresnel blend curve 2e-4, Cycles' tables and float32 the rest); the previous layering
     (the layer's true albedo) was 1e-2 off at roughness 0.5 and grazing mu."""
+    _check_base_weight(tmp_path, roughness, ior, tint)
+
+
+@pytest.mark.blender
+@pytest.mark.parametrize("coat", [
+    {"Coat Weight": 1.0, "Coat Roughness": 0.03, "Coat IOR": 1.5},
+    {"Coat Weight": 1.0, "Coat Roughness": 0.4, "Coat IOR": 1.8},
+    {"Coat Weight": 0.6, "Coat Roughness": 0.1, "Coat IOR": 1.5, "Coat Tint": (0.9, 0.5, 0.2)},
+    {"Coat Weight": 1.0, "Coat Roughness": 0.0, "Coat IOR": 1.3, "Coat Tint": (0.3, 0.6, 1.0)},
+])
+def test_base_weight_under_a_coat_matches_cycles(bpy_module, tmp_path, coat):
+    """Under a coat the layers below are the part it leaves uncovered plus the covered part, dimmed by
+    the coat's albedo and tinted along the refracted outgoing direction, as Cycles layers them: the
+    diffuse under both layers within the same budget as above (the coat's own blend curve adds 2e-4).
+    Rendered as if uncoated, these differ from Cycles by 0.24-0.76."""
+    _check_base_weight(tmp_path, 0.5, 1.5, (1, 1, 1), coat)
+
+
+def _check_base_weight(tmp_path, roughness, ior, tint, coat=None):
     from ovtigre.addon.sync.materials import translate
-    mat, mu, cycles = _cycles_sphere(tmp_path, roughness, ior, tint)
+    mat, mu, cycles = _cycles_sphere(tmp_path, roughness, ior, tint, coat)
     on = (mu >= 0.15) & (cycles.max(-1) > 0)
     mu, cycles = np.minimum(mu[on], 1.0), cycles[on]
     table = MaterialTable([translate(mat, _Log())])
     wo = np.stack([np.sqrt(1 - mu * mu), np.zeros_like(mu), mu], -1)
     ours = table.bsdf(np.zeros(len(mu), int), wo).lobe_weight("diffuse")
     assert on.sum() > 20000
-    assert np.abs(ours - cycles).max() <= 1e-3, np.abs(ours - cycles).max()
+    budget = 1e-3 if coat is None else 1.2e-3
+    assert np.abs(ours - cycles).max() <= budget, np.abs(ours - cycles).max()

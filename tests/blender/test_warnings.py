@@ -225,12 +225,29 @@ def test_set_but_unsupported_inputs_are_listed(bpy_module, scene):
     tree.links.new(tree.nodes.new("ShaderNodeTexWave").outputs[0], bsdf.inputs["Sheen Tint"])
     tree.links.new(tree.nodes.new("ShaderNodeTexMagic").outputs[0], bsdf.inputs["Subsurface Radius"])
     assert _warnings(bpy, scene, mat) == [
-        f"{WHERE}, Principled BSDF: not supported yet, ignored: Coat Weight = 0.25, "
-        "Sheen Weight driven by Noise Texture",
-        f"{WHERE}, Principled BSDF: Coat Normal is driven by Normal Map, which is not supported yet; "
-        "using the mesh's shading normal",
+        f"{WHERE}, Principled BSDF: not supported yet, ignored: Sheen Weight driven by Noise Texture",
+        f"{WHERE}, Principled BSDF: Coat Normal (driven by Normal Map) is not supported yet; the coat uses "
+        "the BSDF's Normal (one shading normal per material)",
         f"{WHERE}, Principled BSDF: Sheen Tint is driven by Wave Texture, which is not supported yet; "
         "the link is ignored"]          # Subsurface Radius is moot: Subsurface Weight is 0, as in Cycles
+
+
+def test_a_coat_over_a_mix_and_under_emission_warns(bpy_module, scene):
+    """One layer stack per material: a coated Principled mixed with another BSDF coats both (named),
+    and its emission is not dimmed by the coat."""
+    bpy = bpy_module
+    mat, tree, bsdf, out = _material(bpy)
+    bsdf.inputs["Coat Weight"].default_value = 0.5
+    bsdf.inputs["Emission Strength"].default_value = 1.0
+    bsdf.inputs["Emission Color"].default_value = (1, 0.5, 0.2, 1)
+    mix = tree.nodes.new("ShaderNodeMixShader")
+    tree.links.new(bsdf.outputs[0], mix.inputs[1])
+    tree.links.new(tree.nodes.new("ShaderNodeBsdfDiffuse").outputs[0], mix.inputs[2])
+    tree.links.new(mix.outputs[0], out.inputs["Surface"])
+    assert _warnings(bpy, scene, mat) == [
+        f"{WHERE}, Principled BSDF: emission under a coat is not dimmed or tinted by it yet",
+        f"{WHERE}, Principled BSDF: its coat lies over every BSDF of the material (one layer stack per "
+        "material is supported yet)"]
 
 
 def test_default_shaders_give_no_warning(bpy_module, scene):

@@ -46,8 +46,9 @@ def vndf_quadrature(mu, alpha, eta, n=256):
     return e / (n * n), fg / (n * n), s / (n * n)
 
 
-def cycles_furnace(roughness, eta, mu):
-    """E_layer(mu) + 1 - A(mu) for a white base, every term by quadrature."""
+def cycles_furnace(roughness, eta, mu, coat=False):
+    """E_layer(mu) + 1 - A(mu) for a white base, every term by quadrature (a coat's A leaves out the
+    multiscatter energy: Cycles estimates it as F0 + (1 - F0) s alone)."""
     alpha = roughness * roughness
     e, fg, s = vndf_quadrature(mu, alpha, eta)
     f0 = ((eta - 1) / (eta + 1)) ** 2
@@ -55,7 +56,7 @@ def cycles_furnace(roughness, eta, mu):
     f_ss = (eta - 1) / (4.08567 + 1.00071 * eta)          # Kulla & Conty's fit of 2 int F mu dmu
     f_ms = f_ss * e_avg / (1 - f_ss * (1 - e_avg))
     layer = fg * (1 + f_ms * (1 - e) / e)                 # the multiscatter layer's own albedo
-    return layer + 1 - (e + f_ms * (1 - e)) * (f0 + (1 - f0) * s)
+    return layer + 1 - (1 if coat else e + f_ms * (1 - e)) * (f0 + (1 - f0) * s)
 
 
 @pytest.mark.parametrize("roughness, mu", [(0.5, 0.15), (0.5, 0.4), (0.2, 0.2), (1.0, 0.3), (0.5, 0.9)])
@@ -67,6 +68,20 @@ def test_white_furnace_of_the_layered_principled_is_cycles(roughness, mu):
     _, w, _, _ = MaterialTable([mat]).bsdf(np.zeros(N, int), wo).sample(wo, uniforms(N, 11))
     m, se = w[:, 0].mean(), w[:, 0].std() / np.sqrt(N)
     expected = cycles_furnace(roughness, 1.5, mu)
+    assert abs(m - expected) <= 4 * se + TABLE_ERROR, (m, expected, se)
+
+
+@pytest.mark.parametrize("roughness, mu", [(0.5, 0.15), (0.5, 0.6), (0.1, 0.3), (1.0, 0.3), (0.03, 0.9)])
+def test_white_furnace_of_a_clear_coat_is_cycles(roughness, mu):
+    """A full clear coat over a white base: the coat's own reflection plus the base through it,
+    1 - A(mu), by mixture sampling of the two, equals Cycles' convention (a little under 1 at
+    grazing angles)."""
+    mat = Material("Coated", diffuse=(1, 1, 1), lobes={"coat": {"weight": (1, 1, 1), "roughness": roughness,
+                                                                "eta": 1.5, "amount": 1.0}})
+    wo = np.tile([np.sqrt(1 - mu * mu), 0.0, mu], (N, 1))
+    _, w, _, _ = MaterialTable([mat]).bsdf(np.zeros(N, int), wo).sample(wo, uniforms(N, 13))
+    m, se = w[:, 0].mean(), w[:, 0].std() / np.sqrt(N)
+    expected = cycles_furnace(roughness, 1.5, mu, coat=True)
     assert abs(m - expected) <= 4 * se + TABLE_ERROR, (m, expected, se)
 
 

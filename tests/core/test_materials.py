@@ -31,7 +31,7 @@ def uniforms(n, seed):
     return np.concatenate([s.get2d(0, key, idx), s.get2d(1, key, idx)], axis=1)
 
 
-@pytest.mark.parametrize("lobe", ["conductor", "specular"])
+@pytest.mark.parametrize("lobe", ["conductor", "specular", "coat"])
 @pytest.mark.parametrize("roughness", [0.224, 0.5, 1.0])          # 0.224: alpha = 0.05, near specular
 @pytest.mark.parametrize("mu", [1.0, 0.6, 0.1])                   # 0.1: grazing
 def test_sampler_matches_pdf(lobe, roughness, mu):
@@ -103,7 +103,7 @@ def test_reciprocity_and_non_negativity():
         s = np.sqrt(1 - z * z)
         return np.stack([s * np.cos(2 * np.pi * uu[:, 1]), s * np.sin(2 * np.pi * uu[:, 1]), z], -1)
     a, b = dirs(u[:n]), dirs(u[n:])
-    for lobe, kw in (("conductor", {"f0": (0.8, 0.6, 0.3)}), ("specular", {}), ("diffuse", {})):
+    for lobe, kw in (("conductor", {"f0": (0.8, 0.6, 0.3)}), ("specular", {}), ("diffuse", {}), ("coat", {})):
         # Cycles' energy compensation depends on wo only: it is left out (multiscatter 0).
         kw = dict(kw, weight=(0.9, 0.5, 0.2)) if lobe == "diffuse" else dict(kw, roughness=0.4, weight=(0.9, 0.5, 0.2),
                                                                               multiscatter=0.0)
@@ -122,6 +122,25 @@ def test_specular_layer_over_white_diffuse_conserves_energy():
         wo = wo_at(mu, N)
         _, w, _, _ = table.bsdf(np.zeros(N, int), wo).sample(wo, uniforms(N, 7))
         assert 0.985 < w[:, 0].mean() < 1.01, (mu, w[:, 0].mean())
+
+
+def test_coat_tint_and_amount_weight_the_layers_below():
+    """What lies under the coat is (1 - amount) + amount (1 - E) tint^(1 / cos theta_t), E the coat's
+    albedo estimate: a smooth coat's is the Fresnel term itself at mu, so the factor is closed form."""
+    from ovtigre.core.kernel.closure.microfacet import fresnel_dielectric
+    eta, amount, tint = 1.6, 0.7, np.array([0.9, 0.5, 0.1])
+    mat = Material("Tinted", diffuse=(1, 1, 1), lobes={
+        "coat": {"weight": (amount,) * 3, "roughness": 0.0, "eta": eta, "amount": amount, "tint": tuple(tint)},
+        "conductor": {"weight": (1, 1, 1), "roughness": 0.3, "f0": (1, 1, 1)}})
+    mu = np.array([1.0, 0.7, 0.4, 0.2])
+    wo = np.stack([np.sqrt(1 - mu * mu), np.zeros(4), mu], -1)
+    bsdf = MaterialTable([mat]).bsdf(np.zeros(4, int), wo)
+    e = np.array([fresnel_dielectric(m, eta) for m in mu])
+    depth = 1 / np.sqrt(1 - (1 - mu ** 2) / eta ** 2)
+    expected = 1 - amount + amount * (1 - e)[:, None] * tint[None, :] ** depth[:, None]
+    for lobe in ("diffuse", "conductor"):
+        assert np.allclose(bsdf.lobe_weight(lobe), expected, rtol=2e-3), (lobe, bsdf.lobe_weight(lobe), expected)
+    assert np.allclose(bsdf.lobe_weight("coat"), amount)
 
 
 def test_mirror_is_a_delta():

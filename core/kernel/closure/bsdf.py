@@ -7,8 +7,9 @@ produce) scores 0. The pick spends the direction's first random number and resca
 samples each lobe gets keep their 2-D stratification. A lobe that is a delta at the point (a
 mirror) is returned as such, without MIS. A material of one lobe returns that lobe's own sample.
 The diffuse under a specular layer is weighted by 1 - the layer's albedo from wo (Cycles'
-Principled layering). A material's transparency (layout.TRANSPARENT) is no lobe here: the
-integrator passes through it (integrator/transparency.py).
+Principled layering), and every lobe under a coat by the coat's factor (closure/coat.py). A
+material's transparency (layout.TRANSPARENT) is no lobe here: the integrator passes through it
+(integrator/transparency.py).
 
 ``entering`` tells the glass which side the path arrives from (eta or 1/eta). ``nd`` is the
 diffuse lobe's normal in the local frame: (0, 0, 1), except where a bump lifts the frame of the
@@ -18,6 +19,7 @@ from numba import prange
 
 from ..jit import njit
 from ..math import add3, dot3, luminance, orthonormal_basis, scale3, to_world
+from .coat import coat_below, coat_eval, coat_sample
 from .conductor import conductor_albedo_hint, conductor_eval, conductor_sample
 from .dielectric import specular_albedo_hint, specular_eval, specular_layer_albedo, specular_sample
 from .diffuse import diffuse_eval, diffuse_sample, is_rough
@@ -30,6 +32,7 @@ from .layout import (
     C_ROUGHNESS,
     C_SCHLICK,
     C_WEIGHT,
+    COAT,
     CONDUCTOR,
     D_COLOR,
     D_ROUGHNESS,
@@ -43,6 +46,14 @@ from .layout import (
     G_TINT_REFLECTION,
     G_WEIGHT,
     GLASS,
+    K_AMOUNT,
+    K_ETA,
+    K_MULTISCATTER,
+    K_ROUGHNESS,
+    K_TINT,
+    K_WEIGHT,
+    LAYER_COAT,
+    LAYER_SPECULAR,
     OP_ALBEDO,
     OP_EVAL,
     OP_LOBE_WEIGHT,
@@ -55,7 +66,7 @@ from .layout import (
     SPECULAR,
 )
 
-N_LOBES = 4
+N_LOBES = 6            # bit positions; the transparency's (4) is never in a BSDF mask
 ZERO3 = (0.0, 0.0, 0.0)
 UP = (0.0, 0.0, 1.0)
 
@@ -66,32 +77,52 @@ def _row3(p, m, col):
 
 
 @njit
-def layer_albedo(c, m, mu):
-    """The specular layer's albedo from mu as Cycles estimates it, 0 without a layer."""
-    if not c.lobes[m] & SPECULAR:
-        return 0.0
-    curve = c.layer_blend[m]
+def _blend(c, m, layer, mu):
+    """The layer's Fresnel blend s at mu, from its curve."""
+    curve = c.layer_blend[m, layer]
     n = curve.shape[0]
     x = min(max(mu, 0.0), 1.0) * (n - 1)
     i = min(int(x), n - 2)
     f = x - i
-    s = curve[i] * (1 - f) + curve[i + 1] * f
+    return curve[i] * (1 - f) + curve[i + 1] * f
+
+
+@njit
+def layer_albedo(c, m, mu):
+    """The specular layer's albedo from mu as Cycles estimates it, 0 without a layer."""
+    if not c.lobes[m] & SPECULAR:
+        return 0.0
     p = c.params
     return specular_layer_albedo(p[m, S_ROUGHNESS], p[m, S_ETA], _row3(p, m, S_TINT), p[m, S_MULTISCATTER],
-                                 c.ggx_e, c.ggx_e_avg, mu, s)
+                                 c.ggx_e, c.ggx_e_avg, mu, _blend(c, m, LAYER_SPECULAR, mu))
+
+
+@njit
+def _under_coat(c, m, mu, w):
+    """w seen through the material's coat from mu (w itself without one)."""
+    if not c.lobes[m] & COAT:
+        return w
+    p = c.params
+    k = coat_below(p[m, K_AMOUNT], p[m, K_ETA], _row3(p, m, K_TINT), mu, _blend(c, m, LAYER_COAT, mu))
+    return (w[0] * k[0], w[1] * k[1], w[2] * k[2])
 
 
 @njit
 def lobe_weight(c, m, bit, wo):
-    """The colour weight of one lobe at the point (the diffuse's after its layer)."""
+    """The colour weight of one lobe at the point (under its layers: the diffuse's under the
+    specular layer, all but the coat under the coat)."""
     p = c.params
+    if bit == COAT:
+        return _row3(p, m, K_WEIGHT)
     if bit == DIFFUSE:
-        return scale3(_row3(p, m, D_WEIGHT), 1.0 - layer_albedo(c, m, wo[2]))
-    if bit == CONDUCTOR:
-        return _row3(p, m, C_WEIGHT)
-    if bit == SPECULAR:
-        return _row3(p, m, S_WEIGHT)
-    return _row3(p, m, G_WEIGHT)
+        w = scale3(_row3(p, m, D_WEIGHT), 1.0 - layer_albedo(c, m, wo[2]))
+    elif bit == CONDUCTOR:
+        w = _row3(p, m, C_WEIGHT)
+    elif bit == SPECULAR:
+        w = _row3(p, m, S_WEIGHT)
+    else:
+        w = _row3(p, m, G_WEIGHT)
+    return _under_coat(c, m, wo[2], w)
 
 
 @njit(inline="always")
@@ -106,15 +137,18 @@ def lobe_eval(c, m, bit, wo, wi, nd, entering):
     if bit == DIFFUSE:
         return diffuse_eval(lobe_weight(c, m, DIFFUSE, wo), p[m, D_ROUGHNESS], _row3(p, m, D_COLOR), dot3(wi, nd),
                             dot3(wo, nd), dot3(wi, wo))
+    if bit == COAT:
+        return coat_eval(_row3(p, m, K_WEIGHT), p[m, K_ROUGHNESS], p[m, K_ETA], p[m, K_MULTISCATTER], c.ggx_e,
+                         c.ggx_e_avg, wo, wi)
+    w = lobe_weight(c, m, bit, wo)
     if bit == CONDUCTOR:
-        return conductor_eval(_row3(p, m, C_WEIGHT), p[m, C_ROUGHNESS], _row3(p, m, C_F0), _row3(p, m, C_F82),
-                              p[m, C_SCHLICK], p[m, C_MULTISCATTER], c.ggx_e, c.ggx_e_avg, wo, wi)
+        return conductor_eval(w, p[m, C_ROUGHNESS], _row3(p, m, C_F0), _row3(p, m, C_F82), p[m, C_SCHLICK],
+                              p[m, C_MULTISCATTER], c.ggx_e, c.ggx_e_avg, wo, wi)
     if bit == SPECULAR:
-        return specular_eval(_row3(p, m, S_WEIGHT), p[m, S_ROUGHNESS], p[m, S_ETA], _row3(p, m, S_TINT),
-                             p[m, S_MULTISCATTER], c.ggx_e, c.ggx_e_avg, wo, wi)
-    return glass_eval(_row3(p, m, G_WEIGHT), p[m, G_ROUGHNESS], _glass_eta(p, m, entering), p[m, G_REFRACT_ONLY],
-                      p[m, G_TINT_REFLECTION], p[m, G_MULTISCATTER], _row3(p, m, G_MULTISCATTER_COLOR),
-                      c.glass_e, c.glass_e_avg, wo, wi)
+        return specular_eval(w, p[m, S_ROUGHNESS], p[m, S_ETA], _row3(p, m, S_TINT), p[m, S_MULTISCATTER], c.ggx_e,
+                             c.ggx_e_avg, wo, wi)
+    return glass_eval(w, p[m, G_ROUGHNESS], _glass_eta(p, m, entering), p[m, G_REFRACT_ONLY], p[m, G_TINT_REFLECTION],
+                      p[m, G_MULTISCATTER], _row3(p, m, G_MULTISCATTER_COLOR), c.glass_e, c.glass_e_avg, wo, wi)
 
 
 @njit
@@ -132,13 +166,17 @@ def lobe_sample(c, m, bit, wo, nd, entering, u0, u1, u3):
                                   dot3(wi, wo))
             w = scale3(f, 1.0 / pdf) if pdf > 0.0 else ZERO3
         return wi, w, pdf, delta
+    if bit == COAT:
+        return coat_sample(_row3(p, m, K_WEIGHT), p[m, K_ROUGHNESS], p[m, K_ETA], p[m, K_MULTISCATTER],
+                           c.ggx_e, c.ggx_e_avg, wo, u0, u1)
+    w = lobe_weight(c, m, bit, wo)
     if bit == CONDUCTOR:
-        return conductor_sample(_row3(p, m, C_WEIGHT), p[m, C_ROUGHNESS], _row3(p, m, C_F0), _row3(p, m, C_F82),
-                                p[m, C_SCHLICK], p[m, C_MULTISCATTER], c.ggx_e, c.ggx_e_avg, wo, u0, u1)
+        return conductor_sample(w, p[m, C_ROUGHNESS], _row3(p, m, C_F0), _row3(p, m, C_F82), p[m, C_SCHLICK],
+                                p[m, C_MULTISCATTER], c.ggx_e, c.ggx_e_avg, wo, u0, u1)
     if bit == SPECULAR:
-        return specular_sample(_row3(p, m, S_WEIGHT), p[m, S_ROUGHNESS], p[m, S_ETA], _row3(p, m, S_TINT),
-                               p[m, S_MULTISCATTER], c.ggx_e, c.ggx_e_avg, wo, u0, u1)
-    return glass_sample(_row3(p, m, G_WEIGHT), p[m, G_ROUGHNESS], _glass_eta(p, m, entering), p[m, G_REFRACT_ONLY],
+        return specular_sample(w, p[m, S_ROUGHNESS], p[m, S_ETA], _row3(p, m, S_TINT), p[m, S_MULTISCATTER], c.ggx_e,
+                               c.ggx_e_avg, wo, u0, u1)
+    return glass_sample(w, p[m, G_ROUGHNESS], _glass_eta(p, m, entering), p[m, G_REFRACT_ONLY],
                         p[m, G_TINT_REFLECTION], p[m, G_MULTISCATTER], _row3(p, m, G_MULTISCATTER_COLOR),
                         c.glass_e, c.glass_e_avg, wo, u0, u1, u3)
 
@@ -148,9 +186,12 @@ def _albedo_hint(c, m, bit, wo):
     """Rough reflectance of a lobe from wo, its luminance the lobe's share of the samples."""
     p = c.params
     if bit == CONDUCTOR:
-        h = conductor_albedo_hint(_row3(p, m, C_WEIGHT), _row3(p, m, C_F0), _row3(p, m, C_F82), p[m, C_SCHLICK], wo)
+        h = conductor_albedo_hint(lobe_weight(c, m, CONDUCTOR, wo), _row3(p, m, C_F0), _row3(p, m, C_F82),
+                                  p[m, C_SCHLICK], wo)
     elif bit == SPECULAR:
-        h = specular_albedo_hint(_row3(p, m, S_WEIGHT), p[m, S_ETA], _row3(p, m, S_TINT), wo)
+        h = specular_albedo_hint(lobe_weight(c, m, SPECULAR, wo), p[m, S_ETA], _row3(p, m, S_TINT), wo)
+    elif bit == COAT:
+        h = specular_albedo_hint(_row3(p, m, K_WEIGHT), p[m, K_ETA], (1.0, 1.0, 1.0), wo)
     else:
         h = lobe_weight(c, m, bit, wo)
     return luminance((max(h[0], 0.0), max(h[1], 0.0), max(h[2], 0.0)))
@@ -158,19 +199,20 @@ def _albedo_hint(c, m, bit, wo):
 
 @njit
 def _selection(c, m, wo):
-    """Probabilities of choosing each lobe (in bit order; 0 for lobes the material lacks)."""
+    """Probabilities of choosing each lobe (by bit position; 0 for lobes the material lacks)."""
     mask = c.lobes[m] & BSDF_LOBES
     l0 = _albedo_hint(c, m, DIFFUSE, wo) if mask & DIFFUSE else 0.0
     l1 = _albedo_hint(c, m, CONDUCTOR, wo) if mask & CONDUCTOR else 0.0
     l2 = _albedo_hint(c, m, SPECULAR, wo) if mask & SPECULAR else 0.0
     l3 = _albedo_hint(c, m, GLASS, wo) if mask & GLASS else 0.0
-    total = l0 + l1 + l2 + l3
+    l5 = _albedo_hint(c, m, COAT, wo) if mask & COAT else 0.0
+    total = l0 + l1 + l2 + l3 + l5
     if total > 0.0:
-        return (l0 / total, l1 / total, l2 / total, l3 / total)
-    count = (mask & 1) + ((mask >> 1) & 1) + ((mask >> 2) & 1) + ((mask >> 3) & 1)
+        return (l0 / total, l1 / total, l2 / total, l3 / total, 0.0, l5 / total)
+    count = (mask & 1) + ((mask >> 1) & 1) + ((mask >> 2) & 1) + ((mask >> 3) & 1) + ((mask >> 5) & 1)
     q = 1.0 / count
     return (q if mask & DIFFUSE else 0.0, q if mask & CONDUCTOR else 0.0, q if mask & SPECULAR else 0.0,
-            q if mask & GLASS else 0.0)
+            q if mask & GLASS else 0.0, 0.0, q if mask & COAT else 0.0)
 
 
 @njit

@@ -12,9 +12,12 @@ DIFFUSE, CONDUCTOR, SPECULAR, GLASS = 1, 2, 4, 8
 # BSDF lobe: the path tracer passes through it (a transparent bounce) and shadow rays carry it, so the
 # BSDF kernels read a mask without it (BSDF_LOBES).
 TRANSPARENT = 16
-BSDF_LOBES = DIFFUSE | CONDUCTOR | SPECULAR | GLASS
+# The Principled BSDF's coat: a clear GGX dielectric over every other lobe of the material, which
+# it dims by its albedo and tints by Beer's law along the refracted outgoing direction (closure/coat.py).
+COAT = 32
+BSDF_LOBES = DIFFUSE | CONDUCTOR | SPECULAR | GLASS | COAT
 LOBE_BITS = {"diffuse": DIFFUSE, "conductor": CONDUCTOR, "specular": SPECULAR, "glass": GLASS,
-             "transparent": TRANSPARENT}
+             "transparent": TRANSPARENT, "coat": COAT}
 
 LOBE_PARAMS = {
     "diffuse": {"weight": (0.0, 0.0, 0.0), "roughness": (0.0,),     # Oren-Nayar above 1e-5
@@ -27,6 +30,10 @@ LOBE_PARAMS = {
               "tint_reflection": (1.0,),          # 0: the weight tints refraction only (Principled)
               "multiscatter": (0.0,), "multiscatter_color": (1.0, 1.0, 1.0)},
     "transparent": {"weight": (0.0, 0.0, 0.0)},
+    # amount: how much of the layers below it covers (the Principled Coat Weight; weight is that
+    # times the Mix Shaders' weight); tint: their colour at normal incidence through it.
+    "coat": {"weight": (0.0, 0.0, 0.0), "roughness": (0.03,), "eta": (1.5,), "tint": (1.0, 1.0, 1.0),
+             "amount": (1.0,), "multiscatter": (1.0,)},
 }
 
 
@@ -64,12 +71,21 @@ G_TINT_REFLECTION = COLUMNS["glass"]["tint_reflection"]
 G_MULTISCATTER = COLUMNS["glass"]["multiscatter"]
 G_MULTISCATTER_COLOR = COLUMNS["glass"]["multiscatter_color"]
 T_WEIGHT = COLUMNS["transparent"]["weight"]
+K_WEIGHT = COLUMNS["coat"]["weight"]
+K_ROUGHNESS = COLUMNS["coat"]["roughness"]
+K_ETA = COLUMNS["coat"]["eta"]
+K_TINT = COLUMNS["coat"]["tint"]
+K_AMOUNT = COLUMNS["coat"]["amount"]
+K_MULTISCATTER = COLUMNS["coat"]["multiscatter"]
 
-# What the kernels get: the table, the masks, each layered material's Fresnel-blend curve over mu
-# (M, n_mu; zeros where there is no layer) and the microfacet albedo tables:
+# What the kernels get: the table, the masks, each layered material's Fresnel-blend curves over mu
+# (M, 2, n_mu: the specular layer's, then the coat's; zeros where there is none) and the microfacet
+# albedo tables:
 # ggx_e (mu, roughness) and its average over mu ggx_e_avg (roughness,), on uniform grids over [0, 1];
 # glass_e (side, roughness, mu, F0^(1/4)) and glass_e_avg (side, roughness, F0^(1/4)), side 1 leaving.
 Closures = namedtuple("Closures", "params lobes layer_blend ggx_e ggx_e_avg glass_e glass_e_avg")
+
+LAYER_SPECULAR, LAYER_COAT = 0, 1          # layer_blend's second index
 
 # The batch kernel's operations (bsdf.bsdf_batch).
 OP_EVAL, OP_EVAL_LOBES, OP_SAMPLE, OP_LOBE_WEIGHT, OP_ALBEDO = 0, 1, 2, 3, 4

@@ -5,8 +5,9 @@ from ``code_start[m]``, ``code_count[m]`` of them), its register file's initial 
 (``registers`` from ``register_start[m]``), the baked ramps and curves (``tables``), the textures
 (``tex_info`` rows of ops.TEX_*, pixels in ``tex_bytes``/``tex_floats``), the closure row's defaults
 and, per material, ``programmed[m]`` (evaluate at each hit; otherwise the material's constant row
-holds) and the layer's Fresnel-blend curves over roughness (``layer_blend``: (M, n_roughness, n_mu),
-zeros where unused). ``shift`` is the origin shift the scene's positions are relative to.
+holds) and the layers' Fresnel-blend curves over roughness (``layer_blend``: (M, 2, n_roughness,
+n_mu), the specular layer's then the coat's, zeros where unused). ``shift`` is the origin shift the
+scene's positions are relative to.
 
 ``Shading``: one launch's scratch: the context row, the registers, the evaluation state and a
 one-row closure table the BSDF kernels read.

@@ -6,7 +6,7 @@ host by core/shader/program.py."""
 import math
 
 from ..closure.bump import lift_for_reflection
-from ..closure.layout import DIFFUSE, N_COLUMNS, S_ROUGHNESS, SPECULAR
+from ..closure.layout import COAT, DIFFUSE, K_ROUGHNESS, LAYER_COAT, LAYER_SPECULAR, N_COLUMNS, S_ROUGHNESS, SPECULAR
 from ..closure.microfacet import fresnel_dielectric
 from ..jit import njit
 from ..light.world import map_direction
@@ -80,12 +80,12 @@ from .voronoi import voronoi_texture
 
 # The evaluation's state row: each lobe's summed weight (parameters of two lobes of one kind
 # average by weight), the emission, the shading normal and whether one was set.
-ST_LOBE_WEIGHT = 0          # the four BSDF lobes, then the transparency (closure/layout.py bits)
-ST_EMISSION = 5
-ST_NORMAL = 8
-ST_HAS_NORMAL = 11
-N_STATE = 12
-N_WEIGHTS = 5
+ST_LOBE_WEIGHT = 0          # by bit position (closure/layout.py): four BSDF lobes, the transparency, the coat
+ST_EMISSION = 6
+ST_NORMAL = 9
+ST_HAS_NORMAL = 12
+N_STATE = 13
+N_WEIGHTS = 6
 
 
 @njit(inline="always")
@@ -304,7 +304,7 @@ def _fresnel(ior, n, ctx):
 def _lobe(row, state, bit, col, reg, block, ncols, w):
     """Add a lobe: weight block[0:3] x w to the row's weight, and its parameters averaged into the
     row's by weight (a lobe's first parameters replace the defaults)."""
-    k = 0 if bit == 1 else (1 if bit == 2 else (2 if bit == 4 else (3 if bit == 8 else 4)))
+    k = 0 if bit == 1 else (1 if bit == 2 else (2 if bit == 4 else (3 if bit == 8 else (4 if bit == 16 else 5))))
     weight = (max(reg[block] * w, 0.0), max(reg[block + 1] * w, 0.0), max(reg[block + 2] * w, 0.0))
     wb = weight[0] + weight[1] + weight[2]
     if not wb > 0.0:
@@ -484,6 +484,17 @@ def evaluate(sh, m, ctx, reg, state, row):
 
 
 @njit
+def _layer_curve(sh, sc, m, layer, roughness):
+    """The layer's Fresnel-blend curve of material m at this roughness, into the scratch row."""
+    curves = sh.layer_blend[m, layer]
+    x = min(max(roughness, 0.0), 1.0) * (curves.shape[0] - 1)
+    i = min(int(x), curves.shape[0] - 2)
+    f = x - i
+    for k in range(curves.shape[1]):
+        sc.layer_blend[0, layer, k] = (1.0 - f) * curves[i, k] + f * curves[i + 1, k]
+
+
+@njit
 def shade_point(shading, sh, geo, m, prim, u, v, p, ng, ns, d, back, t, spread_base, spread_angle, ray):
     """Evaluate material m's program at a hit into ``shading.closures`` row 0; returns the shading
     frame's normal and the diffuse lobe's: where the program set a normal n, n lifted so that the
@@ -494,12 +505,9 @@ def shade_point(shading, sh, geo, m, prim, u, v, p, ng, ns, d, back, t, spread_b
     mask = evaluate(sh, m, ctx, shading.reg, shading.state, sc.params)
     sc.lobes[0] = mask
     if mask & SPECULAR and mask & DIFFUSE:
-        curves = sh.layer_blend[m]
-        x = min(max(sc.params[0, S_ROUGHNESS], 0.0), 1.0) * (curves.shape[0] - 1)
-        i = min(int(x), curves.shape[0] - 2)
-        f = x - i
-        for k in range(curves.shape[1]):
-            sc.layer_blend[0, k] = (1.0 - f) * curves[i, k] + f * curves[i + 1, k]
+        _layer_curve(sh, sc, m, LAYER_SPECULAR, sc.params[0, S_ROUGHNESS])
+    if mask & COAT:
+        _layer_curve(sh, sc, m, LAYER_COAT, sc.params[0, K_ROUGHNESS])
     state = shading.state
     if state[ST_HAS_NORMAL] != 0.0:
         n = (state[ST_NORMAL], state[ST_NORMAL + 1], state[ST_NORMAL + 2])
