@@ -229,10 +229,14 @@ class Scene:
     def triangle_count(self):
         return len(self.corners)
 
-    @property
-    def emissive_triangles(self):
-        emission = np.array([m.emission for m in self.materials]).reshape(-1, 3)
-        return np.flatnonzero(emission[self.material_ids].max(axis=1) > 0)
+    def emissive_triangles(self, materials=None):
+        """The triangles whose material emits: a constant emission above 0 or one that varies
+        (``materials``: the MaterialTable that renders them, the scene's own by default)."""
+        if materials is None:
+            from .materials import MaterialTable
+            materials = MaterialTable(self.materials)
+        emits = (materials.emission.max(axis=1) > 0) | materials.emission_varying
+        return np.flatnonzero(emits[self.material_ids]) if len(emits) else np.zeros(0, np.int64)
 
 
 def _light_problem(light):

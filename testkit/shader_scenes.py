@@ -676,3 +676,59 @@ def coated_spheres():
 
 
 SCENES["coated_spheres"] = coated_spheres
+
+
+def textured_emission():
+    """Emission driven by textures, lighting the studio (its key lamp dimmed): a subdivided panel
+    whose Emission Color is an 8-bit image behind a Mix node and whose Strength a Gradient sets
+    through a Math node; a Principled card whose Emission Color is a Checker; and a sphere whose
+    Mix Shader between a diffuse and an Emission is driven by a Noise Texture."""
+    scene = bs._empty()
+    bs._studio(scene)
+    scene.objects["Key"].data.energy = 15.0
+    panel_mat, tree, out = _material("ImagePanel")
+    emit = _node(tree, "ShaderNodeEmission")
+    tex = tree.nodes.new("ShaderNodeTexImage")
+    tex.image = _image("panel", _pattern(8, 6, 7))
+    tree.links.new(_mapping(tree, scale=(1.5, 1.5, 1)).outputs[0], tex.inputs["Vector"])
+    mix = _node(tree, "ShaderNodeMix", data_type="RGBA", blend_type="MIX")
+    mix.inputs["Factor"].default_value = 0.75
+    mix.inputs["B"].default_value = (1.0, 0.7, 0.3, 1.0)
+    _link(tree, tex.outputs["Color"], mix.inputs["A"])
+    _link(tree, mix.outputs["Result"], emit.inputs["Color"])
+    gradient = _node(tree, "ShaderNodeTexGradient")
+    _link(tree, _mapping(tree).outputs[0], gradient.inputs["Vector"])
+    strength = _node(tree, "ShaderNodeMath", operation="MULTIPLY_ADD", in_1=2.0, in_2=0.4)
+    _link(tree, gradient.outputs["Fac"], strength.inputs[0])
+    _link(tree, strength.outputs[0], emit.inputs["Strength"])
+    _link(tree, emit.outputs[0], out.inputs["Surface"])
+    bpy.ops.mesh.primitive_grid_add(x_subdivisions=4, y_subdivisions=3, size=1.2, location=(-0.9, 0.6, 1.0),
+                                    rotation=(math.radians(90), 0, math.radians(-30)))
+    bpy.context.active_object.data.materials.append(panel_mat)
+
+    screen_mat, tree, out = _material("CheckerScreen")
+    bsdf = _principled(tree, out, **{"Base Color": (0.05, 0.05, 0.05, 1), "Roughness": 0.4,
+                                     "Emission Strength": 2.5})
+    checker = _node(tree, "ShaderNodeTexChecker", in_3=4.0)
+    checker.inputs["Color1"].default_value = (0.9, 0.9, 1.0, 1)
+    checker.inputs["Color2"].default_value = (0.1, 0.3, 0.9, 1)
+    _link(tree, checker.outputs["Color"], bsdf.inputs["Emission Color"])
+    _card(scene, "Screen", (0.9, 0.7, 0.9), 0.8, screen_mat)
+
+    glow_mat, tree, out = _material("NoiseGlow")
+    diffuse = _node(tree, "ShaderNodeBsdfDiffuse")
+    glow = _node(tree, "ShaderNodeEmission", in_1=4.0)
+    glow.inputs["Color"].default_value = (1.0, 0.4, 0.1, 1)
+    noise = _node(tree, "ShaderNodeTexNoise", in_2=3.0)
+    ramp = _node(tree, "ShaderNodeMath", operation="GREATER_THAN", in_1=0.55)
+    _link(tree, noise.outputs["Fac"], ramp.inputs[0])
+    shader = _node(tree, "ShaderNodeMixShader")
+    _link(tree, ramp.outputs[0], shader.inputs["Fac"])
+    _link(tree, diffuse.outputs[0], shader.inputs[1])
+    _link(tree, glow.outputs[0], shader.inputs[2])
+    _link(tree, shader.outputs[0], out.inputs["Surface"])
+    bs._sphere_row(scene, [bs.diffuse_material("Matte", (0.7, 0.7, 0.7)), glow_mat])
+    return scene
+
+
+SCENES["textured_emission"] = textured_emission

@@ -50,7 +50,7 @@ class _Walker(ValueCompiler):
 
     def constant(self, node, name, *, color=True):
         """An input's unlinked value as a number; a linked input gives a warning (inputs the program
-        does not vary yet: IOR, emission)."""
+        does not vary yet: the IORs)."""
         sock = node.inputs[name]
         self._mark(sock)
         v = sock.default_value
@@ -174,13 +174,16 @@ class _Walker(ValueCompiler):
         self.normal(node)
 
     def emission(self, node, color, strength, weight):
-        if self.b.is_varying(weight):
-            self.warn(node, "emission whose weight varies over the surface (a texture drives a Mix Shader "
-                            "or an Alpha above it) is not supported yet; using its value at the texture's origin")
-        self.b.emission(self.b.const(*color), self.b.const(strength), weight)
+        """Emission of colour x strength (registers), unless it is 0 wherever it is evaluated."""
+        if 0.0 in (self.b.constant_value(strength), self.b.constant_value(weight)):
+            return
+        k = self.b.constant_value(color, 3)
+        if k is not None and not np.max(k) > 0.0:
+            return
+        self.b.emission(color, strength, weight)
 
     def node_ShaderNodeEmission(self, node, weight):
-        self.emission(node, self.constant(node, "Color"), self.constant(node, "Strength", color=False), weight)
+        self.emission(node, self.value(node, "Color"), self.value(node, "Strength", color=False), weight)
 
     def node_ShaderNodeBsdfTransparent(self, node, weight):
         self.lobe("transparent", weight, weight=self.value(node, "Color"))
@@ -283,11 +286,10 @@ class _Walker(ValueCompiler):
         roughness_d = self.value(node, "Diffuse Roughness", color=False) if "Diffuse Roughness" in node.inputs else 0.0
         self.lobe("diffuse", weight, weight=self.each(self.mul, base, dielectric), roughness=roughness_d, color=base)
         coated = self.coat(node, weight)
-        emission = self.constant(node, "Emission Color") * self.constant(node, "Emission Strength", color=False)
-        if np.max(emission) > 0:
-            if coated:
-                self.warn(node, "emission under a coat is not dimmed or tinted by it yet")
-            self.emission(node, emission, 1.0, weight)
+        color, strength = self.value(node, "Emission Color"), self.value(node, "Emission Strength", color=False)
+        if coated and self.b.constant_value(strength) != 0.0 and self.b.constant_value(color, 3) != (0.0, 0.0, 0.0):
+            self.warn(node, "emission under a coat is not dimmed or tinted by it yet")
+        self.emission(node, color, strength, weight)
         self.normal(node)
 
     def coat(self, node, weight):

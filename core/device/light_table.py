@@ -94,40 +94,60 @@ def _area_row(row, lamp, shift):
     return L.ELLIPSE if lamp.shape == "ELLIPSE" else L.RECT
 
 
-def _triangle_table(scene, shift, materials, emissive):
+# A varying emitter's triangle is picked with at least this fraction of its material's mean weight,
+# so no part of it that emits goes unsampled where the estimate's four points miss it.
+_VARYING_FLOOR = 0.05
+
+
+def _emitted(scene, materials, emissive, estimate):
+    """(Le (E, 3), pick weight (E,)) of the emissive triangles: the radiance, or where it varies the
+    estimate's (``estimate``: prims -> their mean Le; None: the material's constant value)."""
+    mids = scene.material_ids[emissive]
+    Le = materials.emission[mids].astype(np.float64)
+    varying = materials.emission_varying[mids]
+    if varying.any() and estimate is not None:
+        Le[varying] = estimate(emissive[varying])
+    w = scene.areas[emissive] * (Le @ LUMINANCE)
+    for m in np.unique(mids[varying]):
+        own = mids == m
+        w[own] = np.maximum(w[own], _VARYING_FLOOR * w[own].mean() + 1e-300)
+    return Le, w
+
+
+def _triangle_table(scene, shift, materials, emissive, Le, w):
     tris = np.zeros((len(emissive), L.TRI_WIDTH))
     prim_prob = np.zeros(scene.triangle_count)
-    if len(emissive) == 0:
-        return tris, prim_prob
-    Le = materials.emission[scene.material_ids[emissive]]
+    if len(emissive) == 0 or not w.sum() > 0:
+        return tris[:0], prim_prob
     area = scene.areas[emissive]
-    w = area * (Le @ LUMINANCE)
     prob = w / w.sum()
+    mids = scene.material_ids[emissive]
     tris[:, L.CORNER0:L.CORNER2 + 3] = (scene.corners[emissive] - shift).reshape(-1, 9)
     tris[:, L.TRI_NORMAL:L.TRI_NORMAL + 3] = scene.geometric_normals[emissive]
     tris[:, L.TRI_LE:L.TRI_LE + 3] = Le
     tris[:, L.TRI_AREA] = area
     tris[:, L.TRI_PROB] = prob
     tris[:, L.TRI_CDF] = np.cumsum(w) / w.sum()
+    tris[:, L.TRI_PRIM] = emissive
+    tris[:, L.TRI_SHADER] = np.where(materials.emission_varying[mids], mids, -1)
     prim_prob[emissive] = prob
     return tris, prim_prob
 
 
-def _triangles_row(row, scene, shift, materials, emissive):
+def _triangles_row(row, scene, shift, emissive, Le, w):
     """What the light pick's importance reads of the emissive triangles as one light: their
     power-weighted centre, their mean radiance and their total area."""
-    Le = materials.emission[scene.material_ids[emissive]]
     area = scene.areas[emissive]
-    w = area * (Le @ LUMINANCE)
     centre = scene.corners[emissive].mean(axis=1)
     row[L.POS:L.POS + 3] = (w[:, None] * centre).sum(axis=0) / w.sum() - shift
     row[L.LE:L.LE + 3] = (area[:, None] * Le).sum(axis=0) / area.sum()
     row[L.AREA] = area.sum()
 
 
-def build(scene, origin_shift, materials, lamps=None, triangles=True):
+def build(scene, origin_shift, materials, lamps=None, triangles=True, estimate=None):
     """The table of ``lamps`` (default the scene's), the emissive triangles (unless ``triangles`` is
-    False) and the world, positions relative to ``origin_shift``."""
+    False) and the world, positions relative to ``origin_shift``. ``estimate``: prims -> the mean
+    radiance of those of them whose emission varies (core/shader/emission.py), their pick weight."""
     shift = np.asarray(origin_shift, np.float64)
     lamps = scene.lights if lamps is None else lamps
     points = [lamp for lamp in lamps if isinstance(lamp, PointLight)]
@@ -138,7 +158,10 @@ def build(scene, origin_shift, materials, lamps=None, triangles=True):
                   and np.linalg.norm(np.cross(*_rect_edges(lamp))) > 0]    # a transform scaled to 0: no light
                + [(lamp, "ellipse") for lamp in lamps if isinstance(lamp, AreaLight) and lamp.shape == "ELLIPSE"
                   and np.linalg.norm(np.cross(*_rect_edges(lamp))) > 0])
-    emissive = scene.emissive_triangles if triangles else np.zeros(0, np.int64)
+    emissive = scene.emissive_triangles(materials) if triangles else np.zeros(0, np.int64)
+    Le, w = _emitted(scene, materials, emissive, estimate)
+    if not w.sum() > 0:
+        emissive = np.zeros(0, np.int64)
     background = scene.background
     world = np.asarray(background.color, np.float64)
     names = [name for _, name in ordered] + (["triangles"] if len(emissive) else []) \
@@ -160,7 +183,7 @@ def build(scene, origin_shift, materials, lamps=None, triangles=True):
     k = len(ordered)
     if len(emissive):
         tag[k] = L.TRIANGLES
-        _triangles_row(rows[k], scene, shift, materials, emissive)
+        _triangles_row(rows[k], scene, shift, emissive, Le, w)
         k += 1
     marginal, conditional = np.zeros(0), np.zeros((0, 1))
     if background.sampled:
@@ -170,6 +193,6 @@ def build(scene, origin_shift, materials, lamps=None, triangles=True):
         m = background.importance_map()
         if m is not None:
             marginal, conditional = m.marginal, m.conditional
-    tris, prim_prob = _triangle_table(scene, shift, materials, emissive)
+    tris, prim_prob = _triangle_table(scene, shift, materials, emissive, Le[:len(emissive)], w[:len(emissive)])
     return LightTable(tag, rows, tris, prim_prob, np.ascontiguousarray(scene.areas, np.float64), names, marginal,
                       conditional)

@@ -28,6 +28,7 @@ from ..kernel.ray_flags import visibility_masks
 from ..lights import LightSet
 from ..materials import MaterialTable, as_diffuse
 from ..rng import Sampler
+from ..shader import emission
 from .methods import RECURSE_ALL, RECURSE_DELTA, hard_lamps, method_for
 
 _GOLDEN = (math.sqrt(5.0) - 1.0) / 2.0
@@ -63,18 +64,20 @@ class PathTracer:
         self.shift = np.asarray(origin_shift, np.float64)
         self.materials = MaterialTable(as_diffuse(scene.materials) if self.method.diffuse_only else scene.materials,
                                        threads=settings.threads)
+        world = scene.background.program
+        self.shaders = self.materials.shaders(self.shift, world)
+        geometry = tables.geometry(scene, embree_scene, self.shift, self.materials.needs)
         lamps = hard_lamps(scene.lights) if self.method.hard_lamps else None
-        self.lights = LightSet(scene, origin_shift, self.materials, lamps, tree=settings.use_light_tree)
+        self.lights = LightSet(scene, origin_shift, self.materials, lamps, tree=settings.use_light_tree,
+                               estimate=emission.estimator(self.materials, self.shaders, geometry))
         self.filter = PixelFilter(settings.filter_type, settings.filter_width)
         sampler = Sampler(settings.seed, settings.sampler)
         mode = settings.light_sampling
         use_nee = mode != "BSDF" and self.lights.count > 0
         cache, terminal = tables.radiance_cache(self.method.terminal)
-        world = scene.background.program
-        self.shaders = self.materials.shaders(self.shift, world)
         world_shader = len(self.materials.materials) if world is not None else -1
-        self.tables = (tables.geometry(scene, embree_scene, self.shift, self.materials.needs), self.materials.closures,
-                       self.materials.emission, tables.lights(self.lights, world_shader), cache, self.shaders)
+        self.tables = (geometry, self.materials.closures, self.materials.emission,
+                       tables.lights(self.lights, world_shader), cache, self.shaders)
         iopt = np.zeros(P.N_INT, np.int64)
         iopt[P.I_SAMPLER] = sampler.kind_id
         iopt[P.I_SEED] = sampler.seed

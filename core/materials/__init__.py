@@ -39,7 +39,12 @@ class Material:
         row, mask, emission = evaluate(program)
         diffuse, lobes = row_to_lobes(row, mask)
         return cls(name, diffuse=diffuse, emission=tuple(np.maximum(emission, 0.0)), lobes=lobes,
-                   program=program if program.varying else None)
+                   program=program if program.varying or program.emission_varying else None)
+
+    @property
+    def emission_varying(self):
+        """Its emission varies over the surface (evaluated per hit, and at each light sample)."""
+        return self.program is not None and self.program.emission_varying
 
     @property
     def is_lambertian(self):
@@ -85,7 +90,8 @@ class MaterialTable:
                 masks[i] |= LOBES["transparent"].bit
         used = np.bitwise_or.reduce(masks) if len(masks) else 0
         self.lobes = tuple(n for n, lobe in LOBES.items() if used & lobe.bit)
-        self.has_emission = bool(self.emission.max() > 0) if len(self.emission) else False
+        self.emission_varying = np.array([m.emission_varying for m in materials], np.bool_).reshape(-1)
+        self.has_emission = bool(len(self.emission) and (self.emission.max() > 0 or self.emission_varying.any()))
         self.threads = threads
         glass_e, glass_e_avg = GlassAlbedoTable.tables()
         self.closures = Closures(params, masks, self._layer_blend(params, masks), AlbedoTable.table(),
@@ -142,6 +148,8 @@ class MaterialTable:
                 f.append(f"textures: {len(self.library.names)} ({self.library.texture_bytes / 2**20:.2f} MiB)")
         if self.has_emission:
             f.append("emission")
+        if self.emission_varying.any():
+            f.append("varying emission")
         return f
 
 

@@ -70,7 +70,7 @@ def _scalar_samples(lights, p, u):
     wi, point, normal, Le = np.zeros((n, 3)), np.zeros((n, 3)), np.zeros((n, 3)), np.zeros((n, 3))
     dist, pdf, delta = np.zeros(n), np.zeros(n), np.zeros(n, np.bool_)
     for i in range(n):
-        w, d, q, ng, e, f, is_delta, _ = pick.sample(lights, (p[i, 0], p[i, 1], p[i, 2]), u[i, 0], u[i, 1])
+        w, d, q, ng, e, f, is_delta, _, _ = pick.sample(lights, (p[i, 0], p[i, 1], p[i, 2]), u[i, 0], u[i, 1])
         for c in range(3):
             wi[i, c], point[i, c], normal[i, c], Le[i, c] = w[c], q[c], ng[c], e[c]
         dist[i], pdf[i], delta[i] = d, f, is_delta

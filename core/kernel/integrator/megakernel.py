@@ -20,7 +20,7 @@ from ..offset import past
 from ..ray_flags import CAMERA
 from ..ray_kind import camera_ray
 from ..sample.sampler import pixel_hash
-from ..shader.svm import shade_point
+from ..shader.svm import ST_EMISSION, shade_point
 from .film import add_aovs, add_sample, pixel_block, write_pixel
 from .init_from_camera import init_from_camera
 from .intersect import intersect, surface
@@ -123,7 +123,12 @@ def trace_path(L, terms, s, shading, world_shading, scene, cam, pixel_filter, io
                                  fopt[F_PIXEL_WIDTH], fopt[F_PIXEL_ANGLE], ray_of(s, bounce))
             c, m = shading.closures, 0
         if has_emission and collect:
-            surface_emission(L, emission, lights, iopt, fopt, s, mid, prim, o, t, d, ng, bounce)
+            if shaders.programmed[mid]:
+                st = shading.state
+                Le = (st[ST_EMISSION], st[ST_EMISSION + 1], st[ST_EMISSION + 2])
+            else:
+                Le = (emission[mid, 0], emission[mid, 1], emission[mid, 2])
+            surface_emission(L, Le, lights, iopt, fopt, s, prim, o, t, d, ng, bounce)
         if bounce == 0 and aovs_pending:
             T = transparency(c, m)
             if (T[0] + T[1] + T[2]) / 3.0 <= 1.0 - AOV_ALPHA_THRESHOLD:

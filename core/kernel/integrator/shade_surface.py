@@ -13,8 +13,8 @@ from ..closure import bump
 from ..closure.bsdf import bsdf_eval, bsdf_eval_lobes, bsdf_sample
 from ..closure.layout import DIFFUSE, G_ROUGHNESS, GLASS
 from ..jit import njit
-from ..light import pick
-from ..light.layout import LOBES_SEEN, NO_MIS, NO_SHADOW
+from ..light import pick, triangle
+from ..light.layout import LOBES_SEEN, NO_MIS, NO_SHADOW, TRI_PRIM, TRI_SHADER
 from ..math import dot3, max3, mul3, normalize3, orthonormal_basis, scale3, to_local, to_world
 from ..offset import shadow_segment, spawn
 from ..ray_kind import light_ray, scattered_flags
@@ -28,6 +28,7 @@ from ..sample.dimensions import (
 from ..sample.sampler import sample_2d_pixel
 from ..shader.svm import world_radiance
 from . import radiance
+from .emission import emission_at
 from .params import F_TRANSPARENT_ROUGHNESS, I_RECURSE, I_RR_MIN, I_SAMPLER, I_USE_BSDF_EMISSION, I_USE_NEE, RECURSE_ALL
 from .path_state import (
     DIFFUSE_DEPTH,
@@ -55,10 +56,9 @@ ENDED, SCATTERED, PASSED = 0, 1, 2         # what shade_surface did with the pat
 
 
 @njit
-def surface_emission(L, emission, lights, iopt, fopt, s, mid, prim, o, t, d, ng, bounce):
+def surface_emission(L, Le, lights, iopt, fopt, s, prim, o, t, d, ng, bounce):
     """Le of the emissive triangle hit (both sides), weighted by MIS against the light sample that
     could have chosen it."""
-    Le = (emission[mid, 0], emission[mid, 1], emission[mid, 2])
     if not max3(Le) > 0.0:
         return
     w = 1.0
@@ -77,7 +77,7 @@ def next_event(L, geo, closures, lights, shaders, world_shading, iopt, fopt, bet
     diffuse lobe's normal (world), the same in the frame), read where ``bumped``. ``bsdf_share``: the
     chance the path scatters by the BSDF here rather than pass through (transparency.py), which
     scales the BSDF strategy's density in the MIS weight."""
-    wi, dist, q, nq, Le, pdf, delta, k = pick.sample(lights, p, u0, u1)
+    wi, dist, q, nq, Le, pdf, delta, k, tri = pick.sample(lights, p, u0, u1)
     if not pdf > 0.0:
         return False
     t, b, n = frame
@@ -93,9 +93,11 @@ def next_event(L, geo, closures, lights, shaders, world_shading, iopt, fopt, bet
     if iopt[I_USE_BSDF_EMISSION] != 0 and not delta and lights.rows[k, NO_MIS] == 0.0:
         w = radiance.power_heuristic(pdf, pdf_bsdf * bsdf_share)
     beta_f = mul3(beta, f)
-    # A world shader's radiance is evaluated only where the shadow ray finds the sky unblocked.
+    # A world shader's radiance, and a varying emission's, is evaluated only where the shadow ray
+    # finds the light unblocked.
     world = k == lights.world_row and lights.world_shader >= 0
-    c = scale3(beta_f if world else mul3(beta_f, Le), w / pdf)
+    shaded = tri >= 0 and lights.tris[tri, TRI_SHADER] >= 0.0
+    c = scale3(beta_f if world or shaded else mul3(beta_f, Le), w / pdf)
     if not max3(c) > 0.0:
         return False
     # Light below the facet but above the smooth shading surface is accepted: the shadow ray from
@@ -112,8 +114,12 @@ def next_event(L, geo, closures, lights, shaders, world_shading, iopt, fopt, bet
     if world:
         c = scale3(mul3(beta_f, world_radiance(world_shading, shaders, lights.world_shader, wi, light_ray(bounce + 1))),
                    w / pdf)
-        if not max3(c) > 0.0:
-            return True
+    elif shaded:
+        b1, b2 = triangle.barycentrics(lights.tris, tri, q)
+        c = mul3(c, emission_at(world_shading, shaders, geo, fopt, int(lights.tris[tri, TRI_SHADER]),
+                                int(lights.tris[tri, TRI_PRIM]), b1, b2, wi, dist, light_ray(bounce + 1)))
+    if not max3(c) > 0.0:
+        return True
     radiance.add(L, fopt, c, bounce + 1)
     return True
 

@@ -48,8 +48,11 @@ TRI_NORMAL = 9
 TRI_LE = 12
 TRI_AREA = 15
 TRI_PROB = 16      # probability of picking this triangle among the emissive ones (area x luminance)
+# TRI_LE is the radiance, or for a varying emission its estimate, which only sets the probability.
 TRI_CDF = 17       # running sum of TRI_PROB
-TRI_WIDTH = 18
+TRI_PRIM = 18      # the scene triangle's index
+TRI_SHADER = 19    # its material's index where the emission varies (evaluated at the sampled point), else -1
+TRI_WIDTH = 20
 
 TREE_MIN_LIGHTS = 65   # from this many lights on, the tree picks them (below, one estimate per light)
 

@@ -50,20 +50,25 @@ def sample_light(lights, k, p, u0, u1):
     if kind == ELLIPSE:
         return _spread_sample(rows, k, ellipse.sample(rows, k, p, u0, u1))
     if kind == TRIANGLES:
-        return triangle.sample(lights.tris, p, u0, u1)
+        wi, dist, q, n, Le, pdf, delta, _ = triangle.sample(lights.tris, p, u0, u1)
+        return wi, dist, q, n, Le, pdf, delta
     return world.sample(rows, k, lights.env_marginal, lights.env_conditional, u0, u1)
 
 
 @njit
 def sample(lights, p, u0, u1):
     """Next-event sample at p: a light picked with u0, sampled with (u0 rescaled, u1). The light's
-    row index comes last (-1 for none)."""
+    row index follows (-1 for none), then the emissive triangle's row in ``tris`` (-1 for any other
+    light)."""
     if lights.tag.shape[0] == 0:
         wi, dist, q, n, Le, pdf, delta = no_sample()
-        return wi, dist, q, n, Le, pdf, delta, -1
+        return wi, dist, q, n, Le, pdf, delta, -1, -1
     k, prob, u0 = importance.choose(lights, p, u0)
+    if lights.tag[k] == TRIANGLES:
+        wi, dist, q, n, Le, pdf, delta, i = triangle.sample(lights.tris, p, u0, u1)
+        return wi, dist, q, n, Le, pdf * prob, delta, k, i
     wi, dist, q, n, Le, pdf, delta = sample_light(lights, k, p, u0, u1)
-    return wi, dist, q, n, Le, pdf * prob, delta, k
+    return wi, dist, q, n, Le, pdf * prob, delta, k, -1
 
 
 @njit
