@@ -732,3 +732,76 @@ def textured_emission():
 
 
 SCENES["textured_emission"] = textured_emission
+
+
+def object_info():
+    """Object Info driving one shared material, in the studio: three spheres (their own colours,
+    alphas and pass indices) and three instances of a collection's cube (their own random ids). Base
+    Color mixes a Color Ramp of Random with the object's colour; the Object Index and the Material
+    Index set the roughness; the Location's distance from x = 0, through a Map Range, a glossy coat
+    by Mix Shader; the Alpha mixes in a little emission."""
+    scene = bs._empty()
+    bs._studio(scene)
+    mat, tree, out = _material("ByObject")
+    mat.pass_index = 2
+    info = _node(tree, "ShaderNodeObjectInfo")
+    bsdf = tree.nodes.new("ShaderNodeBsdfPrincipled")
+    ramp = _node(tree, "ShaderNodeValToRGB")
+    ramp.color_ramp.elements[0].color = (0.9, 0.2, 0.1, 1)
+    ramp.color_ramp.elements[1].color = (0.1, 0.4, 0.9, 1)
+    _link(tree, info.outputs["Random"], ramp.inputs["Fac"])
+    mix = _node(tree, "ShaderNodeMix", data_type="RGBA")
+    mix.inputs["Factor"].default_value = 0.5
+    _link(tree, ramp.outputs["Color"], mix.inputs["A"])
+    _link(tree, info.outputs["Color"], mix.inputs["B"])
+    _link(tree, mix.outputs["Result"], bsdf.inputs["Base Color"])
+    rough = _node(tree, "ShaderNodeMath", operation="MULTIPLY_ADD", in_1=0.15)
+    _link(tree, info.outputs["Object Index"], rough.inputs[0])
+    _link(tree, info.outputs["Material Index"], rough.inputs[2])
+    scaled = _node(tree, "ShaderNodeMath", operation="MULTIPLY", in_1=0.25)
+    _link(tree, rough.outputs[0], scaled.inputs[0])
+    _link(tree, scaled.outputs[0], bsdf.inputs["Roughness"])
+    x = _node(tree, "ShaderNodeSeparateXYZ")
+    _link(tree, info.outputs["Location"], x.inputs[0])
+    distance = _node(tree, "ShaderNodeMath", operation="ABSOLUTE")      # |x|: the scene mirrors in x
+    _link(tree, x.outputs["X"], distance.inputs[0])
+    shine = _node(tree, "ShaderNodeMapRange", in_1=0.0, in_2=1.5, in_3=0.0, in_4=0.6)
+    _link(tree, distance.outputs[0], shine.inputs[0])
+    glossy = _node(tree, "ShaderNodeBsdfGlossy", in_1=0.15)
+    coat = _node(tree, "ShaderNodeMixShader")
+    _link(tree, shine.outputs[0], coat.inputs["Fac"])
+    _link(tree, bsdf.outputs[0], coat.inputs[1])
+    _link(tree, glossy.outputs[0], coat.inputs[2])
+    glow = _node(tree, "ShaderNodeEmission", in_1=0.6)
+    _link(tree, info.outputs["Color"], glow.inputs["Color"])
+    lit = _node(tree, "ShaderNodeMath", operation="MULTIPLY", in_1=0.3)
+    _link(tree, info.outputs["Alpha"], lit.inputs[0])
+    glowing = _node(tree, "ShaderNodeMixShader")
+    _link(tree, lit.outputs[0], glowing.inputs["Fac"])
+    _link(tree, coat.outputs[0], glowing.inputs[1])
+    _link(tree, glow.outputs[0], glowing.inputs[2])
+    _link(tree, glowing.outputs[0], out.inputs["Surface"])
+    for i, (color, index) in enumerate((((1.0, 0.9, 0.2, 1.0), 0), ((0.2, 1.0, 0.4, 0.3), 1),
+                                         ((0.8, 0.3, 1.0, 0.7), 3))):
+        bpy.ops.mesh.primitive_uv_sphere_add(segments=32, ring_count=16, radius=0.33, location=(i - 1.0, 0.3, 0.33))
+        sphere = bpy.context.active_object
+        sphere.name = f"Ball{i}"
+        bpy.ops.object.shade_smooth()
+        sphere.color, sphere.pass_index = color, index
+        sphere.data.materials.append(mat)
+    source = bpy.data.collections.new("Blocks")
+    bpy.ops.mesh.primitive_cube_add(size=0.4)
+    cube = bpy.context.active_object
+    cube.data.materials.append(mat)
+    for c in cube.users_collection:
+        c.objects.unlink(cube)
+    source.objects.link(cube)
+    for i in range(3):
+        empty = bpy.data.objects.new(f"Block{i}", None)
+        empty.instance_type, empty.instance_collection = "COLLECTION", source
+        empty.location, empty.rotation_euler = (i - 1.0, -0.45, 0.2), (0.0, 0.0, 0.4 * i)
+        scene.collection.objects.link(empty)
+    return scene
+
+
+SCENES["object_info"] = object_info

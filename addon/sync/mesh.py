@@ -5,6 +5,8 @@ exported once; its instances reuse the local arrays with their own matrix.
 """
 import numpy as np
 
+from ...core.shader.library import OBJECT_COLOR, OBJECT_INDEX, OBJECT_LOCATION_RANDOM
+
 
 def _get(collection, attr, count, width, dtype):
     out = np.empty(count * width, dtype)
@@ -150,13 +152,14 @@ class MeshCollector:
         for flag in ("visible_shadow", "visible_diffuse", "visible_glossy", "visible_transmission"):
             if not getattr(obj, flag, True):
                 self.log.warn(obj.name, f"ray visibility '{flag[8:]}' off is not supported yet; ignored")
-        self._parts.append((local, np.array(inst.matrix_world, np.float64), bool(getattr(obj, "visible_camera", True))))
+        self._parts.append((local, np.array(inst.matrix_world, np.float64), bool(getattr(obj, "visible_camera", True)),
+                            _object_info(inst)))
 
     def arrays(self):
         verts, tris, normals, uvs, mids, cam = [], [], [], [], [], []
         base = 0
-        any_uv = any(p.uvs is not None for p, _, _ in self._parts)
-        for local, m, camera_visible in self._parts:
+        any_uv = any(p.uvs is not None for p, _, _, _ in self._parts)
+        for local, m, camera_visible, _ in self._parts:
             cam.append(np.full(len(local.triangles), camera_visible))
             r, t = m[:3, :3], m[:3, 3]
             identity = np.array_equal(r, np.eye(3))          # 1M-triangle meshes: skip whole-array passes
@@ -194,17 +197,19 @@ class MeshCollector:
     def _attributes(self):
         """The per-corner attributes in world space where they are directions (tangents), zeros
         for the objects that lack one another object has."""
-        names = {name for local, _, _ in self._parts for name in local.attributes}
+        names = {name for local, _, _, _ in self._parts for name in local.attributes}
         out = {}
         for name in sorted(names):
             parts = []
-            width = max(local.attributes[name].shape[2] for local, _, _ in self._parts if name in local.attributes)
-            for local, m, _ in self._parts:
+            width = max(local.attributes[name].shape[2] for local, _, _, _ in self._parts if name in local.attributes)
+            for local, m, _, info in self._parts:
                 a = local.attributes.get(name)
                 if a is None:
                     a = np.zeros((len(local.triangles), 3, width))
                 elif a.shape[2] < width:           # exported before a later material named more attributes
                     a = np.concatenate([a, np.zeros(a.shape[:2] + (width - a.shape[2],), a.dtype)], axis=2)
+                if name == "attributes":
+                    a = self._with_object_info(a, info)
                 elif name == "tangent":
                     r = m[:3, :3]
                     t = a[..., :3] @ r.T
@@ -216,3 +221,38 @@ class MeshCollector:
                 parts.append(a)
             out[name] = np.concatenate(parts) if len(parts) > 1 else parts[0]
         return out
+
+    def _with_object_info(self, table, info):
+        """The attribute table of one instance with the Object Info slots the programs read filled."""
+        names = self.materials.library.attributes
+        slots = [(k, info[name]) for k, name in enumerate(names) if name in info and 4 * k + 4 <= table.shape[2]]
+        if not slots:
+            return table
+        table = table.copy()
+        for k, value in slots:
+            table[:, :, 4 * k:4 * k + 4] = value
+        return table
+
+
+def _name_hash(name):
+    """Cycles' hash_string: i = 37 i + c over the name's bytes, modulo 2^32."""
+    h = 0
+    for c in name.encode("utf-8"):
+        h = (h * 37 + c) & 0xFFFFFFFF
+    return h
+
+
+def _object_info(inst):
+    """Object Info's values for one instance (core/shader/library.OBJECT_INFO), as Cycles sets them:
+    Random is the instance's random id, or for an object that is no instance the lookup3 hash of its
+    name's hash and 0, over 2^32 - 1 (measured against Cycles 5.3)."""
+    from ...core.kernel.shader.noise import hash_uint
+    obj = inst.object
+    if inst.is_instance:
+        rid = inst.random_id & 0xFFFFFFFF
+    else:
+        rid = int(hash_uint(2, _name_hash(obj.name), 0, 0, 0))
+    location = np.array(inst.matrix_world, np.float64)[:3, 3]
+    color = tuple(getattr(obj, "color", (1.0, 1.0, 1.0, 1.0)))
+    return {OBJECT_LOCATION_RANDOM: (*location, rid / 0xFFFFFFFF), OBJECT_COLOR: color,
+            OBJECT_INDEX: (float(getattr(obj, "pass_index", 0)), 0.0, 0.0, 0.0)}

@@ -9,6 +9,7 @@ Cycles: a colour becomes a float by its luminance, a vector by its average, a fl
 import numpy as np
 
 from ...core.kernel.shader import ops as O
+from ...core.shader.library import OBJECT_COLOR, OBJECT_INDEX, OBJECT_LOCATION_RANDOM
 from .node_graph import enum_name, link, muted_input, node_title, show
 
 # Cycles' luminance for colour -> float links (Rec. 709, the scene's working space).
@@ -234,6 +235,28 @@ class ValueCompiler:
         fac = self.b.math("MULTIPLY", self.b.math("ADD", self.b.math("ADD", color, color + 1), color + 2),
                           self.b.const(1.0 / 3.0))
         return {"Color": (color, 3), "Vector": (color, 3), "Fac": (fac, 1), "Alpha": (alpha, 1)}
+
+    def val_ShaderNodeObjectInfo(self, node, groups):
+        """Object Info, as Cycles: the instance's location, Random (a hash of the object's name, or the
+        instance's own random id), the object's colour and alpha, its pass index; the material's
+        pass index. Outputs are compiled when first read; the world has no object (0)."""
+        def attribute(name, first, width):
+            def compile_output():
+                if self.background:
+                    return self.b.const(*([0.0] * width)), width
+                k = self.library.attribute(name)
+                if k is None:
+                    self.warn(node, f"more than {O.MAX_ATTRIBUTES} mesh attributes and Object Info values in one "
+                                    "scene are not supported; it reads as 0")
+                    return self.b.const(*([0.0] * width)), width
+                self.b.needs.add("attributes")
+                return self.b.context(O.CTX_ATTRIBUTES + 4 * k + first, width), width
+            return compile_output
+        material = getattr(self, "material", None)
+        index = float(getattr(material, "pass_index", 0)) if not self.background else 0.0
+        return {"Location": attribute(OBJECT_LOCATION_RANDOM, 0, 3), "Random": attribute(OBJECT_LOCATION_RANDOM, 3, 1),
+                "Color": attribute(OBJECT_COLOR, 0, 3), "Alpha": attribute(OBJECT_COLOR, 3, 1),
+                "Object Index": attribute(OBJECT_INDEX, 0, 1), "Material Index": (self.b.const(index), 1)}
 
     def val_ShaderNodeNewGeometry(self, node, groups):
         return {"Position": self._context(O.CTX_P), "Normal": self._context(O.CTX_N),

@@ -149,3 +149,61 @@ def test_an_attribute_type_other_than_geometry_warns(bpy_module):
     log = SyncLog()
     translate(mat, log)
     assert any("attribute type Instancer is not supported yet" in w for w in log.warnings), log.warnings
+
+
+def test_object_info_equals_cycles_value_for_value(bpy_module, tmp_path):
+    """Object Info's Random, Alpha and Object Index (as an Emission colour, read at each object's
+    centre through a box filter) equal Cycles' own for plain objects (Random from the name's hash)
+    and for collection instances (their random ids). (Location and Color: object_info against Cycles.)"""
+    import bpy
+
+    from ovtigre.core import read_exr_rgb
+    from ovtigre.testkit import blender_scenes as bs
+    bpy.ops.wm.read_factory_settings(use_empty=True)
+    scene = bpy.context.scene
+    mat = bpy.data.materials.new("Probe")
+    mat.use_nodes = True
+    tree = mat.node_tree
+    tree.nodes.clear()
+    info, emit = tree.nodes.new("ShaderNodeObjectInfo"), tree.nodes.new("ShaderNodeEmission")
+    combine = tree.nodes.new("ShaderNodeCombineXYZ")
+    scale = tree.nodes.new("ShaderNodeMath")
+    scale.operation, scale.inputs[1].default_value = "MULTIPLY", 0.1
+    tree.links.new(info.outputs["Random"], combine.inputs["X"])
+    tree.links.new(info.outputs["Alpha"], combine.inputs["Y"])
+    tree.links.new(info.outputs["Object Index"], scale.inputs[0])
+    tree.links.new(scale.outputs[0], combine.inputs["Z"])
+    tree.links.new(combine.outputs[0], emit.inputs["Color"])
+    tree.links.new(emit.outputs[0], tree.nodes.new("ShaderNodeOutputMaterial").inputs["Surface"])
+    for i, name in enumerate(("Alpha", "Cube.001", "Ünï")):
+        bpy.ops.mesh.primitive_plane_add(size=0.9, location=(i - 2.5, 0, 0))
+        obj = bpy.context.active_object
+        obj.name, obj.color, obj.pass_index = name, (1, 1, 1, 0.25 * i), i + 1
+        obj.data.materials.append(mat)
+    source = bpy.data.collections.new("Source")
+    bpy.ops.mesh.primitive_plane_add(size=0.9)
+    plane = bpy.context.active_object
+    plane.data.materials.append(mat)
+    for c in plane.users_collection:
+        c.objects.unlink(plane)
+    source.objects.link(plane)
+    for i in range(3):
+        empty = bpy.data.objects.new(f"Inst{i}", None)
+        empty.instance_type, empty.instance_collection, empty.location = "COLLECTION", source, (i + 0.5, 0, 0)
+        scene.collection.objects.link(empty)
+    cam = bpy.data.objects.new("Camera", bpy.data.cameras.new("Camera"))
+    cam.data.type, cam.data.ortho_scale, cam.location = "ORTHO", 6.0, (0, 0, 5)
+    scene.collection.objects.link(cam)
+    scene.camera = cam
+    scene.render.resolution_x, scene.render.resolution_y = 60, 10
+    images = {}
+    for engine in ("CYCLES", "OVTIGRE"):
+        (bs.configure_cycles if engine == "CYCLES" else bs.configure_ovtigre)(scene, 1, 1)
+        if engine == "CYCLES":
+            scene.cycles.pixel_filter_type = "BOX"
+        else:
+            scene.ovtigre.filter_type = "BOX"
+        images[engine] = read_exr_rgb(bs.render_exr(scene, tmp_path / f"{engine}.exr"))
+    centres = images["CYCLES"][5, 5::10]
+    assert len(set(np.round(centres[:, 0], 4))) == 6 and centres[:, 0].min() > 0      # six distinct randoms
+    assert np.abs(images["OVTIGRE"][5, 5::10] - centres).max() < 1e-5, (images["OVTIGRE"][5, 5::10], centres)

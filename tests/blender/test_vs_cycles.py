@@ -59,7 +59,7 @@ COMPARED = ["cornell", "cornell_emissive", "sun_plane", "uniform_world", "depth_
             "rough_diffuse", "hdri_spheres", "camera_backdrop",
                "noise_textures", "window_room", "lamp_room", "lamp_options", "world_visibility", "light_path_rays",
                "lamp_visibility", "transparent_glass", "transparent_cards",
-               "shadowless_sphere", "mesh_attributes", "coated_spheres", "textured_emission"]
+               "shadowless_sphere", "mesh_attributes", "coated_spheres", "textured_emission", "object_info"]
 
 
 @pytest.mark.parametrize("name", COMPARED)
