@@ -727,7 +727,21 @@ def textured_emission():
     _link(tree, diffuse.outputs[0], shader.inputs[1])
     _link(tree, glow.outputs[0], shader.inputs[2])
     _link(tree, shader.outputs[0], out.inputs["Surface"])
-    bs._sphere_row(scene, [bs.diffuse_material("Matte", (0.7, 0.7, 0.7)), glow_mat])
+    spectral, tree, out = _material("Spectral")
+    diffuse = _node(tree, "ShaderNodeBsdfDiffuse")
+    height = _node(tree, "ShaderNodeSeparateXYZ")
+    _link(tree, _node(tree, "ShaderNodeNewGeometry").outputs["Position"], height.inputs[0])
+    band = _node(tree, "ShaderNodeMapRange", in_1=0.0, in_2=0.9, in_3=440.0, in_4=660.0)
+    _link(tree, height.outputs["Z"], band.inputs[0])
+    light = _node(tree, "ShaderNodeWavelength")
+    _link(tree, band.outputs[0], light.inputs[0])
+    tint = _node(tree, "ShaderNodeMix", data_type="RGBA")
+    tint.inputs["Factor"].default_value = 0.6
+    tint.inputs["A"].default_value = (0.8, 0.8, 0.8, 1)
+    _link(tree, light.outputs[0], tint.inputs["B"])
+    _link(tree, tint.outputs["Result"], diffuse.inputs["Color"])
+    _link(tree, diffuse.outputs[0], out.inputs["Surface"])
+    bs._sphere_row(scene, [spectral, glow_mat])
     return scene
 
 
@@ -805,3 +819,74 @@ def object_info():
 
 
 SCENES["object_info"] = object_info
+
+
+def _lamp_graph(lamp, build):
+    """Turn the lamp's nodes on and let ``build(tree, emission)`` drive its Emission node."""
+    lamp.data.use_nodes = True
+    tree = lamp.data.node_tree
+    build(tree, tree.nodes["Emission"])
+    return lamp
+
+
+def lamp_nodes():
+    """Lamps with node graphs, as artists light with them: an area lamp coloured by a Blackbody at
+    3200 K, a point lamp whose Strength is Light Falloff's Quadratic output and whose colour an RGB
+    node sets, a spot whose Strength a Math node scales; an emissive sphere whose strength is Light
+    Falloff's Linear output (it varies with the distance it is seen from), and a diffuse sphere
+    tinted by a Wavelength that its height sweeps from 440 to 660 nm."""
+    scene = bs._empty()
+    bs._studio(scene)
+    key = scene.objects["Key"]
+    key.data.energy = 20.0
+
+    def warm(tree, emission):
+        body = _node(tree, "ShaderNodeBlackbody", in_0=3200.0)
+        _link(tree, body.outputs[0], emission.inputs["Color"])
+        emission.inputs["Strength"].default_value = 1.5
+    _lamp_graph(key, warm)
+
+    def falloff(tree, emission):
+        rgb = _node(tree, "ShaderNodeRGB")
+        rgb.outputs[0].default_value = (0.4, 0.7, 1.0, 1.0)
+        _link(tree, rgb.outputs[0], emission.inputs["Color"])
+        fall = _node(tree, "ShaderNodeLightFalloff", in_0=2.0)
+        _link(tree, fall.outputs["Quadratic"], emission.inputs["Strength"])
+    _lamp_graph(bs._light(scene, "Fill", "POINT", (1.6, -1.0, 1.4), energy=15.0, shadow_soft_size=0.3), falloff)
+
+    def scaled(tree, emission):
+        value = _node(tree, "ShaderNodeValue")
+        value.outputs[0].default_value = 3.0
+        half = _node(tree, "ShaderNodeMath", operation="MULTIPLY", in_1=0.5)
+        _link(tree, value.outputs[0], half.inputs[0])
+        _link(tree, half.outputs[0], emission.inputs["Strength"])
+    _lamp_graph(bs._light(scene, "Spot", "SPOT", (0.0, 1.5, 2.5), (-35, 0, 0), energy=40.0, spot_size=0.9,
+                          shadow_soft_size=0.3), scaled)
+
+    glow, tree, out = _material("FalloffGlow")
+    emit = _node(tree, "ShaderNodeEmission")
+    emit.inputs["Color"].default_value = (1.0, 0.5, 0.2, 1)
+    fall = _node(tree, "ShaderNodeLightFalloff", in_0=0.25)
+    _link(tree, fall.outputs["Linear"], emit.inputs["Strength"])
+    _link(tree, emit.outputs[0], out.inputs["Surface"])
+    spectral, tree, out = _material("Spectral")
+    diffuse = _node(tree, "ShaderNodeBsdfDiffuse")
+    height = _node(tree, "ShaderNodeSeparateXYZ")
+    _link(tree, _node(tree, "ShaderNodeNewGeometry").outputs["Position"], height.inputs[0])
+    band = _node(tree, "ShaderNodeMapRange", in_1=0.0, in_2=0.9, in_3=440.0, in_4=660.0)
+    _link(tree, height.outputs["Z"], band.inputs[0])
+    light = _node(tree, "ShaderNodeWavelength")
+    _link(tree, band.outputs[0], light.inputs[0])
+    tint = _node(tree, "ShaderNodeMix", data_type="RGBA")
+    tint.inputs["Factor"].default_value = 0.6
+    tint.inputs["A"].default_value = (0.8, 0.8, 0.8, 1)
+    _link(tree, light.outputs[0], tint.inputs["B"])
+    _link(tree, tint.outputs["Result"], diffuse.inputs["Color"])
+    _link(tree, diffuse.outputs[0], out.inputs["Surface"])
+    bs._sphere_row(scene, [spectral,
+                           bs.node_material("Shiny", "ShaderNodeBsdfPrincipled",
+                                            **{"Base Color": (0.8, 0.8, 0.8, 1), "Roughness": 0.3}), glow])
+    return scene
+
+
+SCENES["lamp_nodes"] = lamp_nodes

@@ -5,6 +5,7 @@ import numpy as np
 
 from ...core import AreaLight, PointLight, SunLight
 from ...core.kernel.ray_flags import RAY_VISIBILITY
+from .lamp_nodes import lamp_emission
 
 
 def _strength(light):
@@ -13,30 +14,12 @@ def _strength(light):
     return np.array(light.color[:3], np.float64) * light.energy * scale
 
 
-def _has_node_graph(light):
-    """Whether the lamp's nodes do more than Blender's default Emission (white, strength 1)."""
-    tree = light.node_tree if getattr(light, "use_nodes", False) else None
-    if tree is None:
-        return False
-    for node in tree.nodes:
-        if node.bl_idname == "ShaderNodeOutputLight":
-            continue
-        if node.bl_idname != "ShaderNodeEmission" or any(i.is_linked for i in node.inputs):
-            return True
-        if tuple(node.inputs["Color"].default_value)[:3] != (1.0, 1.0, 1.0) or \
-                node.inputs["Strength"].default_value != 1.0:
-            return True
-    return False
-
-
 def _options(obj, log):
     """Cast Shadow, Multiple Importance and Ray Visibility (Object > Visibility: Volume Scatter has
     no volumes to act on), as Cycles reads them. Camera rays never see a lamp here."""
     light = obj.data
     if getattr(obj, "visible_camera", False) and light.type != "SUN":
         log.warn(obj.name, "camera ray visibility of a lamp is not supported yet; the lamp is not seen by the camera")
-    if _has_node_graph(light):
-        log.warn(obj.name, "lamp node graphs are not supported yet; the lamp's Color and Power are used")
     cycles = getattr(light, "cycles", None)
     return {"cast_shadow": bool(getattr(light, "use_shadow", True)),
             "use_mis": bool(getattr(cycles, "use_multiple_importance_sampling", True)),
@@ -47,7 +30,7 @@ def sync_light(obj, matrix_world, log):
     light = obj.data
     m = np.array(matrix_world, np.float64)
     options = _options(obj, log)
-    power = _strength(light)
+    power = _strength(light) * lamp_emission(obj, log)
     normalize = getattr(light, "normalize", True)
     kind = light.type
     if kind in ("POINT", "SPOT"):

@@ -449,6 +449,39 @@ class ValueCompiler:
         col = self._in(node, groups, "Color", 3)
         return {"Color": (self.b.scalar_op(O.OP_HUE_SAT, (block, col), ins=[(block, 4), (col, 3)]), 3)}
 
+    def val_ShaderNodeLightFalloff(self, node, groups):
+        """Cycles' Light Falloff: Strength times 1, the ray's length or its square, then times
+        r^2 / (Smooth + r^2); the world's rays (of infinite length) leave Strength as it is."""
+        b = self.b
+        strength = self._in(node, groups, "Strength", 1)
+        if self.background:
+            return {name: (strength, 1) for name in ("Quadratic", "Linear", "Constant")}
+        smooth = self._in(node, groups, "Smooth", 1)
+
+        def output(power):
+            def compile_output():
+                smoothed = b.constant_value(smooth) != 0.0
+                if power == 0 and not smoothed:
+                    return strength, 1
+                r = b.context(O.CTX_RAY_LENGTH, 1)
+                value = strength
+                for _ in range(power):
+                    value = b.math("MULTIPLY", value, r)
+                if smoothed:
+                    r2 = b.math("MULTIPLY", r, r)
+                    value = b.math("MULTIPLY", value, b.math("DIVIDE", r2, b.math("ADD", smooth, r2)))
+                return value, 1
+            return compile_output
+        return {"Quadratic": output(0), "Linear": output(1), "Constant": output(2)}
+
+    def val_ShaderNodeBlackbody(self, node, groups):
+        t = self._in(node, groups, "Temperature", 1)
+        return {"Color": (self.b.scalar_op(O.OP_BLACKBODY, (t,), ins=[(t, 1)]), 3)}
+
+    def val_ShaderNodeWavelength(self, node, groups):
+        nm = self._in(node, groups, "Wavelength", 1)
+        return {"Color": (self.b.scalar_op(O.OP_WAVELENGTH, (nm,), ins=[(nm, 1)]), 3)}
+
     def val_ShaderNodeRGBToBW(self, node, groups):
         col = self._in(node, groups, "Color", 3)
         return {"Val": (self.b.scalar_op(O.OP_RGB_TO_BW, (col,), ins=[(col, 3)], out_width=1), 1)}

@@ -273,7 +273,22 @@ def _map_range_vector(kind, clamp, degenerate=False):
     return setup
 
 
+def _spectral(name, lo, hi):
+    """The node's input (Temperature, Wavelength) swept over [lo, hi] by the direction's x, which
+    spans -0.88 to 0.47 in the probe's view (both ends of the sweep are reached, and held)."""
+    def setup(tree, n, direction):
+        sep, sweep = tree.nodes.new("ShaderNodeSeparateXYZ"), tree.nodes.new("ShaderNodeMapRange")
+        for k, v in enumerate((-0.8, 0.4, lo, hi), start=1):
+            sweep.inputs[k].default_value = v
+        tree.links.new(direction, sep.inputs[0])
+        tree.links.new(sep.outputs["X"], sweep.inputs[0])
+        tree.links.new(sweep.outputs[0], n.inputs[name])
+    return setup
+
+
 CONVERTER_CASES = {
+    "blackbody": ("ShaderNodeBlackbody", "Color", _spectral("Temperature", 500.0, 14000.0)),
+    "wavelength": ("ShaderNodeWavelength", "Color", _spectral("Wavelength", 350.0, 800.0)),
     "rotate-axis-angle": ("ShaderNodeVectorRotate", "Vector", _rotate("AXIS_ANGLE")),
     "rotate-axis-angle-inverted": ("ShaderNodeVectorRotate", "Vector", _rotate("AXIS_ANGLE", True)),
     "rotate-x": ("ShaderNodeVectorRotate", "Vector", _rotate("X_AXIS")),
@@ -293,7 +308,8 @@ CONVERTER_CASES = {
 
 @pytest.mark.parametrize("case", list(CONVERTER_CASES))
 def test_converter_is_cycles_converter(bpy_module, tmp_path, case):
-    """Vector Rotate (each type, inverted), HSL colours and the vector Map Range against Cycles, as
-    the textures: one sample per pixel of the world's colour."""
+    """Vector Rotate (each type, inverted), HSL colours, the vector Map Range, Blackbody (every
+    interval of its fit and both ends) and Wavelength (past both ends of the visible) against
+    Cycles, as the textures: one sample per pixel of the world's colour."""
     kind, output, setup = CONVERTER_CASES[case]
     _agree(bpy_module, lambda shift: _converter(kind, output, setup), "3D", tmp_path)

@@ -59,7 +59,8 @@ COMPARED = ["cornell", "cornell_emissive", "sun_plane", "uniform_world", "depth_
             "rough_diffuse", "hdri_spheres", "camera_backdrop",
                "noise_textures", "window_room", "lamp_room", "lamp_options", "world_visibility", "light_path_rays",
                "lamp_visibility", "transparent_glass", "transparent_cards",
-               "shadowless_sphere", "mesh_attributes", "coated_spheres", "textured_emission", "object_info"]
+               "shadowless_sphere", "mesh_attributes", "coated_spheres", "textured_emission", "object_info",
+               "lamp_nodes"]
 
 
 @pytest.mark.parametrize("name", COMPARED)
@@ -138,8 +139,8 @@ def _node_types(tree, seen):
 
 
 def test_every_compiled_node_type_is_held_against_cycles(bpy_module):
-    """Each node type the translators compile (that this Blender has), in materials and in worlds,
-    is in a scene of the Cycles comparison above, or in glass_spheres (held against Cycles in
+    """Each node type the translators compile (that this Blender has), in materials, worlds and
+    lamps, is in a scene of the Cycles comparison above, or in glass_spheres (held against Cycles in
     test_glass_vs_cycles)."""
     from ovtigre.addon.sync.world import _WorldWalker
     from ovtigre.testkit import blender_scenes as bs
@@ -148,7 +149,9 @@ def test_every_compiled_node_type_is_held_against_cycles(bpy_module):
     seen = set()
     for name in COMPARED + ["glass_spheres"]:
         bs.SCENES[name]()
-        for tree in [m.node_tree for m in bpy_module.data.materials] + [w.node_tree for w in bpy_module.data.worlds]:
+        trees = [x.node_tree for x in [*bpy_module.data.materials, *bpy_module.data.worlds, *bpy_module.data.lights]
+                 if getattr(x, "use_nodes", True)]
+        for tree in trees:
             if tree is not None:
                 _node_types(tree, seen)
     assert len(compiled) >= 40

@@ -395,8 +395,9 @@ def test_muted_nodes_pass_through_as_in_cycles(bpy_module, scene):
 
 
 def test_lamp_node_graphs_and_ray_visibility_are_named(bpy_module, scene):
-    """A lamp's default Emission nodes say nothing; a Blackbody into its colour is named with the lamp;
-    Cast Shadow, Multiple Importance, Spread and Ray Visibility reach the core."""
+    """A lamp's default Emission nodes say nothing; a Blackbody into its colour scales its power (as
+    Cycles multiplies a lamp's strength by its shader); a texture into its strength is named with the
+    lamp; Cast Shadow, Multiple Importance, Spread and Ray Visibility reach the core."""
     from ovtigre.addon.sync import SyncLog
     from ovtigre.addon.sync.lights import sync_light
     from ovtigre.testkit import blender_scenes as bs
@@ -408,9 +409,17 @@ def test_lamp_node_graphs_and_ray_visibility_are_named(bpy_module, scene):
     assert log.warnings == [] and core.spread == pytest.approx(1.0) and not core.cast_shadow and not core.use_mis
     tree = lamp.data.node_tree
     blackbody = tree.nodes.new("ShaderNodeBlackbody")
+    blackbody.inputs["Temperature"].default_value = 1500.0
     tree.links.new(blackbody.outputs[0], tree.nodes["Emission"].inputs["Color"])
     lamp.visible_glossy = False
+    plain = np.asarray(core.power)
     log = SyncLog()
     core = sync_light(lamp, lamp.matrix_world, log)
-    assert log.warnings == ["Softbox: lamp node graphs are not supported yet; the lamp's Color and Power are used"]
+    from ovtigre.core.kernel.shader.spectral import blackbody
+    assert log.warnings == [] and np.allclose(core.power, plain * blackbody(1500.0))
     assert core.visible_to == ("diffuse", "transmission")
+    tree.links.new(tree.nodes.new("ShaderNodeTexNoise").outputs["Fac"], tree.nodes["Emission"].inputs["Strength"])
+    log = SyncLog()
+    sync_light(lamp, lamp.matrix_world, log)
+    assert log.warnings == ["Softbox: a lamp node graph that varies over the lamp or with distance (a texture, Light "
+                            "Falloff's Linear or Constant output) is not supported yet; using its value at distance 1"]

@@ -51,6 +51,8 @@ OP_BRICK = 35        # a: block (vector, colour 1, colour 2, mortar, scale, mort
                      # brick width, row height, offset, squash), b: offset frequency, c: squash frequency,
                      # d: out colour, e: out factor
 OP_VECTOR_ROTATE = 36  # a: ROTATE_*, b: vector, c: centre, d: block (axis, angle, rotation), e: out, f: invert
+OP_BLACKBODY = 37    # a: temperature, b: out colour
+OP_WAVELENGTH = 38   # a: wavelength (nm), b: out colour
 
 # The shading point's context: what OP_CONTEXT reads (world space, camera-relative).
 CTX_P = 0            # position

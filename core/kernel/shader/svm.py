@@ -34,6 +34,7 @@ from .ops import (
     CTX_TANGENT_SIGN,
     CTX_UV,
     CURVE_HEADER,
+    OP_BLACKBODY,
     OP_BRICK,
     OP_BRIGHT_CONTRAST,
     OP_BUMP,
@@ -69,12 +70,14 @@ from .ops import (
     OP_VECTOR_ROTATE,
     OP_VORONOI,
     OP_WAVE,
+    OP_WAVELENGTH,
     OP_WHITE_NOISE,
     TABLE_RAMP_CONSTANT,
     TABLE_SIZE,
     WIDTH,
 )
 from .patterns import brick, magic, wave
+from .spectral import blackbody, wavelength
 from .texture import checker, environment_uv, gradient, image_lookup
 from .voronoi import voronoi_texture
 
@@ -423,6 +426,10 @@ def evaluate(sh, m, ctx, reg, state, row):
                 reg[d + k] = (1.0 - t) * x + t * y
         elif op == OP_RGB_TO_BW:
             reg[b] = 0.2126 * reg[a] + 0.7152 * reg[a + 1] + 0.0722 * reg[a + 2]
+        elif op == OP_BLACKBODY:
+            _put3(reg, b, blackbody(reg[a]))
+        elif op == OP_WAVELENGTH:
+            _put3(reg, b, wavelength(reg[a]))
         elif op == OP_INVERT:
             t = reg[a]
             for k in range(3):
