@@ -64,12 +64,14 @@ class LightSet:
     """The scene's emitters as a light table (core/device/light_table.py), sampled and evaluated by
     the light kernels (core/kernel/light/) over batches of points."""
 
-    def __init__(self, scene, origin_shift, materials, lamps=None, triangles=True, tree=True, estimate=None):
+    def __init__(self, scene, origin_shift, materials, lamps=None, triangles=True, tree=True, estimate=None,
+                 constant_world=True):
         """``lamps`` replaces the scene's lamp list; ``triangles`` False leaves emissive triangles out;
         ``tree`` False picks many lights uniformly instead of by the light tree (which still finds the
-        lamps a ray crosses); ``estimate`` weighs the triangles of a varying emission
-        (light_table.build)."""
-        self.table = t = light_table.build(scene, origin_shift, materials, lamps, triangles, estimate)
+        lamps a ray crosses); ``estimate`` weighs the triangles of a varying emission and
+        ``constant_world`` False leaves out a world that does not vary (light_table.build)."""
+        self.table = t = light_table.build(scene, origin_shift, materials, lamps, triangles, estimate,
+                                           constant_world)
         self.tree = light_tree.build(t) if t.count >= TREE_MIN_LIGHTS else light_tree.LightTree.empty(t.count)
         self.tree_pick = bool(tree) and len(self.tree.nodes) > 0
         self.world = np.asarray(scene.world, np.float64)

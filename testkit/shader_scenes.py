@@ -727,21 +727,7 @@ def textured_emission():
     _link(tree, diffuse.outputs[0], shader.inputs[1])
     _link(tree, glow.outputs[0], shader.inputs[2])
     _link(tree, shader.outputs[0], out.inputs["Surface"])
-    spectral, tree, out = _material("Spectral")
-    diffuse = _node(tree, "ShaderNodeBsdfDiffuse")
-    height = _node(tree, "ShaderNodeSeparateXYZ")
-    _link(tree, _node(tree, "ShaderNodeNewGeometry").outputs["Position"], height.inputs[0])
-    band = _node(tree, "ShaderNodeMapRange", in_1=0.0, in_2=0.9, in_3=440.0, in_4=660.0)
-    _link(tree, height.outputs["Z"], band.inputs[0])
-    light = _node(tree, "ShaderNodeWavelength")
-    _link(tree, band.outputs[0], light.inputs[0])
-    tint = _node(tree, "ShaderNodeMix", data_type="RGBA")
-    tint.inputs["Factor"].default_value = 0.6
-    tint.inputs["A"].default_value = (0.8, 0.8, 0.8, 1)
-    _link(tree, light.outputs[0], tint.inputs["B"])
-    _link(tree, tint.outputs["Result"], diffuse.inputs["Color"])
-    _link(tree, diffuse.outputs[0], out.inputs["Surface"])
-    bs._sphere_row(scene, [spectral, glow_mat])
+    bs._sphere_row(scene, [bs.diffuse_material("Matte", (0.7, 0.7, 0.7)), glow_mat])
     return scene
 
 

@@ -144,10 +144,11 @@ def _triangles_row(row, scene, shift, emissive, Le, w):
     row[L.AREA] = area.sum()
 
 
-def build(scene, origin_shift, materials, lamps=None, triangles=True, estimate=None):
+def build(scene, origin_shift, materials, lamps=None, triangles=True, estimate=None, constant_world=True):
     """The table of ``lamps`` (default the scene's), the emissive triangles (unless ``triangles`` is
     False) and the world, positions relative to ``origin_shift``. ``estimate``: prims -> the mean
-    radiance of those of them whose emission varies (core/shader/emission.py), their pick weight."""
+    radiance of those of them whose emission varies (core/shader/emission.py), their pick weight.
+    ``constant_world`` False leaves a world that does not vary out (World.sampled)."""
     shift = np.asarray(origin_shift, np.float64)
     lamps = scene.lights if lamps is None else lamps
     points = [lamp for lamp in lamps if isinstance(lamp, PointLight)]
@@ -165,7 +166,7 @@ def build(scene, origin_shift, materials, lamps=None, triangles=True, estimate=N
     background = scene.background
     world = np.asarray(background.color, np.float64)
     names = [name for _, name in ordered] + (["triangles"] if len(emissive) else []) \
-        + (["world"] if background.sampled else [])
+        + (["world"] if background.sampled(constant_world) else [])
 
     rows = np.zeros((len(names), L.ROW_WIDTH))
     rows[:, L.RAYS_SEEN], rows[:, L.LOBES_SEEN] = ALL_RAYS, -1
@@ -186,7 +187,7 @@ def build(scene, origin_shift, materials, lamps=None, triangles=True, estimate=N
         _triangles_row(rows[k], scene, shift, emissive, Le, w)
         k += 1
     marginal, conditional = np.zeros(0), np.zeros((0, 1))
-    if background.sampled:
+    if background.sampled(constant_world):
         tag[k] = L.WORLD
         rows[k, L.LE:L.LE + 3] = world
         rows[k, L.RAYS_SEEN], rows[k, L.LOBES_SEEN] = visibility_masks(background.visible_to)

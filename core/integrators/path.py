@@ -68,11 +68,14 @@ class PathTracer:
         self.shaders = self.materials.shaders(self.shift, world)
         geometry = tables.geometry(scene, embree_scene, self.shift, self.materials.needs)
         lamps = hard_lamps(scene.lights) if self.method.hard_lamps else None
+        mode = settings.light_sampling
+        # A world that does not vary is found by BSDF rays alone, as in Cycles, except where only
+        # light samples find emitters.
         self.lights = LightSet(scene, origin_shift, self.materials, lamps, tree=settings.use_light_tree,
-                               estimate=emission.estimator(self.materials, self.shaders, geometry))
+                               estimate=emission.estimator(self.materials, self.shaders, geometry),
+                               constant_world=mode == "LIGHTS")
         self.filter = PixelFilter(settings.filter_type, settings.filter_width)
         sampler = Sampler(settings.seed, settings.sampler)
-        mode = settings.light_sampling
         use_nee = mode != "BSDF" and self.lights.count > 0
         cache, terminal = tables.radiance_cache(self.method.terminal)
         world_shader = len(self.materials.materials) if world is not None else -1

@@ -17,6 +17,12 @@ pytestmark = pytest.mark.blender
 
 REFS = Path(__file__).resolve().parents[2] / "references"
 SAMPLES = 128
+# Scenes whose light reaches diffuse surfaces off sharp glossy spheres or through glass (caustic
+# paths only BSDF sampling finds): their estimator is heavy-tailed, and at 128 spp a block's
+# variance estimate misses the rare bright paths (ours comes out low beyond 4 sigma in 3-7 blocks of
+# 144; across 12 seeds the mean agrees). 512 spp brings every seed pair tried within the rule.
+CAUSTIC_SAMPLES = 512
+CAUSTICS = {"glossy_spheres", "mirrored_glass_cylinder", "transparent_film", "coated_spheres", "glass_spheres"}
 
 
 def _render_ours(bpy_module, name, tmp_path, seed, tweak=None):
@@ -27,7 +33,7 @@ def _render_ours(bpy_module, name, tmp_path, seed, tweak=None):
     scene = bs.SCENES[name]()
     if tweak:
         tweak(scene)
-    bs.configure_ovtigre(scene, SAMPLES, seed)
+    bs.configure_ovtigre(scene, CAUSTIC_SAMPLES if name in CAUSTICS else SAMPLES, seed)
     img = read_exr_rgb(bs.render_exr(scene, tmp_path / f"{name}_{seed}.exr"))
     return img, engine.last_result().film.variance_of_mean()
 

@@ -63,7 +63,7 @@ def test_an_environment_texture_is_a_program_sampled_at_its_resolution(bpy_modul
     assert _sync(bpy_module)[0].background.resolution == (512, 256)
     world.cycles.sampling_method = "NONE"
     world.update_tag()
-    assert not _sync(bpy_module)[0].background.sampled
+    assert not _sync(bpy_module)[0].background.sampled()
 
 
 def test_what_the_world_drops_is_named(bpy_module, scene):

@@ -92,7 +92,7 @@ def test_sampling_settings_pick_the_map():
     assert World(program=prog, environment_size=(64, 32)).resolution == (64, 32)
     assert World(program=prog).resolution == (1024, 512)
     assert World(program=prog, sampling="MANUAL", map_resolution=256).resolution == (256, 128)
-    assert not World(program=prog, sampling="NONE").sampled
+    assert not World(program=prog, sampling="NONE").sampled()
     constant = World(program=_env_program(np.ones((4, 8, 4))))          # a program that reads d varies
     assert constant.program is not None
     with pytest.raises(ValueError):
