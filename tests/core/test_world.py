@@ -233,3 +233,19 @@ def test_square_under_a_small_bright_disc(mode):
     assert np.all(np.abs((mean - expected) / se) < 4.0), (mode, mean, expected)
     if mode == "MIS":
         assert np.all(se < 0.01 * expected)            # the map finds the disc: a precise estimate
+
+
+@pytest.mark.parametrize("mode", ["MIS", "LIGHTS", "BSDF"])
+def test_a_constant_world_is_a_light_only_where_light_samples_alone_find_emitters(mode):
+    """As Cycles, a world that does not vary is no light for MIS (BSDF rays find it: the white
+    square's mean is exact, for a cosine-sampled diffuse under a uniform world, within float
+    rounding), while lights-only sampling must sample it; each mode gives rho Lw."""
+    from ovtigre.core import Renderer
+    lw = np.array([0.2, 0.4, 0.8])
+    mean, se, _ = _square_under(World(lw), mode, samples=64)
+    assert np.all(np.abs(mean - RHO * lw) <= 4 * se + 1e-6), (mode, mean, se)
+    v = np.array([[-0.6, -0.6, 0], [0.6, -0.6, 0], [0.6, 0.6, 0.0]])
+    scene = Scene(v, np.array([[0, 1, 2]]), materials=[Material("White", diffuse=(RHO,) * 3)], world=World(lw))
+    renderer = Renderer(scene, RenderSettings(samples=1, light_sampling=mode), 4, 4)
+    assert ("light:world" in renderer.features) == (mode == "LIGHTS"), renderer.features
+    renderer.close()
