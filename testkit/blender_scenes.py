@@ -166,6 +166,21 @@ def _sphere_row(scene, materials):
         obj.data.materials.append(mat)
 
 
+def collection_instances(scene, obj, name, placements):
+    """Move ``obj`` into a new collection ``name`` (out of the scene) and instance it by one empty
+    per (location, rotation in radians) of ``placements``, as Blender's collection instances."""
+    source = bpy.data.collections.new(name)
+    for c in obj.users_collection:
+        c.objects.unlink(obj)
+    source.objects.link(obj)
+    for i, (location, rotation) in enumerate(placements):
+        empty = bpy.data.objects.new(f"{name}{i}", None)
+        empty.instance_type, empty.instance_collection = "COLLECTION", source
+        empty.location, empty.rotation_euler = location, rotation
+        scene.collection.objects.link(empty)
+    return source
+
+
 def _studio(scene, world_color=(0.15, 0.17, 0.2)):
     _plane(scene, color=(0.5, 0.5, 0.5))
     _light(scene, "Key", "AREA", (-1.0, -1.5, 2.5), (40, 0, -30), shape="RECTANGLE", size=1.5, size_y=0.8,

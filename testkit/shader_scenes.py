@@ -231,6 +231,16 @@ def _link(tree, a, b):
     tree.links.new(a, b)
 
 
+def _mix_shader(tree, fac, a, b, into):
+    """A Mix Shader of shader outputs a and b by ``fac``, into the socket ``into``."""
+    mix = tree.nodes.new("ShaderNodeMixShader")
+    _link(tree, fac, mix.inputs["Fac"])
+    _link(tree, a, mix.inputs[1])
+    _link(tree, b, mix.inputs[2])
+    _link(tree, mix.outputs[0], into)
+    return mix
+
+
 def _node(tree, kind, **props):
     node = tree.nodes.new(kind)
     for key, value in props.items():
@@ -722,11 +732,7 @@ def textured_emission():
     noise = _node(tree, "ShaderNodeTexNoise", in_2=3.0)
     ramp = _node(tree, "ShaderNodeMath", operation="GREATER_THAN", in_1=0.55)
     _link(tree, noise.outputs["Fac"], ramp.inputs[0])
-    shader = _node(tree, "ShaderNodeMixShader")
-    _link(tree, ramp.outputs[0], shader.inputs["Fac"])
-    _link(tree, diffuse.outputs[0], shader.inputs[1])
-    _link(tree, glow.outputs[0], shader.inputs[2])
-    _link(tree, shader.outputs[0], out.inputs["Surface"])
+    _mix_shader(tree, ramp.outputs[0], diffuse.outputs[0], glow.outputs[0], out.inputs["Surface"])
     bs._sphere_row(scene, [bs.diffuse_material("Matte", (0.7, 0.7, 0.7)), glow_mat])
     return scene
 
@@ -776,11 +782,7 @@ def object_info():
     _link(tree, info.outputs["Color"], glow.inputs["Color"])
     lit = _node(tree, "ShaderNodeMath", operation="MULTIPLY", in_1=0.3)
     _link(tree, info.outputs["Alpha"], lit.inputs[0])
-    glowing = _node(tree, "ShaderNodeMixShader")
-    _link(tree, lit.outputs[0], glowing.inputs["Fac"])
-    _link(tree, coat.outputs[0], glowing.inputs[1])
-    _link(tree, glow.outputs[0], glowing.inputs[2])
-    _link(tree, glowing.outputs[0], out.inputs["Surface"])
+    _mix_shader(tree, lit.outputs[0], coat.outputs[0], glow.outputs[0], out.inputs["Surface"])
     for i, (color, index) in enumerate((((1.0, 0.9, 0.2, 1.0), 0), ((0.2, 1.0, 0.4, 0.3), 1),
                                          ((0.8, 0.3, 1.0, 0.7), 3))):
         bpy.ops.mesh.primitive_uv_sphere_add(segments=32, ring_count=16, radius=0.33, location=(i - 1.0, 0.3, 0.33))
@@ -789,18 +791,10 @@ def object_info():
         bpy.ops.object.shade_smooth()
         sphere.color, sphere.pass_index = color, index
         sphere.data.materials.append(mat)
-    source = bpy.data.collections.new("Blocks")
     bpy.ops.mesh.primitive_cube_add(size=0.4)
     cube = bpy.context.active_object
     cube.data.materials.append(mat)
-    for c in cube.users_collection:
-        c.objects.unlink(cube)
-    source.objects.link(cube)
-    for i in range(3):
-        empty = bpy.data.objects.new(f"Block{i}", None)
-        empty.instance_type, empty.instance_collection = "COLLECTION", source
-        empty.location, empty.rotation_euler = (i - 1.0, -0.45, 0.2), (0.0, 0.0, 0.4 * i)
-        scene.collection.objects.link(empty)
+    bs.collection_instances(scene, cube, "Block", [((i - 1.0, -0.45, 0.2), (0.0, 0.0, 0.4 * i)) for i in range(3)])
     return scene
 
 

@@ -10,7 +10,7 @@ import numpy as np
 
 from ...core.shader import ShaderLibrary
 from ...core.shader.tables import evaluate
-from .node_graph import node_title
+from .node_graph import active_output, node_title
 from .world import _WorldWalker
 
 
@@ -26,18 +26,11 @@ class _LampWalker(_WorldWalker):
         self.log.warn(self.obj.name, message, node=title)
 
 
-def _output_node(tree):
-    outputs = [n for n in tree.nodes if n.bl_idname == "ShaderNodeOutputLight"]
-    active = [n for n in outputs if n.is_active_output and getattr(n, "target", "ALL") in ("ALL", "CYCLES")]
-    active = active or outputs
-    return active[0] if active else None
-
-
 def lamp_emission(obj, log):
     """The RGB factor of lamp ``obj``'s node graph (1 without one that uses nodes)."""
     light = obj.data
     tree = light.node_tree if getattr(light, "use_nodes", False) else None
-    out = None if tree is None else _output_node(tree)
+    out = None if tree is None else active_output(tree, "ShaderNodeOutputLight")
     if out is None:
         return np.ones(3)
     walker = _LampWalker(obj, log, ShaderLibrary())

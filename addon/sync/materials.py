@@ -18,6 +18,7 @@ from ...core.materials.microfacet import f0_from_ior, ior_from_f0
 from ...core.shader import ProgramBuilder, ShaderLibrary
 from .node_graph import (  # noqa: F401 (node_title: the tests' name for a node)
     GREY,
+    active_output,
     available,
     describe_drivers,
     enum_name,
@@ -328,12 +329,6 @@ class _Walker(ValueCompiler):
         self.check_inputs(node)
 
 
-def _output_node(tree):
-    outputs = [n for n in tree.nodes if n.bl_idname == "ShaderNodeOutputMaterial"]
-    active = [n for n in outputs if n.is_active_output and n.target in ("ALL", "CYCLES")] or outputs
-    return active[0] if active else None
-
-
 def translate(material, log, library=None):
     if material is None:
         return Material("Default", diffuse=GREY)
@@ -341,7 +336,7 @@ def translate(material, log, library=None):
     if tree is None:
         return Material(material.name, diffuse=tuple(material.diffuse_color[:3]))
     walker = _Walker(material, log, library or ShaderLibrary())
-    out = _output_node(tree)
+    out = active_output(tree, "ShaderNodeOutputMaterial")
     if out is None:
         walker.warn(None, "no Material Output node; rendering black")
         return Material(material.name, diffuse=(0.0, 0.0, 0.0))

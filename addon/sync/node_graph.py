@@ -163,3 +163,12 @@ def describe_drivers(sock):
 def unsupported_link(sock):
     text, count = describe_drivers(sock)
     return f"{sock.name} is driven by {text}, which {'are' if count > 1 else 'is'} not supported yet"
+
+
+def active_output(tree, idname):
+    """The output node of type ``idname`` that Cycles renders: the active one for All or Cycles,
+    else the first; None without one."""
+    outputs = [n for n in tree.nodes if n.bl_idname == idname]
+    active = [n for n in outputs if n.is_active_output and getattr(n, "target", "ALL") in ("ALL", "CYCLES")]
+    active = active or outputs
+    return active[0] if active else None

@@ -5,7 +5,7 @@ from ...core.kernel.ray_flags import RAY_VISIBILITY
 from ...core.shader import ShaderLibrary
 from ...core.world import World
 from .materials import _Walker
-from .node_graph import node_title, shader_source
+from .node_graph import active_output, node_title, shader_source
 
 _SHADERS = {"ShaderNodeBackground", "ShaderNodeEmission", "ShaderNodeMixShader", "ShaderNodeAddShader"}
 
@@ -46,13 +46,6 @@ def _owner(world):
     return f"World '{world.name}'"
 
 
-def _output_node(tree):
-    outputs = [n for n in tree.nodes if n.bl_idname == "ShaderNodeOutputWorld"]
-    active = [n for n in outputs if n.is_active_output and getattr(n, "target", "ALL") in ("ALL", "CYCLES")]
-    active = active or outputs
-    return active[0] if active else None
-
-
 def _sampling(world, log):
     cycles = getattr(world, "cycles", None)
     method = getattr(cycles, "sampling_method", "AUTOMATIC")
@@ -75,7 +68,7 @@ def sync_world(world, log, library=None):
     tree = getattr(world, "node_tree", None)
     if tree is None:
         return World(tuple(world.color[:3]), visible_to=visible_to)
-    out = _output_node(tree)
+    out = active_output(tree, "ShaderNodeOutputWorld")
     if out is None:
         log.warn(_owner(world), "no World Output node; the world is black")
         return World()

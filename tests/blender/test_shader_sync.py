@@ -180,17 +180,10 @@ def test_object_info_equals_cycles_value_for_value(bpy_module, tmp_path):
         obj = bpy.context.active_object
         obj.name, obj.color, obj.pass_index = name, (1, 1, 1, 0.25 * i), i + 1
         obj.data.materials.append(mat)
-    source = bpy.data.collections.new("Source")
     bpy.ops.mesh.primitive_plane_add(size=0.9)
     plane = bpy.context.active_object
     plane.data.materials.append(mat)
-    for c in plane.users_collection:
-        c.objects.unlink(plane)
-    source.objects.link(plane)
-    for i in range(3):
-        empty = bpy.data.objects.new(f"Inst{i}", None)
-        empty.instance_type, empty.instance_collection, empty.location = "COLLECTION", source, (i + 0.5, 0, 0)
-        scene.collection.objects.link(empty)
+    bs.collection_instances(scene, plane, "Inst", [((i + 0.5, 0, 0), (0, 0, 0)) for i in range(3)])
     cam = bpy.data.objects.new("Camera", bpy.data.cameras.new("Camera"))
     cam.data.type, cam.data.ortho_scale, cam.location = "ORTHO", 6.0, (0, 0, 5)
     scene.collection.objects.link(cam)
