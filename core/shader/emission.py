@@ -21,6 +21,6 @@ def estimator(materials, shaders, geometry):
         with parallel_launch(1):
             estimates(tables.scratch(shaders, materials.closures), shaders, geometry, np.zeros(N_FLOAT),
                       np.ascontiguousarray(prims, np.int64), out)
-        return out
+        return np.nan_to_num(out, nan=0.0, posinf=0.0, neginf=0.0)
 
     return estimate

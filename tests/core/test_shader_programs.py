@@ -242,3 +242,23 @@ def test_gradient_types(kind, p, expected):
     _, fac = b.scalar_op(O.OP_GRADIENT, (O.GRADIENT[kind], vec), ins=[(vec, 3)], n_out=2)
     _probe(b, value=fac)
     assert _run(b, _ctx(p=p))[C_ROUGHNESS] == pytest.approx(expected, abs=1e-9)
+
+
+def test_a_layer_whose_weight_is_zero_at_the_neutral_point_keeps_its_ior_for_its_blend_curves():
+    """The coat's Fresnel-blend curves are built from its IOR as the program's row at the neutral
+    point reads it: a coat weight that is 0 there (a mask) must still leave the IOR (2.0) in the row,
+    not the default 1.5."""
+    from ovtigre.core.kernel.closure.layout import COAT, COLUMNS, LAYER_COAT
+    from ovtigre.core.materials.microfacet import fresnel_blend_curve
+    from ovtigre.core.shader import tables
+    b = ProgramBuilder(ShaderLibrary())
+    p = b.context(O.CTX_P, 3)
+    mask = b.math("GREATER_THAN", p, b.const(0.5))              # 0 at the neutral point (x = 0)
+    b.lobe(COAT, COLUMNS["coat"]["weight"], [(b.block([(mask, 1)] * 3), 3), (b.const(0.25), 1), (b.const(2.0), 1),
+                                              (b.const(1.0, 1.0, 1.0), 3), (mask, 1), (b.const(1.0), 1)],
+           b.const(1.0))
+    program = b.build()
+    sh = tables.table([program], program.library)
+    r = np.linspace(0.0, 1.0, tables.LAYER_ROUGHNESS_NODES)
+    for k in (0, 4, 16):
+        np.testing.assert_allclose(sh.layer_blend[0, LAYER_COAT, k], fresnel_blend_curve(float(r[k]), 2.0)[1])

@@ -102,3 +102,36 @@ def test_a_half_transparent_diffuse_card_under_a_uniform_world(mode):
     wrong = (img.mean(axis=(0, 1)) - (a + T * T) * lw) / np.sqrt(var.sum(axis=(0, 1)) / n ** 2)
     assert np.any(np.abs(wrong) > 4.0), wrong                  # the claim can fail
 
+
+
+def test_a_textured_surface_is_shadowed_by_an_opaque_card_in_a_scene_with_transparency():
+    """Shadow rays from a surface whose program runs per hit look the surfaces they cross up in the
+    scene's closure table (not the vertex's one-row scratch). A slanted sun casts the shadows of two
+    cards outside the view onto the textured ground: behind the opaque card it is black, behind the
+    transparent one rho(x) E cos / pi T. The ground's albedo is rho (1 + x) / 2, from its position."""
+    from ovtigre.core.kernel.closure.layout import COLUMNS
+    from ovtigre.core.kernel.shader import ops as O
+    from ovtigre.core.shader import ProgramBuilder, ShaderLibrary
+    b = ProgramBuilder(ShaderLibrary())
+    x = b.context(O.CTX_P, 3)
+    albedo = b.math("MULTIPLY", b.math("ADD", x, b.const(1.0)), b.const(RHO / 2))
+    b.lobe(1, COLUMNS["diffuse"]["weight"], [(b.block([(albedo, 1)] * 3), 3), (b.const(0.0), 1),
+                                            (b.block([(albedo, 1)] * 3), 3)], b.const(1.0))
+    ground = Material.from_program("Ramp", b.build())
+    parts = [quad((0, 0, 0), (4, 0, 0), (0, 4, 0)),
+             quad((-0.5, 3.6, 1.0), (1, 0, 0), (0, 5, 0)),        # opaque, shading -1 < x < 0
+             quad((0.5, 3.6, 1.1), (1, 0, 0), (0, 5, 0))]         # transparent, shading 0 < x < 1
+    v, t = merge(*parts)
+    cam = np.eye(4)
+    cam[:3, 3] = (0, 0, 5)
+    scene = Scene(v, t, material_ids=np.array([0, 0, 1, 1, 2, 2]),
+                  materials=[ground, Material("Opaque", diffuse=(0.5,) * 3),
+                             Material("Card", diffuse=(0.0,) * 3, lobes={"transparent": {"weight": tuple(T)}})],
+                  lights=[SunLight((0, -3, -1), (E,) * 3)], camera=Camera(cam, projection="ORTHO", ortho_scale=2.0))
+    film = render(scene, RenderSettings(samples=4, max_bounces=0, filter_type="BOX", filter_width=0.01), RES, RES)
+    img = film.mean()
+    px = (np.arange(RES) + 0.5) / RES * 2 - 1
+    left, right = px < -2 / RES, px > 2 / RES
+    assert np.allclose(img[:, left], 0.0, atol=1e-12), img[:, left].max()
+    expected = (E / np.pi / np.sqrt(10)) * (RHO * (1 + px[right]) / 2)[None, :, None] * T[None, None, :]
+    assert np.allclose(img[:, right], expected, rtol=1e-4), (img[:, right][0], expected[0])    # float32 hit points

@@ -124,8 +124,8 @@ def trace_path(L, terms, s, shading, world_shading, scene, cam, pixel_filter, io
             c, m = shading.closures, 0
         if has_emission and collect:
             if shaders.programmed[mid]:
-                st = shading.state
-                Le = (st[ST_EMISSION], st[ST_EMISSION + 1], st[ST_EMISSION + 2])
+                st = shading.state          # clipped at 0, as light samples and constant emission are
+                Le = (max(st[ST_EMISSION], 0.0), max(st[ST_EMISSION + 1], 0.0), max(st[ST_EMISSION + 2], 0.0))
             else:
                 Le = (emission[mid, 0], emission[mid, 1], emission[mid, 2])
             surface_emission(L, Le, lights, iopt, fopt, s, prim, o, t, d, ng, bounce)
@@ -145,8 +145,8 @@ def trace_path(L, terms, s, shading, world_shading, scene, cam, pixel_filter, io
         if iopt[I_RECURSE] != RECURSE_ALL:
             if not max3(get3(s, THROUGHPUT)) > 0.0:
                 break
-        step = shade_surface(L, geo, c, lights, shaders, world_shading, iopt, fopt, s, p, ng, ns, nd, n0, p_shadow,
-                             entering, m, pixel, sample, bounce)
+        step = shade_surface(L, geo, c, closures, lights, shaders, world_shading, iopt, fopt, s, p, ng, ns, nd, n0,
+                             p_shadow, entering, m, pixel, sample, bounce)
         if step == PASSED:
             s[RAY_TMIN] = past(t)
         elif step == SCATTERED:

@@ -70,9 +70,11 @@ def surface_emission(L, Le, lights, iopt, fopt, s, prim, o, t, d, ng, bounce):
 
 
 @njit
-def next_event(L, geo, closures, lights, shaders, world_shading, iopt, fopt, beta, p, ng, p_shadow, frame,
-               bump_normals, bumped, wo_l, entering, mid, u0, u1, bounce, bsdf_share, transparent_depth):
+def next_event(L, geo, closures, scene_closures, lights, shaders, world_shading, iopt, fopt, beta, p, ng, p_shadow,
+               frame, bump_normals, bumped, wo_l, entering, mid, u0, u1, bounce, bsdf_share, transparent_depth):
     """A light sample in the area form with its shadow ray: light that scatters once more at x.
+    ``closures`` row ``mid`` is the vertex's BSDF; the shadow ray looks up the surfaces it crosses in
+    the scene's own table ``scene_closures`` (the vertex's may be its program's one-row scratch).
     Returns whether a shadow ray was cast. ``bump_normals``: (the shading normal before a bump, the
     diffuse lobe's normal (world), the same in the frame), read where ``bumped``. ``bsdf_share``: the
     chance the path scatters by the BSDF here rather than pass through (transparency.py), which
@@ -105,7 +107,7 @@ def next_event(L, geo, closures, lights, shaders, world_shading, iopt, fopt, bet
     origin = spawn(p, p_shadow, ng, wi_l[2] >= 0.0)
     direction, length = shadow_segment(origin, wi, dist, q, nq)
     if length > 0.0 and lights.rows[k, NO_SHADOW] == 0.0:
-        tr = shadow_transmittance(geo, closures, shaders, world_shading, iopt, fopt, origin, direction, length,
+        tr = shadow_transmittance(geo, scene_closures, shaders, world_shading, iopt, fopt, origin, direction, length,
                                   bounce, transparent_depth)
         if not max3(tr) > 0.0:
             return True
@@ -125,8 +127,8 @@ def next_event(L, geo, closures, lights, shaders, world_shading, iopt, fopt, bet
 
 
 @njit
-def shade_surface(L, geo, closures, lights, shaders, world_shading, iopt, fopt, s, p, ng, ns, nd, n0, p_shadow,
-                  entering, mid, pixel, sample, bounce):
+def shade_surface(L, geo, closures, scene_closures, lights, shaders, world_shading, iopt, fopt, s, p, ng, ns, nd, n0,
+                  p_shadow, entering, mid, pixel, sample, bounce):
     """NEE, then the BSDF sample that continues the path or the pass through the surface (written to
     s): ENDED, SCATTERED or PASSED. ``ns`` is the shading frame's normal, ``nd`` the diffuse lobe's and
     ``n0`` the shading normal before a shader's bump or normal map (all three ns where it has none)."""
@@ -148,8 +150,9 @@ def shade_surface(L, geo, closures, lights, shaders, world_shading, iopt, fopt, 
 
     if iopt[I_USE_NEE] != 0 and q < 1.0:
         u0, u1 = sample_2d_pixel(kind, pixel, sample, dim + DIM_LIGHT)
-        if next_event(L, geo, closures, lights, shaders, world_shading, iopt, fopt, beta, p, ng, p_shadow, frame,
-                      bump_normals, bumped, wo_l, entering, mid, u0, u1, bounce, 1.0 - q, transparent_depth):
+        if next_event(L, geo, closures, scene_closures, lights, shaders, world_shading, iopt, fopt, beta, p, ng,
+                      p_shadow, frame, bump_normals, bumped, wo_l, entering, mid, u0, u1, bounce, 1.0 - q,
+                      transparent_depth):
             s[SHADOW_RAYS] += 1.0
 
     if q > 0.0:

@@ -306,13 +306,17 @@ def _fresnel(ior, n, ctx):
 @njit
 def _lobe(row, state, bit, col, reg, block, ncols, w):
     """Add a lobe: weight block[0:3] x w to the row's weight, and its parameters averaged into the
-    row's by weight (a lobe's first parameters replace the defaults)."""
+    row's by weight (a lobe's first parameters replace the defaults, even at weight 0: what reads a
+    row evaluated where the lobe is absent, such as a layer's IOR for its blend curves, sees them)."""
     k = 0 if bit == 1 else (1 if bit == 2 else (2 if bit == 4 else (3 if bit == 8 else (4 if bit == 16 else 5))))
     weight = (max(reg[block] * w, 0.0), max(reg[block + 1] * w, 0.0), max(reg[block + 2] * w, 0.0))
     wb = weight[0] + weight[1] + weight[2]
-    if not wb > 0.0:
-        return
     wa = state[ST_LOBE_WEIGHT + k]
+    if not wb > 0.0:
+        if wa == 0.0:
+            for j in range(3, ncols):
+                row[0, col + j] = reg[block + j]
+        return
     t = wb / (wa + wb)
     for j in range(3):
         row[0, col + j] += weight[j]
