@@ -10,7 +10,7 @@ import numpy as np
 
 from ...core.shader import ShaderLibrary
 from ...core.shader.tables import evaluate
-from .node_graph import active_output, node_title
+from .node_graph import active_output
 from .world import _WorldWalker
 
 
@@ -22,8 +22,7 @@ class _LampWalker(_WorldWalker):
         self.obj = obj
 
     def warn(self, node, message, groups=()):
-        title = None if node is None else node_title(node) + "".join(f" in {node_title(g)}" for g in reversed(groups))
-        self.log.warn(self.obj.name, message, node=title)
+        self.log.warn(self.obj.name, message, node=self.title(node, groups))
 
 
 def lamp_emission(obj, log):

@@ -41,10 +41,14 @@ class _Walker(ValueCompiler):
         self._coats = []         # the Principled BSDFs with a coat, for the one-stack warning
         self._init_values()
 
+    @staticmethod
+    def title(node, groups=()):
+        """``node`` as the warnings name it: its title, inside the node groups it was reached through."""
+        return None if node is None else node_title(node) + "".join(f" in {node_title(g)}" for g in reversed(groups))
+
     def warn(self, node, message, groups=()):
         """A warning naming the material and ``node`` (inside ``groups``, node groups it was reached through)."""
-        title = None if node is None else node_title(node) + "".join(f" in {node_title(g)}" for g in reversed(groups))
-        self.log.warn_material(self.material.name_full, self.material.name, message, node=title)
+        self.log.warn_material(self.material.name_full, self.material.name, message, node=self.title(node, groups))
 
     def _mark(self, sock):
         self._read.setdefault(sock.node.as_pointer(), set()).add(sock.identifier)

@@ -5,7 +5,7 @@ exported once; its instances reuse the local arrays with their own matrix.
 """
 import numpy as np
 
-from ...core.shader.library import OBJECT_COLOR, OBJECT_INDEX, OBJECT_LOCATION_RANDOM
+from ...core.shader.library import OBJECT_COLOR, OBJECT_INDEX, OBJECT_INFO
 
 
 def _get(collection, attr, count, width, dtype):
@@ -209,7 +209,7 @@ class MeshCollector:
                 elif a.shape[2] < width:           # exported before a later material named more attributes
                     a = np.concatenate([a, np.zeros(a.shape[:2] + (width - a.shape[2],), a.dtype)], axis=2)
                 if name == "attributes":
-                    a = self._with_object_info(a, info)
+                    a = self._with_object_info(a, info, m)
                 elif name == "tangent":
                     r = m[:3, :3]
                     t = a[..., :3] @ r.T
@@ -222,15 +222,15 @@ class MeshCollector:
             out[name] = np.concatenate(parts) if len(parts) > 1 else parts[0]
         return out
 
-    def _with_object_info(self, table, info):
+    def _with_object_info(self, table, info, matrix):
         """The attribute table of one instance with the Object Info slots the programs read filled."""
         names = self.materials.library.attributes
-        slots = [(k, info[name]) for k, name in enumerate(names) if name in info and 4 * k + 4 <= table.shape[2]]
+        slots = [(k, name) for k, name in enumerate(names) if name in OBJECT_INFO and 4 * k + 4 <= table.shape[2]]
         if not slots:
             return table
         table = table.copy()
-        for k, value in slots:
-            table[:, :, 4 * k:4 * k + 4] = value
+        for k, name in slots:
+            table[:, :, 4 * k:4 * k + 4] = object_info_values(info, matrix, name)
         return table
 
 
@@ -243,16 +243,24 @@ def _name_hash(name):
 
 
 def _object_info(inst):
-    """Object Info's values for one instance (core/shader/library.OBJECT_INFO), as Cycles sets them:
-    Random is the instance's random id, or for an object that is no instance the lookup3 hash of its
-    name's hash and 0, over 2^32 - 1 (measured against Cycles 5.3)."""
-    from ...core.kernel.shader.noise import hash_uint
+    """What Object Info reads of one instance, kept raw: (random id or None for an object that is
+    no instance, its name, colour, pass index). The values are made only where a program reads them
+    (object_info_values)."""
     obj = inst.object
-    if inst.is_instance:
-        rid = inst.random_id & 0xFFFFFFFF
-    else:
-        rid = int(hash_uint(2, _name_hash(obj.name), 0, 0, 0))
-    location = np.array(inst.matrix_world, np.float64)[:3, 3]
-    color = tuple(getattr(obj, "color", (1.0, 1.0, 1.0, 1.0)))
-    return {OBJECT_LOCATION_RANDOM: (*location, rid / 0xFFFFFFFF), OBJECT_COLOR: color,
-            OBJECT_INDEX: (float(getattr(obj, "pass_index", 0)), 0.0, 0.0, 0.0)}
+    return (inst.random_id & 0xFFFFFFFF if inst.is_instance else None, obj.name,
+            tuple(getattr(obj, "color", (1.0, 1.0, 1.0, 1.0))), float(getattr(obj, "pass_index", 0)))
+
+
+def object_info_values(info, matrix, name):
+    """The RGBA of reserved attribute ``name`` (core/shader/library.OBJECT_INFO) for an instance, as
+    Cycles sets Object Info: Random is the instance's random id, or for an object that is no instance
+    the lookup3 hash of its name's hash and 0, over 2^32 - 1 (measured against Cycles 5.3)."""
+    rid, obj_name, color, pass_index = info
+    if name == OBJECT_COLOR:
+        return color
+    if name == OBJECT_INDEX:
+        return (pass_index, 0.0, 0.0, 0.0)
+    if rid is None:
+        from ...core.kernel.shader.noise import hash_uint
+        rid = int(hash_uint(2, _name_hash(obj_name), 0, 0, 0))
+    return (*matrix[:3, 3], rid / 0xFFFFFFFF)

@@ -5,7 +5,7 @@ from ...core.kernel.ray_flags import RAY_VISIBILITY
 from ...core.shader import ShaderLibrary
 from ...core.world import World
 from .materials import _Walker
-from .node_graph import active_output, node_title, shader_source
+from .node_graph import active_output, shader_source
 
 _SHADERS = {"ShaderNodeBackground", "ShaderNodeEmission", "ShaderNodeMixShader", "ShaderNodeAddShader"}
 
@@ -18,8 +18,7 @@ class _WorldWalker(_Walker):
         self.environment_sizes = []
 
     def warn(self, node, message, groups=()):
-        title = None if node is None else node_title(node) + "".join(f" in {node_title(g)}" for g in reversed(groups))
-        self.log.warn(_owner(self.material), message, node=title)
+        self.log.warn(_owner(self.material), message, node=self.title(node, groups))
 
     def shader(self, sock, weight):
         node = shader_source(sock)

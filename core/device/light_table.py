@@ -117,8 +117,8 @@ def _emitted(scene, materials, emissive, estimate):
 def _triangle_table(scene, shift, materials, emissive, Le, w):
     tris = np.zeros((len(emissive), L.TRI_WIDTH))
     prim_prob = np.zeros(scene.triangle_count)
-    if len(emissive) == 0 or not w.sum() > 0:
-        return tris[:0], prim_prob
+    if len(emissive) == 0:
+        return tris, prim_prob
     area = scene.areas[emissive]
     prob = w / w.sum()
     mids = scene.material_ids[emissive]
@@ -161,8 +161,8 @@ def build(scene, origin_shift, materials, lamps=None, triangles=True, estimate=N
                   and np.linalg.norm(np.cross(*_rect_edges(lamp))) > 0])
     emissive = scene.emissive_triangles(materials) if triangles else np.zeros(0, np.int64)
     Le, w = _emitted(scene, materials, emissive, estimate)
-    if not w.sum() > 0:
-        emissive = np.zeros(0, np.int64)
+    if not w.sum() > 0:                      # nothing emits after all: no triangle light
+        emissive, Le, w = emissive[:0], Le[:0], w[:0]
     background = scene.background
     world = np.asarray(background.color, np.float64)
     names = [name for _, name in ordered] + (["triangles"] if len(emissive) else []) \
@@ -194,6 +194,6 @@ def build(scene, origin_shift, materials, lamps=None, triangles=True, estimate=N
         m = background.importance_map()
         if m is not None:
             marginal, conditional = m.marginal, m.conditional
-    tris, prim_prob = _triangle_table(scene, shift, materials, emissive, Le[:len(emissive)], w[:len(emissive)])
+    tris, prim_prob = _triangle_table(scene, shift, materials, emissive, Le, w)
     return LightTable(tag, rows, tris, prim_prob, np.ascontiguousarray(scene.areas, np.float64), names, marginal,
                       conditional)
