@@ -174,7 +174,8 @@ class Scene:
             uv = np.asarray(uvs, np.float64).reshape(len(tris), 3, 2)[keep]
             self.uvs = np.where(np.isfinite(uv), uv, 0.0)
         # Per-corner attributes for shader programs: "generated" and "object" (F, 3, 3) texture
-        # coordinates, "tangent" (F, 3, 4) the UV map's tangent (world) and bitangent sign.
+        # coordinates, "tangent" (F, 3, 4) the UV map's tangent (world) and bitangent sign, "radial"
+        # (F, 3, 9) the radial tangents' vectors (world; core/kernel/shader/ops.CTX_RADIAL).
         self.attributes = {}
         for name, a in (attributes or {}).items():
             a = np.asarray(a, np.float64)

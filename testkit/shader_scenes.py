@@ -688,6 +688,48 @@ def coated_spheres():
 SCENES["coated_spheres"] = coated_spheres
 
 
+def anisotropic_spheres():
+    """Anisotropic reflection, in the studio, as artists set it up: a brushed Principled metal on the
+    default (radial) tangent; a Principled plastic whose highlight is turned 45 degrees by Anisotropic
+    Rotation; a Glossy BSDF stretched the other way (negative anisotropy) along a Tangent node's UV
+    map; and, on a sphere tipped 90 degrees, a Metallic BSDF radial about its own X axis whose
+    anisotropy a checker sets through a Mix node."""
+    scene = bs._empty()
+    bs._studio(scene)
+    brushed, tree, out = _material("BrushedSteel")
+    _principled(tree, out, **{"Base Color": (0.85, 0.85, 0.88, 1), "Metallic": 1.0, "Roughness": 0.35,
+                              "Anisotropic": 0.9})
+    plastic, tree, out = _material("TurnedPlastic")
+    _principled(tree, out, **{"Base Color": (0.6, 0.08, 0.05, 1), "Roughness": 0.3, "Anisotropic": 1.0,
+                              "Anisotropic Rotation": 0.125})
+    satin, tree, out = _material("SatinGlossy")
+    glossy = _node(tree, "ShaderNodeBsdfGlossy")
+    glossy.inputs["Color"].default_value = (0.9, 0.75, 0.5, 1)
+    glossy.inputs["Roughness"].default_value = 0.45
+    glossy.inputs["Anisotropy"].default_value = -0.6
+    _link(tree, _node(tree, "ShaderNodeTangent", direction_type="UV_MAP").outputs["Tangent"],
+          glossy.inputs["Tangent"])
+    _link(tree, glossy.outputs[0], out.inputs["Surface"])
+    patchy, tree, out = _material("PatchyMetal")
+    metal = _node(tree, "ShaderNodeBsdfMetallic")
+    metal.inputs["Base Color"].default_value = (0.95, 0.64, 0.54, 1)
+    metal.inputs["Roughness"].default_value = 0.4
+    checker = _node(tree, "ShaderNodeTexChecker", in_3=4.0)
+    mix = _node(tree, "ShaderNodeMix", data_type="FLOAT")
+    _sock(mix.inputs, "A_Float").default_value = 0.2
+    _sock(mix.inputs, "B_Float").default_value = 1.0
+    _link(tree, checker.outputs["Fac"], _sock(mix.inputs, "Factor_Float"))
+    _link(tree, _sock(mix.outputs, "Result_Float"), metal.inputs["Anisotropy"])
+    _link(tree, _node(tree, "ShaderNodeTangent", axis="X").outputs["Tangent"], metal.inputs["Tangent"])
+    _link(tree, metal.outputs[0], out.inputs["Surface"])
+    bs._sphere_row(scene, [brushed, plastic, satin, patchy])
+    scene.objects["Sphere.003"].rotation_euler = (math.radians(90), 0, math.radians(30))
+    return scene
+
+
+SCENES["anisotropic_spheres"] = anisotropic_spheres
+
+
 def textured_emission():
     """Emission driven by textures, lighting the studio (its key lamp dimmed): a subdivided panel
     whose Emission Color is an 8-bit image behind a Mix node and whose Strength a Gradient sets

@@ -14,6 +14,7 @@ import numpy as np
 
 from ...core import Material
 from ...core.kernel.closure.layout import COLUMNS, LOBE_BITS, LOBE_PARAMS
+from ...core.kernel.shader import ops as O
 from ...core.materials.microfacet import f0_from_ior, ior_from_f0
 from ...core.shader import ProgramBuilder, ShaderLibrary
 from .node_graph import (  # noqa: F401 (node_title: the tests' name for a node)
@@ -39,6 +40,7 @@ class _Walker(ValueCompiler):
         self._checked = set()
         self._bsdfs = []         # (node, whether its Normal is linked), for the one-normal warning
         self._coats = []         # the Principled BSDFs with a coat, for the one-stack warning
+        self._tangents = []      # the BSDFs that set the anisotropic lobes' tangent, for the one-tangent warning
         self._init_values()
 
     @staticmethod
@@ -221,10 +223,45 @@ class _Walker(ValueCompiler):
     _ANISOTROPY = ("Anisotropy", 0.0, "Rotation", "Tangent")
     _THIN_FILM = ("Thin Film Thickness", 0.0, "Thin Film IOR")
 
+    def aspect(self, node, name, rotation, signed):
+        """The alpha aspect of the node's anisotropic lobes (closure/layout.py: 1 is isotropic) from
+        its anisotropy input ``name``, as Cycles stretches alpha: the Glossy BSDF's (``signed``, in
+        [-0.99, 0.99]: 1 - A along the tangent and 1 / (1 - A) across it, the other way round below
+        0) or the Principled and Metallic BSDFs' (in [0, 1]: 1 / sqrt(1 - 0.9 A)). Where it is not
+        isotropic, the node's Tangent (or the default radial one), turned about its normal by
+        ``rotation`` turns, becomes the material's tangent."""
+        b = self.b
+        a = self.value(node, name, color=False)
+        k = b.constant_value(a)
+        if k is not None and (abs(k) <= 1e-4 if signed else k <= 0.0):
+            if not self.is_linked(node, name):       # a linked one's dependents are named where linked
+                self._mark(node.inputs[rotation])
+                self._mark(node.inputs["Tangent"])
+            return 1.0
+        if signed:
+            a = self._fold("MINIMUM", min, self._fold("MAXIMUM", max, a, b.const(-0.99)), b.const(0.99))
+            along = self.one_minus(self._fold("MAXIMUM", max, a, b.const(0.0)))
+            across = self._fold("ADD", lambda x, y: x + y, b.const(1.0), self._fold("MINIMUM", min, a, b.const(0.0)))
+            aspect = self._fold("DIVIDE", lambda x, y: x / y, along, across)
+        else:
+            shrink = self.one_minus(self.mul(self.clamp01(a), b.const(0.9)))
+            aspect = self._fold("DIVIDE", lambda x, y: x / y, b.const(1.0),
+                                self._fold("SQRT", lambda x, _: x ** 0.5, shrink))
+        tangent = self.value(node, "Tangent") if self.is_linked(node, "Tangent") else self._geometry_tangent()[0]
+        turns = self.value(node, rotation, color=False)
+        if b.constant_value(turns) != 0.0:
+            normal = self.value(node, "Normal") if self.is_linked(node, "Normal") else b.context(O.CTX_N, 3)
+            tangent = self.rotate("AXIS_ANGLE", tangent, b.const(0.0, 0.0, 0.0), normal,
+                                  self.mul(turns, b.const(2.0 * np.pi)), b.const(0.0, 0.0, 0.0))
+        b.set_tangent(tangent)
+        self._tangents.append(node)
+        return aspect
+
     def node_ShaderNodeBsdfGlossy(self, node, weight):
-        self.ignored(node, (self._ANISOTROPY,))
+        aspect = self.aspect(node, "Anisotropy", "Rotation", signed=True)
         self.lobe("conductor", weight, weight=1.0, f0=self.value(node, "Color"), schlick=0.0,
-                  roughness=self.value(node, "Roughness", color=False), multiscatter=self._multiscatter(node))
+                  roughness=self.value(node, "Roughness", color=False), aspect=aspect,
+                  multiscatter=self._multiscatter(node))
         self.normal(node)
 
     node_ShaderNodeBsdfAnisotropic = node_ShaderNodeBsdfGlossy       # the Glossy BSDF's legacy idname
@@ -253,8 +290,9 @@ class _Walker(ValueCompiler):
                 if name in node.inputs:
                     self._mark(node.inputs[name])
         edge = self.value(node, "Edge Tint") if "Edge Tint" in node.inputs else None
-        self.ignored(node, (self._ANISOTROPY, self._THIN_FILM))
-        self.lobe("conductor", weight, weight=1.0, f0=self.value(node, "Base Color"), f82=edge,
+        self.ignored(node, (self._THIN_FILM,))
+        aspect = self.aspect(node, "Anisotropy", "Rotation", signed=False)
+        self.lobe("conductor", weight, weight=1.0, f0=self.value(node, "Base Color"), f82=edge, aspect=aspect,
                   roughness=self.value(node, "Roughness", color=False), multiscatter=self._multiscatter(node))
         self.normal(node)
 
@@ -270,18 +308,19 @@ class _Walker(ValueCompiler):
         self.ignored(node, (("Sheen Weight", 0.0, "Sheen Roughness", "Sheen Tint"),
                             ("Subsurface Weight", 0.0, "Subsurface Radius", "Subsurface Scale", "Subsurface IOR",
                              "Subsurface Anisotropy"),
-                            ("Anisotropic", 0.0, "Anisotropic Rotation", "Tangent"),
                             ("Thin Wall", False),
                             ("Transmission Dispersion Scale", 0.0, "Transmission Dispersion Abbe Number"),
                             self._THIN_FILM))
         ms = self._multiscatter(node)
         eta = float(ior_from_f0(f0_from_ior(ior) * 2.0 * level)) if level != 0.5 else ior
-        self.lobe("conductor", weight, weight=self.grey(metallic), f0=base, roughness=roughness, multiscatter=ms)
+        aspect = self.aspect(node, "Anisotropic", "Anisotropic Rotation", signed=False)
+        self.lobe("conductor", weight, weight=self.grey(metallic), f0=base, roughness=roughness, aspect=aspect,
+                  multiscatter=ms)
         not_metal = self.one_minus(metallic)
         dielectric = self.mul(not_metal, self.one_minus(transmission))
         if level > 0 and eta > 1.0:
             self.lobe("specular", weight, weight=self.grey(dielectric), eta=eta, tint=tint, roughness=roughness,
-                      multiscatter=ms)
+                      aspect=aspect, multiscatter=ms)
         # The refracted light is tinted by the square root of the base colour at each crossing, so a
         # pass in and out gives the base colour (Cycles' transmission tint); reflection is untinted.
         t = self.each(lambda r: self._fold("SQRT", lambda x, _: max(x, 0.0) ** 0.5, self.clamp01(r)), base)
@@ -325,6 +364,9 @@ class _Walker(ValueCompiler):
         if normals and len(self._bsdfs) > 1:
             self.warn(normals[-1], "its Normal applies to every BSDF of the material (only one shading normal "
                                    "per material is supported yet)")
+        if len(self._tangents) > 1:
+            self.warn(self._tangents[-1], "its tangent applies to every anisotropic BSDF of the material (only one "
+                                          "tangent per material is supported yet)")
         if self._coats and len(self._bsdfs) > 1:
             self.warn(self._coats[-1], "its coat lies over every BSDF of the material (one layer stack per "
                                        "material is supported yet)")

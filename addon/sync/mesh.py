@@ -58,6 +58,14 @@ def _mesh_attribute(mesh, name, triangles, loops, polygons):
     return np.repeat(rgba[polygons][:, None], 3, axis=1)
 
 
+def _radial(generated):
+    """(F, 3, 9): per corner, the vectors about the X, Y and Z axes whose normal transform Cycles'
+    radial tangents start from (core/kernel/shader/ops.CTX_RADIAL), in generated space."""
+    x, y, z = (generated[..., k] - 0.5 for k in range(3))
+    zero = np.zeros_like(x)
+    return np.stack([zero, -z, y, -z, zero, x, -y, x, zero], axis=2)
+
+
 class _LocalMesh:
     def __init__(self, mesh, slots, needs=frozenset(), attribute_names=()):
         mesh.calc_loop_triangles()
@@ -78,12 +86,16 @@ class _LocalMesh:
             np.zeros(0, np.int64)
         # Per-corner attributes for shader programs, only those its materials read (object space).
         self.attributes = {}
-        corners = self.vertices[self.triangles] if needs & {"object", "generated"} else None
+        corners = self.vertices[self.triangles] if needs & {"object", "generated", "radial"} else None
         if "object" in needs:
             self.attributes["object"] = corners
-        if "generated" in needs:
+        if needs & {"generated", "radial"}:
             loc, size = _texspace(mesh, self.vertices)
-            self.attributes["generated"] = (corners - loc) / size * 0.5 + 0.5
+            generated = (corners - loc) / size * 0.5 + 0.5
+            if "generated" in needs:
+                self.attributes["generated"] = generated
+            if "radial" in needs:
+                self.attributes["radial"] = _radial(generated)
         if "attributes" in needs and n_t:
             polygons = _get(tris, "polygon_index", n_t, 1, np.int32)
             table = np.zeros((n_t, 3, 4 * len(attribute_names)), np.float32)
@@ -170,14 +182,10 @@ class MeshCollector:
             corners = [0, 2, 1] if mirrored else slice(None)
             tris.append(local.triangles[:, corners] + base)
             base += len(local.vertices)
-            try:
-                normal_matrix = np.linalg.inv(r)        # n' = inv(R)^T n
-            except np.linalg.LinAlgError:
-                normal_matrix = np.eye(3)
             if local.normals is None:
                 n = np.zeros((len(local.triangles), 3, 3))
             else:
-                n = local.normals if identity else local.normals @ normal_matrix
+                n = local.normals if identity else local.normals @ _normal_matrix(r)
             normals.append(n[:, corners] if mirrored else n)
             if local.uvs is None:
                 uvs.append(np.zeros((len(local.triangles), 3, 2)) if any_uv else None)
@@ -210,6 +218,8 @@ class MeshCollector:
                     a = np.concatenate([a, np.zeros(a.shape[:2] + (width - a.shape[2],), a.dtype)], axis=2)
                 if name == "attributes":
                     a = self._with_object_info(a, info, m)
+                elif name == "radial":          # normals' transform, n' = inv(R)^T n, left unnormalised
+                    a = (a.reshape(-1, 3, 3, 3) @ _normal_matrix(m[:3, :3])).reshape(a.shape)
                 elif name == "tangent":
                     r = m[:3, :3]
                     t = a[..., :3] @ r.T
@@ -232,6 +242,14 @@ class MeshCollector:
         for k, name in slots:
             table[:, :, 4 * k:4 * k + 4] = object_info_values(info, matrix, name)
         return table
+
+
+def _normal_matrix(r):
+    """inv(R), which takes row-vector normals n to n' = inv(R)^T n (the identity for a singular R)."""
+    try:
+        return np.linalg.inv(r)
+    except np.linalg.LinAlgError:
+        return np.eye(3)
 
 
 def _name_hash(name):

@@ -261,7 +261,21 @@ class ValueCompiler:
     def val_ShaderNodeNewGeometry(self, node, groups):
         return {"Position": self._context(O.CTX_P), "Normal": self._context(O.CTX_N),
                 "True Normal": self._context(O.CTX_NG), "Incoming": self._context(O.CTX_I),
-                "Backfacing": self._context(O.CTX_BACKFACING, 1)}
+                "Backfacing": self._context(O.CTX_BACKFACING, 1), "Tangent": self._geometry_tangent}
+
+    def _geometry_tangent(self):
+        """Cycles' default tangent (Geometry's Tangent, and a BSDF's unlinked Tangent): radial about
+        the object's Z axis."""
+        return self.b.tangent(O.TANGENT_RADIAL["Z"]), 3
+
+    def val_ShaderNodeTangent(self, node, groups):
+        if node.direction_type == "UV_MAP":
+            if node.uv_map:
+                self.warn(node, f"UV map '{node.uv_map}': only the active UV map's tangents are exported; using them")
+            kind = O.TANGENT_UV
+        else:
+            kind = O.TANGENT_RADIAL[node.axis]
+        return {"Tangent": (self.b.tangent(kind), 3)}
 
     # -- textures ----------------------------------------------------------------------------
     def val_ShaderNodeTexImage(self, node, groups):
@@ -612,10 +626,14 @@ class ValueCompiler:
         axis = self._in(node, groups, "Axis", 3) if kind == "AXIS_ANGLE" else b.const(0.0, 0.0, 1.0)
         angle = self._in(node, groups, "Angle", 1) if kind != "EULER_XYZ" else b.const(0.0)
         rotation = self._in(node, groups, "Rotation", 3) if kind == "EULER_XYZ" else b.const(0.0, 0.0, 0.0)
+        return {"Vector": (self.rotate(kind, vec, centre, axis, angle, rotation, node.invert), 3)}
+
+    def rotate(self, kind, vec, centre, axis, angle, rotation, invert=False):
+        """The Vector Rotate node's operation ``kind`` on registers."""
+        b = self.b
         block = b.block([(axis, 3), (angle, 1), (rotation, 3)])
-        out = b.scalar_op(O.OP_VECTOR_ROTATE, (O.ROTATE[kind], vec, centre, block),
-                          ins=[(vec, 3), (centre, 3), (block, 7)], after=(1 if node.invert else 0,))
-        return {"Vector": (out, 3)}
+        return b.scalar_op(O.OP_VECTOR_ROTATE, (O.ROTATE[kind], vec, centre, block),
+                           ins=[(vec, 3), (centre, 3), (block, 7)], after=(1 if invert else 0,))
 
     def val_ShaderNodeClamp(self, node, groups):
         b = self.b

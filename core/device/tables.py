@@ -51,8 +51,20 @@ def _attribute(scene, name, needs, width, dtype):
     return np.ascontiguousarray(a, dtype).reshape(scene.triangle_count, 3, width)
 
 
+def _tangents(scene, needs):
+    """Geometry.tangents: the UV map's tangent and sign (zeros where only the radial ones are
+    read), then the radial tangents' vectors (core/kernel/shader/ops.CTX_RADIAL)."""
+    uv = _attribute(scene, "tangent", needs, 4, np.float32)
+    radial = _attribute(scene, "radial", needs, 9, np.float32)
+    if radial.shape[0] == 0:
+        return uv
+    if uv.shape[0] == 0:
+        uv = np.zeros((scene.triangle_count, 3, 4), np.float32)
+    return np.ascontiguousarray(np.concatenate([uv, radial], axis=2), np.float32)
+
+
 def geometry(scene, embree_scene, origin_shift, needs=frozenset()):
-    """``needs``: the per-corner attributes the shader programs read (uv, generated, object, tangent,
+    """``needs``: the per-corner attributes the shader programs read (uv, generated, object, tangent, radial,
     and "attributes": the mesh attributes of Attribute and Color Attribute nodes, RGBA each)."""
     n = scene.triangle_count
     corners = np.ascontiguousarray(scene.corners - origin_shift, np.float32).reshape(n, 3, 3)
@@ -64,7 +76,7 @@ def geometry(scene, embree_scene, origin_shift, needs=frozenset()):
                     _attribute(scene, "uv", needs, 2, np.float64),
                     _attribute(scene, "generated", needs, 3, np.float32),
                     _object_attributes(scene, needs),
-                    _attribute(scene, "tangent", needs, 4, np.float32))
+                    _tangents(scene, needs))
 
 
 def lights(light_set, world_shader=-1):

@@ -135,6 +135,16 @@ class ProgramBuilder:
         self.emission_varying |= self.emit(O.OP_EMIT, (color, strength, weight),
                                            ins=[(color, 3), (strength, 1), (weight, 1)])
 
+    def tangent(self, kind):
+        """Cycles' Tangent node of kind ops.TANGENT_* (the Geometry node's Tangent: radial about Z)."""
+        self.needs.add("tangent" if kind == O.TANGENT_UV else "radial")
+        return self.scalar_op(O.OP_TANGENT, (kind,), ins=[], reads_context=True)
+
+    def set_tangent(self, tangent):
+        """The anisotropic lobes' tangent (per hit, like the normal)."""
+        self.emit(O.OP_SET_TANGENT, (tangent,), ins=[(tangent, 3)])
+        self.varying = True
+
     def set_normal(self, normal):
         """The shading normal (always per hit: the constant rows hold no normal)."""
         self.emit(O.OP_SET_NORMAL, (normal,), ins=[(normal, 3)])

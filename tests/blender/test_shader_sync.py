@@ -200,3 +200,69 @@ def test_object_info_equals_cycles_value_for_value(bpy_module, tmp_path):
     centres = images["CYCLES"][5, 5::10]
     assert len(set(np.round(centres[:, 0], 4))) == 6 and centres[:, 0].min() > 0      # six distinct randoms
     assert np.abs(images["OVTIGRE"][5, 5::10] - centres).max() < 1e-5, (images["OVTIGRE"][5, 5::10], centres)
+
+
+def test_tangents_equal_cycles_value_for_value(bpy_module, tmp_path):
+    """Geometry's Tangent (radial about Z), the Tangent node radial about X and Y and along the UV
+    map, each as an Emission colour t / 2 + 1/2 on a sphere turned, scaled unevenly (radial ones:
+    Cycles turns them by the normal transform) or mirrored, equal Cycles' own at the pixel centres
+    (a Gaussian filter 0.01 pixels wide: a box is always one pixel wide). The radial field turns
+    around its axis within a pixel there, so up to 2% of the spheres' inner pixels may differ."""
+    import bpy
+
+    from ovtigre.core import read_exr_rgb
+    from ovtigre.testkit import blender_scenes as bs
+    bpy.ops.wm.read_factory_settings(use_empty=True)
+    scene = bpy.context.scene
+    probes = (("Geometry", None, None, (0.7, 0.0, 0.4), (1.0, 0.6, 1.3)),
+              ("Tangent", "RADIAL", "X", (0.3, 0.5, 0.0), (0.8, 0.8, 1.2)),
+              ("Tangent", "UV_MAP", None, (0.9, 0.2, 0.6), (0.9, 0.9, 0.9)),
+              ("Tangent", "RADIAL", "Y", (0.2, -0.4, 0.3), (-1.0, 1.0, 1.0)))
+    for i, (kind, direction, axis, rotation, scale) in enumerate(probes):
+        mat = bpy.data.materials.new(f"Probe{i}")
+        mat.use_nodes = True
+        tree = mat.node_tree
+        tree.nodes.clear()
+        source = tree.nodes.new("ShaderNodeNewGeometry" if kind == "Geometry" else "ShaderNodeTangent")
+        if direction:
+            source.direction_type = direction
+        if axis:
+            source.axis = axis
+        half = tree.nodes.new("ShaderNodeVectorMath")
+        half.operation = "MULTIPLY_ADD"
+        half.inputs[1].default_value, half.inputs[2].default_value = (0.5,) * 3, (0.5,) * 3
+        emit = tree.nodes.new("ShaderNodeEmission")
+        tree.links.new(source.outputs["Tangent"], half.inputs[0])
+        tree.links.new(half.outputs[0], emit.inputs["Color"])
+        tree.links.new(emit.outputs[0], tree.nodes.new("ShaderNodeOutputMaterial").inputs["Surface"])
+        bpy.ops.mesh.primitive_uv_sphere_add(segments=32, ring_count=16, radius=0.45, location=(i - 1.5, 0, 0),
+                                             rotation=rotation)
+        bpy.ops.object.shade_smooth()
+        obj = bpy.context.active_object
+        obj.scale = scale
+        obj.data.materials.append(mat)
+    cam = bpy.data.objects.new("Camera", bpy.data.cameras.new("Camera"))
+    cam.data.type, cam.data.ortho_scale, cam.location = "ORTHO", 4.0, (0, 0, 5)
+    scene.collection.objects.link(cam)
+    scene.camera = cam
+    scene.render.resolution_x, scene.render.resolution_y = 80, 20
+    images = {}
+    for engine in ("CYCLES", "OVTIGRE"):
+        (bs.configure_cycles if engine == "CYCLES" else bs.configure_ovtigre)(scene, 1, 1)
+        if engine == "CYCLES":
+            scene.cycles.pixel_filter_type, scene.cycles.filter_width = "GAUSSIAN", 0.01
+        else:
+            scene.ovtigre.filter_type, scene.ovtigre.filter_width = "GAUSSIAN", 0.01
+        images[engine] = read_exr_rgb(bs.render_exr(scene, tmp_path / f"{engine}.exr"))
+    ref, ours = images["CYCLES"], images["OVTIGRE"]
+    covered = ref.sum(axis=2) > 0
+    inner = covered.copy()
+    for dy in (-1, 0, 1):
+        for dx in (-1, 0, 1):
+            inner &= np.roll(np.roll(covered, dy, 0), dx, 1)
+    for i in range(4):
+        cols = slice(20 * i, 20 * i + 20)
+        mask = inner[:, cols]
+        assert mask.sum() > 100
+        err = np.abs(ours[:, cols] - ref[:, cols]).max(axis=2)[mask]
+        assert np.mean(err < 2e-3) >= 0.98, (probes[i], np.sort(err)[-10:])

@@ -250,6 +250,26 @@ def test_a_coat_over_a_mix_and_under_emission_warns(bpy_module, scene):
         "material is supported yet)"]
 
 
+def test_two_tangents_in_one_material_warn_and_glass_anisotropy_is_named(bpy_module, scene):
+    """One tangent per material: two anisotropic BSDFs mixed share the last one's (named); the Glass
+    BSDF's anisotropy is not supported and says so."""
+    bpy = bpy_module
+    mat, tree, bsdf, out = _material(bpy, shader="ShaderNodeBsdfGlossy")
+    bsdf.inputs["Anisotropy"].default_value = 0.5
+    metal = tree.nodes.new("ShaderNodeBsdfMetallic")
+    metal.inputs["Anisotropy"].default_value = 0.5
+    mix = tree.nodes.new("ShaderNodeMixShader")
+    tree.links.new(bsdf.outputs[0], mix.inputs[1])
+    tree.links.new(metal.outputs[0], mix.inputs[2])
+    tree.links.new(mix.outputs[0], out.inputs["Surface"])
+    glass_mat, _, glass, _ = _material(bpy, "Pane", "ShaderNodeBsdfGlass")
+    glass.distribution, glass.inputs["Anisotropy"].default_value = "GGX", 0.5
+    assert _warnings(bpy, scene, mat, glass_mat) == [
+        f"{WHERE}, Metallic BSDF: its tangent applies to every anisotropic BSDF of the material (only one "
+        "tangent per material is supported yet)",
+        "Material 'Pane' (used by Table), Glass BSDF: not supported yet, ignored: Anisotropy = 0.5"]
+
+
 def test_default_shaders_give_no_warning(bpy_module, scene):
     """Every input of a supported node is accounted for: a node at its defaults renders as it is."""
     bpy = bpy_module

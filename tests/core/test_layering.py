@@ -34,7 +34,7 @@ def vndf_quadrature(mu, alpha, eta, n=256):
     e = fg = s = 0.0
     for i in range(n):
         for j in range(n):
-            h = sample_visible_normal(wo, alpha, (i + 0.5) / n, (j + 0.5) / n)
+            h = sample_visible_normal(wo, alpha, alpha, (i + 0.5) / n, (j + 0.5) / n)
             wi = reflect(wo, h)
             if wi[2] > 0:
                 lo, li = ggx_lambda(wo[2], alpha * alpha), ggx_lambda(wi[2], alpha * alpha)

@@ -35,8 +35,44 @@ def uniforms(n, seed):
 @pytest.mark.parametrize("roughness", [0.224, 0.5, 1.0])          # 0.224: alpha = 0.05, near specular
 @pytest.mark.parametrize("mu", [1.0, 0.6, 0.1])                   # 0.1: grazing
 def test_sampler_matches_pdf(lobe, roughness, mu):
-    wo = wo_at(mu, N)
-    bsdf = lobe_bsdf(lobe, wo, roughness=roughness, weight=(1, 1, 1))
+    check_sampler(lobe, wo_at(mu, N), roughness=roughness, weight=(1, 1, 1))
+
+
+@pytest.mark.parametrize("lobe", ["conductor", "specular"])
+@pytest.mark.parametrize("aspect", [3.0, 0.3])                    # stretched along the tangent, across it
+@pytest.mark.parametrize("mu", [0.8, 0.2])
+def test_anisotropic_sampler_matches_pdf(lobe, aspect, mu):
+    """The stretched visible-normal sampler against the anisotropic D and Lambda that eval's pdf reads,
+    from a viewer off both axes (azimuth 0.6 rad)."""
+    s = np.sqrt(1 - mu * mu)
+    wo = np.tile([s * np.cos(0.6), s * np.sin(0.6), mu], (N, 1))
+    check_sampler(lobe, wo, roughness=0.5, aspect=aspect, weight=(1, 1, 1))
+
+
+def test_anisotropy_swaps_with_the_tangent():
+    """aspect a along the tangent is aspect 1 / a with the tangent turned a quarter turn: f and pdf at
+    (wo, wi) equal those at both directions turned by 90 degrees about the normal."""
+    n = 4000
+    u = uniforms(2 * n, 11)
+
+    def dirs(uu):
+        s = np.sqrt(1 - uu[:, 0] ** 2)
+        return np.stack([s * np.cos(2 * np.pi * uu[:, 1]), s * np.sin(2 * np.pi * uu[:, 1]), uu[:, 0]], -1)
+
+    def quarter(d):
+        return np.stack([-d[:, 1], d[:, 0], d[:, 2]], -1)
+
+    wo, wi = dirs(u[:n]), dirs(u[n:])
+    for lobe in ("conductor", "specular"):
+        f, pdf = lobe_bsdf(lobe, wo, roughness=0.6, aspect=2.5, weight=(1, 1, 1)).eval(wo, wi)
+        g, pdg = lobe_bsdf(lobe, wo, roughness=0.6, aspect=0.4, weight=(1, 1, 1)).eval(quarter(wo), quarter(wi))
+        iso = lobe_bsdf(lobe, wo, roughness=0.6, weight=(1, 1, 1)).eval(wo, wi)[0]
+        assert np.allclose(f, g, rtol=1e-9, atol=1e-12) and np.allclose(pdf, pdg, rtol=1e-9, atol=1e-12)
+        assert np.abs(f - iso).max() > 0.05 * iso.max()        # the stretch changes the lobe
+
+
+def check_sampler(lobe, wo, **params):
+    bsdf = lobe_bsdf(lobe, wo, **params)
     wi, w, pdf, delta = bsdf.sample(wo, uniforms(N, 3))
     assert not delta.any() and np.all(np.isfinite(w)) and np.all(w >= 0)
     up = wi[:, 2] > 0
@@ -45,15 +81,17 @@ def test_sampler_matches_pdf(lobe, roughness, mu):
     phi = np.arctan2(wi[up, 1], wi[up, 0]) % (2 * np.pi)
     hist, _, _ = np.histogram2d(ct, phi, bins=[np.linspace(0, 1, nt + 1), np.linspace(0, 2 * np.pi, nphi + 1)])
     # Expected counts: the pdf integrated over each (cos theta, phi) bin by a fine midpoint rule
-    # (fine enough for the alpha = 0.05 peak).
-    sc, sp = (128, 96) if roughness < 0.3 else (32, 16)
+    # (fine enough for the alpha = 0.05 peak, and an anisotropic lobe's sharper axis).
+    aspect = params.get("aspect", 1.0)
+    sharpest = params["roughness"] ** 2 * min(aspect, 1 / aspect)
+    sc, sp = (128, 96) if sharpest < 0.12 else (32, 16)
     c = (np.arange(nt * sc) + 0.5) / (nt * sc)
     f = (np.arange(nphi * sp) + 0.5) / (nphi * sp) * 2 * np.pi
     cc, ff = np.meshgrid(c, f, indexing="ij")
     s = np.sqrt(1 - cc ** 2)
     dirs = np.stack([s * np.cos(ff), s * np.sin(ff), cc], -1).reshape(-1, 3)
-    wo_d = wo_at(mu, len(dirs))
-    dens = lobe_bsdf(lobe, wo_d, roughness=roughness, weight=(1, 1, 1)).eval(wo_d, dirs)[1].reshape(nt * sc, nphi * sp)
+    wo_d = np.tile(wo[0], (len(dirs), 1))
+    dens = lobe_bsdf(lobe, wo_d, **params).eval(wo_d, dirs)[1].reshape(nt * sc, nphi * sp)
     cell = (1.0 / (nt * sc)) * (2 * np.pi / (nphi * sp))
     expected = dens.reshape(nt, sc, nphi, sp).sum(axis=(1, 3)) * cell * N
     _, _, pval = chi2_test(hist, expected)
@@ -103,7 +141,8 @@ def test_reciprocity_and_non_negativity():
         s = np.sqrt(1 - z * z)
         return np.stack([s * np.cos(2 * np.pi * uu[:, 1]), s * np.sin(2 * np.pi * uu[:, 1]), z], -1)
     a, b = dirs(u[:n]), dirs(u[n:])
-    for lobe, kw in (("conductor", {"f0": (0.8, 0.6, 0.3)}), ("specular", {}), ("diffuse", {}), ("coat", {})):
+    for lobe, kw in (("conductor", {"f0": (0.8, 0.6, 0.3)}), ("specular", {}), ("diffuse", {}), ("coat", {}),
+                     ("conductor", {"aspect": 2.0}), ("specular", {"aspect": 0.5})):
         # Cycles' energy compensation depends on wo only: it is left out (multiscatter 0).
         kw = dict(kw, weight=(0.9, 0.5, 0.2)) if lobe == "diffuse" else dict(kw, roughness=0.4, weight=(0.9, 0.5, 0.2),
                                                                               multiscatter=0.0)

@@ -17,7 +17,7 @@ def _probe(b, value=None, color=None):
     """A conductor lobe whose roughness column carries ``value`` and f0 columns ``color`` (the
     columns a lobe's parameters are copied to unclipped)."""
     one = b.const(1.0)
-    parts = [(b.const(1.0, 1.0, 1.0), 3), (value if value is not None else b.const(0.5), 1),
+    parts = [(b.const(1.0, 1.0, 1.0), 3), (value if value is not None else b.const(0.5), 1), (b.const(1.0), 1),
              (color if color is not None else b.const(1.0, 1.0, 1.0), 3), (b.const(1.0, 1.0, 1.0), 3),
              (b.const(1.0), 1), (b.const(1.0), 1)]
     b.lobe(CONDUCTOR, C_WEIGHT, parts, one)

@@ -26,6 +26,7 @@ from .diffuse import diffuse_eval, diffuse_sample, is_rough
 from .glass import glass_eval, glass_sample
 from .layout import (
     BSDF_LOBES,
+    C_ASPECT,
     C_F0,
     C_F82,
     C_MULTISCATTER,
@@ -58,6 +59,7 @@ from .layout import (
     OP_EVAL,
     OP_LOBE_WEIGHT,
     OP_SAMPLE,
+    S_ASPECT,
     S_ETA,
     S_MULTISCATTER,
     S_ROUGHNESS,
@@ -65,6 +67,7 @@ from .layout import (
     S_WEIGHT,
     SPECULAR,
 )
+from .microfacet import anisotropic_alphas
 
 N_LOBES = 6            # bit positions; the transparency's (4) is never in a BSDF mask
 ZERO3 = (0.0, 0.0, 0.0)
@@ -93,8 +96,9 @@ def layer_albedo(c, m, mu):
     if not c.lobes[m] & SPECULAR:
         return 0.0
     p = c.params
-    return specular_layer_albedo(p[m, S_ROUGHNESS], p[m, S_ETA], _row3(p, m, S_TINT), p[m, S_MULTISCATTER],
-                                 c.ggx_e, c.ggx_e_avg, mu, _blend(c, m, LAYER_SPECULAR, mu))
+    r = anisotropic_alphas(p[m, S_ROUGHNESS], p[m, S_ASPECT])[2]
+    return specular_layer_albedo(r, p[m, S_ETA], _row3(p, m, S_TINT), p[m, S_MULTISCATTER], c.ggx_e, c.ggx_e_avg,
+                                 mu, _blend(c, m, LAYER_SPECULAR, mu))
 
 
 @njit
@@ -142,11 +146,11 @@ def lobe_eval(c, m, bit, wo, wi, nd, entering):
                          c.ggx_e_avg, wo, wi)
     w = lobe_weight(c, m, bit, wo)
     if bit == CONDUCTOR:
-        return conductor_eval(w, p[m, C_ROUGHNESS], _row3(p, m, C_F0), _row3(p, m, C_F82), p[m, C_SCHLICK],
-                              p[m, C_MULTISCATTER], c.ggx_e, c.ggx_e_avg, wo, wi)
+        return conductor_eval(w, p[m, C_ROUGHNESS], p[m, C_ASPECT], _row3(p, m, C_F0), _row3(p, m, C_F82),
+                              p[m, C_SCHLICK], p[m, C_MULTISCATTER], c.ggx_e, c.ggx_e_avg, wo, wi)
     if bit == SPECULAR:
-        return specular_eval(w, p[m, S_ROUGHNESS], p[m, S_ETA], _row3(p, m, S_TINT), p[m, S_MULTISCATTER], c.ggx_e,
-                             c.ggx_e_avg, wo, wi)
+        return specular_eval(w, p[m, S_ROUGHNESS], p[m, S_ASPECT], p[m, S_ETA], _row3(p, m, S_TINT),
+                             p[m, S_MULTISCATTER], c.ggx_e, c.ggx_e_avg, wo, wi)
     return glass_eval(w, p[m, G_ROUGHNESS], _glass_eta(p, m, entering), p[m, G_REFRACT_ONLY], p[m, G_TINT_REFLECTION],
                       p[m, G_MULTISCATTER], _row3(p, m, G_MULTISCATTER_COLOR), c.glass_e, c.glass_e_avg, wo, wi)
 
@@ -171,11 +175,11 @@ def lobe_sample(c, m, bit, wo, nd, entering, u0, u1, u3):
                            c.ggx_e, c.ggx_e_avg, wo, u0, u1)
     w = lobe_weight(c, m, bit, wo)
     if bit == CONDUCTOR:
-        return conductor_sample(w, p[m, C_ROUGHNESS], _row3(p, m, C_F0), _row3(p, m, C_F82), p[m, C_SCHLICK],
-                                p[m, C_MULTISCATTER], c.ggx_e, c.ggx_e_avg, wo, u0, u1)
+        return conductor_sample(w, p[m, C_ROUGHNESS], p[m, C_ASPECT], _row3(p, m, C_F0), _row3(p, m, C_F82),
+                                p[m, C_SCHLICK], p[m, C_MULTISCATTER], c.ggx_e, c.ggx_e_avg, wo, u0, u1)
     if bit == SPECULAR:
-        return specular_sample(w, p[m, S_ROUGHNESS], p[m, S_ETA], _row3(p, m, S_TINT), p[m, S_MULTISCATTER], c.ggx_e,
-                               c.ggx_e_avg, wo, u0, u1)
+        return specular_sample(w, p[m, S_ROUGHNESS], p[m, S_ASPECT], p[m, S_ETA], _row3(p, m, S_TINT),
+                               p[m, S_MULTISCATTER], c.ggx_e, c.ggx_e_avg, wo, u0, u1)
     return glass_sample(w, p[m, G_ROUGHNESS], _glass_eta(p, m, entering), p[m, G_REFRACT_ONLY],
                         p[m, G_TINT_REFLECTION], p[m, G_MULTISCATTER], _row3(p, m, G_MULTISCATTER_COLOR),
                         c.glass_e, c.glass_e_avg, wo, u0, u1, u3)

@@ -23,13 +23,13 @@ WHITE = (1.0, 1.0, 1.0)
 @njit
 def coat_eval(weight, roughness, eta, multiscatter, e_table, e_avg_table, wo, wi):
     """(f_r |cos theta_i|, pdf)."""
-    return specular_eval(weight, roughness, eta, WHITE, multiscatter, e_table, e_avg_table, wo, wi)
+    return specular_eval(weight, roughness, 1.0, eta, WHITE, multiscatter, e_table, e_avg_table, wo, wi)
 
 
 @njit
 def coat_sample(weight, roughness, eta, multiscatter, e_table, e_avg_table, wo, u0, u1):
     """(wi, f cos / pdf, pdf, delta)."""
-    return specular_sample(weight, roughness, eta, WHITE, multiscatter, e_table, e_avg_table, wo, u0, u1)
+    return specular_sample(weight, roughness, 1.0, eta, WHITE, multiscatter, e_table, e_avg_table, wo, u0, u1)
 
 
 @njit

@@ -4,7 +4,7 @@ F(1/7) = f82 Schlick(1/7); with ``schlick`` off the Fresnel term is the constant
 Glossy BSDF colour). Multiscatter-compensated as microfacet.ggx_energy; scalar kernels."""
 from ..jit import njit
 from ..math import dot3, mul3, scale3
-from .microfacet import ggx_energy, ggx_reflection, ggx_reflection_sample
+from .microfacet import anisotropic_alphas, ggx_energy, ggx_reflection, ggx_reflection_sample
 
 _MU_BAR = 1.0 / 7.0
 
@@ -48,11 +48,10 @@ def _energy(e_table, e_avg_table, wo, r, f0, f82, schlick, multiscatter):
 
 
 @njit
-def conductor_eval(weight, roughness, f0, f82, schlick, multiscatter, e_table, e_avg_table, wo, wi):
-    """(f_r |cos theta_i|, pdf)."""
-    r = min(max(roughness, 0.0), 1.0)
-    a = r * r
-    h, val, pdf = ggx_reflection(wo, wi, a * a)
+def conductor_eval(weight, roughness, aspect, f0, f82, schlick, multiscatter, e_table, e_avg_table, wo, wi):
+    """(f_r |cos theta_i|, pdf); ``aspect`` stretches alpha along the tangent (microfacet.anisotropic_alphas)."""
+    ax, ay, r = anisotropic_alphas(roughness, aspect)
+    h, val, pdf = ggx_reflection(wo, wi, ax, ay)
     if val == 0.0:
         return (0.0, 0.0, 0.0), pdf
     f = mul3(conductor_fresnel(f0, f82, schlick, dot3(wo, h)),
@@ -61,14 +60,13 @@ def conductor_eval(weight, roughness, f0, f82, schlick, multiscatter, e_table, e
 
 
 @njit
-def conductor_sample(weight, roughness, f0, f82, schlick, multiscatter, e_table, e_avg_table, wo, u0, u1):
+def conductor_sample(weight, roughness, aspect, f0, f82, schlick, multiscatter, e_table, e_avg_table, wo, u0, u1):
     """(wi, f cos / pdf, pdf, delta); pdf 0 for a reflection below the horizon."""
-    r = min(max(roughness, 0.0), 1.0)
-    a = r * r
-    h, wi, g, delta = ggx_reflection_sample(wo, a, u0, u1)
+    ax, ay, r = anisotropic_alphas(roughness, aspect)
+    h, wi, g, delta = ggx_reflection_sample(wo, ax, ay, u0, u1)
     f = mul3(conductor_fresnel(f0, f82, schlick, dot3(wo, h)),
              _energy(e_table, e_avg_table, wo, r, f0, f82, schlick, multiscatter))
-    pdf = 1.0 if delta else ggx_reflection(wo, wi, a * a)[2]
+    pdf = 1.0 if delta else ggx_reflection(wo, wi, ax, ay)[2]
     return wi, scale3(mul3(weight, f), g), pdf, delta
 
 

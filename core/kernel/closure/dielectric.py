@@ -5,6 +5,7 @@ as microfacet.ggx_energy. ``specular_layer_albedo`` is what the diffuse below lo
 from ..jit import njit
 from ..math import dot3, mul3, scale3
 from .microfacet import (
+    anisotropic_alphas,
     f0_from_ior,
     fresnel_dielectric,
     fresnel_dielectric_average_fit,
@@ -41,11 +42,10 @@ def specular_fresnel_average(eta, tint):
 
 
 @njit
-def specular_eval(weight, roughness, eta, tint, multiscatter, e_table, e_avg_table, wo, wi):
-    """(f_r |cos theta_i|, pdf)."""
-    r = min(max(roughness, 0.0), 1.0)
-    a = r * r
-    h, val, pdf = ggx_reflection(wo, wi, a * a)
+def specular_eval(weight, roughness, aspect, eta, tint, multiscatter, e_table, e_avg_table, wo, wi):
+    """(f_r |cos theta_i|, pdf); ``aspect`` stretches alpha along the tangent (microfacet.anisotropic_alphas)."""
+    ax, ay, r = anisotropic_alphas(roughness, aspect)
+    h, val, pdf = ggx_reflection(wo, wi, ax, ay)
     if val == 0.0:
         return (0.0, 0.0, 0.0), pdf
     f = mul3(specular_fresnel(eta, tint, dot3(wo, h)),
@@ -54,14 +54,13 @@ def specular_eval(weight, roughness, eta, tint, multiscatter, e_table, e_avg_tab
 
 
 @njit
-def specular_sample(weight, roughness, eta, tint, multiscatter, e_table, e_avg_table, wo, u0, u1):
+def specular_sample(weight, roughness, aspect, eta, tint, multiscatter, e_table, e_avg_table, wo, u0, u1):
     """(wi, f cos / pdf, pdf, delta); pdf 0 for a reflection below the horizon."""
-    r = min(max(roughness, 0.0), 1.0)
-    a = r * r
-    h, wi, g, delta = ggx_reflection_sample(wo, a, u0, u1)
+    ax, ay, r = anisotropic_alphas(roughness, aspect)
+    h, wi, g, delta = ggx_reflection_sample(wo, ax, ay, u0, u1)
     f = mul3(specular_fresnel(eta, tint, dot3(wo, h)),
              ggx_energy(e_table, e_avg_table, wo[2], r, specular_fresnel_average(eta, tint), multiscatter))
-    pdf = 1.0 if delta else ggx_reflection(wo, wi, a * a)[2]
+    pdf = 1.0 if delta else ggx_reflection(wo, wi, ax, ay)[2]
     return wi, scale3(mul3(weight, f), g), pdf, delta
 
 
@@ -72,10 +71,11 @@ def specular_albedo_hint(weight, eta, tint, wo):
 
 @njit
 def specular_layer_albedo(roughness, eta, tint, multiscatter, e_table, e_avg_table, mu, s):
-    """Cycles' estimate of the layer's albedo seen from mu, the amount the base below loses (grey:
-    the largest channel): mix(F0 tint, 1, s), s the layer's Fresnel blend at mu, times the energy
-    the weight carries, E + F_ms (1 - E) with multiscatter (eval then divides by E), 1 without. It
-    depends on the outgoing direction only: layering is not reciprocal (in Cycles too)."""
+    """Cycles' estimate of the layer's albedo seen from mu (``roughness`` its equivalent one,
+    microfacet.anisotropic_alphas), the amount the base below loses (grey: the largest channel):
+    mix(F0 tint, 1, s), s the layer's Fresnel blend at mu, times the energy the weight carries,
+    E + F_ms (1 - E) with multiscatter (eval then divides by E), 1 without. It depends on the
+    outgoing direction only: layering is not reciprocal (in Cycles too)."""
     r = min(max(roughness, 0.0), 1.0)
     f = _mix(eta, tint, s)
     if multiscatter > 0.5:

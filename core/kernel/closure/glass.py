@@ -105,7 +105,7 @@ def glass_sample(weight, roughness, eta, refract_only, tint_reflection, multisca
     eta = max(eta, 1e-6)
     passthrough = abs(eta - 1.0) <= _PASSTHROUGH
     delta = a2 <= DELTA_ALPHA2 or passthrough
-    h = (0.0, 0.0, 1.0) if delta else sample_visible_normal(wo, max(a, 1e-6), u0, u1)
+    h = (0.0, 0.0, 1.0) if delta else sample_visible_normal(wo, max(a, 1e-6), max(a, 1e-6), u0, u1)
     f = fresnel_dielectric(min(max(dot3(wo, h), 0.0), 1.0), eta)
     p_reflect = 0.0 if (refract_only > 0.5 or passthrough) else f
     do_refract = u3 >= p_reflect

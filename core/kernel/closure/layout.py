@@ -22,10 +22,12 @@ LOBE_BITS = {"diffuse": DIFFUSE, "conductor": CONDUCTOR, "specular": SPECULAR, "
 LOBE_PARAMS = {
     "diffuse": {"weight": (0.0, 0.0, 0.0), "roughness": (0.0,),     # Oren-Nayar above 1e-5
                 "color": (0.0, 0.0, 0.0)},                          # its multiple-scattering albedo
-    "conductor": {"weight": (0.0, 0.0, 0.0), "roughness": (0.5,), "f0": (1.0, 1.0, 1.0), "f82": (1.0, 1.0, 1.0),
-                  "schlick": (1.0,), "multiscatter": (1.0,)},
-    "specular": {"weight": (0.0, 0.0, 0.0), "roughness": (0.5,), "eta": (1.5,), "tint": (1.0, 1.0, 1.0),
-                 "multiscatter": (1.0,)},
+    # aspect: alpha_x = alpha aspect along the shading tangent, alpha_y = alpha / aspect across it
+    # (1: isotropic; the tangent is the program's, integrator/shade_surface.py).
+    "conductor": {"weight": (0.0, 0.0, 0.0), "roughness": (0.5,), "aspect": (1.0,), "f0": (1.0, 1.0, 1.0),
+                  "f82": (1.0, 1.0, 1.0), "schlick": (1.0,), "multiscatter": (1.0,)},
+    "specular": {"weight": (0.0, 0.0, 0.0), "roughness": (0.5,), "aspect": (1.0,), "eta": (1.5,),
+                 "tint": (1.0, 1.0, 1.0), "multiscatter": (1.0,)},
     "glass": {"weight": (0.0, 0.0, 0.0), "roughness": (0.0,), "eta": (1.45,), "refract_only": (0.0,),
               "tint_reflection": (1.0,),          # 0: the weight tints refraction only (Principled)
               "multiscatter": (0.0,), "multiscatter_color": (1.0, 1.0, 1.0)},
@@ -54,12 +56,14 @@ D_ROUGHNESS = COLUMNS["diffuse"]["roughness"]
 D_COLOR = COLUMNS["diffuse"]["color"]
 C_WEIGHT = COLUMNS["conductor"]["weight"]
 C_ROUGHNESS = COLUMNS["conductor"]["roughness"]
+C_ASPECT = COLUMNS["conductor"]["aspect"]
 C_F0 = COLUMNS["conductor"]["f0"]
 C_F82 = COLUMNS["conductor"]["f82"]
 C_SCHLICK = COLUMNS["conductor"]["schlick"]
 C_MULTISCATTER = COLUMNS["conductor"]["multiscatter"]
 S_WEIGHT = COLUMNS["specular"]["weight"]
 S_ROUGHNESS = COLUMNS["specular"]["roughness"]
+S_ASPECT = COLUMNS["specular"]["aspect"]
 S_ETA = COLUMNS["specular"]["eta"]
 S_TINT = COLUMNS["specular"]["tint"]
 S_MULTISCATTER = COLUMNS["specular"]["multiscatter"]

@@ -1,9 +1,11 @@
-"""GGX microfacet pieces (isotropic), scalar kernels: D, height-correlated Smith, visible-normal
-sampling (Heitz 2018), reflection and refraction about a microfacet, the dielectric Fresnel term,
-and lookups into the single-scatter albedo tables that the multiscatter compensation reads.
+"""GGX microfacet pieces, scalar kernels: D, height-correlated Smith, visible-normal sampling
+(Heitz 2018), reflection and refraction about a microfacet, the dielectric Fresnel term, and
+lookups into the single-scatter albedo tables that the multiscatter compensation reads.
 
-Local frame, normal +z; alpha = roughness^2 as in Blender. Below alpha^2 = 5e-7 a lobe is a
-mirror (a delta), as in Cycles. Multiple scattering is compensated as Cycles does: a lobe is
+Local frame, normal +z, the tangent +x; alpha = roughness^2 as in Blender. A reflection lobe may be
+anisotropic, alpha_x along the tangent and alpha_y across it (each clipped to 1, as Cycles clips
+them); it then reads the albedo tables at Cycles' equivalent roughness (alpha_x alpha_y)^(1/4).
+Below alpha_x alpha_y = 5e-7 a lobe is a mirror (a delta). Multiple scattering is compensated as Cycles does: a lobe is
 scaled by 1 + F_ms (1 - E(mu_o)) / E(mu_o), E the single-scatter albedo for F = 1 and, after
 Kulla & Conty 2017, F_ms = F_avg E_avg / (1 - F_avg (1 - E_avg)) the Fresnel of the extra bounces.
 """
@@ -23,15 +25,42 @@ def ggx_d(hz, a2):
 
 
 @njit(inline="always")
+def ggx_d_anisotropic(h, ax, ay):
+    x, y = h[0] / ax, h[1] / ay
+    t = x * x + y * y + h[2] * h[2]
+    return 1.0 / max(PI * ax * ay * t * t, 1e-300)
+
+
+@njit(inline="always")
 def ggx_lambda(z, a2):
     z2 = min(max(z * z, 1e-12), 1.0)
     return 0.5 * (math.sqrt(1.0 + a2 * (1.0 - z2) / z2) - 1.0)
 
 
+@njit(inline="always")
+def ggx_lambda_anisotropic(w, ax, ay):
+    """Lambda along w: the isotropic one with alpha^2 projected onto w's azimuth."""
+    s2 = w[0] * w[0] + w[1] * w[1]
+    a2 = (ax * ax * w[0] * w[0] + ay * ay * w[1] * w[1]) / s2 if s2 > 0.0 else ax * ay
+    return ggx_lambda(w[2], a2)
+
+
 @njit
-def sample_visible_normal(wo, alpha, u0, u1):
+def anisotropic_alphas(roughness, aspect):
+    """(alpha_x, alpha_y, the equivalent roughness the albedo tables read) of a lobe of this
+    roughness whose alpha is stretched by ``aspect`` along the tangent and shrunk by it across."""
+    r = min(max(roughness, 0.0), 1.0)
+    a = r * r
+    if aspect == 1.0:
+        return a, a, r
+    ax, ay = min(a * aspect, 1.0), min(a / aspect, 1.0)
+    return ax, ay, math.sqrt(math.sqrt(ax * ay))
+
+
+@njit
+def sample_visible_normal(wo, ax, ay, u0, u1):
     """Heitz 2018: a half vector distributed as D_wo(h), for wo.z > 0."""
-    vx, vy, vz = alpha * wo[0], alpha * wo[1], wo[2]
+    vx, vy, vz = ax * wo[0], ay * wo[1], wo[2]
     n = math.sqrt(vx * vx + vy * vy + vz * vz)
     vh = (vx / n, vy / n, vz / n)
     lensq = vh[0] * vh[0] + vh[1] * vh[1]
@@ -50,7 +79,7 @@ def sample_visible_normal(wo, alpha, u0, u1):
     nx = p1 * t1[0] + p2 * t2[0] + pz * vh[0]
     ny = p1 * t1[1] + p2 * t2[1] + pz * vh[1]
     nz = p1 * t1[2] + p2 * t2[2] + pz * vh[2]
-    hx, hy, hz = alpha * nx, alpha * ny, max(nz, 1e-9)
+    hx, hy, hz = ax * nx, ay * ny, max(nz, 1e-9)
     m = math.sqrt(hx * hx + hy * hy + hz * hz)
     return (hx / m, hy / m, hz / m)
 
@@ -107,30 +136,34 @@ def fresnel_dielectric_average_fit(eta):
 
 
 @njit
-def ggx_reflection(wo, wi, a2):
+def ggx_reflection(wo, wi, ax, ay):
     """The single-scatter GGX reflection for F = 1: (h, f_r |cos theta_i|, pdf of VNDF sampling);
     0 and 0 below the horizon or for a mirror."""
     h = half_vector(wo, wi)
-    if not (wi[2] > 0.0 and a2 > DELTA_ALPHA2):
+    if not (wi[2] > 0.0 and ax * ay > DELTA_ALPHA2):
         return h, 0.0, 0.0
-    lo, li = ggx_lambda(wo[2], a2), ggx_lambda(wi[2], a2)
-    d = ggx_d(h[2], max(a2, 1e-300))
+    if ax == ay:
+        a2 = ax * ax
+        lo, li = ggx_lambda(wo[2], a2), ggx_lambda(wi[2], a2)
+        d = ggx_d(h[2], a2)
+    else:
+        lo, li = ggx_lambda_anisotropic(wo, ax, ay), ggx_lambda_anisotropic(wi, ax, ay)
+        d = ggx_d_anisotropic(h, ax, ay)
     cos_o = max(wo[2], 1e-12)
     f = d / (4.0 * cos_o * (1.0 + lo + li)) if wo[2] > 0.0 else 0.0
     return h, f, d / ((1.0 + lo) * 4.0 * cos_o)
 
 
 @njit
-def ggx_reflection_sample(wo, alpha, u0, u1):
+def ggx_reflection_sample(wo, ax, ay, u0, u1):
     """A reflection off a visible normal: (h, wi, G2/G1 (0 below the horizon), delta)."""
-    a2 = alpha * alpha
-    delta = a2 <= DELTA_ALPHA2
-    h = (0.0, 0.0, 1.0) if delta else sample_visible_normal(wo, max(alpha, 1e-6), u0, u1)
+    delta = ax * ay <= DELTA_ALPHA2
+    h = (0.0, 0.0, 1.0) if delta else sample_visible_normal(wo, max(ax, 1e-6), max(ay, 1e-6), u0, u1)
     wi = reflect(wo, h)
     if delta:
         g = 1.0
     else:
-        lo, li = ggx_lambda(wo[2], a2), ggx_lambda(wi[2], a2)
+        lo, li = ggx_lambda_anisotropic(wo, ax, ay), ggx_lambda_anisotropic(wi, ax, ay)
         g = (1.0 + lo) / (1.0 + lo + li)
     return h, wi, (g if wi[2] > 0.0 else 0.0), delta
 

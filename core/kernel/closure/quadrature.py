@@ -41,6 +41,6 @@ def vndf_quadrature(kind, mu, alpha, eta, n, out):
         total = 0.0
         for i in range(n):
             for j in range(n):
-                h = sample_visible_normal(wo, alpha[p], (i + 0.5) / n, (j + 0.5) / n)
+                h = sample_visible_normal(wo, alpha[p], alpha[p], (i + 0.5) / n, (j + 0.5) / n)
                 total += _integrand(kind, wo, h, a2, eta[p])
         out[p] = total / (n * n)

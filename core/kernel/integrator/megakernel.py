@@ -20,7 +20,7 @@ from ..offset import past
 from ..ray_flags import CAMERA
 from ..ray_kind import camera_ray
 from ..sample.sampler import pixel_hash
-from ..shader.svm import ST_EMISSION, shade_point
+from ..shader.svm import ST_EMISSION, ST_TANGENT, shade_point
 from .film import add_aovs, add_sample, pixel_block, write_pixel
 from .init_from_camera import init_from_camera
 from .intersect import intersect, surface
@@ -67,6 +67,7 @@ from .transparency import transparency
 AOV_ALPHA_THRESHOLD = 0.5
 
 INF = float("inf")
+NO_TANGENT = (0.0, 0.0, 0.0)
 
 
 def scratch_rows(bounce_passes):
@@ -117,11 +118,13 @@ def trace_path(L, terms, s, shading, world_shading, scene, cam, pixel_filter, io
             break
         p, ng, ns, p_shadow, entering = surface(geo, prim, u, v, d)
         mid = geo.material_ids[prim]
-        c, m, n0, nd = closures, mid, ns, ns
+        c, m, n0, nd, tangent = closures, mid, ns, ns, NO_TANGENT
         if shaders.programmed[mid]:
             ns, nd = shade_point(shading, shaders, geo, mid, prim, u, v, p, ng, ns, d, not entering, t,
                                  fopt[F_PIXEL_WIDTH], fopt[F_PIXEL_ANGLE], ray_of(s, bounce))
             c, m = shading.closures, 0
+            st = shading.state
+            tangent = (st[ST_TANGENT], st[ST_TANGENT + 1], st[ST_TANGENT + 2])
         if has_emission and collect:
             if shaders.programmed[mid]:
                 st = shading.state          # clipped at 0, as light samples and constant emission are
@@ -146,7 +149,7 @@ def trace_path(L, terms, s, shading, world_shading, scene, cam, pixel_filter, io
             if not max3(get3(s, THROUGHPUT)) > 0.0:
                 break
         step = shade_surface(L, geo, c, closures, lights, shaders, world_shading, iopt, fopt, s, p, ng, ns, nd, n0,
-                             p_shadow, entering, m, pixel, sample, bounce)
+                             tangent, p_shadow, entering, m, pixel, sample, bounce)
         if step == PASSED:
             s[RAY_TMIN] = past(t)
         elif step == SCATTERED:

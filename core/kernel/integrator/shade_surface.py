@@ -15,7 +15,7 @@ from ..closure.layout import DIFFUSE, G_ROUGHNESS, GLASS
 from ..jit import njit
 from ..light import pick, triangle
 from ..light.layout import LOBES_SEEN, NO_MIS, NO_SHADOW, TRI_PRIM, TRI_SHADER
-from ..math import dot3, max3, mul3, normalize3, orthonormal_basis, scale3, to_local, to_world
+from ..math import cross3, dot3, madd3, max3, mul3, normalize3, orthonormal_basis, scale3, to_local, to_world
 from ..offset import shadow_segment, spawn
 from ..ray_kind import light_ray, scattered_flags
 from ..sample.dimensions import (
@@ -127,17 +127,29 @@ def next_event(L, geo, closures, scene_closures, lights, shaders, world_shading,
 
 
 @njit
+def shading_axes(n, tangent):
+    """(t, b) completing n to a right-handed frame: t the tangent made perpendicular to n, as Cycles
+    frames an anisotropic microfacet lobe, or any pair where the tangent is 0 or along n."""
+    t = normalize3(madd3(tangent, n, -dot3(tangent, n)))
+    if t[0] == 0.0 and t[1] == 0.0 and t[2] == 0.0:
+        return orthonormal_basis(n)
+    return t, cross3(n, t)
+
+
+@njit
 def shade_surface(L, geo, closures, scene_closures, lights, shaders, world_shading, iopt, fopt, s, p, ng, ns, nd, n0,
-                  p_shadow, entering, mid, pixel, sample, bounce):
+                  tangent, p_shadow, entering, mid, pixel, sample, bounce):
     """NEE, then the BSDF sample that continues the path or the pass through the surface (written to
     s): ENDED, SCATTERED or PASSED. ``ns`` is the shading frame's normal, ``nd`` the diffuse lobe's and
-    ``n0`` the shading normal before a shader's bump or normal map (all three ns where it has none)."""
+    ``n0`` the shading normal before a shader's bump or normal map (all three ns where it has none);
+    ``tangent`` the program's tangent, the frame's first axis (made perpendicular to ns) for the
+    anisotropic lobes, or 0."""
     kind = iopt[I_SAMPLER]
     transparent_depth = s[TRANSPARENT_DEPTH]
     dim = DIM_BOUNCE0 + DIMS_PER_BOUNCE * (bounce + int(transparent_depth))     # each vertex its own numbers
     u_rr, u3 = sample_2d_pixel(kind, pixel, sample, dim + DIM_RR_CHOICE)
     d = get3(s, RAY_DIRECTION)
-    t, b = orthonormal_basis(ns)
+    t, b = shading_axes(ns, tangent)
     frame = (t, b, ns)
     wo_l = to_local(scale3(d, -1.0), t, b, ns)
     wo_l = (wo_l[0], wo_l[1], max(wo_l[2], 1e-9))     # ns faces the viewer (intersect.surface)

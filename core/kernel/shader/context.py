@@ -1,6 +1,9 @@
 """The shading point's context for a shader program (ops.CTX_*): position, normals, the direction
 to the viewer, the per-corner attributes interpolated at the hit, and the bump taps' offsets.
 
+Geometry.tangents holds the UV map's tangent and sign, then (where a program reads them) the radial
+tangents' per-corner vectors (ops.CTX_RADIAL): both are linear in what Cycles interpolates.
+
 The taps sit a pixel footprint away along the triangle's two edges, (spread_base + t spread_angle)
 with t the ray's length, as Cycles' ray differentials put them; every coordinate that moves with P
 (UV, generated, object) moves by the same barycentric step."""
@@ -37,6 +40,7 @@ from .ops import (
     CTX_NG,
     CTX_OBJECT,
     CTX_P,
+    CTX_RADIAL,
     CTX_RAY_DEPTH,
     CTX_RAY_LENGTH,
     CTX_TANGENT,
@@ -118,6 +122,8 @@ def fill_context(ctx, geo, prim, u, v, p, ng, ns, d, back, t, spread_base, sprea
         w = 1.0 - u - v
         ctx[CTX_TANGENT_SIGN] = (w * geo.tangents[prim, 0, 3] + u * geo.tangents[prim, 1, 3]
                                  + v * geo.tangents[prim, 2, 3])
+        if geo.tangents.shape[2] > 4:
+            _attribute(ctx, geo.tangents, prim, u, v, 9, CTX_RADIAL, -1, -1, 0.0, 0.0, 4)
 
 
 @njit

@@ -53,6 +53,8 @@ OP_BRICK = 35        # a: block (vector, colour 1, colour 2, mortar, scale, mort
 OP_VECTOR_ROTATE = 36  # a: ROTATE_*, b: vector, c: centre, d: block (axis, angle, rotation), e: out, f: invert
 OP_BLACKBODY = 37    # a: temperature, b: out colour
 OP_WAVELENGTH = 38   # a: wavelength (nm), b: out colour
+OP_TANGENT = 39      # a: TANGENT_*, b: out                       (Geometry's Tangent, the Tangent node)
+OP_SET_TANGENT = 40  # a: tangent                                 (the anisotropic lobes' direction)
 
 # The shading point's context: what OP_CONTEXT reads (world space, camera-relative).
 CTX_P = 0            # position
@@ -86,9 +88,13 @@ CTX_GLOSSY_DEPTH = 59
 CTX_TRANSMISSION_DEPTH = 60
 CTX_IS_SHADOW = 61
 CTX_TRANSPARENT_DEPTH = 62
+# The radial tangents before they are made perpendicular to N: the object's normal transform of
+# (0, -(z - 0.5), y - 0.5), (-(z - 0.5), 0, x - 0.5) and (-(y - 0.5), x - 0.5, 0) in generated
+# coordinates (x, y, z), about its X, Y and Z axes, 3 slots each (Cycles' Tangent node, Radial).
+CTX_RADIAL = 63
 # Mesh attributes (Attribute and Color Attribute nodes): attribute k of the scene's ShaderLibrary
 # interpolated at the hit as RGBA at CTX_ATTRIBUTES + 4 k (0 where a mesh lacks it).
-CTX_ATTRIBUTES = 63
+CTX_ATTRIBUTES = 72
 MAX_ATTRIBUTES = 8
 N_CTX = CTX_ATTRIBUTES + 4 * MAX_ATTRIBUTES
 
@@ -117,6 +123,8 @@ MAPPING = {"POINT": 0, "TEXTURE": 1, "VECTOR": 2, "NORMAL": 3}
 RANGE = {"LINEAR": 0, "STEPPED": 1, "SMOOTHSTEP": 2, "SMOOTHERSTEP": 3}
 ROTATE = {"AXIS_ANGLE": 0, "X_AXIS": 1, "Y_AXIS": 2, "Z_AXIS": 3, "EULER_XYZ": 4}
 NMAP = {"TANGENT": 0, "OBJECT": 1, "WORLD": 2}
+TANGENT_UV = 3       # OP_TANGENT's kinds: 0, 1, 2 radial about X, Y, Z; the UV map's
+TANGENT_RADIAL = {"X": 0, "Y": 1, "Z": 2}
 ENV = {"EQUIRECTANGULAR": 0, "MIRROR_BALL": 1}
 NOISE = {"MULTIFRACTAL": 0, "FBM": 1, "HYBRID_MULTIFRACTAL": 2, "RIDGED_MULTIFRACTAL": 3, "HETERO_TERRAIN": 4}
 DIMENSIONS = {"1D": 1, "2D": 2, "3D": 3, "4D": 4}

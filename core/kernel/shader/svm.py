@@ -6,8 +6,18 @@ host by core/shader/program.py."""
 import math
 
 from ..closure.bump import lift_for_reflection
-from ..closure.layout import COAT, DIFFUSE, K_ROUGHNESS, LAYER_COAT, LAYER_SPECULAR, N_COLUMNS, S_ROUGHNESS, SPECULAR
-from ..closure.microfacet import fresnel_dielectric
+from ..closure.layout import (
+    COAT,
+    DIFFUSE,
+    K_ROUGHNESS,
+    LAYER_COAT,
+    LAYER_SPECULAR,
+    N_COLUMNS,
+    S_ASPECT,
+    S_ROUGHNESS,
+    SPECULAR,
+)
+from ..closure.microfacet import anisotropic_alphas, fresnel_dielectric
 from ..jit import njit
 from ..light.world import map_direction
 from ..math import add3, cross3, dot3, normalize3, scale3
@@ -30,6 +40,7 @@ from .ops import (
     CTX_N,
     CTX_OBJECT,
     CTX_P,
+    CTX_RADIAL,
     CTX_TANGENT,
     CTX_TANGENT_SIGN,
     CTX_UV,
@@ -65,7 +76,9 @@ from .ops import (
     OP_RGB_TO_BW,
     OP_SEPARATE_HSV,
     OP_SET_NORMAL,
+    OP_SET_TANGENT,
     OP_TABLE,
+    OP_TANGENT,
     OP_VECTOR_MATH,
     OP_VECTOR_ROTATE,
     OP_VORONOI,
@@ -74,6 +87,7 @@ from .ops import (
     OP_WHITE_NOISE,
     TABLE_RAMP_CONSTANT,
     TABLE_SIZE,
+    TANGENT_UV,
     WIDTH,
 )
 from .patterns import brick, magic, wave
@@ -82,12 +96,14 @@ from .texture import checker, environment_uv, gradient, image_lookup
 from .voronoi import voronoi_texture
 
 # The evaluation's state row: each lobe's summed weight (parameters of two lobes of one kind
-# average by weight), the emission, the shading normal and whether one was set.
+# average by weight), the emission, the shading normal and whether one was set, the anisotropic
+# lobes' tangent (0 where none was set).
 ST_LOBE_WEIGHT = 0          # by bit position (closure/layout.py): four BSDF lobes, the transparency, the coat
 ST_EMISSION = 6
 ST_NORMAL = 9
 ST_HAS_NORMAL = 12
-N_STATE = 13
+ST_TANGENT = 13
+N_STATE = 16
 N_WEIGHTS = 6
 
 
@@ -278,6 +294,14 @@ def _normal_map(space, strength, color, ctx):
     if out[0] == 0.0 and out[1] == 0.0 and out[2] == 0.0:
         out = n_shade
     return out
+
+
+@njit
+def _tangent(kind, ctx):
+    """Cycles' Tangent node: the radial or UV map tangent made perpendicular to the shading normal."""
+    v = _v3(ctx, CTX_TANGENT) if kind == TANGENT_UV else _v3(ctx, CTX_RADIAL + 3 * kind)
+    n = _v3(ctx, CTX_N)
+    return cross3(n, normalize3(cross3(v, n)))
 
 
 @njit
@@ -482,6 +506,10 @@ def evaluate(sh, m, ctx, reg, state, row):
             s = reg[b] * reg[c]
             for k in range(3):
                 state[ST_EMISSION + k] += reg[a + k] * s
+        elif op == OP_TANGENT:
+            _put3(reg, b, _tangent(a, ctx))
+        elif op == OP_SET_TANGENT:
+            _put3(state, ST_TANGENT, _v3(reg, a))
         elif op == OP_SET_NORMAL:
             n = normalize3(_v3(reg, a))
             if n[0] != 0.0 or n[1] != 0.0 or n[2] != 0.0:
@@ -516,7 +544,8 @@ def shade_point(shading, sh, geo, m, prim, u, v, p, ng, ns, d, back, t, spread_b
     mask = evaluate(sh, m, ctx, shading.reg, shading.state, sc.params)
     sc.lobes[0] = mask
     if mask & SPECULAR and mask & DIFFUSE:
-        _layer_curve(sh, sc, m, LAYER_SPECULAR, sc.params[0, S_ROUGHNESS])
+        r = anisotropic_alphas(sc.params[0, S_ROUGHNESS], sc.params[0, S_ASPECT])[2]
+        _layer_curve(sh, sc, m, LAYER_SPECULAR, r)
     if mask & COAT:
         _layer_curve(sh, sc, m, LAYER_COAT, sc.params[0, K_ROUGHNESS])
     state = shading.state
