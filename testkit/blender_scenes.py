@@ -533,12 +533,15 @@ def has_delta_lights(scene):
 
 def mirror_x(scene):
     """Mirror the whole scene in x: every object scaled by -1 about the YZ plane, the camera mirrored to
-    match (kept a proper rotation, so its image is the original flipped left to right)."""
+    match (kept a proper rotation, its lens shift reversed, so its image is the original flipped left to
+    right)."""
     flip = Matrix.Diagonal((-1.0, 1.0, 1.0, 1.0))
     bpy.context.view_layer.update()          # matrix_world from the objects' location/rotation/scale
     for obj in [o for o in scene.objects if o.parent is None]:
         m = flip @ obj.matrix_world
         obj.matrix_world = m @ flip if obj.type == "CAMERA" else m
+        if obj.type == "CAMERA":
+            obj.data.shift_x = -obj.data.shift_x
     _mirror_world_x(scene)
     return scene
 

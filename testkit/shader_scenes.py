@@ -730,6 +730,86 @@ def anisotropic_spheres():
 SCENES["anisotropic_spheres"] = anisotropic_spheres
 
 
+def camera_spaces():
+    """Textures in camera, window and object spaces, in the studio: a floor that fades with the
+    Camera Data's depth and shifts hue across the Window coordinates; a checker fixed to the camera's
+    view; a turned, unevenly scaled sphere normal-mapped in object space by a noise; a Voronoi in the
+    space of an empty turned beside it; a glossy sphere whose roughness follows its normal turned into
+    object space by a Vector Transform. The camera is shifted sideways."""
+    scene = bs._empty()
+    bs._studio(scene)
+    scene.camera.data.shift_x = 0.05
+    floor = scene.objects["Plane"].data.materials[0]
+    floor.use_nodes = True
+    tree = floor.node_tree
+    tree.nodes.clear()
+    out = tree.nodes.new("ShaderNodeOutputMaterial")
+    diffuse = _node(tree, "ShaderNodeBsdfDiffuse")
+    _link(tree, diffuse.outputs[0], out.inputs["Surface"])
+    depth = _node(tree, "ShaderNodeMapRange", in_1=2.0, in_2=7.0)
+    _link(tree, _node(tree, "ShaderNodeCameraData").outputs["View Z Depth"], depth.inputs[0])
+    window = _node(tree, "ShaderNodeSeparateXYZ")
+    _link(tree, _node(tree, "ShaderNodeTexCoord").outputs["Window"], window.inputs[0])
+    hue = _node(tree, "ShaderNodeMix", data_type="RGBA")
+    _sock(hue.inputs, "A_Color").default_value = (0.6, 0.45, 0.3, 1)
+    _sock(hue.inputs, "B_Color").default_value = (0.3, 0.45, 0.6, 1)
+    _link(tree, window.outputs["X"], _sock(hue.inputs, "Factor_Float"))
+    fade = _node(tree, "ShaderNodeMix", data_type="RGBA")
+    _sock(fade.inputs, "B_Color").default_value = (0.1, 0.1, 0.1, 1)
+    _link(tree, depth.outputs[0], _sock(fade.inputs, "Factor_Float"))
+    _link(tree, _sock(hue.outputs, "Result_Color"), _sock(fade.inputs, "A_Color"))
+    _link(tree, _sock(fade.outputs, "Result_Color"), diffuse.inputs["Color"])
+
+    screen, tree, out = _material("ScreenChecker")
+    bsdf = _principled(tree, out, **{"Roughness": 0.6})
+    checker = _node(tree, "ShaderNodeTexChecker", in_3=6.0)
+    _sock(checker.inputs, "Color1").default_value = (0.8, 0.2, 0.1, 1)
+    _link(tree, _node(tree, "ShaderNodeTexCoord").outputs["Camera"], checker.inputs["Vector"])
+    _link(tree, checker.outputs["Color"], bsdf.inputs["Base Color"])
+
+    mapped, tree, out = _material("ObjectNormalMap")
+    bsdf = _principled(tree, out, **{"Base Color": (0.7, 0.7, 0.75, 1), "Roughness": 0.4})
+    noise = _node(tree, "ShaderNodeTexNoise", in_2=4.0)
+    nmap = _node(tree, "ShaderNodeNormalMap", space="OBJECT", in_0=0.7)
+    bias = _node(tree, "ShaderNodeMix", data_type="RGBA", blend_type="MIX")
+    _sock(bias.inputs, "Factor_Float").default_value = 0.35
+    _link(tree, _node(tree, "ShaderNodeTexCoord").outputs["Normal"], _sock(bias.inputs, "A_Color"))
+    _link(tree, noise.outputs["Color"], _sock(bias.inputs, "B_Color"))
+    half = _node(tree, "ShaderNodeVectorMath", operation="MULTIPLY_ADD")
+    half.inputs[1].default_value, half.inputs[2].default_value = (0.5,) * 3, (0.5,) * 3
+    _link(tree, _sock(bias.outputs, "Result_Color"), half.inputs[0])
+    _link(tree, half.outputs[0], nmap.inputs["Color"])
+    _link(tree, nmap.outputs[0], bsdf.inputs["Normal"])
+
+    cells, tree, out = _material("EmptyVoronoi")
+    bsdf = _principled(tree, out, **{"Roughness": 0.5})
+    empty = bpy.data.objects.new("Frame", None)
+    empty.location, empty.rotation_euler, empty.scale = (0.5, 0.2, 0.5), (0.4, 0.9, -0.3), (0.6, 1.2, 0.8)
+    scene.collection.objects.link(empty)
+    voronoi = _node(tree, "ShaderNodeTexVoronoi", in_2=3.0)
+    _link(tree, _node(tree, "ShaderNodeTexCoord", object=empty).outputs["Object"], voronoi.inputs["Vector"])
+    _link(tree, voronoi.outputs["Color"], bsdf.inputs["Base Color"])
+
+    turned, tree, out = _material("TurnedRoughness")
+    bsdf = _principled(tree, out, **{"Base Color": (0.9, 0.7, 0.4, 1), "Metallic": 1.0})
+    local = _node(tree, "ShaderNodeVectorTransform", vector_type="NORMAL", convert_from="WORLD",
+                  convert_to="OBJECT")
+    _link(tree, _node(tree, "ShaderNodeNewGeometry").outputs["Normal"], local.inputs[0])
+    z = _node(tree, "ShaderNodeSeparateXYZ")
+    _link(tree, local.outputs[0], z.inputs[0])
+    rough = _node(tree, "ShaderNodeMapRange", in_1=-1.0, in_2=1.0, in_3=0.15, in_4=0.7)
+    _link(tree, z.outputs["Z"], rough.inputs[0])
+    _link(tree, rough.outputs[0], bsdf.inputs["Roughness"])
+    bs._sphere_row(scene, [screen, mapped, cells, turned])
+    scene.objects["Sphere.001"].rotation_euler = (0.6, -0.4, 0.8)
+    scene.objects["Sphere.001"].scale = (1.0, 0.7, 1.1)
+    scene.objects["Sphere.003"].rotation_euler = (math.radians(70), 0.3, 0.0)
+    return scene
+
+
+SCENES["camera_spaces"] = camera_spaces
+
+
 def textured_emission():
     """Emission driven by textures, lighting the studio (its key lamp dimmed): a subdivided panel
     whose Emission Color is an 8-bit image behind a Mix node and whose Strength a Gradient sets

@@ -5,7 +5,7 @@ exported once; its instances reuse the local arrays with their own matrix.
 """
 import numpy as np
 
-from ...core.shader.library import OBJECT_COLOR, OBJECT_INDEX, OBJECT_INFO
+from ...core.shader.library import OBJECT_COLOR, OBJECT_INDEX, OBJECT_INFO, OBJECT_MATRIX
 
 
 def _get(collection, attr, count, width, dtype):
@@ -276,6 +276,8 @@ def object_info_values(info, matrix, name):
     rid, obj_name, color, pass_index = info
     if name == OBJECT_COLOR:
         return color
+    if name in OBJECT_MATRIX:
+        return tuple(matrix[OBJECT_MATRIX.index(name), :4])
     if name == OBJECT_INDEX:
         return (pass_index, 0.0, 0.0, 0.0)
     if rid is None:

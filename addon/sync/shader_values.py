@@ -9,7 +9,7 @@ Cycles: a colour becomes a float by its luminance, a vector by its average, a fl
 import numpy as np
 
 from ...core.kernel.shader import ops as O
-from ...core.shader.library import OBJECT_COLOR, OBJECT_INDEX, OBJECT_LOCATION_RANDOM
+from ...core.shader.library import OBJECT_COLOR, OBJECT_INDEX, OBJECT_LOCATION_RANDOM, OBJECT_MATRIX
 from .node_graph import enum_name, link, muted_input, node_title, show
 
 # Cycles' luminance for colour -> float links (Rec. 709, the scene's working space).
@@ -42,6 +42,7 @@ class ValueCompiler:
     def _init_values(self):
         self._outputs = {}                  # (node, groups, tap) -> {identifier: (register, width)}
         self._tap = 0
+        self._matrix = None                 # the object's transform rows, once read
 
     # -- inputs ------------------------------------------------------------------------------
     def input_value(self, node, name, width=None, groups=(), default=None):
@@ -161,14 +162,74 @@ class ValueCompiler:
         return lambda: (self.b.context(slot, width), width)
 
     def val_ShaderNodeTexCoord(self, node, groups):
-        """Outputs are compiled when first read (a dict of callables)."""
+        """Outputs are compiled when first read (a dict of callables). Object with an object set is
+        the position in that object's space (its transform at sync); the world's Camera and Window
+        are those of its direction, seen from the camera."""
+        b = self.b
+        world = self.background
+        other = getattr(node, "object", None)
         out = {"Generated": self._context(O.CTX_GENERATED), "UV": self._context(O.CTX_UV),
-               "Reflection": self._reflection}
-        if getattr(node, "object", None) is None:
+               "Reflection": self._reflection,
+               "Normal": self._context(O.CTX_N) if world else
+               lambda: (self.transform("WORLD", "OBJECT", "NORMAL", b.context(O.CTX_N, 3)), 3),
+               "Camera": lambda: (self.transform("WORLD", "CAMERA", "VECTOR" if world else "POINT",
+                                                 b.context(O.CTX_P, 3)), 3),
+               "Window": lambda: (self.transform("WORLD", O.SPACE_WINDOW, "VECTOR" if world else "POINT",
+                                                 b.context(O.CTX_P, 3)), 3)}
+        if other is None:
             out["Object"] = self._context(O.CTX_OBJECT)
-        if self.background:
-            out["Normal"] = self._context(O.CTX_N)
+        elif not world:
+            rows = b.const(*np.asarray(other.matrix_world, np.float64)[:3].ravel())
+            out["Object"] = lambda: (self.transform("WORLD", "OBJECT", "POINT", b.context(O.CTX_P, 3), rows), 3)
         return out
+
+    def object_rows(self, node=None):
+        """The registers of the shading point's object transform, rows of [M | t] (object to world):
+        the identity for the world, which has no object."""
+        b = self.b
+        if self._matrix is None:
+            slots = [None if self.background else self.library.attribute(name) for name in OBJECT_MATRIX]
+            if None in slots:
+                if not self.background:
+                    self.warn(node, f"more than {O.MAX_ATTRIBUTES} mesh attributes and object values in one scene "
+                                    "are not supported; the object's transform reads as the identity")
+                self._matrix = b.const(1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0)
+            else:
+                b.needs.add("attributes")
+                self._matrix = b.block([(b.context(O.CTX_ATTRIBUTES + 4 * k, 4), 4) for k in slots])
+        return self._matrix
+
+    def transform(self, frm, to, kind, vec, rows=None, node=None):
+        """Vector Transform of register ``vec`` (spaces by name, or ops.SPACE_WINDOW), through the
+        shading point's object (or the transform ``rows``) where object space is involved."""
+        b = self.b
+        space = [s if isinstance(s, int) else O.SPACE[s] for s in (frm, to)]
+        if rows is None:
+            rows = self.object_rows(node) if O.SPACE["OBJECT"] in space else b.const(*([0.0] * 12))
+        return b.scalar_op(O.OP_TRANSFORM, (*space, O.XFORM[kind], vec, rows), ins=[(vec, 3), (rows, 12)],
+                           reads_context=space != [O.SPACE["WORLD"]] * 2)
+
+    def val_ShaderNodeVectorTransform(self, node, groups):
+        vec = self._in(node, groups, "Vector", 3)
+        return {"Vector": (self.transform(node.convert_from, node.convert_to, node.vector_type, vec, node=node), 3)}
+
+    def val_ShaderNodeCameraData(self, node, groups):
+        """Cycles' Camera Data: the shading point in camera space (z forward), normalised, its z, its
+        length (for the world, whose point is the direction, Cycles' own: that direction taken as a point)."""
+        b = self.b
+
+        def camera_point():
+            return self.transform("WORLD", "CAMERA", "POINT", b.context(O.CTX_P, 3))
+
+        def vector_math(name):
+            def compile_output():
+                c = camera_point()
+                vec, val = b.scalar_op(O.OP_VECTOR_MATH, (O.VMATH[name], c, c, c, b.const(0.0)), ins=[(c, 3)],
+                                       n_out=2)
+                return (vec, 3) if name == "NORMALIZE" else (val, 1)
+            return compile_output
+        return {"View Vector": vector_math("NORMALIZE"), "View Z Depth": lambda: (camera_point() + 2, 1),
+                "View Distance": vector_math("LENGTH")}
 
     def _reflection(self):
         """The view direction mirrored about the shading normal (world space); for the world, the
@@ -582,17 +643,30 @@ class ValueCompiler:
         return {"Normal": (out, 3)}
 
     def val_ShaderNodeNormalMap(self, node, groups):
+        """Tangent and world space in the kernel; object space (and Blender's object and world
+        spaces, y and z flipped) as the world-space map of the colour turned to world space first,
+        as Cycles turns it (its normal transform)."""
         b = self.b
-        if node.space not in ("TANGENT", "WORLD"):
-            self.warn(node, f"space {node.space.title()} is not supported yet; reading the map as world space")
-        if node.space == "TANGENT" and node.uv_map:
+        space = node.space
+        if space == "TANGENT" and node.uv_map:
             self.warn(node, f"UV map '{node.uv_map}': only the active UV map's tangents are exported; using them")
         strength, color = self._in(node, groups, "Strength", 1), self._in(node, groups, "Color", 3)
-        if node.space == "TANGENT":
+        if space == "TANGENT":
             b.needs.add("tangent")
-        out = b.scalar_op(O.OP_NORMAL_MAP, (O.NMAP.get(node.space, 2), strength, color),
+        elif space != "WORLD":
+            flip = -1.0 if space.startswith("BLENDER") else 1.0
+            n = self._multiply_add(color, b.const(2.0, 2.0 * flip, 2.0 * flip), b.const(-1.0, -flip, -flip))
+            if space != "BLENDER_WORLD":
+                n = self.transform("OBJECT", "WORLD", "NORMAL", n, node=node)
+            color = self._multiply_add(n, b.const(0.5, 0.5, 0.5), b.const(0.5, 0.5, 0.5))
+        out = b.scalar_op(O.OP_NORMAL_MAP, (O.NMAP["TANGENT" if space == "TANGENT" else "WORLD"], strength, color),
                           ins=[(strength, 1), (color, 3)], reads_context=True)
         return {"Normal": (out, 3)}
+
+    def _multiply_add(self, a, scale, offset):
+        b = self.b
+        return b.scalar_op(O.OP_VECTOR_MATH, (O.VMATH["MULTIPLY_ADD"], a, scale, offset, b.const(0.0)),
+                           ins=[(a, 3), (scale, 3), (offset, 3)], n_out=2)[0]
 
     # -- converter ---------------------------------------------------------------------------
     def val_ShaderNodeMath(self, node, groups):

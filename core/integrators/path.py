@@ -149,6 +149,7 @@ class PathTracer:
         iopt[P.I_WIDTH], iopt[P.I_HEIGHT] = width, height
         iopt[P.I_BOUNCE_PASSES] = film.bounce_passes
         cam = tables.camera(self.scene.camera, width, height, self.shift)
+        shader_tables.set_camera(self.shaders, cam)
         fopt = self.fopt.copy()
         fopt[P.F_PIXEL_WIDTH], fopt[P.F_PIXEL_ANGLE] = self.scene.camera.pixel_footprint(width, height)
         nonfinite, negative = np.zeros(film.pixel_count, np.int64), np.zeros(film.pixel_count, np.int64)

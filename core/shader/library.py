@@ -6,12 +6,14 @@ import numpy as np
 
 from ..kernel.shader.ops import MAX_ATTRIBUTES, N_TEX, TABLE_SIZE, TEX_HEIGHT, TEX_OFFSET, TEX_POOL, TEX_SRGB, TEX_WIDTH
 
-# Object Info's values travel as mesh attributes of reserved names (no mesh can have them), RGBA
-# each, filled per object instance at export: (location, random), (colour, alpha), (pass index, 0, 0, 0).
+# Object Info's values, and the object's transform, travel as mesh attributes of reserved names (no
+# mesh can have them), RGBA each, filled per object instance at export: (location, random), (colour,
+# alpha), (pass index, 0, 0, 0), and the rows of [M | t] (object to world).
 OBJECT_LOCATION_RANDOM = "\x00object location, random"
 OBJECT_COLOR = "\x00object color"
 OBJECT_INDEX = "\x00object index"
-OBJECT_INFO = (OBJECT_LOCATION_RANDOM, OBJECT_COLOR, OBJECT_INDEX)
+OBJECT_MATRIX = ("\x00object matrix row 0", "\x00object matrix row 1", "\x00object matrix row 2")
+OBJECT_INFO = (OBJECT_LOCATION_RANDOM, OBJECT_COLOR, OBJECT_INDEX, *OBJECT_MATRIX)
 
 
 class ShaderLibrary:

@@ -17,8 +17,9 @@ from ..kernel.closure.layout import (
     S_ETA,
     SPECULAR,
 )
+from ..kernel.integrator.params import N_CAMERA
 from ..kernel.shader import ops as O
-from ..kernel.shader.layout import Shaders, Shading
+from ..kernel.shader.layout import SPACE_CAMERA, Shaders, Shading
 from .library import ShaderLibrary
 
 LAYER_ROUGHNESS_NODES = 17          # the layer's blend curves at roughness i / 16
@@ -64,9 +65,16 @@ def table(programs, library=None, shift=(0.0, 0.0, 0.0), layer_blend=True):
         n_reg += len(p.registers)
     info, tex_bytes, tex_floats, tables = library.arrays()
     blend = _layer_blend(programs) if layer_blend else np.zeros((m, 2, 1, 1))
+    space = np.zeros(SPACE_CAMERA + N_CAMERA)
+    space[:3] = np.asarray(shift, np.float64).reshape(3)
     return Shaders(programmed, np.concatenate(code), code_start, code_count, np.concatenate(registers), reg_start,
-                   reg_count, tables, info, tex_bytes, tex_floats, defaults_row(), blend,
-                   np.asarray(shift, np.float64).reshape(3))
+                   reg_count, tables, info, tex_bytes, tex_floats, defaults_row(), blend, space)
+
+
+def set_camera(shaders, camera_params):
+    """Camera coordinates (Texture Coordinate Camera and Window, Camera Data, Vector Transform) from
+    this camera's parameters (core/device/tables.camera)."""
+    shaders.space[SPACE_CAMERA:] = camera_params
 
 
 def scratch(shaders, closures=None):

@@ -22,7 +22,7 @@ SCENE_NAMES = ["cornell", "cornell_emissive", "sun_plane", "uniform_world", "dep
                "noise_textures", "window_room", "lamp_room", "lamp_options", "world_visibility", "light_path_rays",
                "lamp_visibility", "transparent_glass", "transparent_cards",
                "shadowless_sphere", "mesh_attributes", "coated_spheres", "textured_emission", "object_info",
-               "lamp_nodes", "anisotropic_spheres"]
+               "lamp_nodes", "anisotropic_spheres", "camera_spaces"]
 # Scenes whose strategies differ by Cycles' own definition, left out of the estimators' agreement
 # (the mirror check still runs): a light sample of a world invisible to glossy rays leaves the glossy
 # lobes out of its evaluation, while a BSDF ray is judged by the lobe that sampled it and carries the
@@ -30,6 +30,9 @@ SCENE_NAMES = ["cornell", "cornell_emissive", "sun_plane", "uniform_world", "dep
 # lamp invisible to glossy rays still lights the coat through it). Likewise a shader that is
 # transparent to shadow rays only (Is Shadow Ray) is a different surface to each strategy.
 STRATEGY_DEPENDENT = {"world_visibility", "lamp_visibility", "shadowless_sphere"}
+# Scenes textured in the camera's own coordinates (Camera, Window, Camera Data), left out of the mirror
+# check: the mirrored camera's x axis is reversed, so such a texture is not mirrored with the scene.
+MIRROR_DEPENDENT = {"camera_spaces"}
 
 
 _RENDERS = {}
@@ -116,6 +119,8 @@ def test_estimators_agree(bpy_module, name):
 
 @pytest.mark.parametrize("name", SCENE_NAMES)
 def test_mirrored_scene_renders_the_mirrored_image(bpy_module, name):
+    if name in MIRROR_DEPENDENT:
+        pytest.skip("textured in camera coordinates, which the mirror reverses")
     img, var, _ = _render(name, 11)
     m_img, m_var, _ = _render(name, 22, mirrored=True)
     t = Agreement((m_img[:, ::-1], m_var[:, ::-1]), (img, var))

@@ -1,6 +1,8 @@
 """What the shader translation exports: programs only where something varies, textures at their own
 bit depth and reported in the stats, per-corner attributes only where a program reads them, and
 tangents that follow the mesh (mirrored objects included, checked against Cycles in the invariants)."""
+import math
+
 import numpy as np
 import pytest
 
@@ -202,50 +204,37 @@ def test_object_info_equals_cycles_value_for_value(bpy_module, tmp_path):
     assert np.abs(images["OVTIGRE"][5, 5::10] - centres).max() < 1e-5, (images["OVTIGRE"][5, 5::10], centres)
 
 
-def test_tangents_equal_cycles_value_for_value(bpy_module, tmp_path):
-    """Geometry's Tangent (radial about Z), the Tangent node radial about X and Y and along the UV
-    map, each as an Emission colour t / 2 + 1/2 on a sphere turned, scaled unevenly (radial ones:
-    Cycles turns them by the normal transform) or mirrored, equal Cycles' own at the pixel centres
-    (a Gaussian filter 0.01 pixels wide: a box is always one pixel wide). The radial field turns
-    around its axis within a pixel there, so up to 2% of the spheres' inner pixels may differ."""
-    import bpy
+def _emission_probe(bpy, name, build):
+    """A material emitting x / 2 + 1/2 of the vector socket ``build(tree)`` returns."""
+    mat = bpy.data.materials.new(name)
+    mat.use_nodes = True
+    tree = mat.node_tree
+    tree.nodes.clear()
+    half = tree.nodes.new("ShaderNodeVectorMath")
+    half.operation = "MULTIPLY_ADD"
+    half.inputs[1].default_value, half.inputs[2].default_value = (0.5,) * 3, (0.5,) * 3
+    emit = tree.nodes.new("ShaderNodeEmission")
+    tree.links.new(build(tree), half.inputs[0])
+    tree.links.new(half.outputs[0], emit.inputs["Color"])
+    tree.links.new(emit.outputs[0], tree.nodes.new("ShaderNodeOutputMaterial").inputs["Surface"])
+    return mat
 
+
+def _probe_sphere(bpy, mat, location=(0, 0, 0), rotation=(0, 0, 0), scale=(1, 1, 1)):
+    bpy.ops.mesh.primitive_uv_sphere_add(segments=32, ring_count=16, radius=0.45, location=location,
+                                         rotation=rotation)
+    bpy.ops.object.shade_smooth()
+    obj = bpy.context.active_object
+    obj.scale = scale
+    obj.data.materials.append(mat)
+    return obj
+
+
+def _centre_values(scene, tmp_path, tag):
+    """Cycles' image and ours, each pixel one sample at its centre (a Gaussian filter 0.01 pixels
+    wide: a box is always one pixel wide), and the pixels well inside the objects."""
     from ovtigre.core import read_exr_rgb
     from ovtigre.testkit import blender_scenes as bs
-    bpy.ops.wm.read_factory_settings(use_empty=True)
-    scene = bpy.context.scene
-    probes = (("Geometry", None, None, (0.7, 0.0, 0.4), (1.0, 0.6, 1.3)),
-              ("Tangent", "RADIAL", "X", (0.3, 0.5, 0.0), (0.8, 0.8, 1.2)),
-              ("Tangent", "UV_MAP", None, (0.9, 0.2, 0.6), (0.9, 0.9, 0.9)),
-              ("Tangent", "RADIAL", "Y", (0.2, -0.4, 0.3), (-1.0, 1.0, 1.0)))
-    for i, (kind, direction, axis, rotation, scale) in enumerate(probes):
-        mat = bpy.data.materials.new(f"Probe{i}")
-        mat.use_nodes = True
-        tree = mat.node_tree
-        tree.nodes.clear()
-        source = tree.nodes.new("ShaderNodeNewGeometry" if kind == "Geometry" else "ShaderNodeTangent")
-        if direction:
-            source.direction_type = direction
-        if axis:
-            source.axis = axis
-        half = tree.nodes.new("ShaderNodeVectorMath")
-        half.operation = "MULTIPLY_ADD"
-        half.inputs[1].default_value, half.inputs[2].default_value = (0.5,) * 3, (0.5,) * 3
-        emit = tree.nodes.new("ShaderNodeEmission")
-        tree.links.new(source.outputs["Tangent"], half.inputs[0])
-        tree.links.new(half.outputs[0], emit.inputs["Color"])
-        tree.links.new(emit.outputs[0], tree.nodes.new("ShaderNodeOutputMaterial").inputs["Surface"])
-        bpy.ops.mesh.primitive_uv_sphere_add(segments=32, ring_count=16, radius=0.45, location=(i - 1.5, 0, 0),
-                                             rotation=rotation)
-        bpy.ops.object.shade_smooth()
-        obj = bpy.context.active_object
-        obj.scale = scale
-        obj.data.materials.append(mat)
-    cam = bpy.data.objects.new("Camera", bpy.data.cameras.new("Camera"))
-    cam.data.type, cam.data.ortho_scale, cam.location = "ORTHO", 4.0, (0, 0, 5)
-    scene.collection.objects.link(cam)
-    scene.camera = cam
-    scene.render.resolution_x, scene.render.resolution_y = 80, 20
     images = {}
     for engine in ("CYCLES", "OVTIGRE"):
         (bs.configure_cycles if engine == "CYCLES" else bs.configure_ovtigre)(scene, 1, 1)
@@ -253,16 +242,142 @@ def test_tangents_equal_cycles_value_for_value(bpy_module, tmp_path):
             scene.cycles.pixel_filter_type, scene.cycles.filter_width = "GAUSSIAN", 0.01
         else:
             scene.ovtigre.filter_type, scene.ovtigre.filter_width = "GAUSSIAN", 0.01
-        images[engine] = read_exr_rgb(bs.render_exr(scene, tmp_path / f"{engine}.exr"))
-    ref, ours = images["CYCLES"], images["OVTIGRE"]
+        images[engine] = read_exr_rgb(bs.render_exr(scene, tmp_path / f"{tag}_{engine}.exr"))
+    ref = images["CYCLES"]
     covered = ref.sum(axis=2) > 0
     inner = covered.copy()
     for dy in (-1, 0, 1):
         for dx in (-1, 0, 1):
             inner &= np.roll(np.roll(covered, dy, 0), dx, 1)
+    return ref, images["OVTIGRE"], inner
+
+
+def test_tangents_equal_cycles_value_for_value(bpy_module, tmp_path):
+    """Geometry's Tangent (radial about Z), the Tangent node radial about X and Y and along the UV
+    map, each as an Emission colour t / 2 + 1/2 on a sphere turned, scaled unevenly (radial ones:
+    Cycles turns them by the normal transform) or mirrored, equal Cycles' own at the pixel centres.
+    The radial field turns around its axis within a pixel there, so up to 2% of the spheres' inner
+    pixels may differ."""
+    import bpy
+    bpy.ops.wm.read_factory_settings(use_empty=True)
+    scene = bpy.context.scene
+    probes = (("Geometry", None, None, (0.7, 0.0, 0.4), (1.0, 0.6, 1.3)),
+              ("Tangent", "RADIAL", "X", (0.3, 0.5, 0.0), (0.8, 0.8, 1.2)),
+              ("Tangent", "UV_MAP", None, (0.9, 0.2, 0.6), (0.9, 0.9, 0.9)),
+              ("Tangent", "RADIAL", "Y", (0.2, -0.4, 0.3), (-1.0, 1.0, 1.0)))
+    for i, (kind, direction, axis, rotation, scale) in enumerate(probes):
+        def tangent(tree, kind=kind, direction=direction, axis=axis):
+            source = tree.nodes.new("ShaderNodeNewGeometry" if kind == "Geometry" else "ShaderNodeTangent")
+            if direction:
+                source.direction_type = direction
+            if axis:
+                source.axis = axis
+            return source.outputs["Tangent"]
+        _probe_sphere(bpy, _emission_probe(bpy, f"Probe{i}", tangent), (i - 1.5, 0, 0), rotation, scale)
+    cam = bpy.data.objects.new("Camera", bpy.data.cameras.new("Camera"))
+    cam.data.type, cam.data.ortho_scale, cam.location = "ORTHO", 4.0, (0, 0, 5)
+    scene.collection.objects.link(cam)
+    scene.camera = cam
+    scene.render.resolution_x, scene.render.resolution_y = 80, 20
+    ref, ours, inner = _centre_values(scene, tmp_path, "tangents")
     for i in range(4):
         cols = slice(20 * i, 20 * i + 20)
         mask = inner[:, cols]
         assert mask.sum() > 100
         err = np.abs(ours[:, cols] - ref[:, cols]).max(axis=2)[mask]
         assert np.mean(err < 2e-3) >= 0.98, (probes[i], np.sort(err)[-10:])
+
+
+def _socket_of(tree, kind, output, inputs=None, **props):
+    node = tree.nodes.new(kind)
+    for key, value in props.items():
+        setattr(node, key, value)
+    for key, value in (inputs or {}).items():
+        node.inputs[key].default_value = value
+    return node.outputs[output]
+
+
+def _scaled(tree, sock, k):
+    """sock x k (a vector)."""
+    node = tree.nodes.new("ShaderNodeVectorMath")
+    node.operation, node.inputs[3].default_value = "SCALE", k
+    tree.links.new(sock, node.inputs[0])
+    return node.outputs[0]
+
+
+def _value_vector(tree, a, b, k):
+    node = tree.nodes.new("ShaderNodeCombineXYZ")
+    tree.links.new(a, node.inputs[0])
+    tree.links.new(b, node.inputs[1])
+    return _scaled(tree, node.outputs[0], k)
+
+
+def _transform_of_position(tree, frm, to, kind, k):
+    position = _socket_of(tree, "ShaderNodeNewGeometry", "Position")
+    node = tree.nodes.new("ShaderNodeVectorTransform")
+    node.vector_type, node.convert_from, node.convert_to = kind, frm, to
+    tree.links.new(position, node.inputs[0])
+    return _scaled(tree, node.outputs[0], k)
+
+
+def _transform_of(tree, frm, to, kind, vector):
+    return _socket_of(tree, "ShaderNodeVectorTransform", "Vector", {"Vector": vector}, vector_type=kind,
+                      convert_from=frm, convert_to=to)
+
+
+def _normal_map(tree, space, color):
+    return _socket_of(tree, "ShaderNodeNormalMap", "Normal", {"Color": color, "Strength": 0.8}, space=space)
+
+
+TRANSFORM_PROBES = {
+    "texcoord normal": lambda tree, empty: _socket_of(tree, "ShaderNodeTexCoord", "Normal"),
+    "texcoord camera": lambda tree, empty: _scaled(tree, _socket_of(tree, "ShaderNodeTexCoord", "Camera"), 0.25),
+    "texcoord window": lambda tree, empty: _socket_of(tree, "ShaderNodeTexCoord", "Window"),
+    "texcoord object of an empty": lambda tree, empty: _scaled(
+        tree, _socket_of(tree, "ShaderNodeTexCoord", "Object", object=empty), 0.5),
+    "camera data view vector": lambda tree, empty: _socket_of(tree, "ShaderNodeCameraData", "View Vector"),
+    "camera data depth, distance": lambda tree, empty: _value_vector(
+        tree, _socket_of(tree, "ShaderNodeCameraData", "View Z Depth"),
+        _socket_of(tree, "ShaderNodeCameraData", "View Distance"), 0.2),
+    "world to object point": lambda tree, empty: _transform_of_position(tree, "WORLD", "OBJECT", "POINT", 0.8),
+    "object to camera point": lambda tree, empty: _transform_of_position(tree, "OBJECT", "CAMERA", "POINT", 0.2),
+    "camera to object normal": lambda tree, empty: _transform_of(tree, "CAMERA", "OBJECT", "NORMAL",
+                                                                 (0.3, -0.5, 0.8)),
+    "object to world vector": lambda tree, empty: _scaled(
+        tree, _transform_of(tree, "OBJECT", "WORLD", "VECTOR", (1.0, 0.5, -0.2)), 0.5),
+    "world to camera normal": lambda tree, empty: _transform_of(tree, "WORLD", "CAMERA", "NORMAL", (0.2, 0.9, 0.1)),
+    "normal map object": lambda tree, empty: _normal_map(tree, "OBJECT", (0.7, 0.3, 0.8, 1.0)),
+    "normal map blender object": lambda tree, empty: _normal_map(tree, "BLENDER_OBJECT", (0.6, 0.7, 0.2, 1.0)),
+    "normal map blender world": lambda tree, empty: _normal_map(tree, "BLENDER_WORLD", (0.6, 0.7, 0.2, 1.0)),
+}
+
+
+@pytest.mark.parametrize("camera_type", ["PERSP", "ORTHO"])
+def test_camera_and_object_spaces_equal_cycles_value_for_value(bpy_module, tmp_path, camera_type):
+    """Texture Coordinate's Normal, Camera, Window and Object (of another object), Camera Data, Vector
+    Transform between world, object and camera space for points, vectors and normals, and object-space
+    normal maps, as Emission colours x / 2 + 1/2 on a sphere turned, scaled unevenly and moved, seen by
+    a turned camera with lens shift: each equals Cycles' own at the pixel centres."""
+    import bpy
+    bpy.ops.wm.read_factory_settings(use_empty=True)
+    scene = bpy.context.scene
+    empty = bpy.data.objects.new("Frame", None)
+    empty.location, empty.rotation_euler, empty.scale = (0.4, -0.3, 0.2), (0.3, 0.8, -0.5), (1.5, 0.7, 1.0)
+    scene.collection.objects.link(empty)
+    cam = bpy.data.objects.new("Camera", bpy.data.cameras.new("Camera"))
+    cam.data.type, cam.data.shift_x, cam.data.ortho_scale = camera_type, 0.08, 2.2
+    cam.location, cam.rotation_euler = (0.9, -3.4, 1.6), (math.radians(66), 0.0, math.radians(14))
+    scene.collection.objects.link(cam)
+    scene.camera = cam
+    scene.render.resolution_x, scene.render.resolution_y = 64, 48
+    spheres = {}
+    for name, build in TRANSFORM_PROBES.items():
+        mat = _emission_probe(bpy, name, lambda tree, build=build: build(tree, empty))
+        spheres[name] = _probe_sphere(bpy, mat, (0.2, 0.3, 0.4), (0.5, -0.3, 0.9), (1.2, 0.8, 1.0))
+    for name, obj in spheres.items():
+        for other in spheres.values():
+            other.hide_render = other is not obj
+        ref, ours, inner = _centre_values(scene, tmp_path, name.replace(" ", "_").replace(",", ""))
+        assert inner.sum() > 150
+        err = np.abs(ours - ref).max(axis=2)[inner]
+        assert np.mean(err < 2e-3) >= 0.99, (name, np.sort(err)[-10:])

@@ -23,7 +23,7 @@ def emission_at(shading, sh, geo, fopt, m, prim, u, v, d, t, ray):
     p, ng, ns, _, entering = surface(geo, prim, u, v, d)
     ctx = shading.ctx
     fill_context(ctx, geo, prim, u, v, p, ng, ns, d, not entering, t, fopt[F_PIXEL_WIDTH], fopt[F_PIXEL_ANGLE],
-                 sh.shift, ray)
+                 sh.space, ray)
     evaluate(sh, m, ctx, shading.reg, shading.state, shading.closures.params)
     st = shading.state
     return (max(st[ST_EMISSION], 0.0), max(st[ST_EMISSION + 1], 0.0), max(st[ST_EMISSION + 2], 0.0))

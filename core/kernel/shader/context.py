@@ -92,9 +92,10 @@ def _light_path(ctx, ray, length):
 
 
 @njit
-def fill_context(ctx, geo, prim, u, v, p, ng, ns, d, back, t, spread_base, spread_angle, shift, ray):
+def fill_context(ctx, geo, prim, u, v, p, ng, ns, d, back, t, spread_base, spread_angle, space, ray):
+    """``space``: Shaders.space, whose first three entries are the origin shift p is relative to."""
     _light_path(ctx, ray, t)
-    _put(ctx, CTX_P, (p[0] + shift[0], p[1] + shift[1], p[2] + shift[2]))
+    _put(ctx, CTX_P, (p[0] + space[0], p[1] + space[1], p[2] + space[2]))
     _put(ctx, CTX_N, ns)
     _put(ctx, CTX_NG, ng)
     _put(ctx, CTX_I, scale3(d, -1.0))

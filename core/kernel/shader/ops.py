@@ -55,6 +55,8 @@ OP_BLACKBODY = 37    # a: temperature, b: out colour
 OP_WAVELENGTH = 38   # a: wavelength (nm), b: out colour
 OP_TANGENT = 39      # a: TANGENT_*, b: out                       (Geometry's Tangent, the Tangent node)
 OP_SET_TANGENT = 40  # a: tangent                                 (the anisotropic lobes' direction)
+OP_TRANSFORM = 41    # a: SPACE_* from, b: SPACE_* to, c: XFORM_*, d: vector, e: the object's matrix (12: rows
+                     # of [M | t], object to world), f: out           (Vector Transform, camera coordinates)
 
 # The shading point's context: what OP_CONTEXT reads (world space, camera-relative).
 CTX_P = 0            # position
@@ -122,7 +124,10 @@ EXTEND = {"REPEAT": 0, "EXTEND": 1, "CLIP": 2, "MIRROR": 3}
 MAPPING = {"POINT": 0, "TEXTURE": 1, "VECTOR": 2, "NORMAL": 3}
 RANGE = {"LINEAR": 0, "STEPPED": 1, "SMOOTHSTEP": 2, "SMOOTHERSTEP": 3}
 ROTATE = {"AXIS_ANGLE": 0, "X_AXIS": 1, "Y_AXIS": 2, "Z_AXIS": 3, "EULER_XYZ": 4}
-NMAP = {"TANGENT": 0, "OBJECT": 1, "WORLD": 2}
+NMAP = {"TANGENT": 0, "WORLD": 2}       # object spaces: the host turns the colour to world space
+SPACE = {"WORLD": 0, "OBJECT": 1, "CAMERA": 2}
+SPACE_WINDOW = 3     # to only: the camera's normalised device coordinates, z = 0 (Texture Coordinate Window)
+XFORM = {"POINT": 0, "VECTOR": 1, "NORMAL": 2}
 TANGENT_UV = 3       # OP_TANGENT's kinds: 0, 1, 2 radial about X, Y, Z; the UV map's
 TANGENT_RADIAL = {"X": 0, "Y": 1, "Z": 2}
 ENV = {"EQUIRECTANGULAR": 0, "MIRROR_BALL": 1}

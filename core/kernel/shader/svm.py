@@ -79,6 +79,7 @@ from .ops import (
     OP_SET_TANGENT,
     OP_TABLE,
     OP_TANGENT,
+    OP_TRANSFORM,
     OP_VECTOR_MATH,
     OP_VECTOR_ROTATE,
     OP_VORONOI,
@@ -93,6 +94,7 @@ from .ops import (
 from .patterns import brick, magic, wave
 from .spectral import blackbody, wavelength
 from .texture import checker, environment_uv, gradient, image_lookup
+from .transform import vector_transform
 from .voronoi import voronoi_texture
 
 # The evaluation's state row: each lobe's summed weight (parameters of two lobes of one kind
@@ -508,6 +510,8 @@ def evaluate(sh, m, ctx, reg, state, row):
                 state[ST_EMISSION + k] += reg[a + k] * s
         elif op == OP_TANGENT:
             _put3(reg, b, _tangent(a, ctx))
+        elif op == OP_TRANSFORM:
+            _put3(reg, f, vector_transform(sh.space, a, b, c, _v3(reg, d), reg, e))
         elif op == OP_SET_TANGENT:
             _put3(state, ST_TANGENT, _v3(reg, a))
         elif op == OP_SET_NORMAL:
@@ -540,7 +544,7 @@ def shade_point(shading, sh, geo, m, prim, u, v, p, ng, ns, d, back, t, spread_b
     viewer's mirror direction clears the facet (the glossy lobes' normal, closure/bump.py) and n;
     else ns for both."""
     ctx, sc = shading.ctx, shading.closures
-    fill_context(ctx, geo, prim, u, v, p, ng, ns, d, back, t, spread_base, spread_angle, sh.shift, ray)
+    fill_context(ctx, geo, prim, u, v, p, ng, ns, d, back, t, spread_base, spread_angle, sh.space, ray)
     mask = evaluate(sh, m, ctx, shading.reg, shading.state, sc.params)
     sc.lobes[0] = mask
     if mask & SPECULAR and mask & DIFFUSE:
