@@ -340,15 +340,22 @@ class ValueCompiler:
 
     # -- textures ----------------------------------------------------------------------------
     def val_ShaderNodeTexImage(self, node, groups):
+        """Flat, Sphere and Tube projections; Box blends the image on three faces by the normal in
+        the object's space (the world's normal: the world has no object), as Cycles does."""
         b = self.b
         vec = self._vector_or(node, groups, O.CTX_UV)
-        if node.projection != "FLAT":
-            self.warn(node, f"projection {node.projection.title()} is not supported yet; using Flat")
         tex = self.image_texture(node)
         if tex is None:
             return {"Color": (b.const(1.0, 0.0, 1.0), 3), "Alpha": (b.const(1.0), 1)}
-        color, alpha = b.scalar_op(O.OP_IMAGE, (tex, vec), ins=[(vec, 3)], n_out=2,
-                                   after=(O.INTERP.get(node.interpolation, 1), O.EXTEND.get(node.extension, 0)))
+        modes = (O.INTERP.get(node.interpolation, 1), O.EXTEND.get(node.extension, 0))
+        if node.projection == "BOX":
+            normal = self.transform("WORLD", "OBJECT", "NORMAL", b.context(O.CTX_N, 3), node=node)
+            block = b.block([(normal, 3), (b.const(float(node.projection_blend)), 1)])
+            color, alpha = b.scalar_op(O.OP_IMAGE_BOX, (tex, vec, block), ins=[(vec, 3), (block, 4)], n_out=2,
+                                       after=modes)
+        else:
+            color, alpha = b.scalar_op(O.OP_IMAGE, (tex, vec), ins=[(vec, 3)], n_out=2,
+                                       after=(*modes, O.PROJECT[node.projection]))
         return {"Color": (color, 3), "Alpha": (alpha, 1)}
 
     def val_ShaderNodeTexEnvironment(self, node, groups):

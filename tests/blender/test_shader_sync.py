@@ -381,3 +381,43 @@ def test_camera_and_object_spaces_equal_cycles_value_for_value(bpy_module, tmp_p
         assert inner.sum() > 150
         err = np.abs(ours - ref).max(axis=2)[inner]
         assert np.mean(err < 2e-3) >= 0.99, (name, np.sort(err)[-10:])
+
+
+def _projected_image(tree, image, projection, blend, coordinates):
+    node = tree.nodes.new("ShaderNodeTexImage")
+    node.image, node.projection, node.projection_blend = image, projection, blend
+    tree.links.new(_socket_of(tree, "ShaderNodeTexCoord", coordinates), node.inputs["Vector"])
+    return node.outputs["Color"]
+
+
+@pytest.mark.parametrize("projection,blend,coordinates", [("BOX", 0.0, "Object"), ("BOX", 0.35, "Object"),
+                                                          ("BOX", 1.0, "Generated"), ("SPHERE", 0.0, "Generated"),
+                                                          ("TUBE", 0.0, "Generated")])
+def test_image_projections_equal_cycles_value_for_value(bpy_module, tmp_path, projection, blend, coordinates):
+    """The Image Texture's Box (by the normal in object space: the sphere is turned and scaled
+    unevenly; blends 0, 0.35 and 1), Sphere and Tube projections of a smooth 8-bit image, as an
+    Emission colour, equal Cycles' own at the pixel centres (Box seams and the sphere's poles, where
+    the face or the azimuth changes within a hair, may take up to 2% of the pixels)."""
+    import bpy
+
+    from ovtigre.testkit import (
+        blender_scenes,  # noqa: F401 (shader_scenes is imported through it)
+        shader_scenes,
+    )
+    bpy.ops.wm.read_factory_settings(use_empty=True)
+    scene = bpy.context.scene
+    y, x = np.mgrid[0:32, 0:32] / 31.0
+    pixels = np.stack([0.1 + 0.8 * x, 0.5 + 0.4 * np.sin(6 * y), 0.9 - 0.7 * x * y, np.ones_like(x)], axis=2)
+    image = shader_scenes._image("Smooth", np.round(pixels * 255) / 255)
+    mat = _emission_probe(bpy, "Projected", lambda tree: _projected_image(tree, image, projection, blend,
+                                                                          coordinates))
+    _probe_sphere(bpy, mat, (0.1, 0.0, 0.2), (0.6, -0.4, 0.9), (1.1, 0.8, 1.2))
+    cam = bpy.data.objects.new("Camera", bpy.data.cameras.new("Camera"))
+    cam.location, cam.rotation_euler = (0.5, -3.0, 1.2), (math.radians(72), 0.0, math.radians(9))
+    scene.collection.objects.link(cam)
+    scene.camera = cam
+    scene.render.resolution_x, scene.render.resolution_y = 48, 48
+    ref, ours, inner = _centre_values(scene, tmp_path, projection)
+    assert inner.sum() > 150
+    err = np.abs(ours - ref).max(axis=2)[inner]
+    assert np.mean(err < 2e-3) >= 0.98, np.sort(err)[-10:]

@@ -14,7 +14,7 @@ OP_MATH = 3          # a: MATH_*, b, c, d: inputs, e: out, f: clamp to [0, 1]
 OP_VECTOR_MATH = 4   # a: VMATH_*, b, c, d: vector inputs, e: scale input, f: out (vector), g: out (value)
 OP_MIX_COLOR = 5     # a: BLEND_*, b: factor, c: colour A, d: colour B, e: out, f: 1 clamp factor | 2 clamp result
 OP_MIX_VECTOR = 6    # a: factor (width 1 or 3: f), b: A, c: B, d: out, e: factor width
-OP_IMAGE = 7         # a: texture, b: vector, c: out colour, d: out alpha, e: INTERP_*, f: EXTEND_*
+OP_IMAGE = 7         # a: texture, b: vector, c: out colour, d: out alpha, e: INTERP_*, f: EXTEND_*, g: PROJECT_*
 OP_CHECKER = 8       # a: vector, b: colour 1, c: colour 2, d: scale, e: out colour, f: out factor
 OP_MAPPING = 9       # a: MAPPING_*, b: vector, c: location, d: rotation, e: scale, f: out
 OP_TABLE = 10        # a: table offset, b: input, c: out colour, d: out alpha, e: TABLE_*
@@ -57,6 +57,8 @@ OP_TANGENT = 39      # a: TANGENT_*, b: out                       (Geometry's Ta
 OP_SET_TANGENT = 40  # a: tangent                                 (the anisotropic lobes' direction)
 OP_TRANSFORM = 41    # a: SPACE_* from, b: SPACE_* to, c: XFORM_*, d: vector, e: the object's matrix (12: rows
                      # of [M | t], object to world), f: out           (Vector Transform, camera coordinates)
+OP_IMAGE_BOX = 42    # a: texture, b: vector, c: block (object-space normal, blend), d: out colour, e: out alpha,
+                     # f: INTERP_*, g: EXTEND_*
 
 # The shading point's context: what OP_CONTEXT reads (world space, camera-relative).
 CTX_P = 0            # position
@@ -121,6 +123,7 @@ BLEND = {name: i for i, name in enumerate(BLEND_NAMES)}
 
 INTERP = {"Closest": 0, "Linear": 1, "Cubic": 2, "Smart": 2}
 EXTEND = {"REPEAT": 0, "EXTEND": 1, "CLIP": 2, "MIRROR": 3}
+PROJECT = {"FLAT": 0, "SPHERE": 1, "TUBE": 2}      # the Image Texture's projection (Box: OP_IMAGE_BOX)
 MAPPING = {"POINT": 0, "TEXTURE": 1, "VECTOR": 2, "NORMAL": 3}
 RANGE = {"LINEAR": 0, "STEPPED": 1, "SMOOTHSTEP": 2, "SMOOTHERSTEP": 3}
 ROTATE = {"AXIS_ANGLE": 0, "X_AXIS": 1, "Y_AXIS": 2, "Z_AXIS": 3, "EULER_XYZ": 4}

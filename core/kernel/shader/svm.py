@@ -61,6 +61,7 @@ from .ops import (
     OP_GRADIENT,
     OP_HUE_SAT,
     OP_IMAGE,
+    OP_IMAGE_BOX,
     OP_INVERT,
     OP_LAYER_WEIGHT,
     OP_LOBE,
@@ -93,7 +94,7 @@ from .ops import (
 )
 from .patterns import brick, magic, wave
 from .spectral import blackbody, wavelength
-from .texture import checker, environment_uv, gradient, image_lookup
+from .texture import box_image, checker, environment_uv, gradient, image_lookup, projected_uv
 from .transform import vector_transform
 from .voronoi import voronoi_texture
 
@@ -392,9 +393,15 @@ def evaluate(sh, m, ctx, reg, state, row):
                 t = reg[a + k] if e == 3 else reg[a]
                 reg[d + k] = (1.0 - t) * reg[b + k] + t * reg[c + k]
         elif op == OP_IMAGE:
-            r, gg, bb, al = image_lookup(sh.tex_info, sh.tex_bytes, sh.tex_floats, a, reg[b], reg[b + 1], e, f)
+            iu, iv = projected_uv(g, _v3(reg, b))
+            r, gg, bb, al = image_lookup(sh.tex_info, sh.tex_bytes, sh.tex_floats, a, iu, iv, e, f)
             _put3(reg, c, (r, gg, bb))
             reg[d] = al
+        elif op == OP_IMAGE_BOX:
+            r, gg, bb, al = box_image(sh.tex_info, sh.tex_bytes, sh.tex_floats, a, _v3(reg, b), _v3(reg, c), reg[c + 3],
+                                      f, g)
+            _put3(reg, d, (r, gg, bb))
+            reg[e] = al
         elif op == OP_ENVIRONMENT:
             eu, ev = environment_uv(f, _v3(reg, b))
             r, gg, bb, al = image_lookup(sh.tex_info, sh.tex_bytes, sh.tex_floats, a, eu, ev, e, 0)

@@ -146,3 +146,77 @@ def environment_uv(projection, d):
     if div > 0.0:
         x, z = x / div, z / div
     return 0.5 * (x + 1.0), 0.5 * (z + 1.0)
+
+
+@njit
+def projected_uv(projection, co):
+    """Image coordinates of ``co`` by the Image Texture's projection (ops.PROJECT_*): flat (x, y), or
+    the texture space (0..1)^3 taken about its centre onto a sphere (u the azimuth from +Y turning
+    to -X, v from the -Z pole) or a tube about Z (v the height), as Cycles maps them."""
+    if projection == 0:
+        return co[0], co[1]
+    x, y, z = 2.0 * co[0] - 1.0, 2.0 * co[1] - 1.0, 2.0 * co[2] - 1.0
+    if projection == 1:
+        r2 = x * x + y * y + z * z
+        if not r2 > 0.0:
+            return 0.0, 0.0
+        u = 0.0 if x == 0.0 and y == 0.0 else 0.5 - math.atan2(x, y) / (2.0 * math.pi)
+        return u, 1.0 - math.acos(min(max(z / math.sqrt(r2), -1.0), 1.0)) / math.pi
+    r = math.sqrt(x * x + y * y)
+    if not r > 0.0:
+        return 0.0, 0.0
+    return (1.0 - math.atan2(x / r, y / r) / math.pi) * 0.5, (z + 1.0) * 0.5
+
+
+@njit
+def box_weights(n, blend):
+    """The weights of the Box projection's three faces (facing X, Y, Z) for object-space normal n:
+    one face where n is well inside its corner of the barycentric triangle |n| / |n|_1, the blend
+    zones between two or three faces widening with ``blend`` (Cycles' seven zones)."""
+    ax, ay, az = abs(n[0]), abs(n[1]), abs(n[2])
+    s = ax + ay + az
+    if not s > 0.0:
+        return 1.0, 0.0, 0.0
+    ax, ay, az = ax / s, ay / s, az / s
+    limit = 0.5 * (1.0 + blend)
+    if ax > limit * (ax + ay) and ax > limit * (ax + az):
+        return 1.0, 0.0, 0.0
+    if ay > limit * (ax + ay) and ay > limit * (ay + az):
+        return 0.0, 1.0, 0.0
+    if az > limit * (ax + az) and az > limit * (ay + az):
+        return 0.0, 0.0, 1.0
+    if not blend > 0.0:
+        return 1.0, 0.0, 0.0
+    edge = 1.0 - limit
+    if az < edge * (ax + ay):
+        w = min(max((ax / (ax + ay) - 0.5 * (1.0 - blend)) / blend, 0.0), 1.0)
+        return w, 1.0 - w, 0.0
+    if ax < edge * (ay + az):
+        w = min(max((ay / (ay + az) - 0.5 * (1.0 - blend)) / blend, 0.0), 1.0)
+        return 0.0, w, 1.0 - w
+    if ay < edge * (ax + az):
+        w = min(max((ax / (ax + az) - 0.5 * (1.0 - blend)) / blend, 0.0), 1.0)
+        return w, 0.0, 1.0 - w
+    k = 1.0 / (2.0 * limit - 1.0)
+    return (((2.0 - limit) * ax + (limit - 1.0)) * k, ((2.0 - limit) * ay + (limit - 1.0)) * k,
+            ((2.0 - limit) * az + (limit - 1.0)) * k)
+
+
+@njit
+def box_image(tex_info, tex_bytes, tex_floats, tex, co, n, blend, interpolation, extension):
+    """(r, g, b, a) of the Box projection: the image on each face, its coordinates turned so that no
+    face shows it mirrored, weighted by box_weights."""
+    w = box_weights(n, blend)
+    r = g = b = a = 0.0
+    for face in range(3):
+        if not w[face] > 0.0:
+            continue
+        if face == 0:
+            u, v = (1.0 - co[1] if n[0] < 0.0 else co[1]), co[2]
+        elif face == 1:
+            u, v = (1.0 - co[0] if n[1] > 0.0 else co[0]), co[2]
+        else:
+            u, v = (1.0 - co[1] if n[2] > 0.0 else co[1]), co[0]
+        c = image_lookup(tex_info, tex_bytes, tex_floats, tex, u, v, interpolation, extension)
+        r, g, b, a = r + w[face] * c[0], g + w[face] * c[1], b + w[face] * c[2], a + w[face] * c[3]
+    return r, g, b, a
