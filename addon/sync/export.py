@@ -67,6 +67,7 @@ class SceneExport:
     def _geometry(self, depsgraph):
         """The instances' meshes, placed (each converted only where not cached)."""
         self._instances = self._instance_key(depsgraph)
+        self.meshes.view_layer, self.meshes.scene = depsgraph.view_layer_eval, depsgraph.scene_eval
         self.meshes.begin()
         for inst in depsgraph.object_instances:
             if inst.object.type in MeshCollector.TYPES:

@@ -5,7 +5,8 @@ exported once; its instances reuse the local arrays with their own matrix.
 """
 import numpy as np
 
-from ...core.shader.library import OBJECT_COLOR, OBJECT_INDEX, OBJECT_INFO, OBJECT_MATRIX
+from ...core.shader.library import OBJECT_COLOR, OBJECT_INDEX, OBJECT_MATRIX, per_instance
+from .object_attributes import instance_values
 
 
 def _get(collection, attr, count, width, dtype):
@@ -123,6 +124,7 @@ class MeshCollector:
         self._local = {}
         self._parts = []
         self.conversions = 0         # objects converted to a mesh (each once until forgotten)
+        self.view_layer = self.scene = None     # where View Layer attributes are looked up
 
     def begin(self):
         """Start placing instances again; the converted meshes are kept."""
@@ -164,8 +166,9 @@ class MeshCollector:
         for flag in ("visible_shadow", "visible_diffuse", "visible_glossy", "visible_transmission"):
             if not getattr(obj, flag, True):
                 self.log.warn(obj.name, f"ray visibility '{flag[8:]}' off is not supported yet; ignored")
+        scoped = instance_values(inst, self.materials.library.attributes, self.view_layer, self.scene)
         self._parts.append((local, np.array(inst.matrix_world, np.float64), bool(getattr(obj, "visible_camera", True)),
-                            _object_info(inst)))
+                            (*_object_info(inst), scoped)))
 
     def arrays(self):
         verts, tris, normals, uvs, mids, cam = [], [], [], [], [], []
@@ -233,9 +236,9 @@ class MeshCollector:
         return out
 
     def _with_object_info(self, table, info, matrix):
-        """The attribute table of one instance with the Object Info slots the programs read filled."""
+        """The attribute table of one instance with the per-instance slots the programs read filled."""
         names = self.materials.library.attributes
-        slots = [(k, name) for k, name in enumerate(names) if name in OBJECT_INFO and 4 * k + 4 <= table.shape[2]]
+        slots = [(k, name) for k, name in enumerate(names) if per_instance(name) and 4 * k + 4 <= table.shape[2]]
         if not slots:
             return table
         table = table.copy()
@@ -273,7 +276,9 @@ def object_info_values(info, matrix, name):
     """The RGBA of reserved attribute ``name`` (core/shader/library.OBJECT_INFO) for an instance, as
     Cycles sets Object Info: Random is the instance's random id, or for an object that is no instance
     the lookup3 hash of its name's hash and 0, over 2^32 - 1 (measured against Cycles 5.3)."""
-    rid, obj_name, color, pass_index = info
+    rid, obj_name, color, pass_index, scoped = info
+    if name in scoped:
+        return scoped[name]
     if name == OBJECT_COLOR:
         return color
     if name in OBJECT_MATRIX:

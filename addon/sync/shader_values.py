@@ -9,7 +9,7 @@ Cycles: a colour becomes a float by its luminance, a vector by its average, a fl
 import numpy as np
 
 from ...core.kernel.shader import ops as O
-from ...core.shader.library import OBJECT_COLOR, OBJECT_INDEX, OBJECT_LOCATION_RANDOM, OBJECT_MATRIX
+from ...core.shader.library import ATTRIBUTE_SCOPES, OBJECT_COLOR, OBJECT_INDEX, OBJECT_LOCATION_RANDOM, OBJECT_MATRIX
 from .node_graph import enum_name, link, muted_input, node_title, show
 
 # Cycles' luminance for colour -> float links (Rec. 709, the scene's working space).
@@ -264,13 +264,13 @@ class ValueCompiler:
             outputs[name] = self._context(slot, 1)
         return outputs
 
-    def _mesh_attribute(self, node, name):
-        """(colour, alpha) registers of mesh attribute ``name`` at the hit (zero where a mesh lacks it,
-        as in Cycles); None, with a warning, past the scene's attribute budget."""
+    def _mesh_attribute(self, node, name, label=None):
+        """(colour, alpha) registers of mesh attribute ``name`` (warnings call it ``label``) at the hit
+        (zero where a mesh lacks it, as in Cycles); None, with a warning, past the scene's attribute budget."""
         k = self.library.attribute(name)
         if k is None:
             self.warn(node, f"more than {O.MAX_ATTRIBUTES} mesh attributes in one scene are not supported; "
-                            f"'{name}' reads as 0")
+                            f"'{label or name}' reads as 0")
             return None
         self.b.needs.add("attributes")
         slot = O.CTX_ATTRIBUTES + 4 * k
@@ -284,12 +284,15 @@ class ValueCompiler:
         return {"Color": (found[0], 3), "Alpha": (found[1], 1)}
 
     def val_ShaderNodeAttribute(self, node, groups):
-        """Attribute (Geometry): a mesh attribute by name; Fac is the mean of its channels (a float
-        attribute's own value), Alpha a colour's alpha and 1 for the others (as Cycles)."""
-        if node.attribute_type != "GEOMETRY":
-            self.warn(node, f"attribute type {enum_name(node, 'attribute_type')} is not supported yet")
+        """Attribute: Geometry, a mesh attribute by name; Object, Instancer and View Layer, a value per
+        instance (addon/sync/object_attributes.py) in a slot of its own. Fac is the mean of its
+        channels (a float attribute's own value), Alpha a colour's alpha and 1 for the others (as Cycles)."""
+        kind = node.attribute_type
+        if kind != "GEOMETRY" and self.background:
+            self.warn(node, f"attribute type {enum_name(node, 'attribute_type')} is not supported in a world yet")
             return {}
-        found = self._mesh_attribute(node, node.attribute_name)
+        found = self._mesh_attribute(node, node.attribute_name if kind == "GEOMETRY" else
+                                     ATTRIBUTE_SCOPES[kind] + node.attribute_name, node.attribute_name)
         if found is None:
             return {}
         color, alpha = found

@@ -14,6 +14,15 @@ OBJECT_COLOR = "\x00object color"
 OBJECT_INDEX = "\x00object index"
 OBJECT_MATRIX = ("\x00object matrix row 0", "\x00object matrix row 1", "\x00object matrix row 2")
 OBJECT_INFO = (OBJECT_LOCATION_RANDOM, OBJECT_COLOR, OBJECT_INDEX, *OBJECT_MATRIX)
+# The Attribute node's other types, per name: the prefix of its reserved name.
+ATTRIBUTE_SCOPES = {"OBJECT": "\x00object attribute ", "INSTANCER": "\x00instancer attribute ",
+                    "VIEW_LAYER": "\x00view layer attribute "}
+
+
+def per_instance(name):
+    """Whether attribute ``name`` is filled per object instance (Object Info, the transform, the
+    Attribute node's Object, Instancer and View Layer types) rather than read from the mesh."""
+    return name in OBJECT_INFO or name.startswith(tuple(ATTRIBUTE_SCOPES.values()))
 
 
 class ShaderLibrary:

@@ -138,19 +138,88 @@ def test_mesh_attributes_are_exported_per_corner_as_rgba_where_a_program_reads_t
     assert np.all(mask[:, 0] == mask[:, 1]) and np.all(mask[:, 0] == mask[:, 2])     # one value per face
 
 
-def test_an_attribute_type_other_than_geometry_warns(bpy_module):
+def test_object_instancer_and_view_layer_attributes_equal_cycles_value_for_value(bpy_module, tmp_path):
+    """The Attribute node's Object type (custom properties: a float, an int, a boolean, a 3- and a
+    4-vector on the mesh data; the built-in colour, and a custom "color" over it; a missing name),
+    Instancer (a collection instance's empty, and the plain object falling back to itself) and View
+    Layer (a scene property): Color, then (Fac, Alpha, 0), as Emission colours, equal Cycles' own."""
+    import bpy
+
+    from ovtigre.core import read_exr_rgb
+    from ovtigre.testkit import blender_scenes as bs
+    bpy.ops.wm.read_factory_settings(use_empty=True)
+    scene = bpy.context.scene
+    scene["mood"] = (0.3, 0.6, 0.2)
+    kinds = {"OBJECT": "tint", "INSTANCER": "tint", "VIEW_LAYER": "mood"}
+    colour = {}
+    nodes = {}
+    for kind in ("OBJECT", "INSTANCER", "VIEW_LAYER", "COLOUR"):
+        mat = bpy.data.materials.new(kind)
+        mat.use_nodes = True
+        tree = mat.node_tree
+        tree.nodes.clear()
+        attr, emit = tree.nodes.new("ShaderNodeAttribute"), tree.nodes.new("ShaderNodeEmission")
+        attr.attribute_type = "OBJECT" if kind == "COLOUR" else kind
+        attr.attribute_name = "color" if kind == "COLOUR" else kinds[kind]
+        combine = tree.nodes.new("ShaderNodeCombineXYZ")
+        tree.links.new(attr.outputs["Fac"], combine.inputs["X"])
+        tree.links.new(attr.outputs["Alpha"], combine.inputs["Y"])
+        tree.links.new(attr.outputs["Color"], emit.inputs["Color"])
+        tree.links.new(emit.outputs[0], tree.nodes.new("ShaderNodeOutputMaterial").inputs["Surface"])
+        colour[kind], nodes[kind] = mat, (tree, attr, combine, emit)
+    planes = [("OBJECT", {"tint": 0.3}, None), ("OBJECT", {"tint": (0.2, 0.5, 0.9)}, None),
+              ("OBJECT", {"tint": 2}, None), ("OBJECT", {"tint": True}, None),
+              ("OBJECT", {}, (0.1, 0.2, 0.3, 0.4)), ("OBJECT", {}, None), ("COLOUR", {}, None),
+              ("COLOUR", {"color": (0.9, 0.8, 0.1)}, None), ("VIEW_LAYER", {}, None),
+              ("INSTANCER", {"tint": (0.4, 0.1, 0.7)}, None)]
+    for i, (kind, props, data_tint) in enumerate(planes):
+        bpy.ops.mesh.primitive_plane_add(size=0.9, location=(i - 5.5, 0, 0))
+        obj = bpy.context.active_object
+        obj.color = (0.7, 0.2, 0.1, 0.5)
+        for key, value in props.items():
+            obj[key] = value
+        if data_tint is not None:
+            obj.data["tint"] = data_tint
+        obj.data.materials.append(colour[kind])
+    bpy.ops.mesh.primitive_plane_add(size=0.9)
+    source = bpy.context.active_object
+    source["tint"] = (0.05, 0.9, 0.3)
+    source.data.materials.append(colour["INSTANCER"])
+    bs.collection_instances(scene, source, "Inst", [((5.5, 0, 0), (0, 0, 0))])
+    scene.objects["Inst0"]["tint"] = (0.8, 0.6, 0.2, 0.25)
+    cam = bpy.data.objects.new("Camera", bpy.data.cameras.new("Camera"))
+    cam.data.type, cam.data.ortho_scale, cam.location = "ORTHO", 12.0, (0, 0, 5)
+    scene.collection.objects.link(cam)
+    scene.camera = cam
+    scene.render.resolution_x, scene.render.resolution_y = 120, 10
+    for output in ("Color", "Fac and Alpha"):
+        if output != "Color":
+            for tree, _, combine, emit in nodes.values():
+                tree.links.new(combine.outputs[0], emit.inputs["Color"])
+        images = {}
+        for engine in ("CYCLES", "OVTIGRE"):
+            (bs.configure_cycles if engine == "CYCLES" else bs.configure_ovtigre)(scene, 1, 1)
+            images[engine] = read_exr_rgb(bs.render_exr(scene, tmp_path / f"{engine}_{len(output)}.exr"))
+        centres = images["CYCLES"][5, 5::10]
+        assert len({tuple(np.round(c, 3)) for c in centres}) >= 9, centres     # the cases differ
+        assert np.abs(images["OVTIGRE"][5, 5::10] - centres).max() < 1e-5, (output, images["OVTIGRE"][5, 5::10],
+                                                                           centres)
+
+
+def test_a_world_attribute_other_than_geometry_warns(bpy_module):
     from ovtigre.addon.sync.log import SyncLog
-    from ovtigre.addon.sync.materials import translate
+    from ovtigre.addon.sync.world import sync_world
+    from ovtigre.core.shader import ShaderLibrary
     bpy = bpy_module
-    mat = bpy.data.materials.new("Instancer")
-    mat.use_nodes = True
-    tree = mat.node_tree
+    world = bpy.data.worlds.new("Sky")
+    world.use_nodes = True
+    tree = world.node_tree
     attr = tree.nodes.new("ShaderNodeAttribute")
-    attr.attribute_type, attr.attribute_name = "INSTANCER", "colour"
-    tree.links.new(attr.outputs["Color"], tree.nodes["Principled BSDF"].inputs["Base Color"])
+    attr.attribute_type, attr.attribute_name = "VIEW_LAYER", "mood"
+    tree.links.new(attr.outputs["Color"], tree.nodes["Background"].inputs["Color"])
     log = SyncLog()
-    translate(mat, log)
-    assert any("attribute type Instancer is not supported yet" in w for w in log.warnings), log.warnings
+    sync_world(world, log, ShaderLibrary())
+    assert any("attribute type View Layer is not supported in a world yet" in w for w in log.warnings), log.warnings
 
 
 def test_object_info_equals_cycles_value_for_value(bpy_module, tmp_path):
