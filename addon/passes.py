@@ -1,7 +1,7 @@
 """The render passes: one table of what the engine registers and what it writes from the film."""
 import numpy as np
 
-from ..core.film import bounce_pass_names
+from ..core.film import bounce_pass_names, light_group_pass_name
 
 
 def render_passes(scene, view_layer):
@@ -22,6 +22,7 @@ def render_passes(scene, view_layer):
         out.append(("Noisy Image", 4, "RGBA", "COLOR"))
     if scene.ovtigre.bounce_passes:
         out += [(name, 3, "RGB", "COLOR") for name in bounce_pass_names(scene.ovtigre.bounce_pass_count)]
+    out += [(light_group_pass_name(g.name), 3, "RGB", "COLOR") for g in getattr(view_layer, "lightgroups", ())]
     return out
 
 
@@ -44,9 +45,8 @@ def write_passes(result, film, passes, denoised=None):
         values["Variance"] = film.variance_of_mean().reshape(-1, 3)
     if "Denoising Albedo" in names:
         values["Denoising Albedo"] = film.aov("albedo").reshape(-1, 3)
-    if film.bounce_sum is not None:
-        for i, name in enumerate(bounce_pass_names(film.bounce_passes)):
-            values[name] = film.bounce(i).reshape(-1, 3)
+    for name, image in film.split_passes().items():
+        values[name] = image.reshape(-1, 3)
     for name in names:
         p = layer.passes.find_by_name(name, "")
         if p is not None:

@@ -10,7 +10,9 @@ float64, so two films with different seeds merge exactly.
 With bounce passes on (K >= 0) the film also keeps, per pixel, the sum of the
 light that scattered exactly i times, i = 0..K, and of the rest: the terms of
 the Neumann series L = sum_i T^i Le. They are summed from the same samples as
-the combined image, so they add up to it up to float rounding.
+the combined image, so they add up to it up to float rounding. With light groups
+it keeps, per group, the light its emitters gave (Cycles' Combined_<group>
+passes): groups that hold every emitter add up to the image the same way.
 """
 import math
 
@@ -94,14 +96,23 @@ def bounce_pass_names(k):
     return [f"Bounce {i}" for i in range(k + 1)] + [f"Bounce >{k}"]
 
 
+def light_group_pass_name(group):
+    """Cycles' pass name of a light group."""
+    return f"Combined_{group}"
+
+
 class Film:
     AOVS = {"depth": 1, "normal": 3, "albedo": 3}
 
-    def __init__(self, width, height, bounce_passes=-1):
+    def __init__(self, width, height, bounce_passes=-1, light_groups=()):
         self.width, self.height = int(width), int(height)
         n = self.width * self.height
         self.bounce_passes = int(bounce_passes)
-        self.bounce_sum = np.zeros((self.bounce_passes + 2, n, 3)) if self.bounce_passes >= 0 else None
+        self.light_groups = tuple(light_groups)
+        # The split passes' sums: the bounce terms (K + 2 rows, where on), then one row per light group.
+        self._bounce_rows = self.bounce_passes + 2 if self.bounce_passes >= 0 else 0
+        rows = self._bounce_rows + len(self.light_groups)
+        self.pass_sum = np.zeros((rows, n, 3)) if rows else None
         self.sum = np.zeros((n, 3))
         self.sum_sq = np.zeros((n, 3))
         self.count = np.zeros(n)
@@ -126,10 +137,10 @@ class Film:
             self.aov_sum[k] += other.aov_sum[k]
         self.aov_count += other.aov_count
         self.alpha_sum += other.alpha_sum
-        if self.bounce_sum is not None:
-            if other.bounce_sum is None or other.bounce_sum.shape != self.bounce_sum.shape:
-                raise ValueError("films with different bounce passes cannot be merged")
-            self.bounce_sum += other.bounce_sum
+        if (other.bounce_passes, other.light_groups) != (self.bounce_passes, self.light_groups):
+            raise ValueError("films with different bounce passes or light groups cannot be merged")
+        if self.pass_sum is not None:
+            self.pass_sum += other.pass_sum
         self.nonfinite_samples += other.nonfinite_samples
         self.negative_samples += other.negative_samples
         return self
@@ -149,7 +160,19 @@ class Film:
 
     def bounce(self, i):
         """(H, W, 3) mean of Neumann term i (i = K+1 is everything beyond K)."""
-        return self._image(self.bounce_sum[i] / np.maximum(self.count, 1)[:, None])
+        return self._image(self.pass_sum[i] / np.maximum(self.count, 1)[:, None])
+
+    def light_group(self, g):
+        """(H, W, 3) mean of the light that light group g's emitters gave."""
+        return self._image(self.pass_sum[self._bounce_rows + g] / np.maximum(self.count, 1)[:, None])
+
+    def split_passes(self):
+        """{Blender pass name: (H, W, 3) mean} of the bounce passes and the light groups."""
+        out = {}
+        if self.bounce_passes >= 0:
+            out.update({name: self.bounce(i) for i, name in enumerate(bounce_pass_names(self.bounce_passes))})
+        out.update({light_group_pass_name(g): self.light_group(i) for i, g in enumerate(self.light_groups)})
+        return out
 
     def variance_of_mean(self):
         """Per-pixel variance of the mean estimate, (H, W, 3)."""
@@ -175,7 +198,7 @@ class Film:
 
     def write_exr(self, path):
         """Multi-layer EXR: RGBA (alpha: Film > Transparent's coverage, 1 without it), variance, depth,
-        normal, albedo and any bounce passes (top row first)."""
+        normal, albedo and any bounce and light group passes (top row first)."""
         import OpenEXR
 
         def top_first(img):
@@ -187,9 +210,8 @@ class Film:
                     "depth.Z": top_first(self.aov("depth"))[..., 0],
                     "normal.XYZ": top_first(self.aov("normal")),
                     "albedo.RGB": top_first(self.aov("albedo"))}
-        if self.bounce_sum is not None:
-            for i, name in enumerate(bounce_pass_names(self.bounce_passes)):
-                channels[f"{name}.RGB"] = top_first(self.bounce(i))
+        for name, image in self.split_passes().items():
+            channels[f"{name}.RGB"] = top_first(image)
         header = {"compression": OpenEXR.ZIP_COMPRESSION, "type": OpenEXR.scanlineimage}
         with OpenEXR.File(header, channels) as f:
             f.write(str(path))

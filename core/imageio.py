@@ -5,12 +5,24 @@ import zlib
 import numpy as np
 
 
+def read_exr_pass(path, name):
+    """Pass ``name`` (RGB) of a multi-layer EXR written by Film or by Blender, bottom row first, (H, W, 3)."""
+    import OpenEXR
+    keys = (f"ViewLayer.{name}", f"ViewLayer.{name}.RGB", f"ViewLayer.{name}.RGBA", f"{name}.RGB", f"{name}.RGBA")
+    with OpenEXR.File(str(path)) as f:
+        for part in f.parts:
+            for key, c in part.channels.items():
+                if key in keys:
+                    return np.asarray(c.pixels, np.float64)[::-1, :, :3].copy()
+    raise KeyError(f"{path}: no pass {name!r}")
+
+
 def read_exr_rgb(path):
     """The RGB image of an EXR written by Film or by Blender, bottom row first, (H, W, 3)."""
     import OpenEXR
     with OpenEXR.File(str(path)) as f:
         ch = f.channels()
-        for key in ("RGB", "RGBA", "ViewLayer.Combined.RGBA", "Combined.RGBA"):
+        for key in ("RGB", "RGBA", "ViewLayer.Combined.RGBA", "Combined.RGBA", "ViewLayer.Combined"):
             if key in ch:
                 return np.asarray(ch[key].pixels, np.float64)[::-1, :, :3].copy()
         singles = [ch[k].pixels for k in ("R", "G", "B") if k in ch]

@@ -74,6 +74,9 @@ class Renderer:
         self._revision = self.scene.geometry_revision
         self.build_seconds += time.perf_counter() - start
 
+    def _film(self, width, height):
+        return Film(width, height, self.settings.bounce_passes, self.scene.light_groups)
+
     def _make_integrator(self):
         method = method_for(self.settings, self.radiosity)
         self.integrator = PathTracer(self.scene, self.settings, self.embree_scene, self._shift, method)
@@ -83,7 +86,7 @@ class Renderer:
         (the integrator reads the camera at each launch: nothing is rebuilt)."""
         if camera is not None:
             self.scene.camera = camera
-        self.film = Film(self.window[2], self.window[3], self.settings.bounce_passes)
+        self.film = self._film(self.window[2], self.window[3])
         self.next_sample = 0
         self.adaptive = (AdaptiveSampling(self.settings.adaptive_threshold, self.settings.adaptive_min_samples,
                                           self.settings.samples) if self.settings.use_adaptive_sampling else None)
@@ -112,7 +115,7 @@ class Renderer:
     def coarse_film(self, width, height, should_stop=None):
         """One sample per pixel of the whole image at another (smaller) size, in a film of its own: the
         viewport's quick first look. Returns (film, finished)."""
-        film = Film(width, height, self.settings.bounce_passes)
+        film = self._film(width, height)
         start = time.perf_counter()
         finished = self.integrator.trace((0, 0, width, height), width, height, 0, 1, film, should_stop,
                                          stop_anywhere=self.stop_anywhere)
@@ -157,7 +160,7 @@ class Renderer:
         """
         if not 0 <= start <= end:
             raise ValueError(f"sample range [{start}, {end}) is not a range of sample indices")
-        film = Film(self.window[2], self.window[3], self.settings.bounce_passes)
+        film = self._film(self.window[2], self.window[3])
         return film, self._trace_range(start, end - start, film, should_stop)
 
     def _trace_range(self, first_sample, count, film, should_stop, mask=None):

@@ -32,6 +32,7 @@ class PointLight:
     cast_shadow: bool = True      # False: its light passes through everything (Blender's Cast Shadow)
     use_mis: bool = True          # False: reached by light samples only (Cycles' Multiple Importance)
     visible_to: tuple = RAY_VISIBILITY   # the Ray Visibility that is on (kernel/ray_flags.py)
+    light_group: int = -1         # its index in Scene.light_groups (-1: none)
 
 
 @dataclass
@@ -44,6 +45,7 @@ class SunLight:
     cast_shadow: bool = True
     use_mis: bool = True
     visible_to: tuple = RAY_VISIBILITY
+    light_group: int = -1
 
 
 @dataclass
@@ -60,6 +62,7 @@ class AreaLight:
     cast_shadow: bool = True
     use_mis: bool = True
     visible_to: tuple = RAY_VISIBILITY
+    light_group: int = -1
 
 
 @dataclass
@@ -85,13 +88,15 @@ class Scene:
     """Triangles (with optional per-corner normals and UVs), materials, lights, world, camera.
 
     Invalid input is repaired or dropped on construction, never raised; what was
-    done is in ``self.report``.
+    done is in ``self.report``. ``light_groups`` names Blender's light groups (a pass each); the
+    lights, the world and ``triangle_groups`` (per triangle: its object's) index them, -1 for none.
     """
 
     def __init__(self, vertices=None, triangles=None, material_ids=None, materials=None,
                  normals=None, uvs=None, lights=(), world=(0.0, 0.0, 0.0), camera=None,
-                 camera_visible=None, attributes=None):
+                 camera_visible=None, attributes=None, light_groups=(), triangle_groups=None):
         self.report = ValidationReport()
+        self.light_groups = tuple(light_groups)
         self.materials = list(materials) if materials else [DEFAULT_MATERIAL]
         self._table_size = len(self.materials)      # the caller's table, without a default appended below
         verts = np.zeros((0, 3)) if vertices is None else np.asarray(vertices, dtype=np.float64).reshape(-1, 3)
@@ -100,7 +105,7 @@ class Scene:
         mids = np.zeros(n_tri, np.int64) if material_ids is None else np.asarray(material_ids, np.int64).reshape(-1)
         if len(mids) != n_tri:
             raise ValueError(f"material_ids has {len(mids)} entries for {n_tri} triangles")
-        self._set_geometry(verts, tris, mids, normals, uvs, camera_visible, attributes)
+        self._set_geometry(verts, tris, mids, normals, uvs, camera_visible, attributes, triangle_groups)
         self.lights = self._validate_lights(lights)
         self.background = world if isinstance(world, World) else World(world)
         if self.background.problem:
@@ -109,7 +114,7 @@ class Scene:
         self.geometry_revision = 0
 
     # -- geometry -----------------------------------------------------------------
-    def _set_geometry(self, verts, tris, mids, normals, uvs, camera_visible, attributes=None):
+    def _set_geometry(self, verts, tris, mids, normals, uvs, camera_visible, attributes=None, triangle_groups=None):
         from .kernel import geometry as g  # numba loads with the first scene, not with core
         r = self.report
         verts = np.ascontiguousarray(verts, np.float64)
@@ -160,6 +165,9 @@ class Scene:
                                else np.asarray(camera_visible, bool).reshape(-1)[keep])
         if self.camera_visible is not None and self.camera_visible.all():
             self.camera_visible = None
+        groups = np.full(len(tris), -1, np.int64) if triangle_groups is None else \
+            np.asarray(triangle_groups, np.int64).reshape(-1)
+        self.triangle_groups = np.where(groups < len(self.light_groups), groups, -1)[keep]
 
         self.normals = None
         if normals is not None:
@@ -183,13 +191,13 @@ class Scene:
             self.attributes[name] = np.where(np.isfinite(a), a, 0.0)
 
     def set_geometry(self, vertices, triangles, material_ids=None, normals=None, uvs=None, camera_visible=None,
-                     attributes=None):
+                     attributes=None, triangle_groups=None):
         """Replace the triangles; renderers rebuild their accelerator on the next render."""
         verts = np.zeros((0, 3)) if vertices is None else np.asarray(vertices, np.float64).reshape(-1, 3)
         tris = np.zeros((0, 3), np.int64) if triangles is None else np.asarray(triangles, np.int64).reshape(-1, 3)
         mids = np.zeros(len(tris), np.int64) if material_ids is None else np.asarray(material_ids, np.int64)
         self.report = ValidationReport()
-        self._set_geometry(verts, tris, mids, normals, uvs, camera_visible, attributes)
+        self._set_geometry(verts, tris, mids, normals, uvs, camera_visible, attributes, triangle_groups)
         self.geometry_revision += 1
 
     def set_materials(self, materials):

@@ -69,10 +69,12 @@ class World:
     world's radiance along a direction (then ``color`` is ignored). ``sampling`` and
     ``map_resolution`` are Cycles' world sampling settings; ``environment_size`` the (width, height)
     of the largest environment image, for AUTOMATIC. ``visible_to``: the rays that see it, of
-    RAY_VISIBILITY (Blender's World > Settings > Ray Visibility)."""
+    RAY_VISIBILITY (Blender's World > Settings > Ray Visibility). ``light_group``: its index in the
+    scene's light groups (-1: none)."""
 
     def __init__(self, color=(0.0, 0.0, 0.0), program=None, sampling="AUTOMATIC", map_resolution=1024,
-                 environment_size=None, visible_to=RAY_VISIBILITY):
+                 environment_size=None, visible_to=RAY_VISIBILITY, light_group=-1):
+        self.light_group = int(light_group)
         if sampling not in SAMPLING:
             raise ValueError(f"world sampling must be one of {SAMPLING}, not {sampling!r}")
         if not set(visible_to) <= set(RAY_VISIBILITY):

@@ -69,7 +69,7 @@ class ChunkLedger:
         while self.merged in self.pending:
             f = self.pending.pop(self.merged)
             if self.film is None:
-                self.film = Film(f.width, f.height, f.bounce_passes)
+                self.film = Film(f.width, f.height, f.bounce_passes, f.light_groups)
             self.film.merge(f)
             self.merged += 1
         return True

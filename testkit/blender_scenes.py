@@ -341,6 +341,34 @@ def ceiling_panel():
     return scene
 
 
+def light_groups():
+    """Light groups as a lighting artist sets them up: the studio's key area lamp and a glowing
+    panel in "key", a warm rim point lamp in "rim", the world in "ambient", a fill spot in no group,
+    and a group nothing is in ("spare"); two diffuse spheres and a rough Principled one to light
+    (no sharp glossy lobe: a small lamp's caustics would make the passes' estimators heavy-tailed)."""
+    scene = _empty()
+    _studio(scene)
+    layer = scene.view_layers[0]
+    for name in ("key", "rim", "ambient", "spare"):
+        layer.lightgroups.add(name=name)
+    scene.objects["Key"].lightgroup = "key"
+    scene.world.lightgroup = "ambient"
+    rim = _light(scene, "Rim", "POINT", (1.6, 1.4, 1.3), energy=120.0, shadow_soft_size=0.4,
+                 color=(1.0, 0.7, 0.45))
+    rim.lightgroup = "rim"
+    _light(scene, "Fill", "SPOT", (1.8, -2.0, 2.0), (55, 0, 40), energy=200.0, spot_size=math.radians(50),
+           shadow_soft_size=0.2)
+    bpy.ops.mesh.primitive_plane_add(size=0.6, location=(-1.4, 0.8, 0.6), rotation=(math.radians(90), 0,
+                                                                                   math.radians(35)))
+    panel = bpy.context.active_object
+    panel.name, panel.lightgroup = "Panel", "key"
+    panel.data.materials.append(_emission_material("PanelGlow", 6.0))
+    _sphere_row(scene, [diffuse_material("White", (0.8, 0.8, 0.8)), diffuse_material("Red", (0.7, 0.15, 0.1)),
+                        node_material("Plastic", "ShaderNodeBsdfPrincipled",
+                                      **{"Base Color": (0.2, 0.4, 0.8, 1), "Roughness": 0.6})])
+    return scene
+
+
 def mirrored_glass_cylinder():
     """A smooth glass cylinder mirrored by scale z = -1 (as Blender's Mirror tools leave it), standing
     2 cm above the ground: a cap lying in the ground's plane would make the first hit there a tie."""
@@ -574,7 +602,7 @@ SCENES = {f.__name__: f for f in (cornell, cornell_emissive, sun_plane, uniform_
                                   cornell_clamped, point_lights, spot_lights, cornell_direct,
                                   emissive_sphere_wall, ceiling_panel, mirrored_glass_cylinder, principled_cube,
                                   transparent_film, disk_lamps, window_room, lamp_room, lamp_options,
-                                  lamp_visibility, transparent_glass)}
+                                  lamp_visibility, transparent_glass, light_groups)}
 
 from . import shader_scenes  # noqa: E402  (its scenes use the helpers above)
 

@@ -31,7 +31,8 @@ def main():
         for half, seed in (("a", 1), ("b", 2)):
             scene = bs.SCENES[name]()
             bs.configure_cycles(scene, args.samples, seed)
-            bs.render_exr(scene, out / f"{name}_{half}.exr")
+            # Light groups' passes ride along in a multi-layer file (core.imageio.read_exr_pass).
+            bs.render_exr(scene, out / f"{name}_{half}.exr", multilayer=len(scene.view_layers[0].lightgroups) > 0)
         manifest["scenes"][name] = {
             "blender": bpy.app.version_string, "engine": "CYCLES", "samples_per_half": args.samples,
             "seeds": [1, 2], "resolution": list(bs.RES), "max_bounces": bs.max_bounces(scene),

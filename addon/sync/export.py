@@ -68,6 +68,7 @@ class SceneExport:
         """The instances' meshes, placed (each converted only where not cached)."""
         self._instances = self._instance_key(depsgraph)
         self.meshes.view_layer, self.meshes.scene = depsgraph.view_layer_eval, depsgraph.scene_eval
+        self.meshes.light_groups = light_groups(depsgraph)
         self.meshes.begin()
         for inst in depsgraph.object_instances:
             if inst.object.type in MeshCollector.TYPES:
@@ -77,12 +78,13 @@ class SceneExport:
 
     def _lights(self, depsgraph):
         self.exports["lights"] += 1
+        groups = light_groups(depsgraph)
         return [light for inst in depsgraph.object_instances if inst.object.type == "LIGHT"
-                for light in [sync_light(inst.object, inst.matrix_world, self.log)] if light is not None]
+                for light in [sync_light(inst.object, inst.matrix_world, self.log, groups)] if light is not None]
 
-    def _world(self, scene):
+    def _world(self, scene, depsgraph):
         self.exports["world"] += 1
-        return sync_world(scene.world, self.log, self.materials.library)
+        return sync_world(scene.world, self.log, self.materials.library, light_groups(depsgraph))
 
     def build(self, depsgraph, width, height, camera=None):
         """Translate everything; the core Scene, seen through ``camera`` (a core Camera), else through
@@ -90,10 +92,11 @@ class SceneExport:
         scene = _scene(depsgraph)
         camera = camera if camera is not None else sync_camera(scene, width, height, self.log)
         arrays, lights = self._geometry(depsgraph), self._lights(depsgraph)
-        world = self._world(scene)
+        world = self._world(scene, depsgraph)
         self.scene = Scene(arrays["vertices"], arrays["triangles"], arrays["material_ids"], self.materials.table,
                            normals=arrays["normals"], uvs=arrays["uvs"], lights=lights, world=world,
-                           camera=camera, camera_visible=arrays["camera_visible"], attributes=arrays["attributes"])
+                           camera=camera, camera_visible=arrays["camera_visible"], attributes=arrays["attributes"],
+                           light_groups=tuple(light_groups(depsgraph)), triangle_groups=arrays["triangle_groups"])
         for message in self.scene.report.messages:
             self.log.warn("Scene", message)
         return self.scene
@@ -169,15 +172,20 @@ class SceneExport:
             self.scene.set_materials(self.materials.table)
             self.scene.set_geometry(arrays["vertices"], arrays["triangles"], arrays["material_ids"],
                                     arrays["normals"], arrays["uvs"], arrays["camera_visible"],
-                                    arrays["attributes"])
+                                    arrays["attributes"], arrays["triangle_groups"])
         elif changed & MATERIALS:
             self.scene.set_materials(self.materials.table)
         if changed & LIGHTS:
             self.scene.set_lights(self._lights(depsgraph))
         if changed & WORLD:
-            self.scene.set_world(self._world(scene))
+            self.scene.set_world(self._world(scene, depsgraph))
         if changed & CAMERA and width is not None and scene.camera is not None:
             self.scene.camera = sync_camera(scene, width, height, self.log)
+
+
+def light_groups(depsgraph):
+    """{name: index} of the view layer's light groups (Cycles' Combined_<name> passes)."""
+    return {g.name: i for i, g in enumerate(getattr(depsgraph.view_layer_eval, "lightgroups", ()))}
 
 
 def _original(idb):

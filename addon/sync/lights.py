@@ -14,22 +14,24 @@ def _strength(light):
     return np.array(light.color[:3], np.float64) * light.energy * scale
 
 
-def _options(obj, log):
-    """Cast Shadow, Multiple Importance and Ray Visibility (Object > Visibility: Volume Scatter has
-    no volumes to act on), as Cycles reads them. Camera rays never see a lamp here."""
+def _options(obj, log, groups):
+    """Cast Shadow, Multiple Importance, Ray Visibility (Object > Visibility: Volume Scatter has
+    no volumes to act on) and the light group, as Cycles reads them. Camera rays never see a lamp here."""
     light = obj.data
     if getattr(obj, "visible_camera", False) and light.type != "SUN":
         log.warn(obj.name, "camera ray visibility of a lamp is not supported yet; the lamp is not seen by the camera")
     cycles = getattr(light, "cycles", None)
     return {"cast_shadow": bool(getattr(light, "use_shadow", True)),
             "use_mis": bool(getattr(cycles, "use_multiple_importance_sampling", True)),
-            "visible_to": tuple(name for name in RAY_VISIBILITY[1:] if getattr(obj, f"visible_{name}", True))}
+            "visible_to": tuple(name for name in RAY_VISIBILITY[1:] if getattr(obj, f"visible_{name}", True)),
+            "light_group": groups.get(getattr(obj, "lightgroup", ""), -1)}
 
 
-def sync_light(obj, matrix_world, log):
+def sync_light(obj, matrix_world, log, groups=None):
+    """``groups``: {light group name: index} of the view layer."""
     light = obj.data
     m = np.array(matrix_world, np.float64)
-    options = _options(obj, log)
+    options = _options(obj, log, groups or {})
     power = _strength(light) * lamp_emission(obj, log)
     normalize = getattr(light, "normalize", True)
     kind = light.type

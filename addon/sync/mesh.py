@@ -125,6 +125,7 @@ class MeshCollector:
         self._parts = []
         self.conversions = 0         # objects converted to a mesh (each once until forgotten)
         self.view_layer = self.scene = None     # where View Layer attributes are looked up
+        self.light_groups = {}                  # the view layer's light groups: name -> index
 
     def begin(self):
         """Start placing instances again; the converted meshes are kept."""
@@ -168,14 +169,15 @@ class MeshCollector:
                 self.log.warn(obj.name, f"ray visibility '{flag[8:]}' off is not supported yet; ignored")
         scoped = instance_values(inst, self.materials.library.attributes, self.view_layer, self.scene)
         self._parts.append((local, np.array(inst.matrix_world, np.float64), bool(getattr(obj, "visible_camera", True)),
-                            (*_object_info(inst), scoped)))
+                            (*_object_info(inst), scoped), self.light_groups.get(getattr(obj, "lightgroup", ""), -1)))
 
     def arrays(self):
-        verts, tris, normals, uvs, mids, cam = [], [], [], [], [], []
+        verts, tris, normals, uvs, mids, cam, groups = [], [], [], [], [], [], []
         base = 0
-        any_uv = any(p.uvs is not None for p, _, _, _ in self._parts)
-        for local, m, camera_visible, _ in self._parts:
+        any_uv = any(p.uvs is not None for p, *_ in self._parts)
+        for local, m, camera_visible, _, group in self._parts:
             cam.append(np.full(len(local.triangles), camera_visible))
+            groups.append(np.full(len(local.triangles), group, np.int64))
             r, t = m[:3, :3], m[:3, 3]
             identity = np.array_equal(r, np.eye(3))          # 1M-triangle meshes: skip whole-array passes
             verts.append(local.vertices + t if identity else local.vertices @ r.T + t)
@@ -197,23 +199,23 @@ class MeshCollector:
             mids.append(local.material_ids)
         if not self._parts:
             return {"vertices": None, "triangles": None, "material_ids": None, "normals": None, "uvs": None,
-                    "camera_visible": None, "attributes": {}}
+                    "camera_visible": None, "attributes": {}, "triangle_groups": None}
 
         def joined(parts):
             return parts[0] if len(parts) == 1 else np.concatenate(parts)
         return {"vertices": joined(verts), "triangles": joined(tris), "material_ids": joined(mids),
                 "normals": joined(normals), "uvs": joined(uvs) if any_uv else None, "camera_visible": joined(cam),
-                "attributes": self._attributes()}
+                "attributes": self._attributes(), "triangle_groups": joined(groups)}
 
     def _attributes(self):
         """The per-corner attributes in world space where they are directions (tangents), zeros
         for the objects that lack one another object has."""
-        names = {name for local, _, _, _ in self._parts for name in local.attributes}
+        names = {name for local, *_ in self._parts for name in local.attributes}
         out = {}
         for name in sorted(names):
             parts = []
-            width = max(local.attributes[name].shape[2] for local, _, _, _ in self._parts if name in local.attributes)
-            for local, m, _, info in self._parts:
+            width = max(local.attributes[name].shape[2] for local, *_ in self._parts if name in local.attributes)
+            for local, m, _, info, _ in self._parts:
                 a = local.attributes.get(name)
                 if a is None:
                     a = np.zeros((len(local.triangles), 3, width))

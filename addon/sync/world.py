@@ -59,14 +59,16 @@ def _visible_to(world):
     return tuple(name for name in RAY_VISIBILITY if getattr(visibility, name, True))
 
 
-def sync_world(world, log, library=None):
-    """The scene's world as a core.World (black where there is none)."""
+def sync_world(world, log, library=None, groups=None):
+    """The scene's world as a core.World (black where there is none); ``groups``: {light group name:
+    index} of the view layer."""
     if world is None:
         return World()
     visible_to = _visible_to(world)
+    group = (groups or {}).get(getattr(world, "lightgroup", ""), -1)
     tree = getattr(world, "node_tree", None)
     if tree is None:
-        return World(tuple(world.color[:3]), visible_to=visible_to)
+        return World(tuple(world.color[:3]), visible_to=visible_to, light_group=group)
     out = active_output(tree, "ShaderNodeOutputWorld")
     if out is None:
         log.warn(_owner(world), "no World Output node; the world is black")
@@ -77,7 +79,7 @@ def sync_world(world, log, library=None):
     sizes = walker.environment_sizes
     size = max(sizes, key=lambda s: s[0] * s[1]) if sizes else None
     world_out = World(program=walker.b.build(), sampling=method, map_resolution=resolution, environment_size=size,
-                      visible_to=visible_to)
+                      visible_to=visible_to, light_group=group)
     if world_out.problem:
         log.warn(_owner(world), world_out.problem)
     return world_out

@@ -20,8 +20,7 @@ class LightTable:
     tag: np.ndarray           # (L,) int64 type tags
     rows: np.ndarray          # (L, ROW_WIDTH) float64
     tris: np.ndarray          # (T, TRI_WIDTH) float64 emissive triangles
-    prim_prob: np.ndarray     # (F,) pick probability among emissive triangles, by scene triangle id
-    prim_area: np.ndarray     # (F,) area, by scene triangle id
+    prims: np.ndarray         # (F, PRIM_WIDTH) by scene triangle id: pick probability, area, light group
     names: list               # feature name of each row: point, disk, sun, rect, ellipse, triangles, world
     env_marginal: np.ndarray  # the world map's CDFs (kernel/light/world.py); empty: uniform
     env_conditional: np.ndarray
@@ -115,10 +114,13 @@ def _emitted(scene, materials, emissive, estimate):
 
 
 def _triangle_table(scene, shift, materials, emissive, Le, w):
+    """(tris, prims): the emissive triangles' rows, and what a hit on each scene triangle reads."""
     tris = np.zeros((len(emissive), L.TRI_WIDTH))
-    prim_prob = np.zeros(scene.triangle_count)
+    prims = np.zeros((scene.triangle_count, L.PRIM_WIDTH))
+    prims[:, L.PRIM_AREA] = scene.areas
+    prims[:, L.PRIM_GROUP] = scene.triangle_groups
     if len(emissive) == 0:
-        return tris, prim_prob
+        return tris, prims
     area = scene.areas[emissive]
     prob = w / w.sum()
     mids = scene.material_ids[emissive]
@@ -130,8 +132,9 @@ def _triangle_table(scene, shift, materials, emissive, Le, w):
     tris[:, L.TRI_CDF] = np.cumsum(w) / w.sum()
     tris[:, L.TRI_PRIM] = emissive
     tris[:, L.TRI_SHADER] = np.where(materials.emission_varying[mids], mids, -1)
-    prim_prob[emissive] = prob
-    return tris, prim_prob
+    tris[:, L.TRI_GROUP] = scene.triangle_groups[emissive]
+    prims[emissive, L.PRIM_PROB] = prob
+    return tris, prims
 
 
 def _triangles_row(row, scene, shift, emissive, Le, w):
@@ -169,9 +172,10 @@ def build(scene, origin_shift, materials, lamps=None, triangles=True, estimate=N
         + (["world"] if background.sampled(constant_world) else [])
 
     rows = np.zeros((len(names), L.ROW_WIDTH))
-    rows[:, L.RAYS_SEEN], rows[:, L.LOBES_SEEN] = ALL_RAYS, -1
+    rows[:, L.RAYS_SEEN], rows[:, L.LOBES_SEEN], rows[:, L.GROUP] = ALL_RAYS, -1, -1
     tag = np.zeros(len(names), np.int64)
     for k, (lamp, name) in enumerate(ordered):
+        rows[k, L.GROUP] = lamp.light_group
         rows[k, L.NO_SHADOW] = 0.0 if lamp.cast_shadow else 1.0
         rows[k, L.NO_MIS] = 0.0 if lamp.use_mis else 1.0
         rows[k, L.RAYS_SEEN], rows[k, L.LOBES_SEEN] = visibility_masks(lamp.visible_to)
@@ -189,11 +193,11 @@ def build(scene, origin_shift, materials, lamps=None, triangles=True, estimate=N
     marginal, conditional = np.zeros(0), np.zeros((0, 1))
     if background.sampled(constant_world):
         tag[k] = L.WORLD
+        rows[k, L.GROUP] = background.light_group
         rows[k, L.LE:L.LE + 3] = world
         rows[k, L.RAYS_SEEN], rows[k, L.LOBES_SEEN] = visibility_masks(background.visible_to)
         m = background.importance_map()
         if m is not None:
             marginal, conditional = m.marginal, m.conditional
-    tris, prim_prob = _triangle_table(scene, shift, materials, emissive, Le, w)
-    return LightTable(tag, rows, tris, prim_prob, np.ascontiguousarray(scene.areas, np.float64), names, marginal,
-                      conditional)
+    tris, prims = _triangle_table(scene, shift, materials, emissive, Le, w)
+    return LightTable(tag, rows, tris, prims, names, marginal, conditional)

@@ -17,11 +17,11 @@ Geometry = namedtuple("Geometry", "scene corners ng normals material_ids camera_
                                   "object_attributes tangents")
 # world_row: the world's row in the table (-1: not sampled); world_shader: its program's index in the
 # Shaders table (-1: a constant world, radiance ``world``).
-Lights = namedtuple("Lights", "tag rows tris prim_prob prim_area hit_rows escape_rows world world_row world_shader "
+Lights = namedtuple("Lights", "tag rows tris prims hit_rows escape_rows world world_row world_shader "
                               "env_marginal env_conditional tree_nodes tree_links tree_leaf tree_distant")
 RadianceCache = namedtuple("RadianceCache", "m offset values vertex_offset vertex value")
 FilmTarget = namedtuple("FilmTarget",
-                        "sum sum_sq count bounce_sum depth normal albedo aov_count alpha nonfinite negative rays")
+                        "sum sum_sq count pass_sum depth normal albedo aov_count alpha nonfinite negative rays")
 
 _I64 = np.zeros(0, np.int64)
 
@@ -83,8 +83,8 @@ def lights(light_set, world_shader=-1):
     """A LightSet's table with the rows a ray can hit (spheres, disks, rectangles) and the sun discs
     it meets on leaving; ``world_shader`` is the world program's index in the Shaders table."""
     t = light_set.table
-    return Lights(np.ascontiguousarray(t.tag, np.int64), _f64(t.rows), _f64(t.tris), _f64(t.prim_prob),
-                  _f64(t.prim_area), np.ascontiguousarray(light_set.hit_rows, np.int64),
+    return Lights(np.ascontiguousarray(t.tag, np.int64), _f64(t.rows), _f64(t.tris), _f64(t.prims),
+                  np.ascontiguousarray(light_set.hit_rows, np.int64),
                   np.ascontiguousarray(light_set.escape_rows, np.int64), _f64(light_set.world, (3,)),
                   int(light_set.world_row), int(world_shader), _f64(t.env_marginal), _f64(t.env_conditional),
                   _f64(light_set.tree.nodes), np.ascontiguousarray(light_set.tree.links, np.int64),
@@ -132,7 +132,7 @@ def film_target(film, nonfinite, negative, rays):
     """The film's arrays, written in place by the kernel; ``nonfinite`` and ``negative`` (pixels,)
     and ``rays`` (pixels, 2) int64 count the samples dropped for not being finite, the samples with a
     negative component, and the closest-hit and shadow rays cast."""
-    bounce = film.bounce_sum if film.bounce_sum is not None else np.zeros((0, film.pixel_count, 3))
+    bounce = film.pass_sum if film.pass_sum is not None else np.zeros((0, film.pixel_count, 3))
     a = film.aov_sum
     return FilmTarget(film.sum, film.sum_sq, film.count, bounce, a["depth"], a["normal"], a["albedo"],
                       film.aov_count, film.alpha_sum, nonfinite, negative, rays)

@@ -152,13 +152,17 @@ class PathTracer:
         shader_tables.set_camera(self.shaders, cam)
         fopt = self.fopt.copy()
         fopt[P.F_PIXEL_WIDTH], fopt[P.F_PIXEL_ANGLE] = self.scene.camera.pixel_footprint(width, height)
+        groups = len(film.light_groups)         # the film's rows, which the radiance rows follow
+        fopt[P.F_LIGHT_GROUPS] = groups
+        world_group = self.scene.background.light_group
+        fopt[P.F_WORLD_GROUP] = world_group if world_group < groups else -1
         nonfinite, negative = np.zeros(film.pixel_count, np.int64), np.zeros(film.pixel_count, np.int64)
         rays = np.zeros((film.pixel_count, 2), np.int64)
         target = tables.film_target(film, nonfinite, negative, rays)
 
         def launch(pixels):
             render_pixels(self.tables, cam, self.filter.table, iopt, fopt, pixels, first_sample,
-                          count, target, *scratch_rows(film.bounce_passes),
+                          count, target, *scratch_rows(film.bounce_passes, len(film.light_groups)),
                           shader_tables.scratch(self.shaders, self.materials.closures),
                           shader_tables.scratch(self.shaders, self.materials.closures))
 

@@ -11,6 +11,7 @@ unlikely), and the image mean must agree within 1.5% per channel.
 import json
 from pathlib import Path
 
+import numpy as np
 import pytest
 
 pytestmark = pytest.mark.blender
@@ -66,13 +67,44 @@ COMPARED = ["cornell", "cornell_emissive", "sun_plane", "uniform_world", "depth_
                "noise_textures", "window_room", "lamp_room", "lamp_options", "world_visibility", "light_path_rays",
                "lamp_visibility", "transparent_glass", "transparent_cards",
                "shadowless_sphere", "mesh_attributes", "coated_spheres", "textured_emission", "object_info",
-               "lamp_nodes", "anisotropic_spheres", "camera_spaces"]
+               "lamp_nodes", "anisotropic_spheres", "camera_spaces", "light_groups"]
 
 
 @pytest.mark.parametrize("name", COMPARED)
 def test_matches_cycles(bpy_module, name, tmp_path):
     t = compare(bpy_module, name, tmp_path)
     assert t.passed(min_fraction=0.98, mean_tolerance=0.015), f"{name}: {t}"
+
+
+def test_light_group_passes_match_cycles(bpy_module, tmp_path):
+    """Each light group's pass (Cycles' Combined_<group>) against Cycles' own. A pass keeps no sum of
+    squares: ours is 8 seeds of 32 samples, the variance of their mean from their spread (7 degrees of
+    freedom a pixel); the reference's from its two halves. As for Combined, differences below 0.1% of
+    the image's mean are not resolved: a pass is a part of that image (the rim lamp's light reaches
+    the dim corners by rare paths, which 32 samples see too seldom to estimate their spread)."""
+    from ovtigre.addon import engine
+    from ovtigre.core import read_exr_rgb
+    from ovtigre.core.imageio import read_exr_pass
+    from ovtigre.core.metrics import block_ztest, two_seed_variance
+    from ovtigre.testkit import blender_scenes as bs
+    films = []
+    for seed in range(1, 9):
+        scene = bs.SCENES["light_groups"]()
+        bs.configure_ovtigre(scene, SAMPLES // 4, seed)
+        bs.render_exr(scene, tmp_path / f"light_groups_{seed}.exr")
+        films.append(engine.last_result().film)
+    assert films[0].light_groups == ("key", "rim", "ambient", "spare")
+    image_mean = np.mean([read_exr_rgb(REFS / f"light_groups_{half}.exr").mean() for half in "ab"])
+    for g, group in enumerate(films[0].light_groups):
+        seeds = np.stack([f.light_group(g) for f in films])
+        ra, rb = (read_exr_pass(REFS / f"light_groups_{half}.exr", f"Combined_{group}") for half in "ab")
+        if group == "spare":
+            assert seeds.max() == 0.0 and ra.max() == 0.0
+            continue
+        ref = 0.5 * (ra + rb)
+        t = block_ztest(seeds.mean(0), seeds.var(0, ddof=1) / len(films), ref, two_seed_variance(ra, rb),
+                        image_floor=1e-3 * image_mean / ref.mean())
+        assert t.passed(min_fraction=0.98, mean_tolerance=0.015), f"{group}: {t}"
 
 
 def test_direct_method_matches_cycles_at_no_bounces(bpy_module, tmp_path):

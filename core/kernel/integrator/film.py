@@ -4,7 +4,7 @@ scratch block and adds the block to the film once, so a film is the sum of its c
 whatever the thread count or launch size, and films of consecutive sample ranges merge to the same
 numbers. A sample that is not finite is counted and dropped, never spread into the film.
 
-The block (``pixel_block``) holds, by row: the radiance and its bounce terms (as ``L``), the sum of
+The block (``pixel_block``) holds, by row: the radiance, its bounce terms and light groups (as ``L``), the sum of
 squares, the normal and albedo AOVs, (depth, samples, AOV samples), (samples dropped, closest-hit
 rays, shadow rays) and (alpha, samples with a negative component, 0).
 """
@@ -66,7 +66,7 @@ def write_pixel(film, i, block):
         film.albedo[i, c] += block[n + 2, c]
     for r in range(1, n):
         for c in range(3):
-            film.bounce_sum[r - 1, i, c] += block[r, c]
+            film.pass_sum[r - 1, i, c] += block[r, c]
     film.depth[i, 0] += block[n + 3, 0]
     film.count[i] += block[n + 3, 1]
     film.aov_count[i] += block[n + 3, 2]

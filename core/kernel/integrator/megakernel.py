@@ -28,6 +28,7 @@ from .params import (
     CAM_FORWARD,
     F_PIXEL_ANGLE,
     F_PIXEL_WIDTH,
+    F_WORLD_GROUP,
     I_HAS_EMISSION,
     I_MAX_BOUNCES,
     I_MAX_TRANSPARENT,
@@ -70,10 +71,10 @@ INF = float("inf")
 NO_TANGENT = (0.0, 0.0, 0.0)
 
 
-def scratch_rows(bounce_passes):
+def scratch_rows(bounce_passes, light_groups=0):
     """The path state row, the radiance rows and a radiance-cache row for one launch."""
     k = bounce_passes
-    rows = 1 + (k + 2 if k >= 0 else 0)
+    rows = 1 + (k + 2 if k >= 0 else 0) + light_groups
     return np.zeros(N_FIELDS), np.zeros((rows, 3)), np.zeros(3 * (k + 2) if k >= 0 else 3), pixel_block(rows)
 
 
@@ -109,7 +110,7 @@ def trace_path(L, terms, s, shading, world_shading, scene, cam, pixel_filter, io
                 if iopt[I_WORLD_RAYS] & CAMERA == 0:
                     w = (0.0, 0.0, 0.0)          # the world's camera visibility off: black behind
                 if not hidden:
-                    add(L, fopt, mul3(get3(s, THROUGHPUT_EMISSION), w), 0)
+                    add(L, fopt, mul3(get3(s, THROUGHPUT_EMISSION), w), 0, int(fopt[F_WORLD_GROUP]))
                 if aovs_pending:
                     add_aovs(block, MISS_DEPTH, (0.0, 0.0, 0.0),
                              (min(max(w[0], 0.0), 1.0), min(max(w[1], 0.0), 1.0), min(max(w[2], 0.0), 1.0)))

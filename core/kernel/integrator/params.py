@@ -32,7 +32,10 @@ F_PIXEL_ANGLE = 3
 # Cycles' Transparent Glass: refractions through glass this rough or smoother keep a camera path's
 # background transparent (-1: off).
 F_TRANSPARENT_ROUGHNESS = 4
-N_FLOAT = 5
+# Light groups: how many (the radiance rows' last ones, integrator/radiance.py) and the world's (-1: none).
+F_LIGHT_GROUPS = 5
+F_WORLD_GROUP = 6
+N_FLOAT = 7
 
 # The camera (float64): its rotation row-major, its position relative to the scene's origin shift.
 CAM_ROT = 0

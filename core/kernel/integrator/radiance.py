@@ -1,8 +1,10 @@
-"""What a path gathers: its radiance and, with bounce passes K >= 0, its Neumann terms. Row 0 of
-``L`` is the radiance, row 1 + i the light that scattered i times (the last row everything beyond K).
-Every contribution passes Cycles' sample clamp first, and the MIS weights of emission live here."""
+"""What a path gathers: its radiance and, with bounce passes K >= 0, its Neumann terms, and with
+light groups the share each group's emitters gave. Row 0 of ``L`` is the radiance, row 1 + i the
+light that scattered i times (the last bounce row everything beyond K), then one row per light
+group (params.F_LIGHT_GROUPS of them). Every contribution passes Cycles' sample clamp first, and
+the MIS weights of emission live here."""
 from ..jit import njit
-from .params import F_CLAMP_DIRECT, F_CLAMP_INDIRECT, I_USE_BSDF_EMISSION, I_USE_NEE
+from .params import F_CLAMP_DIRECT, F_CLAMP_INDIRECT, F_LIGHT_GROUPS, I_USE_BSDF_EMISSION, I_USE_NEE
 
 
 @njit(inline="always")
@@ -35,9 +37,11 @@ def clamp_scale(fopt, c, scatterings):
 
 
 @njit
-def add(L, fopt, c, scatterings):
-    """Add contribution c, which scattered ``scatterings`` times."""
-    k = L.shape[0] - 1           # bounce rows (K + 2), or 0
+def add(L, fopt, c, scatterings, group):
+    """Add contribution c, which scattered ``scatterings`` times, from an emitter of light group
+    ``group`` (-1: none)."""
+    groups = int(fopt[F_LIGHT_GROUPS])
+    k = L.shape[0] - 1 - groups  # bounce rows (K + 2), or 0
     s = clamp_scale(fopt, c, scatterings)
     c = (c[0] * s, c[1] * s, c[2] * s)
     L[0, 0] += c[0]
@@ -48,13 +52,19 @@ def add(L, fopt, c, scatterings):
         L[row, 0] += c[0]
         L[row, 1] += c[1]
         L[row, 2] += c[2]
+    if 0 <= group < groups:
+        row = 1 + k + group
+        L[row, 0] += c[0]
+        L[row, 1] += c[1]
+        L[row, 2] += c[2]
 
 
 @njit
 def add_terms(L, fopt, beta, terms, first, scatterings):
     """Add beta times a radiance given as its Neumann terms (``terms`` (K+2) x 3 flat, term n scattered
-    first + n times) or, without bounce passes, as one radiance (3 values). The clamp sees the whole."""
-    k = L.shape[0] - 1
+    first + n times) or, without bounce passes, as one radiance (3 values). The clamp sees the whole.
+    A radiance cache keeps no light groups: this light is in none."""
+    k = L.shape[0] - 1 - int(fopt[F_LIGHT_GROUPS])
     n = terms.shape[0] // 3
     total = (0.0, 0.0, 0.0)
     for i in range(n):

@@ -3,12 +3,12 @@ not geometry, as in Cycles) and, when it leaves the scene, the world and the sun
 see the world only; the others are weighted by MIS against next-event estimation."""
 from ..jit import njit
 from ..light import pick, tree
-from ..light.layout import INF, LINK_LIGHT, RAYS_SEEN
+from ..light.layout import GROUP, INF, LINK_LIGHT, RAYS_SEEN
 from ..math import max3, mul3, scale3
 from ..ray_kind import visible
 from ..shader.svm import world_radiance
 from . import radiance
-from .params import I_WORLD_RAYS
+from .params import F_WORLD_GROUP, I_WORLD_RAYS
 from .path_state import PREV_DELTA, PREV_PDF, THROUGHPUT_EMISSION, get3, ray_of
 
 
@@ -29,7 +29,7 @@ def _add_crossed(L, lights, iopt, fopt, s, beta_e, ray, k, o, d, t_min, t_surfac
     Le, pdf = pick.hit(lights, k, o, d, t_min, t_surface)
     if Le[0] > 0.0 or Le[1] > 0.0 or Le[2] > 0.0:
         w = radiance.emission_weight(iopt, s[PREV_PDF], s[PREV_DELTA] != 0.0, pdf)
-        radiance.add(L, fopt, scale3(mul3(beta_e, Le), w), bounce)
+        radiance.add(L, fopt, scale3(mul3(beta_e, Le), w), bounce, int(lights.rows[k, GROUP]))
 
 
 @njit
@@ -62,7 +62,7 @@ def shade_background(L, lights, shaders, world_shading, iopt, fopt, s, o, d, bou
             visible(ray, iopt[I_WORLD_RAYS]):
         Le = world_le(lights, shaders, world_shading, d, ray)
         w = radiance.emission_weight(iopt, s[PREV_PDF], s[PREV_DELTA] != 0.0, pick.world_pdf(lights, o, d))
-        radiance.add(L, fopt, scale3(mul3(beta_e, Le), w), bounce)
+        radiance.add(L, fopt, scale3(mul3(beta_e, Le), w), bounce, int(fopt[F_WORLD_GROUP]))
     for j in range(lights.escape_rows.shape[0]):
         k = lights.escape_rows[j]
         if not visible(ray, int(lights.rows[k, RAYS_SEEN])):
@@ -70,4 +70,4 @@ def shade_background(L, lights, shaders, world_shading, iopt, fopt, s, o, d, bou
         Le, pdf = pick.escaped(lights, k, o, d)
         if Le[0] > 0.0 or Le[1] > 0.0 or Le[2] > 0.0:
             w = radiance.emission_weight(iopt, s[PREV_PDF], s[PREV_DELTA] != 0.0, pdf)
-            radiance.add(L, fopt, scale3(mul3(beta_e, Le), w), bounce)
+            radiance.add(L, fopt, scale3(mul3(beta_e, Le), w), bounce, int(lights.rows[k, GROUP]))

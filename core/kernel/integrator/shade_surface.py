@@ -14,7 +14,18 @@ from ..closure.bsdf import bsdf_eval, bsdf_eval_lobes, bsdf_sample
 from ..closure.layout import DIFFUSE, G_ROUGHNESS, GLASS
 from ..jit import njit
 from ..light import pick, triangle
-from ..light.layout import LOBES_SEEN, NO_MIS, NO_SHADOW, TRI_PRIM, TRI_SHADER
+from ..light.layout import (
+    GROUP,
+    LOBES_SEEN,
+    NO_MIS,
+    NO_SHADOW,
+    PRIM_AREA,
+    PRIM_GROUP,
+    PRIM_PROB,
+    TRI_GROUP,
+    TRI_PRIM,
+    TRI_SHADER,
+)
 from ..math import cross3, dot3, madd3, max3, mul3, normalize3, orthonormal_basis, scale3, to_local, to_world
 from ..offset import shadow_segment, spawn
 from ..ray_kind import light_ray, scattered_flags
@@ -64,9 +75,11 @@ def surface_emission(L, Le, lights, iopt, fopt, s, prim, o, t, d, ng, bounce):
     w = 1.0
     if bounce > 0:
         count = lights.tag.shape[0]
-        pdf = pick.triangle_pdf(lights, o, lights.prim_prob[prim], lights.prim_area[prim], t, d, ng) if count else 0.0
+        pdf = pick.triangle_pdf(lights, o, lights.prims[prim, PRIM_PROB], lights.prims[prim, PRIM_AREA], t, d,
+                                ng) if count else 0.0
         w = radiance.emission_weight(iopt, s[PREV_PDF], s[PREV_DELTA] != 0.0, pdf)
-    radiance.add(L, fopt, scale3(mul3(get3(s, THROUGHPUT_EMISSION), Le), w), bounce)
+    group = int(lights.prims[prim, PRIM_GROUP])
+    radiance.add(L, fopt, scale3(mul3(get3(s, THROUGHPUT_EMISSION), Le), w), bounce, group)
 
 
 @njit
@@ -122,7 +135,8 @@ def next_event(L, geo, closures, scene_closures, lights, shaders, world_shading,
                                 int(lights.tris[tri, TRI_PRIM]), b1, b2, wi, dist, light_ray(bounce + 1)))
     if not max3(c) > 0.0:
         return True
-    radiance.add(L, fopt, c, bounce + 1)
+    group = lights.tris[tri, TRI_GROUP] if tri >= 0 else lights.rows[k, GROUP]
+    radiance.add(L, fopt, c, bounce + 1, int(group))
     return True
 
 

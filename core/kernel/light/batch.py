@@ -5,6 +5,7 @@ loop stays possible without changing results."""
 from ..jit import njit
 from ..math import load3, store3
 from . import pick
+from .layout import PRIM_AREA, PRIM_PROB
 
 
 @njit(nogil=True)
@@ -44,8 +45,8 @@ def escaped_batch(lights, which, o, d, Le, pdf):
 def triangle_pdf_batch(lights, prim, o, t, d, ng, pdf):
     for i in range(prim.shape[0]):
         k = prim[i]
-        pdf[i] = pick.triangle_pdf(lights, load3(o, i), lights.prim_prob[k], lights.prim_area[k], t[i], load3(d, i),
-                                   load3(ng, i))
+        pdf[i] = pick.triangle_pdf(lights, load3(o, i), lights.prims[k, PRIM_PROB], lights.prims[k, PRIM_AREA], t[i],
+                                   load3(d, i), load3(ng, i))
 
 
 @njit(nogil=True)

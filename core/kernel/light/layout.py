@@ -38,7 +38,8 @@ SPREAD_TAN = 24    # area lamps: tan(spread / 2) (Cycles' tan_half_spread)
 SPREAD_NORM = 25   # 1 / (tan a - a), a = spread / 2; 0: a spread of 180 degrees (no attenuation)
 RAYS_SEEN = 26     # ray visibility: the ray_flags kinds of BSDF ray that find the light (lamps it can meet)
 LOBES_SEEN = 27    # the closure lobes its light samples reach (-1: all)
-ROW_WIDTH = 28
+GROUP = 28         # its light group (-1: none)
+ROW_WIDTH = 29
 
 # Columns of ``tris``.
 CORNER0 = 0
@@ -52,7 +53,14 @@ TRI_PROB = 16      # probability of picking this triangle among the emissive one
 TRI_CDF = 17       # running sum of TRI_PROB
 TRI_PRIM = 18      # the scene triangle's index
 TRI_SHADER = 19    # its material's index where the emission varies (evaluated at the sampled point), else -1
-TRI_WIDTH = 20
+TRI_GROUP = 20     # its object's light group (-1: none)
+TRI_WIDTH = 21
+
+# Columns of ``prims`` (F, PRIM_WIDTH), by scene triangle: what a ray that hits an emitter reads.
+PRIM_PROB = 0      # the pick probability among the emissive triangles (0: none)
+PRIM_AREA = 1
+PRIM_GROUP = 2     # the light group of its object (-1: none)
+PRIM_WIDTH = 3
 
 TREE_MIN_LIGHTS = 65   # from this many lights on, the tree picks them (below, one estimate per light)
 
