@@ -810,6 +810,64 @@ def camera_spaces():
 SCENES["camera_spaces"] = camera_spaces
 
 
+def translucent_leaves():
+    """Translucency as artists use it, in the studio before a backdrop: two leaf cards standing between the key light
+    and the camera (a Mix of a green Diffuse and a yellow-green Translucent, a Noise varying the mix),
+    a paper lampshade (an open cylinder, Translucent mixed with white Diffuse) around a warm point
+    lamp, and a Normal node's Dot tinting the floor."""
+    scene = bs._empty()
+    bs._studio(scene)
+    scene.objects["Key"].location, scene.objects["Key"].rotation_euler = (0.3, 2.2, 2.2), (-0.9, 0.0, 3.0)
+    # A backdrop behind the key hides the far floor, which a lamp lit from behind only at grazing angles.
+    bs.add_mesh(scene, "Backdrop", [(-4, 3, 0), (4, 3, 0), (4, 3, 3), (-4, 3, 3)], [(0, 1, 2, 3)],
+                bs.diffuse_material("BackdropMat", (0.4, 0.4, 0.4)))
+    leaf, tree, out = _material("Leaf")
+    diffuse = _node(tree, "ShaderNodeBsdfDiffuse")
+    diffuse.inputs["Color"].default_value = (0.08, 0.3, 0.05, 1)
+    translucent = _node(tree, "ShaderNodeBsdfTranslucent")
+    translucent.inputs["Color"].default_value = (0.35, 0.6, 0.1, 1)
+    noise = _node(tree, "ShaderNodeTexNoise", in_2=6.0)
+    fac = _node(tree, "ShaderNodeMapRange", in_3=0.3, in_4=0.7)
+    _link(tree, noise.outputs["Fac"], fac.inputs[0])
+    _mix_shader(tree, fac.outputs[0], diffuse.outputs[0], translucent.outputs[0], out.inputs["Surface"])
+    for i, (x, turn) in enumerate(((-0.9, 20), (-0.2, -15))):
+        card = _card(scene, f"Leaf{i}", (x, 0.3, 0.55), 0.8, leaf)
+        card.rotation_euler[2] = math.radians(turn)
+    paper, tree, out = _material("Paper")
+    white = _node(tree, "ShaderNodeBsdfDiffuse")
+    white.inputs["Color"].default_value = (0.85, 0.82, 0.75, 1)
+    glow = _node(tree, "ShaderNodeBsdfTranslucent")
+    glow.inputs["Color"].default_value = (0.9, 0.85, 0.7, 1)
+    mix = _node(tree, "ShaderNodeValue")
+    mix.outputs[0].default_value = 0.6
+    _mix_shader(tree, mix.outputs[0], white.outputs[0], glow.outputs[0], out.inputs["Surface"])
+    bpy.ops.mesh.primitive_cylinder_add(vertices=32, radius=0.3, depth=0.5, location=(0.9, 0.2, 0.45),
+                                        end_fill_type="NOTHING")
+    shade = bpy.context.active_object
+    bpy.ops.object.shade_smooth()
+    shade.data.materials.append(paper)
+    bs._light(scene, "Bulb", "POINT", (0.9, 0.2, 0.45), energy=25.0, shadow_soft_size=0.22,
+              color=(1.0, 0.8, 0.55))
+    floor = scene.objects["Plane"].data.materials[0]
+    floor.use_nodes = True
+    tree = floor.node_tree
+    tree.nodes.clear()
+    out = tree.nodes.new("ShaderNodeOutputMaterial")
+    ground = _node(tree, "ShaderNodeBsdfDiffuse")
+    _link(tree, ground.outputs[0], out.inputs["Surface"])
+    facing = _node(tree, "ShaderNodeNormal")
+    facing.outputs["Normal"].default_value = (0.6, 0.0, 0.8)
+    tint = _node(tree, "ShaderNodeMix", data_type="RGBA")
+    _sock(tint.inputs, "A_Color").default_value = (0.3, 0.3, 0.35, 1)
+    _sock(tint.inputs, "B_Color").default_value = (0.55, 0.5, 0.45, 1)
+    _link(tree, facing.outputs["Dot"], _sock(tint.inputs, "Factor_Float"))
+    _link(tree, _sock(tint.outputs, "Result_Color"), ground.inputs["Color"])
+    return scene
+
+
+SCENES["translucent_leaves"] = translucent_leaves
+
+
 def textured_emission():
     """Emission driven by textures, lighting the studio (its key lamp dimmed): a subdivided panel
     whose Emission Color is an 8-bit image behind a Mix node and whose Strength a Gradient sets

@@ -192,6 +192,10 @@ class _Walker(ValueCompiler):
     def node_ShaderNodeEmission(self, node, weight):
         self.emission(node, self.value(node, "Color"), self.value(node, "Strength", color=False), weight)
 
+    def node_ShaderNodeBsdfTranslucent(self, node, weight):
+        self.lobe("translucent", weight, weight=self.value(node, "Color"))
+        self.normal(node)
+
     def node_ShaderNodeBsdfTransparent(self, node, weight):
         self.lobe("transparent", weight, weight=self.value(node, "Color"))
 

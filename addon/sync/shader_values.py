@@ -213,6 +213,18 @@ class ValueCompiler:
         vec = self._in(node, groups, "Vector", 3)
         return {"Vector": (self.transform(node.convert_from, node.convert_to, node.vector_type, vec, node=node), 3)}
 
+    def val_ShaderNodeNormal(self, node, groups):
+        """Cycles' Normal node: its direction (normalised), and the dot product with the Normal input's."""
+        b = self.b
+        d = np.asarray(node.outputs["Normal"].default_value, np.float64)
+        d = d / max(np.linalg.norm(d), 1e-300)
+        direction = b.const(*d)
+        n = self._in(node, groups, "Normal", 3)
+        unit = b.scalar_op(O.OP_VECTOR_MATH, (O.VMATH["NORMALIZE"], n, n, n, b.const(0.0)), ins=[(n, 3)], n_out=2)[0]
+        dot = b.scalar_op(O.OP_VECTOR_MATH, (O.VMATH["DOT_PRODUCT"], direction, unit, unit, b.const(0.0)),
+                          ins=[(unit, 3)], n_out=2)[1]
+        return {"Normal": (direction, 3), "Dot": (dot, 1)}
+
     def val_ShaderNodeCameraData(self, node, groups):
         """Cycles' Camera Data: the shading point in camera space (z forward), normalised, its z, its
         length (for the world, whose point is the direction, Cycles' own: that direction taken as a point)."""

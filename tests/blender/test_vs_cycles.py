@@ -67,7 +67,7 @@ COMPARED = ["cornell", "cornell_emissive", "sun_plane", "uniform_world", "depth_
                "noise_textures", "window_room", "lamp_room", "lamp_options", "world_visibility", "light_path_rays",
                "lamp_visibility", "transparent_glass", "transparent_cards",
                "shadowless_sphere", "mesh_attributes", "coated_spheres", "textured_emission", "object_info",
-               "lamp_nodes", "anisotropic_spheres", "camera_spaces", "light_groups"]
+               "lamp_nodes", "anisotropic_spheres", "camera_spaces", "light_groups", "translucent_leaves"]
 
 
 @pytest.mark.parametrize("name", COMPARED)

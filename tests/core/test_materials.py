@@ -133,6 +133,25 @@ def test_stored_albedo_table_matches_quadrature():
         assert abs(t[i, j] - mf.single_scatter_albedo([mu[i]], [r[j] ** 2], n=64)[0]) < 2e-3
 
 
+@pytest.mark.parametrize("mu", [0.9, 0.3])
+def test_translucent_sampler_and_furnace(mu):
+    """Lambertian transmission: the samples go below, cosine-distributed (chi^2 against the pdf eval
+    reports), each of weight rho (a white one passes all it receives); eval is 0 above."""
+    wo = wo_at(mu, N)
+    bsdf = lobe_bsdf("translucent", wo, weight=(1, 1, 1))
+    wi, w, pdf, delta = bsdf.sample(wo, uniforms(N, 12))
+    assert not delta.any() and np.all(wi[:, 2] <= 0) and np.allclose(w, 1.0)
+    nt, nphi = 10, 12
+    hist, _, _ = np.histogram2d(-wi[:, 2], np.arctan2(wi[:, 1], wi[:, 0]) % (2 * np.pi),
+                                bins=[np.linspace(0, 1, nt + 1), np.linspace(0, 2 * np.pi, nphi + 1)])
+    edges = np.linspace(0, 1, nt + 1)
+    expected = np.repeat(((edges[1:] ** 2 - edges[:-1] ** 2) / nphi * N)[:, None], nphi, axis=1)
+    assert chi2_test(hist, expected)[2] > 1e-4
+    f, p = bsdf.eval(wo, wi)
+    assert np.allclose(p, -wi[:, 2] / np.pi) and np.allclose(f[:, 0], p)
+    assert np.all(bsdf.eval(wo, wi * [1, 1, -1])[0] == 0)
+
+
 def test_reciprocity_and_non_negativity():
     n = 20000
     u = uniforms(2 * n, 6)

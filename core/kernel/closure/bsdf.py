@@ -53,6 +53,7 @@ from .layout import (
     K_ROUGHNESS,
     K_TINT,
     K_WEIGHT,
+    L_WEIGHT,
     LAYER_COAT,
     LAYER_SPECULAR,
     OP_ALBEDO,
@@ -66,10 +67,12 @@ from .layout import (
     S_TINT,
     S_WEIGHT,
     SPECULAR,
+    TRANSLUCENT,
 )
 from .microfacet import anisotropic_alphas
+from .translucent import translucent_eval, translucent_sample
 
-N_LOBES = 6            # bit positions; the transparency's (4) is never in a BSDF mask
+N_LOBES = 7            # bit positions; the transparency's (4) is never in a BSDF mask
 ZERO3 = (0.0, 0.0, 0.0)
 UP = (0.0, 0.0, 1.0)
 
@@ -124,6 +127,8 @@ def lobe_weight(c, m, bit, wo):
         w = _row3(p, m, C_WEIGHT)
     elif bit == SPECULAR:
         w = _row3(p, m, S_WEIGHT)
+    elif bit == TRANSLUCENT:
+        w = _row3(p, m, L_WEIGHT)
     else:
         w = _row3(p, m, G_WEIGHT)
     return _under_coat(c, m, wo[2], w)
@@ -145,6 +150,8 @@ def lobe_eval(c, m, bit, wo, wi, nd, entering):
         return coat_eval(_row3(p, m, K_WEIGHT), p[m, K_ROUGHNESS], p[m, K_ETA], p[m, K_MULTISCATTER], c.ggx_e,
                          c.ggx_e_avg, wo, wi)
     w = lobe_weight(c, m, bit, wo)
+    if bit == TRANSLUCENT:
+        return translucent_eval(w, wi[2])
     if bit == CONDUCTOR:
         return conductor_eval(w, p[m, C_ROUGHNESS], p[m, C_ASPECT], _row3(p, m, C_F0), _row3(p, m, C_F82),
                               p[m, C_SCHLICK], p[m, C_MULTISCATTER], c.ggx_e, c.ggx_e_avg, wo, wi)
@@ -174,6 +181,8 @@ def lobe_sample(c, m, bit, wo, nd, entering, u0, u1, u3):
         return coat_sample(_row3(p, m, K_WEIGHT), p[m, K_ROUGHNESS], p[m, K_ETA], p[m, K_MULTISCATTER],
                            c.ggx_e, c.ggx_e_avg, wo, u0, u1)
     w = lobe_weight(c, m, bit, wo)
+    if bit == TRANSLUCENT:
+        return translucent_sample(w, u0, u1)
     if bit == CONDUCTOR:
         return conductor_sample(w, p[m, C_ROUGHNESS], p[m, C_ASPECT], _row3(p, m, C_F0), _row3(p, m, C_F82),
                                 p[m, C_SCHLICK], p[m, C_MULTISCATTER], c.ggx_e, c.ggx_e_avg, wo, u0, u1)
@@ -210,13 +219,15 @@ def _selection(c, m, wo):
     l2 = _albedo_hint(c, m, SPECULAR, wo) if mask & SPECULAR else 0.0
     l3 = _albedo_hint(c, m, GLASS, wo) if mask & GLASS else 0.0
     l5 = _albedo_hint(c, m, COAT, wo) if mask & COAT else 0.0
-    total = l0 + l1 + l2 + l3 + l5
+    l6 = _albedo_hint(c, m, TRANSLUCENT, wo) if mask & TRANSLUCENT else 0.0
+    total = l0 + l1 + l2 + l3 + l5 + l6
     if total > 0.0:
-        return (l0 / total, l1 / total, l2 / total, l3 / total, 0.0, l5 / total)
-    count = (mask & 1) + ((mask >> 1) & 1) + ((mask >> 2) & 1) + ((mask >> 3) & 1) + ((mask >> 5) & 1)
+        return (l0 / total, l1 / total, l2 / total, l3 / total, 0.0, l5 / total, l6 / total)
+    count = (mask & 1) + ((mask >> 1) & 1) + ((mask >> 2) & 1) + ((mask >> 3) & 1) + ((mask >> 5) & 1) \
+        + ((mask >> 6) & 1)
     q = 1.0 / count
     return (q if mask & DIFFUSE else 0.0, q if mask & CONDUCTOR else 0.0, q if mask & SPECULAR else 0.0,
-            q if mask & GLASS else 0.0, 0.0, q if mask & COAT else 0.0)
+            q if mask & GLASS else 0.0, 0.0, q if mask & COAT else 0.0, q if mask & TRANSLUCENT else 0.0)
 
 
 @njit
@@ -293,6 +304,7 @@ def material_albedo(c, m):
     """The sum of the lobe weights, clipped to [0, 1]: the albedo AOV."""
     p = c.params
     a = add3(add3(_row3(p, m, D_WEIGHT), _row3(p, m, C_WEIGHT)), add3(_row3(p, m, S_WEIGHT), _row3(p, m, G_WEIGHT)))
+    a = add3(a, _row3(p, m, L_WEIGHT))
     return (min(max(a[0], 0.0), 1.0), min(max(a[1], 0.0), 1.0), min(max(a[2], 0.0), 1.0))
 
 

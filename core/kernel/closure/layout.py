@@ -15,9 +15,11 @@ TRANSPARENT = 16
 # The Principled BSDF's coat: a clear GGX dielectric over every other lobe of the material, which
 # it dims by its albedo and tints by Beer's law along the refracted outgoing direction (closure/coat.py).
 COAT = 32
-BSDF_LOBES = DIFFUSE | CONDUCTOR | SPECULAR | GLASS | COAT
+# The Translucent BSDF: Lambertian transmission, cosine-weighted on the other side (closure/translucent.py).
+TRANSLUCENT = 64
+BSDF_LOBES = DIFFUSE | CONDUCTOR | SPECULAR | GLASS | COAT | TRANSLUCENT
 LOBE_BITS = {"diffuse": DIFFUSE, "conductor": CONDUCTOR, "specular": SPECULAR, "glass": GLASS,
-             "transparent": TRANSPARENT, "coat": COAT}
+             "transparent": TRANSPARENT, "coat": COAT, "translucent": TRANSLUCENT}
 
 LOBE_PARAMS = {
     "diffuse": {"weight": (0.0, 0.0, 0.0), "roughness": (0.0,),     # Oren-Nayar above 1e-5
@@ -36,6 +38,7 @@ LOBE_PARAMS = {
     # times the Mix Shaders' weight); tint: their colour at normal incidence through it.
     "coat": {"weight": (0.0, 0.0, 0.0), "roughness": (0.03,), "eta": (1.5,), "tint": (1.0, 1.0, 1.0),
              "amount": (1.0,), "multiscatter": (1.0,)},
+    "translucent": {"weight": (0.0, 0.0, 0.0)},
 }
 
 
@@ -81,6 +84,7 @@ K_ETA = COLUMNS["coat"]["eta"]
 K_TINT = COLUMNS["coat"]["tint"]
 K_AMOUNT = COLUMNS["coat"]["amount"]
 K_MULTISCATTER = COLUMNS["coat"]["multiscatter"]
+L_WEIGHT = COLUMNS["translucent"]["weight"]
 
 # What the kernels get: the table, the masks, each layered material's Fresnel-blend curves over mu
 # (M, 2, n_mu: the specular layer's, then the coat's; zeros where there is none) and the microfacet

@@ -11,7 +11,7 @@ import math
 
 from ..closure import bump
 from ..closure.bsdf import bsdf_eval, bsdf_eval_lobes, bsdf_sample
-from ..closure.layout import DIFFUSE, G_ROUGHNESS, GLASS
+from ..closure.layout import DIFFUSE, G_ROUGHNESS, GLASS, TRANSLUCENT
 from ..jit import njit
 from ..light import pick, triangle
 from ..light.layout import (
@@ -211,8 +211,8 @@ def shade_surface(L, geo, closures, scene_closures, lights, shaders, world_shadi
         beta_e = beta               # emission found by a non-recursing ray would get MIS weight 0
     above = dot3(wi, ng) > 0.0
     # Reflection must stay above the geometric surface; refraction is trusted, as in Cycles, and
-    # leaves on whichever geometric side it points to.
-    if not (above or wi_l[2] < 0.0) or not max3(beta_e) > 0.0:
+    # leaves on whichever geometric side it points to; a translucent sample must go below (Cycles).
+    if not (above or wi_l[2] < 0.0) or (above and lobe == TRANSLUCENT) or not max3(beta_e) > 0.0:
         return ENDED
     if bounce >= iopt[I_RR_MIN]:
         # Cycles' rule: survive with sqrt of the throughput (terminates a bit later on average).
@@ -231,7 +231,7 @@ def shade_surface(L, geo, closures, scene_closures, lights, shaders, world_shadi
     transmitted = wi_l[2] < 0.0
     if not (transmitted and lobe == GLASS and closures.params[mid, G_ROUGHNESS] <= fopt[F_TRANSPARENT_ROUGHNESS]):
         s[TRANSPARENT_BACKGROUND] = 0.0      # only smooth enough glass keeps the background transparent
-    s[RAY_FLAGS] = scattered_flags(lobe == DIFFUSE, delta, transmitted)
+    s[RAY_FLAGS] = scattered_flags(lobe == DIFFUSE or lobe == TRANSLUCENT, delta, transmitted)
     depth = TRANSMISSION_DEPTH if transmitted else (DIFFUSE_DEPTH if lobe == DIFFUSE else GLOSSY_DEPTH)
     s[depth] += 1.0
     return SCATTERED

@@ -101,13 +101,14 @@ from .voronoi import voronoi_texture
 # The evaluation's state row: each lobe's summed weight (parameters of two lobes of one kind
 # average by weight), the emission, the shading normal and whether one was set, the anisotropic
 # lobes' tangent (0 where none was set).
-ST_LOBE_WEIGHT = 0          # by bit position (closure/layout.py): four BSDF lobes, the transparency, the coat
-ST_EMISSION = 6
-ST_NORMAL = 9
-ST_HAS_NORMAL = 12
-ST_TANGENT = 13
-N_STATE = 16
-N_WEIGHTS = 6
+ST_LOBE_WEIGHT = 0          # by bit position (closure/layout.py): four BSDF lobes, the transparency, the coat,
+                            # the translucent lobe
+ST_EMISSION = 7
+ST_NORMAL = 10
+ST_HAS_NORMAL = 13
+ST_TANGENT = 14
+N_STATE = 17
+N_WEIGHTS = 7
 
 
 @njit(inline="always")
@@ -335,7 +336,9 @@ def _lobe(row, state, bit, col, reg, block, ncols, w):
     """Add a lobe: weight block[0:3] x w to the row's weight, and its parameters averaged into the
     row's by weight (a lobe's first parameters replace the defaults, even at weight 0: what reads a
     row evaluated where the lobe is absent, such as a layer's IOR for its blend curves, sees them)."""
-    k = 0 if bit == 1 else (1 if bit == 2 else (2 if bit == 4 else (3 if bit == 8 else (4 if bit == 16 else 5))))
+    k = 0
+    while (1 << k) != bit:
+        k += 1
     weight = (max(reg[block] * w, 0.0), max(reg[block + 1] * w, 0.0), max(reg[block + 2] * w, 0.0))
     wb = weight[0] + weight[1] + weight[2]
     wa = state[ST_LOBE_WEIGHT + k]
