@@ -868,6 +868,30 @@ def translucent_leaves():
 SCENES["translucent_leaves"] = translucent_leaves
 
 
+def holdout_matte():
+    """Holdouts for compositing, with Film > Transparent: a Holdout card standing in front of a red
+    sphere (a matte cut out of the render, still casting its shadow), a sphere whose Principled
+    BSDF a checker mixes with a Holdout (partly held out), and a plain sphere, on the studio floor."""
+    scene = bs._empty()
+    bs._studio(scene, world_color=(0.3, 0.5, 0.8))
+    scene.render.film_transparent = True
+    card, tree, out = _material("Matte")
+    _link(tree, _node(tree, "ShaderNodeHoldout").outputs[0], out.inputs["Surface"])
+    _card(scene, "MatteCard", (-0.7, -0.8, 0.4), 0.5, card)
+    patchy, tree, out = _material("PatchyHoldout")
+    bsdf = _node(tree, "ShaderNodeBsdfPrincipled")
+    bsdf.inputs["Base Color"].default_value = (0.2, 0.5, 0.3, 1)
+    checker = _node(tree, "ShaderNodeTexChecker", in_3=4.0)
+    _mix_shader(tree, checker.outputs["Fac"], bsdf.outputs[0], _node(tree, "ShaderNodeHoldout").outputs[0],
+                out.inputs["Surface"])
+    bs._sphere_row(scene, [bs.diffuse_material("RedMatte", (0.7, 0.1, 0.1)), patchy,
+                           bs.diffuse_material("Grey", (0.6, 0.6, 0.6))])
+    return scene
+
+
+SCENES["holdout_matte"] = holdout_matte
+
+
 def textured_emission():
     """Emission driven by textures, lighting the studio (its key lamp dimmed): a subdivided panel
     whose Emission Color is an 8-bit image behind a Mix node and whose Strength a Gradient sets

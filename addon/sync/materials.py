@@ -192,6 +192,9 @@ class _Walker(ValueCompiler):
     def node_ShaderNodeEmission(self, node, weight):
         self.emission(node, self.value(node, "Color"), self.value(node, "Strength", color=False), weight)
 
+    def node_ShaderNodeHoldout(self, node, weight):
+        self.lobe("holdout", weight, weight=1.0)
+
     def node_ShaderNodeBsdfTranslucent(self, node, weight):
         self.lobe("translucent", weight, weight=self.value(node, "Color"))
         self.normal(node)

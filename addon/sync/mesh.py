@@ -164,6 +164,8 @@ class MeshCollector:
         local = self._export(obj)
         if local is None:
             return
+        if getattr(obj, "is_holdout", False):
+            self.log.warn(obj.name, "the object's Holdout is not supported yet; give it a Holdout shader instead")
         for flag in ("visible_shadow", "visible_diffuse", "visible_glossy", "visible_transmission"):
             if not getattr(obj, flag, True):
                 self.log.warn(obj.name, f"ray visibility '{flag[8:]}' off is not supported yet; ignored")

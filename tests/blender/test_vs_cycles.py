@@ -67,7 +67,8 @@ COMPARED = ["cornell", "cornell_emissive", "sun_plane", "uniform_world", "depth_
                "noise_textures", "window_room", "lamp_room", "lamp_options", "world_visibility", "light_path_rays",
                "lamp_visibility", "transparent_glass", "transparent_cards",
                "shadowless_sphere", "mesh_attributes", "coated_spheres", "textured_emission", "object_info",
-               "lamp_nodes", "anisotropic_spheres", "camera_spaces", "light_groups", "translucent_leaves"]
+               "lamp_nodes", "anisotropic_spheres", "camera_spaces", "light_groups", "translucent_leaves",
+               "holdout_matte"]
 
 
 @pytest.mark.parametrize("name", COMPARED)
@@ -132,7 +133,7 @@ def _alpha(path):
         return np.asarray(f.channels()["RGBA"].pixels, np.float64)[::-1, :, 3:].copy()
 
 
-@pytest.mark.parametrize("name", ["transparent_film", "transparent_glass"])
+@pytest.mark.parametrize("name", ["transparent_film", "transparent_glass", "holdout_matte"])
 def test_transparent_film_alpha_matches_cycles(bpy_module, tmp_path, name):
     """Coverage is a mean of per-sample values in [0, 1] (0 or 1, but for paths through transparent
     glass): its variance is at most a (1 - a), so ours is bounded by a (1 - a) / (n - 1); the

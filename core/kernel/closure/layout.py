@@ -17,9 +17,12 @@ TRANSPARENT = 16
 COAT = 32
 # The Translucent BSDF: Lambertian transmission, cosine-weighted on the other side (closure/translucent.py).
 TRANSLUCENT = 64
+# The Holdout shader: no BSDF either. A camera path that may still show a transparent background
+# (integrator/megakernel.py) loses this much of its alpha there; what it covers scatters nothing.
+HOLDOUT = 128
 BSDF_LOBES = DIFFUSE | CONDUCTOR | SPECULAR | GLASS | COAT | TRANSLUCENT
 LOBE_BITS = {"diffuse": DIFFUSE, "conductor": CONDUCTOR, "specular": SPECULAR, "glass": GLASS,
-             "transparent": TRANSPARENT, "coat": COAT, "translucent": TRANSLUCENT}
+             "transparent": TRANSPARENT, "coat": COAT, "translucent": TRANSLUCENT, "holdout": HOLDOUT}
 
 LOBE_PARAMS = {
     "diffuse": {"weight": (0.0, 0.0, 0.0), "roughness": (0.0,),     # Oren-Nayar above 1e-5
@@ -39,6 +42,7 @@ LOBE_PARAMS = {
     "coat": {"weight": (0.0, 0.0, 0.0), "roughness": (0.03,), "eta": (1.5,), "tint": (1.0, 1.0, 1.0),
              "amount": (1.0,), "multiscatter": (1.0,)},
     "translucent": {"weight": (0.0, 0.0, 0.0)},
+    "holdout": {"weight": (0.0, 0.0, 0.0)},
 }
 
 
@@ -85,6 +89,7 @@ K_TINT = COLUMNS["coat"]["tint"]
 K_AMOUNT = COLUMNS["coat"]["amount"]
 K_MULTISCATTER = COLUMNS["coat"]["multiscatter"]
 L_WEIGHT = COLUMNS["translucent"]["weight"]
+H_WEIGHT = COLUMNS["holdout"]["weight"]
 
 # What the kernels get: the table, the masks, each layered material's Fresnel-blend curves over mu
 # (M, 2, n_mu: the specular layer's, then the coat's; zeros where there is none) and the microfacet

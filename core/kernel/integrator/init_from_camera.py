@@ -21,7 +21,6 @@ from .params import (
     CAM_ROT,
     CAM_SHIFT,
     CAM_TAN_HALF_FOV,
-    I_FILM_TRANSPARENT,
     I_HEIGHT,
     I_SAMPLER,
     I_WIDTH,
@@ -106,7 +105,7 @@ def init_from_camera(s, cam, pixel_filter, iopt, pixel, sample, px, py):
     s[RAYS] = 0.0
     s[SHADOW_RAYS] = 0.0
     s[RAY_FLAGS] = s[DIFFUSE_DEPTH] = s[GLOSSY_DEPTH] = s[TRANSMISSION_DEPTH] = 0.0
-    s[TRANSPARENT_BACKGROUND] = 1.0 if iopt[I_FILM_TRANSPARENT] != 0 else 0.0
+    s[TRANSPARENT_BACKGROUND] = 1.0          # (Film > Transparent decides whether the world then hides)
     s[TRANSPARENT_DEPTH] = 0.0
     s[RAY_TMIN] = 0.0
 

@@ -14,6 +14,7 @@ batches. The scene comes as named tuples of flat arrays (core/device/tables.py).
 import numpy as np
 
 from ..closure.bsdf import material_albedo
+from ..closure.layout import H_WEIGHT, HOLDOUT
 from ..jit import njit
 from ..math import dot3, max3, mul3, zero_rows
 from ..offset import past
@@ -29,6 +30,7 @@ from .params import (
     F_PIXEL_ANGLE,
     F_PIXEL_WIDTH,
     F_WORLD_GROUP,
+    I_FILM_TRANSPARENT,
     I_HAS_EMISSION,
     I_MAX_BOUNCES,
     I_MAX_TRANSPARENT,
@@ -101,7 +103,7 @@ def trace_path(L, terms, s, shading, world_shading, scene, cam, pixel_filter, io
         if prim < 0:
             # Film > Transparent: the world the camera (or smooth glass, Transparent Glass) shows is
             # transparent, alpha less the path's mean throughput, as Cycles counts it.
-            hidden = s[TRANSPARENT_BACKGROUND] != 0.0
+            hidden = iopt[I_FILM_TRANSPARENT] != 0 and s[TRANSPARENT_BACKGROUND] != 0.0
             if hidden:
                 beta_e = get3(s, THROUGHPUT_EMISSION)
                 alpha -= (beta_e[0] + beta_e[1] + beta_e[2]) / 3.0
@@ -126,6 +128,13 @@ def trace_path(L, terms, s, shading, world_shading, scene, cam, pixel_filter, io
             c, m = shading.closures, 0
             st = shading.state
             tangent = (st[ST_TANGENT], st[ST_TANGENT + 1], st[ST_TANGENT + 2])
+        if c.lobes[m] & HOLDOUT and s[TRANSPARENT_BACKGROUND] != 0.0:
+            # Cycles' holdout: this share of the path's throughput shows as transparent; all of it ends the path.
+            h = (c.params[m, H_WEIGHT], c.params[m, H_WEIGHT + 1], c.params[m, H_WEIGHT + 2])
+            beta = get3(s, THROUGHPUT)
+            alpha -= (h[0] * beta[0] + h[1] * beta[1] + h[2] * beta[2]) / 3.0
+            if h[0] >= 1.0 and h[1] >= 1.0 and h[2] >= 1.0:
+                break
         if has_emission and collect:
             if shaders.programmed[mid]:
                 st = shading.state          # clipped at 0, as light samples and constant emission are

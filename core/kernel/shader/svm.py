@@ -102,13 +102,13 @@ from .voronoi import voronoi_texture
 # average by weight), the emission, the shading normal and whether one was set, the anisotropic
 # lobes' tangent (0 where none was set).
 ST_LOBE_WEIGHT = 0          # by bit position (closure/layout.py): four BSDF lobes, the transparency, the coat,
-                            # the translucent lobe
-ST_EMISSION = 7
-ST_NORMAL = 10
-ST_HAS_NORMAL = 13
-ST_TANGENT = 14
-N_STATE = 17
-N_WEIGHTS = 7
+                            # the translucent lobe, the holdout
+ST_EMISSION = 8
+ST_NORMAL = 11
+ST_HAS_NORMAL = 14
+ST_TANGENT = 15
+N_STATE = 18
+N_WEIGHTS = 8
 
 
 @njit(inline="always")
