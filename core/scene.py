@@ -9,7 +9,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from .camera import Camera
-from .kernel.ray_flags import RAY_VISIBILITY
+from .kernel.ray_flags import ALL_RAYS, CAMERA, RAY_VISIBILITY, SHADOW
 from .materials import DEFAULT_MATERIAL
 from .world import World
 
@@ -90,11 +90,14 @@ class Scene:
     Invalid input is repaired or dropped on construction, never raised; what was
     done is in ``self.report``. ``light_groups`` names Blender's light groups (a pass each); the
     lights, the world and ``triangle_groups`` (per triangle: its object's) index them, -1 for none.
+    ``ray_visibility`` (per triangle: its object's Object > Visibility, kernel/ray_flags.py bits of
+    ALL_RAYS | SHADOW; None: seen by all) hides triangles from kinds of ray; ``camera_visible`` (bool
+    per triangle) is its camera bit alone.
     """
 
     def __init__(self, vertices=None, triangles=None, material_ids=None, materials=None,
                  normals=None, uvs=None, lights=(), world=(0.0, 0.0, 0.0), camera=None,
-                 camera_visible=None, attributes=None, light_groups=(), triangle_groups=None):
+                 camera_visible=None, attributes=None, light_groups=(), triangle_groups=None, ray_visibility=None):
         self.report = ValidationReport()
         self.light_groups = tuple(light_groups)
         self.materials = list(materials) if materials else [DEFAULT_MATERIAL]
@@ -105,7 +108,8 @@ class Scene:
         mids = np.zeros(n_tri, np.int64) if material_ids is None else np.asarray(material_ids, np.int64).reshape(-1)
         if len(mids) != n_tri:
             raise ValueError(f"material_ids has {len(mids)} entries for {n_tri} triangles")
-        self._set_geometry(verts, tris, mids, normals, uvs, camera_visible, attributes, triangle_groups)
+        self._set_geometry(verts, tris, mids, normals, uvs, camera_visible, attributes, triangle_groups,
+                           ray_visibility)
         self.lights = self._validate_lights(lights)
         self.background = world if isinstance(world, World) else World(world)
         if self.background.problem:
@@ -114,7 +118,8 @@ class Scene:
         self.geometry_revision = 0
 
     # -- geometry -----------------------------------------------------------------
-    def _set_geometry(self, verts, tris, mids, normals, uvs, camera_visible, attributes=None, triangle_groups=None):
+    def _set_geometry(self, verts, tris, mids, normals, uvs, camera_visible, attributes=None, triangle_groups=None,
+                      ray_visibility=None):
         from .kernel import geometry as g  # numba loads with the first scene, not with core
         r = self.report
         verts = np.ascontiguousarray(verts, np.float64)
@@ -160,11 +165,13 @@ class Scene:
                               "using the default material")
             self.materials.append(DEFAULT_MATERIAL)
         self.material_ids = np.where(bad_mid, len(self.materials) - 1, mids[keep]).astype(np.int32)
-        # Per-triangle visibility to camera rays (Blender's Object > Visibility > Camera).
-        self.camera_visible = (None if camera_visible is None
-                               else np.asarray(camera_visible, bool).reshape(-1)[keep])
-        if self.camera_visible is not None and self.camera_visible.all():
-            self.camera_visible = None
+        # Per-triangle ray visibility (Blender's Object > Visibility), None where every ray sees all.
+        vis = np.full(len(tris), ALL_RAYS | SHADOW, np.int64) if ray_visibility is None else \
+            np.asarray(ray_visibility, np.int64).reshape(-1).copy()
+        if camera_visible is not None:
+            vis[~np.asarray(camera_visible, bool).reshape(-1)] &= ~CAMERA
+        vis = vis[keep]
+        self.ray_visibility = None if (vis == ALL_RAYS | SHADOW).all() else vis
         groups = np.full(len(tris), -1, np.int64) if triangle_groups is None else \
             np.asarray(triangle_groups, np.int64).reshape(-1)
         self.triangle_groups = np.where(groups < len(self.light_groups), groups, -1)[keep]
@@ -191,13 +198,14 @@ class Scene:
             self.attributes[name] = np.where(np.isfinite(a), a, 0.0)
 
     def set_geometry(self, vertices, triangles, material_ids=None, normals=None, uvs=None, camera_visible=None,
-                     attributes=None, triangle_groups=None):
+                     attributes=None, triangle_groups=None, ray_visibility=None):
         """Replace the triangles; renderers rebuild their accelerator on the next render."""
         verts = np.zeros((0, 3)) if vertices is None else np.asarray(vertices, np.float64).reshape(-1, 3)
         tris = np.zeros((0, 3), np.int64) if triangles is None else np.asarray(triangles, np.int64).reshape(-1, 3)
         mids = np.zeros(len(tris), np.int64) if material_ids is None else np.asarray(material_ids, np.int64)
         self.report = ValidationReport()
-        self._set_geometry(verts, tris, mids, normals, uvs, camera_visible, attributes, triangle_groups)
+        self._set_geometry(verts, tris, mids, normals, uvs, camera_visible, attributes, triangle_groups,
+                           ray_visibility)
         self.geometry_revision += 1
 
     def set_materials(self, materials):

@@ -547,6 +547,31 @@ def lamp_visibility():
     return scene
 
 
+def object_visibility():
+    """Object > Visibility as artists use it, in the studio around a satin chrome sphere: a sphere
+    hidden from the camera (seen in the chrome, casting its shadow), a cube that casts no shadow, a
+    sphere missing from reflections (Glossy off) and a bright card that bounces no light (Diffuse
+    off), all on the floor."""
+    scene = _empty()
+    _studio(scene)
+    _sphere_row(scene, [diffuse_material("GhostRed", (0.7, 0.1, 0.1)),
+                        node_material("Chrome", "ShaderNodeBsdfMetallic",
+                                      **{"Base Color": (0.9, 0.9, 0.9, 1), "Roughness": 0.3}),
+                        diffuse_material("Unreflected", (0.1, 0.3, 0.7))])
+    ghost, _, unreflected = (scene.objects[n] for n in ("Sphere", "Sphere.001", "Sphere.002"))
+    ghost.visible_camera = False
+    unreflected.visible_glossy = False
+    cube = bpy.data.objects.new("Shadowless", _cube_mesh("Shadowless", 0.5))
+    cube.location, cube.rotation_euler = (-0.3, -0.9, 0.25), (0.0, 0.0, math.radians(25))
+    cube.data.materials.append(diffuse_material("CubeMat", (0.8, 0.7, 0.3)))
+    cube.visible_shadow = False
+    scene.collection.objects.link(cube)
+    card = add_mesh(scene, "Card", [(0.6, 0.9, 0.0), (1.6, 0.6, 0.0), (1.6, 0.6, 1.0), (0.6, 0.9, 1.0)],
+                    [(0, 1, 2, 3)], diffuse_material("CardMat", (0.95, 0.95, 0.95)))
+    card.visible_diffuse = False
+    return scene
+
+
 def has_delta_lights(scene):
     """Lamps that only a light sample can reach: points and spots of radius 0, suns of angle 0, and
     lamps whose Multiple Importance is off."""
@@ -602,7 +627,7 @@ SCENES = {f.__name__: f for f in (cornell, cornell_emissive, sun_plane, uniform_
                                   cornell_clamped, point_lights, spot_lights, cornell_direct,
                                   emissive_sphere_wall, ceiling_panel, mirrored_glass_cylinder, principled_cube,
                                   transparent_film, disk_lamps, window_room, lamp_room, lamp_options,
-                                  lamp_visibility, transparent_glass, light_groups)}
+                                  lamp_visibility, transparent_glass, light_groups, object_visibility)}
 
 from . import shader_scenes  # noqa: E402  (its scenes use the helpers above)
 

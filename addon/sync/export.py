@@ -95,7 +95,7 @@ class SceneExport:
         world = self._world(scene, depsgraph)
         self.scene = Scene(arrays["vertices"], arrays["triangles"], arrays["material_ids"], self.materials.table,
                            normals=arrays["normals"], uvs=arrays["uvs"], lights=lights, world=world,
-                           camera=camera, camera_visible=arrays["camera_visible"], attributes=arrays["attributes"],
+                           camera=camera, ray_visibility=arrays["ray_visibility"], attributes=arrays["attributes"],
                            light_groups=tuple(light_groups(depsgraph)), triangle_groups=arrays["triangle_groups"])
         for message in self.scene.report.messages:
             self.log.warn("Scene", message)
@@ -171,8 +171,8 @@ class SceneExport:
             arrays = self._geometry(depsgraph)       # may add slots to the material table: set it first
             self.scene.set_materials(self.materials.table)
             self.scene.set_geometry(arrays["vertices"], arrays["triangles"], arrays["material_ids"],
-                                    arrays["normals"], arrays["uvs"], arrays["camera_visible"],
-                                    arrays["attributes"], arrays["triangle_groups"])
+                                    arrays["normals"], arrays["uvs"], None, arrays["attributes"],
+                                    arrays["triangle_groups"], arrays["ray_visibility"])
         elif changed & MATERIALS:
             self.scene.set_materials(self.materials.table)
         if changed & LIGHTS:

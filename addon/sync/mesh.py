@@ -5,6 +5,7 @@ exported once; its instances reuse the local arrays with their own matrix.
 """
 import numpy as np
 
+from ...core.kernel.ray_flags import CAMERA, DIFFUSE, GLOSSY, SHADOW, TRANSMIT
 from ...core.shader.library import OBJECT_COLOR, OBJECT_INDEX, OBJECT_MATRIX, per_instance
 from .object_attributes import instance_values
 
@@ -166,19 +167,16 @@ class MeshCollector:
             return
         if getattr(obj, "is_holdout", False):
             self.log.warn(obj.name, "the object's Holdout is not supported yet; give it a Holdout shader instead")
-        for flag in ("visible_shadow", "visible_diffuse", "visible_glossy", "visible_transmission"):
-            if not getattr(obj, flag, True):
-                self.log.warn(obj.name, f"ray visibility '{flag[8:]}' off is not supported yet; ignored")
         scoped = instance_values(inst, self.materials.library.attributes, self.view_layer, self.scene)
-        self._parts.append((local, np.array(inst.matrix_world, np.float64), bool(getattr(obj, "visible_camera", True)),
+        self._parts.append((local, np.array(inst.matrix_world, np.float64), _ray_visibility(obj),
                             (*_object_info(inst), scoped), self.light_groups.get(getattr(obj, "lightgroup", ""), -1)))
 
     def arrays(self):
-        verts, tris, normals, uvs, mids, cam, groups = [], [], [], [], [], [], []
+        verts, tris, normals, uvs, mids, rays, groups = [], [], [], [], [], [], []
         base = 0
         any_uv = any(p.uvs is not None for p, *_ in self._parts)
-        for local, m, camera_visible, _, group in self._parts:
-            cam.append(np.full(len(local.triangles), camera_visible))
+        for local, m, visibility, _, group in self._parts:
+            rays.append(np.full(len(local.triangles), visibility, np.int64))
             groups.append(np.full(len(local.triangles), group, np.int64))
             r, t = m[:3, :3], m[:3, 3]
             identity = np.array_equal(r, np.eye(3))          # 1M-triangle meshes: skip whole-array passes
@@ -201,12 +199,12 @@ class MeshCollector:
             mids.append(local.material_ids)
         if not self._parts:
             return {"vertices": None, "triangles": None, "material_ids": None, "normals": None, "uvs": None,
-                    "camera_visible": None, "attributes": {}, "triangle_groups": None}
+                    "ray_visibility": None, "attributes": {}, "triangle_groups": None}
 
         def joined(parts):
             return parts[0] if len(parts) == 1 else np.concatenate(parts)
         return {"vertices": joined(verts), "triangles": joined(tris), "material_ids": joined(mids),
-                "normals": joined(normals), "uvs": joined(uvs) if any_uv else None, "camera_visible": joined(cam),
+                "normals": joined(normals), "uvs": joined(uvs) if any_uv else None, "ray_visibility": joined(rays),
                 "attributes": self._attributes(), "triangle_groups": joined(groups)}
 
     def _attributes(self):
@@ -249,6 +247,17 @@ class MeshCollector:
         for k, name in slots:
             table[:, :, 4 * k:4 * k + 4] = object_info_values(info, matrix, name)
         return table
+
+
+def _ray_visibility(obj):
+    """The object's Object > Visibility as kernel/ray_flags.py bits (Volume Scatter has no volume to
+    act on)."""
+    bits = 0
+    for name, bit in (("camera", CAMERA), ("diffuse", DIFFUSE), ("glossy", GLOSSY), ("transmission", TRANSMIT),
+                      ("shadow", SHADOW)):
+        if getattr(obj, f"visible_{name}", True):
+            bits |= bit
+    return bits
 
 
 def _normal_matrix(r):

@@ -13,7 +13,7 @@ from ..kernel.integrator import params as P
 # object_attributes: the object-space position (3 columns), then the mesh attributes the programs
 # read, RGBA each. One field for both: each field of this tuple costs every kernel speed (the
 # megakernel lost a third of its samples/s to an eleventh field).
-Geometry = namedtuple("Geometry", "scene corners ng normals material_ids camera_visible uvs generated "
+Geometry = namedtuple("Geometry", "scene corners ng normals material_ids visibility uvs generated "
                                   "object_attributes tangents")
 # world_row: the world's row in the table (-1: not sampled); world_shader: its program's index in the
 # Shaders table (-1: a constant world, radiance ``world``).
@@ -69,8 +69,8 @@ def geometry(scene, embree_scene, origin_shift, needs=frozenset()):
     n = scene.triangle_count
     corners = np.ascontiguousarray(scene.corners - origin_shift, np.float32).reshape(n, 3, 3)
     normals = np.zeros((0, 3, 3)) if scene.normals is None else _f64(scene.normals, (n, 3, 3))
-    visible = np.zeros(0, np.bool_) if scene.camera_visible is None else np.ascontiguousarray(scene.camera_visible,
-                                                                                            np.bool_)
+    visible = np.zeros(0, np.int64) if scene.ray_visibility is None else np.ascontiguousarray(scene.ray_visibility,
+                                                                                            np.int64)
     return Geometry(np.uint64(embree_scene.handle or 0), corners, _f64(scene.geometric_normals, (n, 3)), normals,
                     np.ascontiguousarray(scene.material_ids, np.int64), visible,
                     _attribute(scene, "uv", needs, 2, np.float64),

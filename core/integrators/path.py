@@ -24,7 +24,7 @@ from ..device import tables
 from ..film import PixelFilter
 from ..kernel.closure.layout import LOBE_BITS
 from ..kernel.integrator import params as P
-from ..kernel.ray_flags import visibility_masks
+from ..kernel.ray_flags import SHADOW, visibility_masks
 from ..lights import LightSet
 from ..materials import MaterialTable, as_diffuse
 from ..rng import Sampler
@@ -93,7 +93,10 @@ class PathTracer:
         iopt[P.I_HAS_EMISSION] = self.materials.has_emission
         iopt[P.I_FILM_TRANSPARENT] = settings.film_transparent
         iopt[P.I_WORLD_RAYS] = visibility_masks(scene.background.visible_to)[0]
-        iopt[P.I_HAS_TRANSPARENT] = "transparent" in self.materials.lobes
+        # Shadow rays walk their segment where a surface may let them through: a transparency, or an
+        # object whose Shadow visibility is off.
+        shadowless = scene.ray_visibility is not None and not (scene.ray_visibility & SHADOW).all()
+        iopt[P.I_HAS_TRANSPARENT] = "transparent" in self.materials.lobes or shadowless
         iopt[P.I_MAX_TRANSPARENT] = settings.transparent_max_bounces
         self.iopt = iopt
         self.fopt = np.zeros(P.N_FLOAT)

@@ -61,15 +61,15 @@ def test_a_dimmer_lamp_in_ovtigre_differs(bpy_module, tmp_path, monkeypatch):
 def test_command_reports_unsupported_features_first(bpy_module, tmp_path):
     from ovtigre.testkit import blender_scenes as bs
     scene = bs.cornell()
-    scene.objects["TallBlock"].visible_glossy = False
-    blend = tmp_path / "visibility.blend"
+    scene.objects["TallBlock"].is_holdout = True
+    blend = tmp_path / "holdout.blend"
     bpy_module.ops.wm.save_as_mainfile(filepath=str(blend))
     r = subprocess.run(CLI + ["compare", str(blend), "--samples", "8", "--out", str(tmp_path / "o")],
                        capture_output=True, text=True, timeout=300)
     assert r.returncode == 0, r.stderr
     report = (tmp_path / "o" / "report.md").read_text()
     assert report.index("Unsupported features") < report.index("Verdict:")
-    assert "TallBlock: ray visibility 'glossy' off is not supported yet" in report
+    assert "TallBlock: the object's Holdout is not supported yet" in report
 
 
 def test_command_without_camera(bpy_module, tmp_path):

@@ -23,14 +23,15 @@ SCENE_NAMES = ["cornell", "cornell_emissive", "sun_plane", "uniform_world", "dep
                "lamp_visibility", "transparent_glass", "transparent_cards",
                "shadowless_sphere", "mesh_attributes", "coated_spheres", "textured_emission", "object_info",
                "lamp_nodes", "anisotropic_spheres", "camera_spaces", "light_groups", "translucent_leaves",
-               "holdout_matte"]
+               "holdout_matte", "object_visibility"]
 # Scenes whose strategies differ by Cycles' own definition, left out of the estimators' agreement
 # (the mirror check still runs): a light sample of a world invisible to glossy rays leaves the glossy
 # lobes out of its evaluation, while a BSDF ray is judged by the lobe that sampled it and carries the
 # whole mixture's weight, so a diffuse-sampled ray off a coated surface still sees the world (and a
 # lamp invisible to glossy rays still lights the coat through it). Likewise a shader that is
-# transparent to shadow rays only (Is Shadow Ray) is a different surface to each strategy.
-STRATEGY_DEPENDENT = {"world_visibility", "lamp_visibility", "shadowless_sphere"}
+# transparent to shadow rays only (Is Shadow Ray) is a different surface to each strategy, and so is
+# an object whose Shadow visibility is off (a shadow ray passes it, a diffuse ray does not).
+STRATEGY_DEPENDENT = {"world_visibility", "lamp_visibility", "shadowless_sphere", "object_visibility"}
 # Scenes textured in the camera's own coordinates (Camera, Window, Camera Data), left out of the mirror
 # check: the mirrored camera's x axis is reversed, so such a texture is not mirrored with the scene.
 MIRROR_DEPENDENT = {"camera_spaces"}

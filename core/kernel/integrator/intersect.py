@@ -5,6 +5,7 @@ import numpy as np
 from ..jit import njit
 from ..math import dot3, normalize3, round_f32, scale3
 from ..offset import offset_origin
+from ..ray_kind import visible
 from ..raycast import intersect1
 
 _MAX_SKIPS = 64
@@ -33,16 +34,17 @@ def hit_point(corners, prim, u, v):
 
 
 @njit
-def intersect(geo, o, d, tmin, tmax, camera_ray):
-    """(prim or -1, t, u, v) of the closest hit along (o, d) between tmin and tmax. Camera rays pass
-    through triangles hidden from the camera (visible to other rays), up to 64 of them."""
+def intersect(geo, o, d, tmin, tmax, ray):
+    """(prim or -1, t, u, v) of the closest hit along (o, d) between tmin and tmax that ``ray``
+    (kernel/ray_flags.py) sees: it passes through triangles whose object's ray visibility hides
+    them from its kind (Blender's Object > Visibility, by Cycles' rule), up to 64 of them."""
     prim, t32, u32, v32, _ = intersect1(geo.scene, o, d, tmin, tmax)
     t, u, v = np.float64(t32), np.float64(u32), np.float64(v32)
-    if not camera_ray or geo.camera_visible.shape[0] == 0:
+    if geo.visibility.shape[0] == 0:
         return prim, t, u, v
     travelled = 0.0
     for _ in range(_MAX_SKIPS):
-        if prim < 0 or geo.camera_visible[prim]:
+        if prim < 0 or visible(ray, int(geo.visibility[prim])):
             break
         ng, back = _facing(geo.ng, prim, d)
         start = offset_origin(hit_point(geo.corners, prim, u, v), scale3(ng, -1.0))   # the far side

@@ -95,7 +95,7 @@ def trace_path(L, terms, s, shading, world_shading, scene, cam, pixel_filter, io
     bounce = 0
     while True:
         o, d, tmin = get3(s, RAY_ORIGIN), get3(s, RAY_DIRECTION), s[RAY_TMIN]
-        prim, t, u, v = intersect(geo, o, d, tmin, s[RAY_TMAX], bounce == 0)
+        prim, t, u, v = intersect(geo, o, d, tmin, s[RAY_TMAX], ray_of(s, bounce))
         s[RAYS] += 1.0
         collect = bsdf_emission or s[PREV_DELTA] != 0.0
         if bounce > 0 and collect and lights.hit_rows.shape[0] > 0:

@@ -28,6 +28,7 @@ from ..closure.layout import (
 from ..jit import njit
 from ..math import max3, mul3
 from ..offset import past
+from ..ray_flags import SHADOW
 from ..ray_kind import shadow_ray
 from ..raycast import intersect1, occluded1
 from ..shader.svm import shade_point
@@ -86,10 +87,13 @@ def shadow_transmittance(geo, closures, shaders, spare, iopt, fopt, origin, dire
         prim, t32, u32, v32, _ = intersect1(geo.scene, origin, direction, tmin, length)
         if prim < 0:
             return tr
+        t, u, v = np.float64(t32), np.float64(u32), np.float64(v32)
+        if geo.visibility.shape[0] > 0 and not int(geo.visibility[prim]) & SHADOW:
+            tmin = past(t)                       # Shadow visibility off: no occluder, no transparent bounce
+            continue
         m = geo.material_ids[prim]
         if crossed >= iopt[I_MAX_TRANSPARENT] or not closures.lobes[m] & TRANSPARENT:
             return ZERO3
-        t, u, v = np.float64(t32), np.float64(u32), np.float64(v32)
         crossed += 1
         tr = mul3(tr, _transparency_at(geo, closures, shaders, spare, fopt, m, prim, u, v, t, direction,
                                        shadow_ray(bounce, crossed)))
