@@ -47,6 +47,13 @@ def _principled(tree, out, **inputs):
     return bsdf
 
 
+def _principled_material(name, **inputs):
+    """A material of one Principled BSDF with these inputs."""
+    mat, tree, out = _material(name)
+    _principled(tree, out, **inputs)
+    return mat
+
+
 def _mapping(tree, scale=(1, 1, 1), location=(0, 0, 0), rotation=(0, 0, 0), coordinates="UV"):
     coord = tree.nodes.new("ShaderNodeTexCoord")
     mapping = tree.nodes.new("ShaderNodeMapping")
@@ -655,29 +662,34 @@ def mesh_attributes():
 SCENES["mesh_attributes"] = mesh_attributes
 
 
+def _checker_mix(tree, scale, a, b, into):
+    """A float Mix of a and b by a Checker's factor, into the socket ``into`` (squares of each); the checker."""
+    checker = _node(tree, "ShaderNodeTexChecker", in_3=scale)
+    mix = _node(tree, "ShaderNodeMix", data_type="FLOAT")
+    _sock(mix.inputs, "A_Float").default_value = a
+    _sock(mix.inputs, "B_Float").default_value = b
+    _link(tree, checker.outputs["Fac"], _sock(mix.inputs, "Factor_Float"))
+    _link(tree, _sock(mix.outputs, "Result_Float"), into)
+    return checker
+
+
 def coated_spheres():
     """The Principled coat, in the studio: a clear-coated red plastic (a car paint's gloss), a coated
     rough gold, a tinted coat over white, and a coat whose weight a checker sets through a Mix node
     (coated and bare squares) with its roughness from a Math node."""
     scene = bs._empty()
     bs._studio(scene)
-    paint, tree, out = _material("CarPaint")
-    _principled(tree, out, **{"Base Color": (0.6, 0.05, 0.04, 1), "Roughness": 0.5, "Coat Weight": 1.0,
-                              "Coat Roughness": 0.05})
-    gold, tree, out = _material("CoatedGold")
-    _principled(tree, out, **{"Base Color": (1.0, 0.78, 0.34, 1), "Metallic": 1.0, "Roughness": 0.45,
-                              "Coat Weight": 0.8, "Coat Roughness": 0.15, "Coat IOR": 1.6})
-    tinted, tree, out = _material("TintedCoat")
-    _principled(tree, out, **{"Base Color": (0.9, 0.9, 0.9, 1), "Roughness": 0.6, "Coat Weight": 1.0,
-                              "Coat Roughness": 0.25, "Coat Tint": (0.9, 0.45, 0.1, 1)})
+    paint = _principled_material("CarPaint", **{"Base Color": (0.6, 0.05, 0.04, 1), "Roughness": 0.5,
+                                                "Coat Weight": 1.0, "Coat Roughness": 0.05})
+    gold = _principled_material("CoatedGold", **{"Base Color": (1.0, 0.78, 0.34, 1), "Metallic": 1.0,
+                                                 "Roughness": 0.45, "Coat Weight": 0.8, "Coat Roughness": 0.15,
+                                                 "Coat IOR": 1.6})
+    tinted = _principled_material("TintedCoat", **{"Base Color": (0.9, 0.9, 0.9, 1), "Roughness": 0.6,
+                                                   "Coat Weight": 1.0, "Coat Roughness": 0.25,
+                                                   "Coat Tint": (0.9, 0.45, 0.1, 1)})
     patchy, tree, out = _material("PatchyCoat")
     bsdf = _principled(tree, out, **{"Base Color": (0.1, 0.25, 0.7, 1), "Roughness": 0.7})
-    checker = _node(tree, "ShaderNodeTexChecker", in_3=5.0)
-    mix = _node(tree, "ShaderNodeMix", data_type="FLOAT")
-    _sock(mix.inputs, "A_Float").default_value = 0.15
-    _sock(mix.inputs, "B_Float").default_value = 1.0
-    _link(tree, checker.outputs["Fac"], _sock(mix.inputs, "Factor_Float"))
-    _link(tree, _sock(mix.outputs, "Result_Float"), bsdf.inputs["Coat Weight"])
+    checker = _checker_mix(tree, 5.0, 0.15, 1.0, bsdf.inputs["Coat Weight"])
     rough = _node(tree, "ShaderNodeMath", operation="MULTIPLY_ADD", in_1=0.3, in_2=0.02)
     _link(tree, checker.outputs["Fac"], rough.inputs[0])
     _link(tree, rough.outputs[0], bsdf.inputs["Coat Roughness"])
@@ -696,12 +708,10 @@ def anisotropic_spheres():
     anisotropy a checker sets through a Mix node."""
     scene = bs._empty()
     bs._studio(scene)
-    brushed, tree, out = _material("BrushedSteel")
-    _principled(tree, out, **{"Base Color": (0.85, 0.85, 0.88, 1), "Metallic": 1.0, "Roughness": 0.35,
-                              "Anisotropic": 0.9})
-    plastic, tree, out = _material("TurnedPlastic")
-    _principled(tree, out, **{"Base Color": (0.6, 0.08, 0.05, 1), "Roughness": 0.3, "Anisotropic": 1.0,
-                              "Anisotropic Rotation": 0.125})
+    brushed = _principled_material("BrushedSteel", **{"Base Color": (0.85, 0.85, 0.88, 1), "Metallic": 1.0,
+                                                      "Roughness": 0.35, "Anisotropic": 0.9})
+    plastic = _principled_material("TurnedPlastic", **{"Base Color": (0.6, 0.08, 0.05, 1), "Roughness": 0.3,
+                                                       "Anisotropic": 1.0, "Anisotropic Rotation": 0.125})
     satin, tree, out = _material("SatinGlossy")
     glossy = _node(tree, "ShaderNodeBsdfGlossy")
     glossy.inputs["Color"].default_value = (0.9, 0.75, 0.5, 1)
@@ -714,12 +724,7 @@ def anisotropic_spheres():
     metal = _node(tree, "ShaderNodeBsdfMetallic")
     metal.inputs["Base Color"].default_value = (0.95, 0.64, 0.54, 1)
     metal.inputs["Roughness"].default_value = 0.4
-    checker = _node(tree, "ShaderNodeTexChecker", in_3=4.0)
-    mix = _node(tree, "ShaderNodeMix", data_type="FLOAT")
-    _sock(mix.inputs, "A_Float").default_value = 0.2
-    _sock(mix.inputs, "B_Float").default_value = 1.0
-    _link(tree, checker.outputs["Fac"], _sock(mix.inputs, "Factor_Float"))
-    _link(tree, _sock(mix.outputs, "Result_Float"), metal.inputs["Anisotropy"])
+    _checker_mix(tree, 4.0, 0.2, 1.0, metal.inputs["Anisotropy"])
     _link(tree, _node(tree, "ShaderNodeTangent", axis="X").outputs["Tangent"], metal.inputs["Tangent"])
     _link(tree, metal.outputs[0], out.inputs["Surface"])
     bs._sphere_row(scene, [brushed, plastic, satin, patchy])
@@ -728,6 +733,17 @@ def anisotropic_spheres():
 
 
 SCENES["anisotropic_spheres"] = anisotropic_spheres
+
+
+def _floor_diffuse(scene):
+    """The studio floor's material made a node tree of one Diffuse BSDF: (its tree, the BSDF)."""
+    floor = scene.objects["Plane"].data.materials[0]
+    floor.use_nodes = True
+    tree = floor.node_tree
+    tree.nodes.clear()
+    diffuse = _node(tree, "ShaderNodeBsdfDiffuse")
+    _link(tree, diffuse.outputs[0], tree.nodes.new("ShaderNodeOutputMaterial").inputs["Surface"])
+    return tree, diffuse
 
 
 def camera_spaces():
@@ -739,13 +755,7 @@ def camera_spaces():
     scene = bs._empty()
     bs._studio(scene)
     scene.camera.data.shift_x = 0.05
-    floor = scene.objects["Plane"].data.materials[0]
-    floor.use_nodes = True
-    tree = floor.node_tree
-    tree.nodes.clear()
-    out = tree.nodes.new("ShaderNodeOutputMaterial")
-    diffuse = _node(tree, "ShaderNodeBsdfDiffuse")
-    _link(tree, diffuse.outputs[0], out.inputs["Surface"])
+    tree, diffuse = _floor_diffuse(scene)
     depth = _node(tree, "ShaderNodeMapRange", in_1=2.0, in_2=7.0)
     _link(tree, _node(tree, "ShaderNodeCameraData").outputs["View Z Depth"], depth.inputs[0])
     window = _node(tree, "ShaderNodeSeparateXYZ")
@@ -848,13 +858,7 @@ def translucent_leaves():
     shade.data.materials.append(paper)
     bs._light(scene, "Bulb", "POINT", (0.9, 0.2, 0.45), energy=25.0, shadow_soft_size=0.22,
               color=(1.0, 0.8, 0.55))
-    floor = scene.objects["Plane"].data.materials[0]
-    floor.use_nodes = True
-    tree = floor.node_tree
-    tree.nodes.clear()
-    out = tree.nodes.new("ShaderNodeOutputMaterial")
-    ground = _node(tree, "ShaderNodeBsdfDiffuse")
-    _link(tree, ground.outputs[0], out.inputs["Surface"])
+    tree, ground = _floor_diffuse(scene)
     facing = _node(tree, "ShaderNodeNormal")
     facing.outputs["Normal"].default_value = (0.6, 0.0, 0.8)
     tint = _node(tree, "ShaderNodeMix", data_type="RGBA")

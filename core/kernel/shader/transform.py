@@ -6,15 +6,7 @@ Shaders.space (the renderer's camera parameters, integrator/params.CAM_*). Cycle
 looks down +z: Blender's camera frame with its z axis flipped. Points move with the translation,
 vectors do not; normals go by the inverse transpose and are normalised, as in Cycles. A world shader
 has no object: its object space is world space (identity rows)."""
-from ..integrator.params import (
-    CAM_ORTHO,
-    CAM_ORTHO_HALF,
-    CAM_PLANE,
-    CAM_POS,
-    CAM_ROT,
-    CAM_SHIFT,
-    CAM_TAN_HALF_FOV,
-)
+from ..integrator import params as P
 from ..jit import njit
 from ..math import normalize3
 from .layout import SPACE_CAMERA
@@ -79,10 +71,10 @@ def _world_to_object(kind, v, m, t):
 @njit
 def _camera_axes(space):
     """Cycles' camera-to-world rotation (rows) and the camera's position (absolute)."""
-    c = SPACE_CAMERA + CAM_ROT
+    c = SPACE_CAMERA + P.CAM_ROT
     r = space
     rot = ((r[c], r[c + 1], -r[c + 2]), (r[c + 3], r[c + 4], -r[c + 5]), (r[c + 6], r[c + 7], -r[c + 8]))
-    p = SPACE_CAMERA + CAM_POS
+    p = SPACE_CAMERA + P.CAM_POS
     return rot, (r[p] + r[0], r[p + 1] + r[1], r[p + 2] + r[2])
 
 
@@ -109,13 +101,13 @@ def world_to_ndc(space, p):
     """The camera's normalised device coordinates of world point p ((0, 0) to (1, 1) over the frame,
     z = 0), as Cycles' Window coordinates."""
     c = _world_to_camera(space, POINT, p)
-    if space[SPACE_CAMERA + CAM_ORTHO] != 0.0:
-        half = space[SPACE_CAMERA + CAM_ORTHO_HALF]
+    if space[SPACE_CAMERA + P.CAM_ORTHO] != 0.0:
+        half = space[SPACE_CAMERA + P.CAM_ORTHO_HALF]
         sx, sy = c[0] / half, c[1] / half
     else:
-        k = 1.0 / (c[2] * space[SPACE_CAMERA + CAM_TAN_HALF_FOV]) if c[2] != 0.0 else 0.0
+        k = 1.0 / (c[2] * space[SPACE_CAMERA + P.CAM_TAN_HALF_FOV]) if c[2] != 0.0 else 0.0
         sx, sy = c[0] * k, c[1] * k
-    plane, shift = SPACE_CAMERA + CAM_PLANE, SPACE_CAMERA + CAM_SHIFT
+    plane, shift = SPACE_CAMERA + P.CAM_PLANE, SPACE_CAMERA + P.CAM_SHIFT
     ax, ay = space[plane], space[plane + 1]
     x = 0.5 * ((sx - 2.0 * space[shift]) / ax + 1.0) if ax != 0.0 else 0.0
     y = 0.5 * ((sy - 2.0 * space[shift + 1]) / ay + 1.0) if ay != 0.0 else 0.0
@@ -140,7 +132,7 @@ def vector_transform(space, frm, to, kind, v, rows, first):
     if to == CAMERA:
         return _world_to_camera(space, kind, v)
     if to == SPACE_WINDOW:
-        if kind == VECTOR and space[SPACE_CAMERA + CAM_ORTHO] == 0.0:     # a world's direction, from the camera
+        if kind == VECTOR and space[SPACE_CAMERA + P.CAM_ORTHO] == 0.0:     # a world's direction, from the camera
             pos = _camera_axes(space)[1]
             v = (v[0] + pos[0], v[1] + pos[1], v[2] + pos[2])
         return world_to_ndc(space, v)
