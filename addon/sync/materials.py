@@ -361,6 +361,11 @@ class _Walker(ValueCompiler):
         if self.is_linked(node, "Coat Normal"):
             self.warn(node, f"Coat Normal (driven by {describe_drivers(node.inputs['Coat Normal'])[0]}) is not "
                             "supported yet; the coat uses the BSDF's Normal (one shading normal per material)")
+        elif self.is_linked(node, "Normal"):
+            # Cycles' coat then keeps the smooth shading normal: ours would show the bump through it.
+            self.warn(node, f"the coat takes the Normal (driven by {describe_drivers(node.inputs['Normal'])[0]}), "
+                            "where Cycles' unlinked Coat Normal keeps the smooth surface (one shading normal per "
+                            "material is supported yet)")
         self._coats.append(node)
         return True
 

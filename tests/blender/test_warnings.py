@@ -232,6 +232,20 @@ def test_set_but_unsupported_inputs_are_listed(bpy_module, scene):
         "the link is ignored"]          # Subsurface Radius is moot: Subsurface Weight is 0, as in Cycles
 
 
+def test_a_coat_over_a_bumped_base_warns(bpy_module, scene):
+    """Car paint's usual set-up, flakes on the Normal and a smooth coat: Cycles' unlinked Coat Normal
+    is the smooth surface, where ours takes the Normal."""
+    bpy = bpy_module
+    mat, tree, bsdf, _ = _material(bpy)
+    bsdf.inputs["Coat Weight"].default_value = 1.0
+    bump = tree.nodes.new("ShaderNodeBump")
+    tree.links.new(tree.nodes.new("ShaderNodeTexNoise").outputs["Fac"], bump.inputs["Height"])
+    tree.links.new(bump.outputs[0], bsdf.inputs["Normal"])
+    assert _warnings(bpy, scene, mat) == [
+        f"{WHERE}, Principled BSDF: the coat takes the Normal (driven by Bump), where Cycles' unlinked Coat Normal "
+        "keeps the smooth surface (one shading normal per material is supported yet)"]
+
+
 def test_a_coat_over_a_mix_and_under_emission_warns(bpy_module, scene):
     """One layer stack per material: a coated Principled mixed with another BSDF coats both (named),
     and its emission is not dimmed by the coat."""
