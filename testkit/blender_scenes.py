@@ -547,6 +547,22 @@ def lamp_visibility():
     return scene
 
 
+def beckmann_spheres():
+    """Beckmann reflection, as Blender's Glossy and Metallic BSDFs offer it: a satin and a rough
+    Glossy BSDF, and a brushed (anisotropic) Metallic one, with a GGX Glossy sphere to set them
+    against, in the studio."""
+    scene = _empty()
+    _studio(scene)
+    g, m = "ShaderNodeBsdfGlossy", "ShaderNodeBsdfMetallic"
+    _sphere_row(scene, [
+        node_material("BeckmannSatin", g, Color=(0.9, 0.75, 0.5, 1), Roughness=0.3, distribution="BECKMANN"),
+        node_material("BeckmannRough", g, Color=(0.8, 0.8, 0.8, 1), Roughness=0.7, distribution="BECKMANN"),
+        node_material("BeckmannBrushed", m, **{"Base Color": (0.95, 0.64, 0.54, 1), "Roughness": 0.4,
+                                              "Anisotropy": 0.7}, distribution="BECKMANN"),
+        node_material("GGXSatin", g, Color=(0.9, 0.75, 0.5, 1), Roughness=0.3, distribution="GGX")])
+    return scene
+
+
 def object_visibility():
     """Object > Visibility as artists use it, in the studio around a satin chrome sphere: a sphere
     hidden from the camera (seen in the chrome, casting its shadow), a cube that casts no shadow, a
@@ -627,7 +643,8 @@ SCENES = {f.__name__: f for f in (cornell, cornell_emissive, sun_plane, uniform_
                                   cornell_clamped, point_lights, spot_lights, cornell_direct,
                                   emissive_sphere_wall, ceiling_panel, mirrored_glass_cylinder, principled_cube,
                                   transparent_film, disk_lamps, window_room, lamp_room, lamp_options,
-                                  lamp_visibility, transparent_glass, light_groups, object_visibility)}
+                                  lamp_visibility, transparent_glass, light_groups, object_visibility,
+                                  beckmann_spheres)}
 
 from . import shader_scenes  # noqa: E402  (its scenes use the helpers above)
 

@@ -220,12 +220,18 @@ class _Walker(ValueCompiler):
         self.shader(node.inputs[1], self.mul(weight, self.one_minus(f)))
         self.shader(node.inputs[2], self.mul(weight, f))
 
-    def _multiscatter(self, node):
+    def _multiscatter(self, node, beckmann=False):
+        """1 for multiscatter GGX, 0 for GGX (and, where ``beckmann`` is supported, Beckmann)."""
         dist = getattr(node, "distribution", "MULTI_GGX")
-        if dist not in ("GGX", "MULTI_GGX"):
+        single = dist == "GGX" or (beckmann and dist == "BECKMANN")
+        if not single and dist != "MULTI_GGX":
             self.warn(node, f"distribution {enum_name(node, 'distribution')} is not supported; "
                             "using multiscatter GGX")
-        return 0.0 if dist == "GGX" else 1.0
+        return 0.0 if single else 1.0
+
+    @staticmethod
+    def _beckmann(node):
+        return 1.0 if getattr(node, "distribution", "") == "BECKMANN" else 0.0
 
     _ANISOTROPY = ("Anisotropy", 0.0, "Rotation", "Tangent")
     _THIN_FILM = ("Thin Film Thickness", 0.0, "Thin Film IOR")
@@ -268,7 +274,7 @@ class _Walker(ValueCompiler):
         aspect = self.aspect(node, "Anisotropy", "Rotation", signed=True)
         self.lobe("conductor", weight, weight=1.0, f0=self.value(node, "Color"), schlick=0.0,
                   roughness=self.value(node, "Roughness", color=False), aspect=aspect,
-                  multiscatter=self._multiscatter(node))
+                  multiscatter=self._multiscatter(node, beckmann=True), beckmann=self._beckmann(node))
         self.normal(node)
 
     node_ShaderNodeBsdfAnisotropic = node_ShaderNodeBsdfGlossy       # the Glossy BSDF's legacy idname
@@ -300,7 +306,8 @@ class _Walker(ValueCompiler):
         self.ignored(node, (self._THIN_FILM,))
         aspect = self.aspect(node, "Anisotropy", "Rotation", signed=False)
         self.lobe("conductor", weight, weight=1.0, f0=self.value(node, "Base Color"), f82=edge, aspect=aspect,
-                  roughness=self.value(node, "Roughness", color=False), multiscatter=self._multiscatter(node))
+                  roughness=self.value(node, "Roughness", color=False),
+                  multiscatter=self._multiscatter(node, beckmann=True), beckmann=self._beckmann(node))
         self.normal(node)
 
     def node_ShaderNodeBsdfPrincipled(self, node, weight):

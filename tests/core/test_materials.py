@@ -49,6 +49,39 @@ def test_anisotropic_sampler_matches_pdf(lobe, aspect, mu):
     check_sampler(lobe, wo, roughness=0.5, aspect=aspect, weight=(1, 1, 1))
 
 
+@pytest.mark.parametrize("roughness,aspect", [(0.3, 1.0), (0.6, 1.0), (1.0, 1.0), (0.5, 2.5)])
+@pytest.mark.parametrize("mu", [0.9, 0.3])
+def test_beckmann_sampler_matches_pdf(roughness, aspect, mu):
+    """The Beckmann conductor's normals from D cos (Gaussian slopes) against the pdf eval reports."""
+    s = np.sqrt(1 - mu * mu)
+    wo = np.tile([s * np.cos(0.6), s * np.sin(0.6), mu], (N, 1))
+    check_sampler("conductor", wo, roughness=roughness, aspect=aspect, beckmann=1.0, multiscatter=0.0,
+                  weight=(1, 1, 1), f0=(1, 1, 1))
+
+
+def test_beckmann_normals_are_normalised_and_lose_energy_to_single_scatter():
+    """D cos integrates to 1 (its pdf is what the sampler draws), and a white Beckmann conductor
+    reflects at most what it receives, less at high roughness (no multiscatter, as in Cycles)."""
+    from ovtigre.core.kernel.closure.microfacet import beckmann_d
+    n = 400
+    c = (np.arange(n) + 0.5) / n
+    p = (np.arange(2 * n) + 0.5) / (2 * n) * 2 * np.pi
+    cc, pp = np.meshgrid(c, p, indexing="ij")
+    ss = np.sqrt(1 - cc ** 2)
+    for ax, ay in ((0.3, 0.3), (0.5, 0.2)):
+        d = np.array([beckmann_d((x, y, z), ax, ay) for x, y, z in
+                      zip((ss * np.cos(pp)).ravel(), (ss * np.sin(pp)).ravel(), cc.ravel(), strict=True)])
+        assert abs((d * cc.ravel()).sum() * (1 / n) * (2 * np.pi / (2 * n)) - 1) < 0.01, (ax, ay)
+    for roughness in (0.3, 0.9):
+        wo = wo_at(0.7, N)
+        bsdf = lobe_bsdf("conductor", wo, roughness=roughness, beckmann=1.0, multiscatter=0.0, weight=(1, 1, 1),
+                         f0=(1, 1, 1))
+        albedo = bsdf.sample(wo, uniforms(N, 13))[1][:, 0].mean()
+        assert 0.5 < albedo <= 1.005, (roughness, albedo)
+        if roughness > 0.5:
+            assert albedo < 0.97
+
+
 def test_anisotropy_swaps_with_the_tangent():
     """aspect a along the tangent is aspect 1 / a with the tangent turned a quarter turn: f and pdf at
     (wo, wi) equal those at both directions turned by 90 degrees about the normal."""

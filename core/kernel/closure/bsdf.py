@@ -27,6 +27,7 @@ from .glass import glass_eval, glass_sample
 from .layout import (
     BSDF_LOBES,
     C_ASPECT,
+    C_BECKMANN,
     C_F0,
     C_F82,
     C_MULTISCATTER,
@@ -154,7 +155,7 @@ def lobe_eval(c, m, bit, wo, wi, nd, entering):
         return translucent_eval(w, wi[2])
     if bit == CONDUCTOR:
         return conductor_eval(w, p[m, C_ROUGHNESS], p[m, C_ASPECT], _row3(p, m, C_F0), _row3(p, m, C_F82),
-                              p[m, C_SCHLICK], p[m, C_MULTISCATTER], c.ggx_e, c.ggx_e_avg, wo, wi)
+                              p[m, C_SCHLICK], p[m, C_MULTISCATTER], p[m, C_BECKMANN], c.ggx_e, c.ggx_e_avg, wo, wi)
     if bit == SPECULAR:
         return specular_eval(w, p[m, S_ROUGHNESS], p[m, S_ASPECT], p[m, S_ETA], _row3(p, m, S_TINT),
                              p[m, S_MULTISCATTER], c.ggx_e, c.ggx_e_avg, wo, wi)
@@ -185,7 +186,8 @@ def lobe_sample(c, m, bit, wo, nd, entering, u0, u1, u3):
         return translucent_sample(w, u0, u1)
     if bit == CONDUCTOR:
         return conductor_sample(w, p[m, C_ROUGHNESS], p[m, C_ASPECT], _row3(p, m, C_F0), _row3(p, m, C_F82),
-                                p[m, C_SCHLICK], p[m, C_MULTISCATTER], c.ggx_e, c.ggx_e_avg, wo, u0, u1)
+                                p[m, C_SCHLICK], p[m, C_MULTISCATTER], p[m, C_BECKMANN], c.ggx_e, c.ggx_e_avg, wo,
+                                u0, u1)
     if bit == SPECULAR:
         return specular_sample(w, p[m, S_ROUGHNESS], p[m, S_ASPECT], p[m, S_ETA], _row3(p, m, S_TINT),
                                p[m, S_MULTISCATTER], c.ggx_e, c.ggx_e_avg, wo, u0, u1)

@@ -48,10 +48,12 @@ def _energy(e_table, e_avg_table, wo, r, f0, f82, schlick, multiscatter):
 
 
 @njit
-def conductor_eval(weight, roughness, aspect, f0, f82, schlick, multiscatter, e_table, e_avg_table, wo, wi):
-    """(f_r |cos theta_i|, pdf); ``aspect`` stretches alpha along the tangent (microfacet.anisotropic_alphas)."""
+def conductor_eval(weight, roughness, aspect, f0, f82, schlick, multiscatter, beckmann, e_table, e_avg_table, wo,
+                   wi):
+    """(f_r |cos theta_i|, pdf); ``aspect`` stretches alpha along the tangent (microfacet.anisotropic_alphas),
+    ``beckmann`` > 0.5 makes it a Beckmann lobe."""
     ax, ay, r = anisotropic_alphas(roughness, aspect)
-    h, val, pdf = ggx_reflection(wo, wi, ax, ay)
+    h, val, pdf = ggx_reflection(wo, wi, ax, ay, beckmann > 0.5)
     if val == 0.0:
         return (0.0, 0.0, 0.0), pdf
     f = mul3(conductor_fresnel(f0, f82, schlick, dot3(wo, h)),
@@ -60,13 +62,14 @@ def conductor_eval(weight, roughness, aspect, f0, f82, schlick, multiscatter, e_
 
 
 @njit
-def conductor_sample(weight, roughness, aspect, f0, f82, schlick, multiscatter, e_table, e_avg_table, wo, u0, u1):
+def conductor_sample(weight, roughness, aspect, f0, f82, schlick, multiscatter, beckmann, e_table, e_avg_table, wo,
+                     u0, u1):
     """(wi, f cos / pdf, pdf, delta); pdf 0 for a reflection below the horizon."""
     ax, ay, r = anisotropic_alphas(roughness, aspect)
-    h, wi, g, delta = ggx_reflection_sample(wo, ax, ay, u0, u1)
+    h, wi, g, delta = ggx_reflection_sample(wo, ax, ay, u0, u1, beckmann > 0.5)
     f = mul3(conductor_fresnel(f0, f82, schlick, dot3(wo, h)),
              _energy(e_table, e_avg_table, wo, r, f0, f82, schlick, multiscatter))
-    pdf = 1.0 if delta else ggx_reflection(wo, wi, ax, ay)[2]
+    pdf = 1.0 if delta else ggx_reflection(wo, wi, ax, ay, beckmann > 0.5)[2]
     return wi, scale3(mul3(weight, f), g), pdf, delta
 
 

@@ -29,8 +29,9 @@ LOBE_PARAMS = {
                 "color": (0.0, 0.0, 0.0)},                          # its multiple-scattering albedo
     # aspect: alpha_x = alpha aspect along the shading tangent, alpha_y = alpha / aspect across it
     # (1: isotropic; the tangent is the program's, integrator/shade_surface.py).
+    # beckmann: 1 for the Beckmann distribution (single scatter), 0 for GGX.
     "conductor": {"weight": (0.0, 0.0, 0.0), "roughness": (0.5,), "aspect": (1.0,), "f0": (1.0, 1.0, 1.0),
-                  "f82": (1.0, 1.0, 1.0), "schlick": (1.0,), "multiscatter": (1.0,)},
+                  "f82": (1.0, 1.0, 1.0), "schlick": (1.0,), "multiscatter": (1.0,), "beckmann": (0.0,)},
     "specular": {"weight": (0.0, 0.0, 0.0), "roughness": (0.5,), "aspect": (1.0,), "eta": (1.5,),
                  "tint": (1.0, 1.0, 1.0), "multiscatter": (1.0,)},
     "glass": {"weight": (0.0, 0.0, 0.0), "roughness": (0.0,), "eta": (1.45,), "refract_only": (0.0,),
@@ -68,6 +69,7 @@ C_F0 = COLUMNS["conductor"]["f0"]
 C_F82 = COLUMNS["conductor"]["f82"]
 C_SCHLICK = COLUMNS["conductor"]["schlick"]
 C_MULTISCATTER = COLUMNS["conductor"]["multiscatter"]
+C_BECKMANN = COLUMNS["conductor"]["beckmann"]
 S_WEIGHT = COLUMNS["specular"]["weight"]
 S_ROUGHNESS = COLUMNS["specular"]["roughness"]
 S_ASPECT = COLUMNS["specular"]["aspect"]

@@ -1,6 +1,9 @@
 """GGX microfacet pieces, scalar kernels: D, height-correlated Smith, visible-normal sampling
 (Heitz 2018), reflection and refraction about a microfacet, the dielectric Fresnel term, and
-lookups into the single-scatter albedo tables that the multiscatter compensation reads.
+lookups into the single-scatter albedo tables that the multiscatter compensation reads. A
+reflection lobe may be Beckmann instead (the Glossy and Metallic BSDFs' distribution): its D, Smith's
+Lambda by Walter et al.'s rational fit (as Cycles), single scatter, its normals sampled from D cos
+(Gaussian slopes) rather than the visible ones.
 
 Local frame, normal +z, the tangent +x; alpha = roughness^2 as in Blender. A reflection lobe may be
 anisotropic, alpha_x along the tangent and alpha_y across it (each clipped to 1, as Cycles clips
@@ -43,6 +46,35 @@ def ggx_lambda_anisotropic(w, ax, ay):
     s2 = w[0] * w[0] + w[1] * w[1]
     a2 = (ax * ax * w[0] * w[0] + ay * ay * w[1] * w[1]) / s2 if s2 > 0.0 else ax * ay
     return ggx_lambda(w[2], a2)
+
+
+@njit(inline="always")
+def beckmann_d(h, ax, ay):
+    z2 = h[2] * h[2]
+    if not z2 > 0.0:
+        return 0.0
+    e = (h[0] * h[0] / (ax * ax) + h[1] * h[1] / (ay * ay)) / z2
+    return math.exp(-e) / (PI * ax * ay * z2 * z2)
+
+
+@njit(inline="always")
+def beckmann_lambda(w, ax, ay):
+    z2 = w[2] * w[2]
+    a2t2 = (ax * ax * w[0] * w[0] + ay * ay * w[1] * w[1]) / max(z2, 1e-300)
+    if a2t2 < 0.39:
+        return 0.0
+    a = 1.0 / math.sqrt(a2t2)
+    return ((0.396 * a - 1.259) * a + 1.0) / ((2.181 * a + 3.535) * a)
+
+
+@njit
+def sample_beckmann_normal(ax, ay, u0, u1):
+    """A normal distributed as D(h) cos theta_h: Beckmann's slopes are Gaussian."""
+    r = math.sqrt(-math.log(max(1.0 - u0, 1e-300)))
+    phi = TWO_PI * u1
+    sx, sy = ax * r * math.cos(phi), ay * r * math.sin(phi)
+    n = math.sqrt(sx * sx + sy * sy + 1.0)
+    return (-sx / n, -sy / n, 1.0 / n)
 
 
 @njit
@@ -136,12 +168,17 @@ def fresnel_dielectric_average_fit(eta):
 
 
 @njit
-def ggx_reflection(wo, wi, ax, ay):
-    """The single-scatter GGX reflection for F = 1: (h, f_r |cos theta_i|, pdf of VNDF sampling);
-    0 and 0 below the horizon or for a mirror."""
+def ggx_reflection(wo, wi, ax, ay, beckmann=False):
+    """The single-scatter GGX (or Beckmann) reflection for F = 1: (h, f_r |cos theta_i|, pdf of
+    ggx_reflection_sample); 0 and 0 below the horizon or for a mirror."""
     h = half_vector(wo, wi)
     if not (wi[2] > 0.0 and ax * ay > DELTA_ALPHA2):
         return h, 0.0, 0.0
+    if beckmann:
+        d = beckmann_d(h, ax, ay)
+        cos_o = max(wo[2], 1e-12)
+        f = d / (4.0 * cos_o * (1.0 + beckmann_lambda(wo, ax, ay) + beckmann_lambda(wi, ax, ay)))
+        return h, f if wo[2] > 0.0 else 0.0, d * h[2] / max(4.0 * abs(dot3(wo, h)), 1e-300)
     if ax == ay:
         a2 = ax * ax
         lo, li = ggx_lambda(wo[2], a2), ggx_lambda(wi[2], a2)
@@ -155,9 +192,18 @@ def ggx_reflection(wo, wi, ax, ay):
 
 
 @njit
-def ggx_reflection_sample(wo, ax, ay, u0, u1):
-    """A reflection off a visible normal: (h, wi, G2/G1 (0 below the horizon), delta)."""
+def ggx_reflection_sample(wo, ax, ay, u0, u1, beckmann=False):
+    """A reflection off a visible normal (Beckmann: a normal from D cos): (h, wi, f / (F pdf) (G2/G1
+    for GGX; 0 below the horizon), delta)."""
     delta = ax * ay <= DELTA_ALPHA2
+    if beckmann and not delta:
+        h = sample_beckmann_normal(ax, ay, u0, u1)
+        wi = reflect(wo, h)
+        c = dot3(wo, h)
+        if not (wi[2] > 0.0 and c > 0.0):
+            return h, wi, 0.0, False
+        g = c / (max(wo[2], 1e-12) * h[2] * (1.0 + beckmann_lambda(wo, ax, ay) + beckmann_lambda(wi, ax, ay)))
+        return h, wi, g, False
     h = (0.0, 0.0, 1.0) if delta else sample_visible_normal(wo, max(ax, 1e-6), max(ay, 1e-6), u0, u1)
     wi = reflect(wo, h)
     if delta:
