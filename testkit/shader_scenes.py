@@ -700,6 +700,33 @@ def coated_spheres():
 SCENES["coated_spheres"] = coated_spheres
 
 
+def coated_emitters():
+    """Emission under a coat, which Cycles dims and tints as the layers below it: a glowing orange
+    Principled sphere under a tinted coat, and a Principled panel whose checker emission is under a
+    partial clear coat, lighting a dim studio's floor (camera rays and light samples both see them
+    through the coat)."""
+    scene = bs._empty()
+    bs._studio(scene, world_color=(0.03, 0.03, 0.04))
+    scene.objects["Key"].data.energy = 20.0
+    glow = _principled_material("CoatedGlow", **{"Base Color": (0.2, 0.2, 0.2, 1), "Roughness": 0.5,
+                                                 "Emission Color": (1.0, 0.5, 0.2, 1), "Emission Strength": 4.0,
+                                                 "Coat Weight": 1.0, "Coat Roughness": 0.1,
+                                                 "Coat Tint": (0.5, 0.7, 1.0, 1)})
+    panel, tree, out = _material("CoatedPanel")
+    bsdf = _principled(tree, out, **{"Base Color": (0.1, 0.1, 0.1, 1), "Emission Strength": 6.0,
+                                     "Coat Weight": 0.8, "Coat Roughness": 0.2, "Coat IOR": 1.7})
+    checker = _node(tree, "ShaderNodeTexChecker", in_3=3.0)
+    _sock(checker.inputs, "Color1").default_value = (1.0, 0.9, 0.6, 1)
+    _sock(checker.inputs, "Color2").default_value = (0.2, 0.4, 1.0, 1)
+    _link(tree, checker.outputs["Color"], bsdf.inputs["Emission Color"])
+    bs._sphere_row(scene, [glow, bs.diffuse_material("Grey", (0.6, 0.6, 0.6))])
+    _card(scene, "Panel", (0.9, 0.4, 0.45), 0.7, panel).rotation_euler[2] = math.radians(-30)
+    return scene
+
+
+SCENES["coated_emitters"] = coated_emitters
+
+
 def anisotropic_spheres():
     """Anisotropic reflection, in the studio, as artists set it up: a brushed Principled metal on the
     default (radial) tangent; a Principled plastic whose highlight is turned 45 degrees by Anisotropic

@@ -343,10 +343,8 @@ class _Walker(ValueCompiler):
                   refract_only=0.0, tint_reflection=0.0, multiscatter=ms, multiscatter_color=t)
         roughness_d = self.value(node, "Diffuse Roughness", color=False) if "Diffuse Roughness" in node.inputs else 0.0
         self.lobe("diffuse", weight, weight=self.each(self.mul, base, dielectric), roughness=roughness_d, color=base)
-        coated = self.coat(node, weight)
+        self.coat(node, weight)
         color, strength = self.value(node, "Emission Color"), self.value(node, "Emission Strength", color=False)
-        if coated and self.b.constant_value(strength) != 0.0 and self.b.constant_value(color, 3) != (0.0, 0.0, 0.0):
-            self.warn(node, "emission under a coat is not dimmed or tinted by it yet")
         self.emission(node, color, strength, weight)
         self.normal(node)
 

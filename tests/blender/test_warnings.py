@@ -246,9 +246,9 @@ def test_a_coat_over_a_bumped_base_warns(bpy_module, scene):
         "keeps the smooth surface (one shading normal per material is supported yet)"]
 
 
-def test_a_coat_over_a_mix_and_under_emission_warns(bpy_module, scene):
-    """One layer stack per material: a coated Principled mixed with another BSDF coats both (named),
-    and its emission is not dimmed by the coat."""
+def test_a_coat_over_a_mix_warns(bpy_module, scene):
+    """One layer stack per material: a coated Principled mixed with another BSDF coats both (named);
+    its emission, dimmed by the coat as in Cycles, needs no warning."""
     bpy = bpy_module
     mat, tree, bsdf, out = _material(bpy)
     bsdf.inputs["Coat Weight"].default_value = 0.5
@@ -259,7 +259,6 @@ def test_a_coat_over_a_mix_and_under_emission_warns(bpy_module, scene):
     tree.links.new(tree.nodes.new("ShaderNodeBsdfDiffuse").outputs[0], mix.inputs[2])
     tree.links.new(mix.outputs[0], out.inputs["Surface"])
     assert _warnings(bpy, scene, mat) == [
-        f"{WHERE}, Principled BSDF: emission under a coat is not dimmed or tinted by it yet",
         f"{WHERE}, Principled BSDF: its coat lies over every BSDF of the material (one layer stack per "
         "material is supported yet)"]
 

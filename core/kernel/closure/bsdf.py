@@ -106,8 +106,9 @@ def layer_albedo(c, m, mu):
 
 
 @njit
-def _under_coat(c, m, mu, w):
-    """w seen through the material's coat from mu (w itself without one)."""
+def under_coat(c, m, mu, w):
+    """w seen through the material's coat from mu (w itself without one): what lies below it, the
+    other lobes and, as in Cycles, the Principled BSDF's emission."""
     if not c.lobes[m] & COAT:
         return w
     p = c.params
@@ -132,7 +133,7 @@ def lobe_weight(c, m, bit, wo):
         w = _row3(p, m, L_WEIGHT)
     else:
         w = _row3(p, m, G_WEIGHT)
-    return _under_coat(c, m, wo[2], w)
+    return under_coat(c, m, wo[2], w)
 
 
 @njit(inline="always")

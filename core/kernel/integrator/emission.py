@@ -5,11 +5,13 @@ A light sample of such a triangle evaluates the program at the sampled point, af
 in the spare scratch (the world's: the vertex's own closures are still in use), as a ray that finds
 the point does at the hit. Its pick probability comes from ``estimates``: the program's mean at four
 points of each triangle, computed once at sync, which only steers the sampling."""
+from ..closure.bsdf import under_coat
+from ..closure.layout import COAT, K_ROUGHNESS, LAYER_COAT
 from ..jit import njit
-from ..math import scale3
+from ..math import dot3, scale3
 from ..ray_kind import light_ray
 from ..shader.context import fill_context
-from ..shader.svm import ST_EMISSION, evaluate
+from ..shader.svm import ST_EMISSION, evaluate, layer_curve
 from .intersect import surface
 from .params import F_PIXEL_ANGLE, F_PIXEL_WIDTH
 
@@ -24,9 +26,15 @@ def emission_at(shading, sh, geo, fopt, m, prim, u, v, d, t, ray):
     ctx = shading.ctx
     fill_context(ctx, geo, prim, u, v, p, ng, ns, d, not entering, t, fopt[F_PIXEL_WIDTH], fopt[F_PIXEL_ANGLE],
                  sh.space, ray)
-    evaluate(sh, m, ctx, shading.reg, shading.state, shading.closures.params)
+    sc = shading.closures
+    mask = evaluate(sh, m, ctx, shading.reg, shading.state, sc.params)
     st = shading.state
-    return (max(st[ST_EMISSION], 0.0), max(st[ST_EMISSION + 1], 0.0), max(st[ST_EMISSION + 2], 0.0))
+    le = (max(st[ST_EMISSION], 0.0), max(st[ST_EMISSION + 1], 0.0), max(st[ST_EMISSION + 2], 0.0))
+    if mask & COAT:                     # the emission under a coat is seen through it (Cycles)
+        sc.lobes[0] = mask
+        layer_curve(sh, sc, m, LAYER_COAT, sc.params[0, K_ROUGHNESS])
+        le = under_coat(sc, 0, -dot3(d, ns), le)
+    return le
 
 
 @njit(nogil=True)

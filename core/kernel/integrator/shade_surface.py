@@ -10,8 +10,8 @@ others give direct light only, through NEE and the BSDF ray that finds an emitte
 import math
 
 from ..closure import bump
-from ..closure.bsdf import bsdf_eval, bsdf_eval_lobes, bsdf_sample
-from ..closure.layout import DIFFUSE, G_ROUGHNESS, GLASS, TRANSLUCENT
+from ..closure.bsdf import bsdf_eval, bsdf_eval_lobes, bsdf_sample, under_coat
+from ..closure.layout import COAT, DIFFUSE, G_ROUGHNESS, GLASS, TRANSLUCENT
 from ..jit import njit
 from ..light import pick, triangle
 from ..light.layout import (
@@ -133,6 +133,10 @@ def next_event(L, geo, closures, scene_closures, lights, shaders, world_shading,
         b1, b2 = triangle.barycentrics(lights.tris, tri, q)
         c = mul3(c, emission_at(world_shading, shaders, geo, fopt, int(lights.tris[tri, TRI_SHADER]),
                                 int(lights.tris[tri, TRI_PRIM]), b1, b2, wi, dist, light_ray(bounce + 1)))
+    elif tri >= 0:
+        emitter = geo.material_ids[int(lights.tris[tri, TRI_PRIM])]
+        if scene_closures.lobes[emitter] & COAT:      # a coated emitter is seen through its coat (Cycles)
+            c = under_coat(scene_closures, emitter, abs(dot3(wi, nq)), c)
     if not max3(c) > 0.0:
         return True
     group = lights.tris[tri, TRI_GROUP] if tri >= 0 else lights.rows[k, GROUP]

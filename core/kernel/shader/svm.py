@@ -537,7 +537,7 @@ def evaluate(sh, m, ctx, reg, state, row):
 
 
 @njit
-def _layer_curve(sh, sc, m, layer, roughness):
+def layer_curve(sh, sc, m, layer, roughness):
     """The layer's Fresnel-blend curve of material m at this roughness, into the scratch row."""
     curves = sh.layer_blend[m, layer]
     x = min(max(roughness, 0.0), 1.0) * (curves.shape[0] - 1)
@@ -559,9 +559,9 @@ def shade_point(shading, sh, geo, m, prim, u, v, p, ng, ns, d, back, t, spread_b
     sc.lobes[0] = mask
     if mask & SPECULAR and mask & DIFFUSE:
         r = anisotropic_alphas(sc.params[0, S_ROUGHNESS], sc.params[0, S_ASPECT])[2]
-        _layer_curve(sh, sc, m, LAYER_SPECULAR, r)
+        layer_curve(sh, sc, m, LAYER_SPECULAR, r)
     if mask & COAT:
-        _layer_curve(sh, sc, m, LAYER_COAT, sc.params[0, K_ROUGHNESS])
+        layer_curve(sh, sc, m, LAYER_COAT, sc.params[0, K_ROUGHNESS])
     state = shading.state
     if state[ST_HAS_NORMAL] != 0.0:
         n = (state[ST_NORMAL], state[ST_NORMAL + 1], state[ST_NORMAL + 2])
