@@ -349,15 +349,14 @@ class _Walker(ValueCompiler):
         self.normal(node)
 
     def coat(self, node, weight):
-        """The Principled coat, as Cycles layers it over the node's other closures (closure/coat.py);
-        whether the node has one."""
+        """The Principled coat, as Cycles layers it over the node's other closures (closure/coat.py)."""
         if "Coat Weight" not in node.inputs:
-            return False
+            return
         amount = self.clamp01(self.value(node, "Coat Weight", color=False))
         if self.b.constant_value(amount) == 0.0 and not self.is_linked(node, "Coat Weight"):
             for name in ("Coat Roughness", "Coat IOR", "Coat Tint", "Coat Normal"):
                 self._mark(node.inputs[name])
-            return False
+            return
         roughness = self.clamp01(self.value(node, "Coat Roughness", color=False))
         tint = self.each(lambda r: self._fold("MAXIMUM", max, r, self.b.const(0.0)), self.value(node, "Coat Tint"))
         self.lobe("coat", weight, weight=self.grey(amount), amount=amount, roughness=roughness, tint=tint,
@@ -372,7 +371,6 @@ class _Walker(ValueCompiler):
                             "where Cycles' unlinked Coat Normal keeps the smooth surface (one shading normal per "
                             "material is supported yet)")
         self._coats.append(node)
-        return True
 
     def output(self, node):
         """The Material Output: its Surface, and a warning for a linked Volume or Displacement."""

@@ -124,6 +124,7 @@ class MeshCollector:
         self.log = log
         self._local = {}
         self._parts = []
+        self._view_layer_values = {}
         self.conversions = 0         # objects converted to a mesh (each once until forgotten)
         self.view_layer = self.scene = None     # where View Layer attributes are looked up
         self.light_groups = {}                  # the view layer's light groups: name -> index
@@ -131,7 +132,7 @@ class MeshCollector:
     def begin(self):
         """Start placing instances again; the converted meshes are kept."""
         self._parts = []
-
+        self._view_layer_values = {}
     def forget(self, name):
         """Convert object ``name`` again at its next instance (its geometry changed)."""
         self._local.pop(name, None)
@@ -167,7 +168,8 @@ class MeshCollector:
             return
         if getattr(obj, "is_holdout", False):
             self.log.warn(obj.name, "the object's Holdout is not supported yet; give it a Holdout shader instead")
-        scoped = instance_values(inst, self.materials.library.attributes, self.view_layer, self.scene)
+        scoped = instance_values(inst, self.materials.library.attributes, self.view_layer, self.scene,
+                                 self._view_layer_values)
         self._parts.append((local, np.array(inst.matrix_world, np.float64), _ray_visibility(obj),
                             (*_object_info(inst), scoped), self.light_groups.get(getattr(obj, "lightgroup", ""), -1)))
 

@@ -14,6 +14,8 @@ NOT_FOUND = (0.0, 0.0, 0.0, 0.0)
 
 
 def _rgba(value):
+    if isinstance(value, str):
+        return None
     if isinstance(value, bool | Number):
         v = float(value)
         return (v, v, v, 1.0)
@@ -49,9 +51,10 @@ def _first(owners, name):
     return NOT_FOUND
 
 
-def instance_values(inst, names, view_layer, scene):
+def instance_values(inst, names, view_layer, scene, per_render):
     """{reserved name: RGBA} of the scoped attribute names among ``names`` for one depsgraph
-    instance (read now: the instance is gone once the depsgraph iterator moves on)."""
+    instance (read now: the instance is gone once the depsgraph iterator moves on). View Layer
+    values are the same for every instance: looked up once into ``per_render`` (a dict)."""
     out = {}
     obj = inst.object
     for name in names:
@@ -64,6 +67,9 @@ def instance_values(inst, names, view_layer, scene):
                 psys = inst.particle_system
                 owners = [psys.settings if psys else None, inst.parent] + owners
             elif scope == "VIEW_LAYER":
-                owners = [view_layer, scene, getattr(scene, "world", None)]
+                if name not in per_render:
+                    per_render[name] = _first([view_layer, scene, getattr(scene, "world", None)], attribute)
+                out[name] = per_render[name]
+                continue
             out[name] = _first(owners, attribute)
     return out

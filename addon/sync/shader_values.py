@@ -220,28 +220,22 @@ class ValueCompiler:
         d = d / max(np.linalg.norm(d), 1e-300)
         direction = b.const(*d)
         n = self._in(node, groups, "Normal", 3)
-        unit = b.scalar_op(O.OP_VECTOR_MATH, (O.VMATH["NORMALIZE"], n, n, n, b.const(0.0)), ins=[(n, 3)], n_out=2)[0]
-        dot = b.scalar_op(O.OP_VECTOR_MATH, (O.VMATH["DOT_PRODUCT"], direction, unit, unit, b.const(0.0)),
-                          ins=[(unit, 3)], n_out=2)[1]
+        dot = b.vector_math("DOT_PRODUCT", direction, b.vector_math("NORMALIZE", n)[0])[1]
         return {"Normal": (direction, 3), "Dot": (dot, 1)}
 
     def val_ShaderNodeCameraData(self, node, groups):
         """Cycles' Camera Data: the shading point in camera space (z forward), normalised, its z, its
         length (for the world, whose point is the direction, Cycles' own: that direction taken as a point)."""
         b = self.b
+        point = []                  # compiled once, for whichever outputs are read
 
         def camera_point():
-            return self.transform("WORLD", "CAMERA", "POINT", b.context(O.CTX_P, 3))
-
-        def vector_math(name):
-            def compile_output():
-                c = camera_point()
-                vec, val = b.scalar_op(O.OP_VECTOR_MATH, (O.VMATH[name], c, c, c, b.const(0.0)), ins=[(c, 3)],
-                                       n_out=2)
-                return (vec, 3) if name == "NORMALIZE" else (val, 1)
-            return compile_output
-        return {"View Vector": vector_math("NORMALIZE"), "View Z Depth": lambda: (camera_point() + 2, 1),
-                "View Distance": vector_math("LENGTH")}
+            if not point:
+                point.append(self.transform("WORLD", "CAMERA", "POINT", b.context(O.CTX_P, 3)))
+            return point[0]
+        return {"View Vector": lambda: (b.vector_math("NORMALIZE", camera_point())[0], 3),
+                "View Z Depth": lambda: (camera_point() + 2, 1),
+                "View Distance": lambda: (b.vector_math("LENGTH", camera_point())[1], 1)}
 
     def _reflection(self):
         """The view direction mirrored about the shading normal (world space); for the world, the
@@ -250,10 +244,8 @@ class ValueCompiler:
         if self.background:
             return b.context(O.CTX_I, 3), 3
         i, n = b.context(O.CTX_I, 3), b.context(O.CTX_N, 3)
-        minus_i = b.scalar_op(O.OP_VECTOR_MATH, (O.VMATH["SCALE"], i, i, i, b.const(-1.0)),
-                              ins=[(i, 3)], n_out=2)[0]
-        return b.scalar_op(O.OP_VECTOR_MATH, (O.VMATH["REFLECT"], minus_i, n, n, b.const(0.0)),
-                           ins=[(minus_i, 3), (n, 3)], n_out=2)[0], 3
+        minus_i = b.vector_math("SCALE", i, scale=b.const(-1.0))[0]
+        return b.vector_math("REFLECT", minus_i, n)[0], 3
 
     def val_ShaderNodeUVMap(self, node, groups):
         if getattr(node, "uv_map", ""):
@@ -641,8 +633,7 @@ class ValueCompiler:
         ins = [s for s in node.inputs]
         a, c, d = (self.input_value(node, k, 3, groups) if ins[k].enabled else b.const(0, 0, 0) for k in range(3))
         s = self.input_value(node, 3, 1, groups) if ins[3].enabled else b.const(1.0)
-        vec, val = b.scalar_op(O.OP_VECTOR_MATH, (O.VMATH[node.operation], a, c, d, s),
-                               ins=[(a, 3), (c, 3), (d, 3), (s, 1)], n_out=2)
+        vec, val = b.vector_math(node.operation, a, c, d, s)
         return {"Vector": (vec, 3), "Value": (val, 1)}
 
     def val_ShaderNodeBump(self, node, groups):
@@ -677,18 +668,14 @@ class ValueCompiler:
             b.needs.add("tangent")
         elif space != "WORLD":
             flip = -1.0 if space.startswith("BLENDER") else 1.0
-            n = self._multiply_add(color, b.const(2.0, 2.0 * flip, 2.0 * flip), b.const(-1.0, -flip, -flip))
+            n = b.vector_math("MULTIPLY_ADD", color, b.const(2.0, 2.0 * flip, 2.0 * flip),
+                              b.const(-1.0, -flip, -flip))[0]
             if space != "BLENDER_WORLD":
                 n = self.transform("OBJECT", "WORLD", "NORMAL", n, node=node)
-            color = self._multiply_add(n, b.const(0.5, 0.5, 0.5), b.const(0.5, 0.5, 0.5))
+            color = b.vector_math("MULTIPLY_ADD", n, b.const(0.5, 0.5, 0.5), b.const(0.5, 0.5, 0.5))[0]
         out = b.scalar_op(O.OP_NORMAL_MAP, (O.NMAP["TANGENT" if space == "TANGENT" else "WORLD"], strength, color),
                           ins=[(strength, 1), (color, 3)], reads_context=True)
         return {"Normal": (out, 3)}
-
-    def _multiply_add(self, a, scale, offset):
-        b = self.b
-        return b.scalar_op(O.OP_VECTOR_MATH, (O.VMATH["MULTIPLY_ADD"], a, scale, offset, b.const(0.0)),
-                           ins=[(a, 3), (scale, 3), (offset, 3)], n_out=2)[0]
 
     # -- converter ---------------------------------------------------------------------------
     def val_ShaderNodeMath(self, node, groups):

@@ -113,6 +113,15 @@ class ProgramBuilder:
                   outs=[(out, 1)])
         return out
 
+    def vector_math(self, name, a, b=None, c=None, scale=None):
+        """(vector, value) registers of the Vector Math operation ``name`` (inputs b, c default to a,
+        which the operation then ignores; scale to 1)."""
+        b = a if b is None else b
+        c = a if c is None else c
+        scale = self.const(1.0) if scale is None else scale
+        return self.scalar_op(O.OP_VECTOR_MATH, (O.VMATH[name], a, b, c, scale),
+                              ins=[(a, 3), (b, 3), (c, 3), (scale, 1)], n_out=2)
+
     def scalar_op(self, op, args, ins, out_width=3, n_out=1, reads_context=False, after=()):
         """An instruction whose outputs follow ``args`` (``n_out`` of them, allocated here: the first of
         width ``out_width``, the others floats), then the options ``after`` (enum values, flags)."""
