@@ -727,6 +727,45 @@ def coated_emitters():
 SCENES["coated_emitters"] = coated_emitters
 
 
+def sheen_fabrics():
+    """Sheen as artists use it for cloth, in the studio with a rim light behind the row: a dark red
+    velvet (a Principled sheen over a rough base, its weave a noise Bump), a satin whose sheen lies
+    over a coat, a blue cloth whose sheen a checker sets through a Mix node, and a Sheen BSDF mixed
+    half and half with a green Diffuse BSDF."""
+    scene = bs._empty()
+    bs._studio(scene)
+    bs._light(scene, "Rim", "AREA", (0.3, 2.2, 1.6), (-62, 0, 0), shape="RECTANGLE", size=2.5, size_y=0.6,
+              energy=120.0)
+    velvet, tree, out = _material("Velvet")
+    bsdf = _principled(tree, out, **{"Base Color": (0.15, 0.02, 0.05, 1), "Roughness": 0.8, "Sheen Weight": 1.0,
+                                     "Sheen Roughness": 0.4, "Sheen Tint": (1.0, 0.7, 0.8, 1)})
+    weave = _node(tree, "ShaderNodeTexNoise", in_2=40.0)
+    bump = _node(tree, "ShaderNodeBump", in_0=0.3)
+    _link(tree, weave.outputs["Fac"], bump.inputs["Height"])
+    _link(tree, bump.outputs["Normal"], bsdf.inputs["Normal"])
+    satin = _principled_material("Satin", **{"Base Color": (0.8, 0.6, 0.2, 1), "Roughness": 0.5, "Coat Weight": 0.6,
+                                             "Coat Roughness": 0.2, "Sheen Weight": 0.8, "Sheen Roughness": 0.2})
+    cloth, tree, out = _material("PatchyCloth")
+    bsdf = _principled(tree, out, **{"Base Color": (0.05, 0.1, 0.4, 1), "Roughness": 0.9, "Sheen Roughness": 0.6,
+                                     "Sheen Tint": (0.8, 0.9, 1.0, 1)})
+    _checker_mix(tree, 4.0, 0.0, 1.0, bsdf.inputs["Sheen Weight"])
+    mixed, tree, out = _material("SheenBSDF")
+    sheen = _node(tree, "ShaderNodeBsdfSheen")
+    sheen.inputs["Color"].default_value = (0.9, 0.95, 0.8, 1)
+    sheen.inputs["Roughness"].default_value = 0.3
+    green = _node(tree, "ShaderNodeBsdfDiffuse")
+    green.inputs["Color"].default_value = (0.05, 0.3, 0.08, 1)
+    half = _node(tree, "ShaderNodeMixShader", in_0=0.5)
+    _link(tree, green.outputs[0], half.inputs[1])
+    _link(tree, sheen.outputs[0], half.inputs[2])
+    _link(tree, half.outputs[0], out.inputs["Surface"])
+    bs._sphere_row(scene, [velvet, satin, cloth, mixed])
+    return scene
+
+
+SCENES["sheen_fabrics"] = sheen_fabrics
+
+
 def anisotropic_spheres():
     """Anisotropic reflection, in the studio, as artists set it up: a brushed Principled metal on the
     default (radial) tangent; a Principled plastic whose highlight is turned 45 degrees by Anisotropic

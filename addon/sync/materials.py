@@ -39,7 +39,7 @@ class _Walker(ValueCompiler):
         self._read = {}          # node pointer -> identifiers of the inputs its translator accounted for
         self._checked = set()
         self._bsdfs = []         # (node, whether its Normal is linked), for the one-normal warning
-        self._coats = []         # the Principled BSDFs with a coat, for the one-stack warning
+        self._layers = []        # (Principled BSDF, "coat" or "sheen") of each layer, for the one-stack warning
         self._tangents = []      # the BSDFs that set the anisotropic lobes' tangent, for the one-tangent warning
         self._init_values()
 
@@ -319,8 +319,7 @@ class _Walker(ValueCompiler):
         level = self.constant(node, "Specular IOR Level", color=False) if "Specular IOR Level" in node.inputs else 0.5
         tint = self.value(node, "Specular Tint") if "Specular Tint" in node.inputs else None
         transmission = self.clamp01(self.value(node, "Transmission Weight", color=False))
-        self.ignored(node, (("Sheen Weight", 0.0, "Sheen Roughness", "Sheen Tint"),
-                            ("Subsurface Weight", 0.0, "Subsurface Radius", "Subsurface Scale", "Subsurface IOR",
+        self.ignored(node, (("Subsurface Weight", 0.0, "Subsurface Radius", "Subsurface Scale", "Subsurface IOR",
                              "Subsurface Anisotropy"),
                             ("Thin Wall", False),
                             ("Transmission Dispersion Scale", 0.0, "Transmission Dispersion Abbe Number"),
@@ -344,6 +343,7 @@ class _Walker(ValueCompiler):
         roughness_d = self.value(node, "Diffuse Roughness", color=False) if "Diffuse Roughness" in node.inputs else 0.0
         self.lobe("diffuse", weight, weight=self.each(self.mul, base, dielectric), roughness=roughness_d, color=base)
         self.coat(node, weight)
+        self.sheen(node, weight)
         color, strength = self.value(node, "Emission Color"), self.value(node, "Emission Strength", color=False)
         self.emission(node, color, strength, weight)
         self.normal(node)
@@ -370,7 +370,30 @@ class _Walker(ValueCompiler):
             self.warn(node, f"the coat takes the Normal (driven by {describe_drivers(node.inputs['Normal'])[0]}), "
                             "where Cycles' unlinked Coat Normal keeps the smooth surface (one shading normal per "
                             "material is supported yet)")
-        self._coats.append(node)
+        self._layers.append((node, "coat"))
+
+    def sheen(self, node, weight):
+        """The Principled sheen, as Cycles layers it over the node's other closures and its emission
+        (closure/sheen.py)."""
+        if "Sheen Weight" not in node.inputs:
+            return
+        amount = self._fold("MAXIMUM", max, self.value(node, "Sheen Weight", color=False), self.b.const(0.0))
+        if self.b.constant_value(amount) == 0.0 and not self.is_linked(node, "Sheen Weight"):
+            for name in ("Sheen Roughness", "Sheen Tint"):
+                self._mark(node.inputs[name])
+            return
+        tint = self.each(lambda r: self._fold("MAXIMUM", max, r, self.b.const(0.0)), self.value(node, "Sheen Tint"))
+        cover = self.each(self.mul, tint, amount)
+        self.lobe("sheen", weight, weight=cover, cover=cover,
+                  roughness=self.clamp01(self.value(node, "Sheen Roughness", color=False)))
+        self._layers.append((node, "sheen"))
+
+    def node_ShaderNodeBsdfSheen(self, node, weight):
+        if getattr(node, "distribution", "MICROFIBER") != "MICROFIBER":
+            self.warn(node, f"distribution {enum_name(node, 'distribution')} is not supported yet; using Microfiber")
+        self.lobe("sheen", weight, weight=self.value(node, "Color"),
+                  roughness=self.clamp01(self.value(node, "Roughness", color=False)))
+        self.normal(node)
 
     def output(self, node):
         """The Material Output: its Surface, and a warning for a linked Volume or Displacement."""
@@ -382,9 +405,11 @@ class _Walker(ValueCompiler):
         if len(self._tangents) > 1:
             self.warn(self._tangents[-1], "its tangent applies to every anisotropic BSDF of the material (only one "
                                           "tangent per material is supported yet)")
-        if self._coats and len(self._bsdfs) > 1:
-            self.warn(self._coats[-1], "its coat lies over every BSDF of the material (one layer stack per "
-                                       "material is supported yet)")
+        if self._layers and len(self._bsdfs) > 1:
+            top = self._layers[-1][0]
+            layers = " and ".join(name for n, name in self._layers if n == top)
+            self.warn(top, f"its {layers} {'lie' if ' and ' in layers else 'lies'} over every BSDF of the material "
+                           "(one layer stack per material is supported yet)")
         if "Thickness" in node.inputs:          # read by EEVEE only, not by Cycles
             self._mark(node.inputs["Thickness"])
         self.check_inputs(node)

@@ -12,8 +12,7 @@ ray's SHADOW flag is what a surface it crosses sees (Light Path's Is Shadow Ray)
 A visibility is a pair of masks: the kinds of ray that see a light (CAMERA, DIFFUSE, GLOSSY and
 TRANSMIT bits, as Blender's Ray Visibility checkboxes) and the closure lobes its light samples reach.
 """
-from .closure.layout import COAT, CONDUCTOR, GLASS, SPECULAR, TRANSLUCENT
-from .closure.layout import DIFFUSE as DIFFUSE_LOBE
+from .closure.layout import COAT, CONDUCTOR, DIFFUSE_KINDS, GLASS, SPECULAR
 
 DIFFUSE = 1
 GLOSSY = 2
@@ -37,12 +36,12 @@ RAY_VISIBILITY = ("camera", "diffuse", "glossy", "transmission")
 
 def visibility_masks(visible_to):
     """(rays, lobes) for the names of RAY_VISIBILITY that see a light: as Cycles, diffuse visibility
-    covers the diffuse lobes (reflection and the translucent one), glossy the glossy reflection lobes
+    covers the diffuse lobes (reflection, the translucent one and the sheen), glossy the glossy reflection lobes
     (conductor, dielectric layer, coat); the
     glass lobe, glossy and transmissive at once, is left out only when both are off (Cycles leaves a
     refraction-only closure out with Transmission alone; here it is the glass lobe's too)."""
     rays = lobes = 0
-    for name, ray, lobe in (("camera", CAMERA, 0), ("diffuse", DIFFUSE, DIFFUSE_LOBE | TRANSLUCENT),
+    for name, ray, lobe in (("camera", CAMERA, 0), ("diffuse", DIFFUSE, DIFFUSE_KINDS),
                             ("glossy", GLOSSY, CONDUCTOR | SPECULAR | GLASS | COAT), ("transmission", TRANSMIT, GLASS)):
         if name in visible_to:
             rays, lobes = rays | ray, lobes | lobe

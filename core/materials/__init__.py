@@ -14,6 +14,7 @@ from ..kernel.closure.layout import COLUMNS, LAYER_COAT, LAYER_SPECULAR, N_COLUM
 from .bsdf import BSDF, launch
 from .lobe import LOBES, Lobe
 from .microfacet import AlbedoTable, GlassAlbedoTable, fresnel_blend_curve
+from .sheen import SheenTable
 
 _BLEND_NODES = 64          # fresnel_blend_curve's default n_mu
 
@@ -62,6 +63,11 @@ class Material:
 DEFAULT_MATERIAL = Material("Default")
 
 
+def shared_tables():
+    """The closure tables' fields every material shares: the microfacet albedo tables and the sheen's."""
+    return (AlbedoTable.table(), AlbedoTable.average(), *GlassAlbedoTable.tables(), SheenTable.table())
+
+
 def _closure_rows(materials):
     """(M, N_COLUMNS) lobe parameters (defaults where a material leaves one out; weights >= 0) and
     the (M,) lobe masks."""
@@ -93,9 +99,7 @@ class MaterialTable:
         self.emission_varying = np.array([m.emission_varying for m in materials], np.bool_).reshape(-1)
         self.has_emission = bool(len(self.emission) and (self.emission.max() > 0 or self.emission_varying.any()))
         self.threads = threads
-        glass_e, glass_e_avg = GlassAlbedoTable.tables()
-        self.closures = Closures(params, masks, self._layer_blend(params, masks), AlbedoTable.table(),
-                                 AlbedoTable.average(), glass_e, glass_e_avg)
+        self.closures = Closures(params, masks, self._layer_blend(params, masks), *shared_tables())
         programs = [m.program for m in materials]
         self.programs = [p for p in programs if p is not None]
         self.library = self.programs[0].library if self.programs else None

@@ -84,9 +84,8 @@ def scratch(shaders, closures=None):
     from ..kernel.shader.svm import N_STATE
     if closures is None:
         from ..kernel.closure.layout import Closures
-        from ..materials.microfacet import AlbedoTable, GlassAlbedoTable
-        closures = Closures(np.zeros((1, N_COLUMNS)), np.zeros(1, np.int64), np.zeros((1, 2, 1)), AlbedoTable.table(),
-                            AlbedoTable.average(), *GlassAlbedoTable.tables())
+        from ..materials import shared_tables
+        closures = Closures(np.zeros((1, N_COLUMNS)), np.zeros(1, np.int64), np.zeros((1, 2, 1)), *shared_tables())
     row = closures._replace(params=np.zeros((1, N_COLUMNS)), lobes=np.zeros(1, np.int64),
                             layer_blend=np.zeros((1, 2, closures.layer_blend.shape[2])))
     return Shading(neutral_context(), np.zeros(size), np.zeros(N_STATE), row)

@@ -68,7 +68,7 @@ COMPARED = ["cornell", "cornell_emissive", "sun_plane", "uniform_world", "depth_
                "lamp_visibility", "transparent_glass", "transparent_cards",
                "shadowless_sphere", "mesh_attributes", "coated_spheres", "textured_emission", "object_info",
                "lamp_nodes", "anisotropic_spheres", "camera_spaces", "light_groups", "translucent_leaves",
-               "holdout_matte", "object_visibility", "beckmann_spheres", "coated_emitters"]
+               "holdout_matte", "object_visibility", "beckmann_spheres", "coated_emitters", "sheen_fabrics"]
 
 
 @pytest.mark.parametrize("name", COMPARED)

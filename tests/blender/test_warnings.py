@@ -114,8 +114,8 @@ def test_mix_shader_with_a_transparent_bsdf_is_supported(bpy_module, scene):
 
 
 def test_mix_shader_with_an_unsupported_bsdf(bpy_module, scene):
-    assert _warnings(bpy_module, scene, _mix_with_diffuse(bpy_module, "ShaderNodeBsdfSheen")) == [
-        f"{WHERE}, Sheen BSDF: this node is not supported yet; rendering it as grey diffuse"]
+    assert _warnings(bpy_module, scene, _mix_with_diffuse(bpy_module, "ShaderNodeBsdfToon")) == [
+        f"{WHERE}, Toon BSDF: this node is not supported yet; rendering it as grey diffuse"]
 
 
 def test_texture_inside_a_node_group_is_found(bpy_module, scene):
@@ -219,16 +219,16 @@ def test_set_but_unsupported_inputs_are_listed(bpy_module, scene):
     bpy = bpy_module
     mat, tree, bsdf, _ = _material(bpy)
     bsdf.inputs["Coat Weight"].default_value = 0.25
-    tree.links.new(tree.nodes.new("ShaderNodeTexNoise").outputs["Fac"], bsdf.inputs["Sheen Weight"])
+    tree.links.new(tree.nodes.new("ShaderNodeTexNoise").outputs["Fac"], bsdf.inputs["Thin Film Thickness"])
     normal_map = tree.nodes.new("ShaderNodeNormalMap")
     tree.links.new(normal_map.outputs[0], bsdf.inputs["Coat Normal"])
-    tree.links.new(tree.nodes.new("ShaderNodeTexWave").outputs[0], bsdf.inputs["Sheen Tint"])
+    tree.links.new(tree.nodes.new("ShaderNodeTexWave").outputs[0], bsdf.inputs["Thin Film IOR"])
     tree.links.new(tree.nodes.new("ShaderNodeTexMagic").outputs[0], bsdf.inputs["Subsurface Radius"])
     assert _warnings(bpy, scene, mat) == [
-        f"{WHERE}, Principled BSDF: not supported yet, ignored: Sheen Weight driven by Noise Texture",
+        f"{WHERE}, Principled BSDF: not supported yet, ignored: Thin Film Thickness driven by Noise Texture",
         f"{WHERE}, Principled BSDF: Coat Normal (driven by Normal Map) is not supported yet; the coat uses "
         "the BSDF's Normal (one shading normal per material)",
-        f"{WHERE}, Principled BSDF: Sheen Tint is driven by Wave Texture, which is not supported yet; "
+        f"{WHERE}, Principled BSDF: Thin Film IOR is driven by Wave Texture, which is not supported yet; "
         "the link is ignored"]          # Subsurface Radius is moot: Subsurface Weight is 0, as in Cycles
 
 
@@ -261,6 +261,25 @@ def test_a_coat_over_a_mix_warns(bpy_module, scene):
     assert _warnings(bpy, scene, mat) == [
         f"{WHERE}, Principled BSDF: its coat lies over every BSDF of the material (one layer stack per "
         "material is supported yet)"]
+
+
+def test_sheen_layers_and_the_velvet_distribution_are_named(bpy_module, scene):
+    """A Principled sheen and coat mixed with another BSDF lie over both (named together); the Sheen
+    BSDF's Ashikhmin velvet is rendered as microfiber and says so."""
+    bpy = bpy_module
+    mat, tree, bsdf, out = _material(bpy)
+    bsdf.inputs["Coat Weight"].default_value = 0.5
+    bsdf.inputs["Sheen Weight"].default_value = 1.0
+    mix = tree.nodes.new("ShaderNodeMixShader")
+    tree.links.new(bsdf.outputs[0], mix.inputs[1])
+    velvet = tree.nodes.new("ShaderNodeBsdfSheen")
+    velvet.distribution = "ASHIKHMIN"
+    tree.links.new(velvet.outputs[0], mix.inputs[2])
+    tree.links.new(mix.outputs[0], out.inputs["Surface"])
+    assert sorted(_warnings(bpy, scene, mat)) == sorted([
+        f"{WHERE}, Sheen BSDF: distribution Ashikhmin is not supported yet; using Microfiber",
+        f"{WHERE}, Principled BSDF: its coat and sheen lie over every BSDF of the material (one layer stack per "
+        "material is supported yet)"])
 
 
 def test_two_tangents_in_one_material_warn_and_glass_anisotropy_is_named(bpy_module, scene):

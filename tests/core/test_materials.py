@@ -185,6 +185,66 @@ def test_translucent_sampler_and_furnace(mu):
     assert np.all(bsdf.eval(wo, wi * [1, 1, -1])[0] == 0)
 
 
+def _off_axis(mu, n, azimuth=0.6):
+    s = np.sqrt(1 - mu * mu)
+    return np.tile([s * np.cos(azimuth), s * np.sin(azimuth), mu], (n, 1))
+
+
+@pytest.mark.parametrize("roughness", [0.1, 0.5, 1.0])
+@pytest.mark.parametrize("mu", [0.9, 0.4, 0.1])
+def test_sheen_sampler_matches_pdf(roughness, mu):
+    """The transformed-cosine sampler against the density eval reports (chi^2), from a viewer off
+    both axes, so the lobe's frame turns with it."""
+    check_sampler("sheen", _off_axis(mu, N), roughness=roughness, weight=(1, 1, 1))
+
+
+@pytest.mark.parametrize("roughness", [0.25, 0.5, 0.75, 1.0])
+@pytest.mark.parametrize("mu", [1.0, 0.5, 0.15])
+def test_sheen_density_is_normalised_and_weighs_its_albedo(roughness, mu):
+    """The LTC density integrates to 1 over the hemisphere (its samples all lie above), so f cos
+    integrates to the fitted albedo: a midpoint quadrature of eval against the table's value."""
+    from ovtigre.core.materials.sheen import SheenTable
+    nt, nphi = 400, 200
+    c = (np.arange(nt) + 0.5) / nt
+    f = (np.arange(nphi) + 0.5) / nphi * 2 * np.pi
+    cc, ff = np.meshgrid(c, f, indexing="ij")
+    s = np.sqrt(1 - cc ** 2)
+    dirs = np.stack([s * np.cos(ff), s * np.sin(ff), cc], -1).reshape(-1, 3)
+    wo = _off_axis(mu, len(dirs))
+    fr, pdf = lobe_bsdf("sheen", wo, roughness=roughness, weight=(1, 1, 1)).eval(wo, dirs)
+    cell = (1.0 / nt) * (2 * np.pi / nphi)
+    table = SheenTable.table()
+    i, j = roughness * 31, mu * 31
+    i0, j0 = min(int(i), 30), min(int(j), 30)
+    ti, tj = i - i0, j - j0
+    albedo = ((1 - ti) * ((1 - tj) * table[2, i0, j0] + tj * table[2, i0, j0 + 1])
+              + ti * ((1 - tj) * table[2, i0 + 1, j0] + tj * table[2, i0 + 1, j0 + 1]))
+    assert albedo > 0.0
+    assert abs(pdf.sum() * cell - 1.0) < 5e-3, pdf.sum() * cell
+    assert abs(fr[:, 0].sum() * cell - albedo) < 5e-3 * albedo, (fr[:, 0].sum() * cell, albedo)
+
+
+@pytest.mark.parametrize("roughness", [0.5, 0.9])
+@pytest.mark.parametrize("mu", [0.7, 0.25])
+def test_principled_sheen_over_white_diffuse_conserves_energy(roughness, mu):
+    """Cycles' layering: the sheen dims the base by its albedo, so white sheen over a white
+    Lambertian base reflects everything (white furnace: mean sample weight 1), and a sheen that
+    covers nothing (the Sheen BSDF) adds its albedo on top. (Each lobe's f cos is its albedo times
+    its pdf and lobes are picked by albedo, so the weights are constant: the floor is round-off.)"""
+    wo = _off_axis(mu, N)
+    sheen = {"weight": (1, 1, 1), "roughness": roughness}
+    layered = MaterialTable([Material("Velvet", diffuse=(1, 1, 1), lobes={"sheen": {**sheen, "cover": (1, 1, 1)}})])
+    _, w, _, _ = layered.bsdf(np.zeros(N, int), wo).sample(wo, uniforms(N, 21))
+    se = w[:, 0].std() / np.sqrt(N)
+    assert abs(w[:, 0].mean() - 1.0) < max(4 * se, 1e-9), (w[:, 0].mean(), se)
+    added = MaterialTable([Material("Added", diffuse=(1, 1, 1), lobes={"sheen": sheen})])
+    _, w2, _, _ = added.bsdf(np.zeros(N, int), wo).sample(wo, uniforms(N, 22))
+    _, ws, _, _ = lobe_bsdf("sheen", wo, **sheen).sample(wo, uniforms(N, 23))
+    expected = 1.0 + ws[:, 0].mean()
+    se2 = np.hypot(w2[:, 0].std(), ws[:, 0].std()) / np.sqrt(N)
+    assert ws[:, 0].mean() > 0.01 and abs(w2[:, 0].mean() - expected) < max(4 * se2, 1e-9), (w2[:, 0].mean(), expected)
+
+
 def test_reciprocity_and_non_negativity():
     n = 20000
     u = uniforms(2 * n, 6)

@@ -7,7 +7,8 @@ produce) scores 0. The pick spends the direction's first random number and resca
 samples each lobe gets keep their 2-D stratification. A lobe that is a delta at the point (a
 mirror) is returned as such, without MIS. A material of one lobe returns that lobe's own sample.
 The diffuse under a specular layer is weighted by 1 - the layer's albedo from wo (Cycles'
-Principled layering), and every lobe under a coat by the coat's factor (closure/coat.py). A
+Principled layering), every lobe under a coat by the coat's factor (closure/coat.py), and every
+lobe under a Principled sheen, the coat included, by what the sheen leaves (closure/sheen.py). A
 material's transparency (layout.TRANSPARENT) is no lobe here: the integrator passes through it
 (integrator/transparency.py).
 
@@ -18,7 +19,7 @@ glossy lobes and leaves the diffuse on the bumped normal (closure/bump.py).
 from numba import prange
 
 from ..jit import njit
-from ..math import add3, dot3, luminance, orthonormal_basis, scale3, to_world
+from ..math import add3, dot3, luminance, orthonormal_basis, scale3, to_local, to_world
 from .coat import coat_below, coat_eval, coat_sample
 from .conductor import conductor_albedo_hint, conductor_eval, conductor_sample
 from .dielectric import specular_albedo_hint, specular_eval, specular_layer_albedo, specular_sample
@@ -67,13 +68,18 @@ from .layout import (
     S_ROUGHNESS,
     S_TINT,
     S_WEIGHT,
+    SH_COVER,
+    SH_ROUGHNESS,
+    SH_WEIGHT,
+    SHEEN,
     SPECULAR,
     TRANSLUCENT,
 )
 from .microfacet import anisotropic_alphas
+from .sheen import sheen_below, sheen_eval, sheen_ltc, sheen_sample
 from .translucent import translucent_eval, translucent_sample
 
-N_LOBES = 7            # bit positions; the transparency's (4) is never in a BSDF mask
+N_LOBES = 9            # bit positions; the transparency's (4) and the holdout's (7) are never in a BSDF mask
 ZERO3 = (0.0, 0.0, 0.0)
 UP = (0.0, 0.0, 1.0)
 
@@ -106,23 +112,34 @@ def layer_albedo(c, m, mu):
 
 
 @njit
-def under_coat(c, m, mu, w):
-    """w seen through the material's coat from mu (w itself without one): what lies below it, the
-    other lobes and, as in Cycles, the Principled BSDF's emission."""
-    if not c.lobes[m] & COAT:
+def _under_sheen(c, m, mu, w):
+    if not c.lobes[m] & SHEEN:
         return w
     p = c.params
-    k = coat_below(p[m, K_AMOUNT], p[m, K_ETA], _row3(p, m, K_TINT), mu, _blend(c, m, LAYER_COAT, mu))
-    return (w[0] * k[0], w[1] * k[1], w[2] * k[2])
+    return scale3(w, sheen_below(_row3(p, m, SH_COVER), sheen_ltc(c.sheen_ltc, mu, p[m, SH_ROUGHNESS])[2]))
+
+
+@njit
+def under_layers(c, m, mu, w):
+    """w seen through the material's sheen and coat from mu (w itself without them): what lies below
+    them, the other lobes and, as in Cycles, the Principled BSDF's emission."""
+    if c.lobes[m] & COAT:
+        p = c.params
+        k = coat_below(p[m, K_AMOUNT], p[m, K_ETA], _row3(p, m, K_TINT), mu, _blend(c, m, LAYER_COAT, mu))
+        w = (w[0] * k[0], w[1] * k[1], w[2] * k[2])
+    return _under_sheen(c, m, mu, w)
 
 
 @njit
 def lobe_weight(c, m, bit, wo):
     """The colour weight of one lobe at the point (under its layers: the diffuse's under the
-    specular layer, all but the coat under the coat)."""
+    specular layer, all but the coat under the coat, all but the sheen under the sheen); the
+    sheen's includes its albedo from wo."""
     p = c.params
+    if bit == SHEEN:
+        return scale3(_row3(p, m, SH_WEIGHT), sheen_ltc(c.sheen_ltc, wo[2], p[m, SH_ROUGHNESS])[2])
     if bit == COAT:
-        return _row3(p, m, K_WEIGHT)
+        return _under_sheen(c, m, wo[2], _row3(p, m, K_WEIGHT))
     if bit == DIFFUSE:
         w = scale3(_row3(p, m, D_WEIGHT), 1.0 - layer_albedo(c, m, wo[2]))
     elif bit == CONDUCTOR:
@@ -133,7 +150,7 @@ def lobe_weight(c, m, bit, wo):
         w = _row3(p, m, L_WEIGHT)
     else:
         w = _row3(p, m, G_WEIGHT)
-    return under_coat(c, m, wo[2], w)
+    return under_layers(c, m, wo[2], w)
 
 
 @njit(inline="always")
@@ -148,10 +165,15 @@ def lobe_eval(c, m, bit, wo, wi, nd, entering):
     if bit == DIFFUSE:
         return diffuse_eval(lobe_weight(c, m, DIFFUSE, wo), p[m, D_ROUGHNESS], _row3(p, m, D_COLOR), dot3(wi, nd),
                             dot3(wo, nd), dot3(wi, wo))
-    if bit == COAT:
-        return coat_eval(_row3(p, m, K_WEIGHT), p[m, K_ROUGHNESS], p[m, K_ETA], p[m, K_MULTISCATTER], c.ggx_e,
-                         c.ggx_e_avg, wo, wi)
+    if bit == SHEEN:                    # on the diffuse lobe's normal, as Cycles' sheen takes the bumped one
+        if nd[2] != 1.0:
+            t, b = orthonormal_basis(nd)
+            wo, wi = to_local(wo, t, b, nd), to_local(wi, t, b, nd)
+        a, b, albedo = sheen_ltc(c.sheen_ltc, wo[2], p[m, SH_ROUGHNESS])
+        return sheen_eval(scale3(_row3(p, m, SH_WEIGHT), albedo), a, b, wo, wi)
     w = lobe_weight(c, m, bit, wo)
+    if bit == COAT:
+        return coat_eval(w, p[m, K_ROUGHNESS], p[m, K_ETA], p[m, K_MULTISCATTER], c.ggx_e, c.ggx_e_avg, wo, wi)
     if bit == TRANSLUCENT:
         return translucent_eval(w, wi[2])
     if bit == CONDUCTOR:
@@ -179,10 +201,18 @@ def lobe_sample(c, m, bit, wo, nd, entering, u0, u1, u3):
                                   dot3(wi, wo))
             w = scale3(f, 1.0 / pdf) if pdf > 0.0 else ZERO3
         return wi, w, pdf, delta
-    if bit == COAT:
-        return coat_sample(_row3(p, m, K_WEIGHT), p[m, K_ROUGHNESS], p[m, K_ETA], p[m, K_MULTISCATTER],
-                           c.ggx_e, c.ggx_e_avg, wo, u0, u1)
+    if bit == SHEEN:
+        if nd[2] == 1.0:
+            a, b, albedo = sheen_ltc(c.sheen_ltc, wo[2], p[m, SH_ROUGHNESS])
+            return sheen_sample(scale3(_row3(p, m, SH_WEIGHT), albedo), a, b, wo, u0, u1)
+        t, b = orthonormal_basis(nd)
+        wo_d = to_local(wo, t, b, nd)
+        a, bb, albedo = sheen_ltc(c.sheen_ltc, wo_d[2], p[m, SH_ROUGHNESS])
+        wi, w, pdf, delta = sheen_sample(scale3(_row3(p, m, SH_WEIGHT), albedo), a, bb, wo_d, u0, u1)
+        return to_world(wi, t, b, nd), w, pdf, delta
     w = lobe_weight(c, m, bit, wo)
+    if bit == COAT:
+        return coat_sample(w, p[m, K_ROUGHNESS], p[m, K_ETA], p[m, K_MULTISCATTER], c.ggx_e, c.ggx_e_avg, wo, u0, u1)
     if bit == TRANSLUCENT:
         return translucent_sample(w, u0, u1)
     if bit == CONDUCTOR:
@@ -207,30 +237,32 @@ def _albedo_hint(c, m, bit, wo):
     elif bit == SPECULAR:
         h = specular_albedo_hint(lobe_weight(c, m, SPECULAR, wo), p[m, S_ETA], _row3(p, m, S_TINT), wo)
     elif bit == COAT:
-        h = specular_albedo_hint(_row3(p, m, K_WEIGHT), p[m, K_ETA], (1.0, 1.0, 1.0), wo)
+        h = specular_albedo_hint(lobe_weight(c, m, COAT, wo), p[m, K_ETA], (1.0, 1.0, 1.0), wo)
     else:
         h = lobe_weight(c, m, bit, wo)
     return luminance((max(h[0], 0.0), max(h[1], 0.0), max(h[2], 0.0)))
 
 
+@njit(inline="always")
+def _hint(c, m, mask, bit, wo):
+    return _albedo_hint(c, m, bit, wo) if mask & bit else 0.0
+
+
 @njit
 def _selection(c, m, wo):
-    """Probabilities of choosing each lobe (by bit position; 0 for lobes the material lacks)."""
+    """Probabilities of choosing each lobe (by bit position, N_LOBES of them; 0 for lobes the
+    material lacks): by albedo hint, else uniform over its lobes."""
     mask = c.lobes[m] & BSDF_LOBES
-    l0 = _albedo_hint(c, m, DIFFUSE, wo) if mask & DIFFUSE else 0.0
-    l1 = _albedo_hint(c, m, CONDUCTOR, wo) if mask & CONDUCTOR else 0.0
-    l2 = _albedo_hint(c, m, SPECULAR, wo) if mask & SPECULAR else 0.0
-    l3 = _albedo_hint(c, m, GLASS, wo) if mask & GLASS else 0.0
-    l5 = _albedo_hint(c, m, COAT, wo) if mask & COAT else 0.0
-    l6 = _albedo_hint(c, m, TRANSLUCENT, wo) if mask & TRANSLUCENT else 0.0
-    total = l0 + l1 + l2 + l3 + l5 + l6
-    if total > 0.0:
-        return (l0 / total, l1 / total, l2 / total, l3 / total, 0.0, l5 / total, l6 / total)
-    count = (mask & 1) + ((mask >> 1) & 1) + ((mask >> 2) & 1) + ((mask >> 3) & 1) + ((mask >> 5) & 1) \
-        + ((mask >> 6) & 1)
-    q = 1.0 / count
-    return (q if mask & DIFFUSE else 0.0, q if mask & CONDUCTOR else 0.0, q if mask & SPECULAR else 0.0,
-            q if mask & GLASS else 0.0, 0.0, q if mask & COAT else 0.0, q if mask & TRANSLUCENT else 0.0)
+    h = (_hint(c, m, mask, DIFFUSE, wo), _hint(c, m, mask, CONDUCTOR, wo), _hint(c, m, mask, SPECULAR, wo),
+         _hint(c, m, mask, GLASS, wo), 0.0, _hint(c, m, mask, COAT, wo), _hint(c, m, mask, TRANSLUCENT, wo), 0.0,
+         _hint(c, m, mask, SHEEN, wo))
+    total = h[0] + h[1] + h[2] + h[3] + h[5] + h[6] + h[8]
+    if not total > 0.0:
+        h = ((mask & 1) * 1.0, ((mask >> 1) & 1) * 1.0, ((mask >> 2) & 1) * 1.0, ((mask >> 3) & 1) * 1.0, 0.0,
+             ((mask >> 5) & 1) * 1.0, ((mask >> 6) & 1) * 1.0, 0.0, ((mask >> 8) & 1) * 1.0)
+        total = h[0] + h[1] + h[2] + h[3] + h[5] + h[6] + h[8]
+    q = 1.0 / total
+    return (h[0] * q, h[1] * q, h[2] * q, h[3] * q, 0.0, h[5] * q, h[6] * q, 0.0, h[8] * q)
 
 
 @njit

@@ -7,7 +7,7 @@ Correction), against the unbumped shading normal n0 and the facet normal ng:
   at cos = |n0 . wi| (Conty Estevez et al. 2019, "A microfacet-based shadowing function to solve the
   bump terminator problem");
 - glossy lobes see n lifted towards ng just enough that the mirror direction of the viewer stays above
-  the facet (threshold min(0.9 cos, 0.01)); the diffuse lobe keeps n.
+  the facet (threshold min(0.9 cos, 0.01)); the diffuse and sheen lobes keep n.
 
 One integrand for light samples and BSDF samples alike, so the MIS estimators stay consistent."""
 import math

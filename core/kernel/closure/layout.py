@@ -20,9 +20,16 @@ TRANSLUCENT = 64
 # The Holdout shader: no BSDF either. A camera path that may still show a transparent background
 # (integrator/megakernel.py) loses this much of its alpha there; what it covers scatters nothing.
 HOLDOUT = 128
-BSDF_LOBES = DIFFUSE | CONDUCTOR | SPECULAR | GLASS | COAT | TRANSLUCENT
+# Microfiber sheen (closure/sheen.py): a diffuse-kind lobe; the Principled BSDF's is also a layer
+# over all its other lobes and its emission, which it dims by its albedo.
+SHEEN = 256
+BSDF_LOBES = DIFFUSE | CONDUCTOR | SPECULAR | GLASS | COAT | TRANSLUCENT | SHEEN
+DIFFUSE_KINDS = DIFFUSE | TRANSLUCENT | SHEEN      # Cycles' diffuse closures: ray visibility, Light Path, bounces
+LAYERS = COAT | SHEEN                              # the lobes that lie over the others
+ON_BUMP = DIFFUSE | SHEEN                          # shaded on a bump's own normal, softened (closure/bump.py)
 LOBE_BITS = {"diffuse": DIFFUSE, "conductor": CONDUCTOR, "specular": SPECULAR, "glass": GLASS,
-             "transparent": TRANSPARENT, "coat": COAT, "translucent": TRANSLUCENT, "holdout": HOLDOUT}
+             "transparent": TRANSPARENT, "coat": COAT, "translucent": TRANSLUCENT, "holdout": HOLDOUT,
+             "sheen": SHEEN}
 
 LOBE_PARAMS = {
     "diffuse": {"weight": (0.0, 0.0, 0.0), "roughness": (0.0,),     # Oren-Nayar above 1e-5
@@ -44,6 +51,9 @@ LOBE_PARAMS = {
              "amount": (1.0,), "multiscatter": (1.0,)},
     "translucent": {"weight": (0.0, 0.0, 0.0)},
     "holdout": {"weight": (0.0, 0.0, 0.0)},
+    # cover: how much of the lobes below it covers (Principled: Sheen Weight x Sheen Tint; 0 for the
+    # Sheen BSDF, which is no layer); weight is that times the Mix Shaders' weight.
+    "sheen": {"weight": (0.0, 0.0, 0.0), "roughness": (0.5,), "cover": (0.0, 0.0, 0.0)},
 }
 
 
@@ -92,13 +102,17 @@ K_AMOUNT = COLUMNS["coat"]["amount"]
 K_MULTISCATTER = COLUMNS["coat"]["multiscatter"]
 L_WEIGHT = COLUMNS["translucent"]["weight"]
 H_WEIGHT = COLUMNS["holdout"]["weight"]
+SH_WEIGHT = COLUMNS["sheen"]["weight"]
+SH_ROUGHNESS = COLUMNS["sheen"]["roughness"]
+SH_COVER = COLUMNS["sheen"]["cover"]
 
 # What the kernels get: the table, the masks, each layered material's Fresnel-blend curves over mu
 # (M, 2, n_mu: the specular layer's, then the coat's; zeros where there is none) and the microfacet
 # albedo tables:
 # ggx_e (mu, roughness) and its average over mu ggx_e_avg (roughness,), on uniform grids over [0, 1];
-# glass_e (side, roughness, mu, F0^(1/4)) and glass_e_avg (side, roughness, F0^(1/4)), side 1 leaving.
-Closures = namedtuple("Closures", "params lobes layer_blend ggx_e ggx_e_avg glass_e glass_e_avg")
+# glass_e (side, roughness, mu, F0^(1/4)) and glass_e_avg (side, roughness, F0^(1/4)), side 1 leaving;
+# the sheen's LTC table sheen_ltc (a, b, albedo; roughness, mu).
+Closures = namedtuple("Closures", "params lobes layer_blend ggx_e ggx_e_avg glass_e glass_e_avg sheen_ltc")
 
 LAYER_SPECULAR, LAYER_COAT = 0, 1          # layer_blend's second index
 

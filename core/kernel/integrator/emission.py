@@ -5,8 +5,8 @@ A light sample of such a triangle evaluates the program at the sampled point, af
 in the spare scratch (the world's: the vertex's own closures are still in use), as a ray that finds
 the point does at the hit. Its pick probability comes from ``estimates``: the program's mean at four
 points of each triangle, computed once at sync, which only steers the sampling."""
-from ..closure.bsdf import under_coat
-from ..closure.layout import COAT, K_ROUGHNESS, LAYER_COAT
+from ..closure.bsdf import under_layers
+from ..closure.layout import COAT, K_ROUGHNESS, LAYER_COAT, LAYERS
 from ..jit import njit
 from ..math import dot3, scale3
 from ..ray_kind import light_ray
@@ -30,10 +30,11 @@ def emission_at(shading, sh, geo, fopt, m, prim, u, v, d, t, ray):
     mask = evaluate(sh, m, ctx, shading.reg, shading.state, sc.params)
     st = shading.state
     le = (max(st[ST_EMISSION], 0.0), max(st[ST_EMISSION + 1], 0.0), max(st[ST_EMISSION + 2], 0.0))
-    if mask & COAT:                     # the emission under a coat is seen through it (Cycles)
+    if mask & LAYERS:                   # the emission under a coat or sheen is seen through it (Cycles)
         sc.lobes[0] = mask
-        layer_curve(sh, sc, m, LAYER_COAT, sc.params[0, K_ROUGHNESS])
-        le = under_coat(sc, 0, -dot3(d, ns), le)
+        if mask & COAT:
+            layer_curve(sh, sc, m, LAYER_COAT, sc.params[0, K_ROUGHNESS])
+        le = under_layers(sc, 0, -dot3(d, ns), le)
     return le
 
 

@@ -13,8 +13,8 @@ batches. The scene comes as named tuples of flat arrays (core/device/tables.py).
 """
 import numpy as np
 
-from ..closure.bsdf import material_albedo, under_coat
-from ..closure.layout import COAT, H_WEIGHT, HOLDOUT
+from ..closure.bsdf import material_albedo, under_layers
+from ..closure.layout import H_WEIGHT, HOLDOUT, LAYERS
 from ..jit import njit
 from ..math import dot3, max3, mul3, zero_rows
 from ..offset import past
@@ -141,8 +141,8 @@ def trace_path(L, terms, s, shading, world_shading, scene, cam, pixel_filter, io
                 Le = (max(st[ST_EMISSION], 0.0), max(st[ST_EMISSION + 1], 0.0), max(st[ST_EMISSION + 2], 0.0))
             else:
                 Le = (emission[mid, 0], emission[mid, 1], emission[mid, 2])
-            if c.lobes[m] & COAT:
-                Le = under_coat(c, m, -dot3(d, ns), Le)
+            if c.lobes[m] & LAYERS:
+                Le = under_layers(c, m, -dot3(d, ns), Le)
             surface_emission(L, Le, lights, iopt, fopt, s, prim, o, t, d, ng, bounce)
         if bounce == 0 and aovs_pending:
             T = transparency(c, m)

@@ -10,8 +10,8 @@ others give direct light only, through NEE and the BSDF ray that finds an emitte
 import math
 
 from ..closure import bump
-from ..closure.bsdf import bsdf_eval, bsdf_eval_lobes, bsdf_sample, under_coat
-from ..closure.layout import COAT, DIFFUSE, G_ROUGHNESS, GLASS, TRANSLUCENT
+from ..closure.bsdf import bsdf_eval, bsdf_eval_lobes, bsdf_sample, under_layers
+from ..closure.layout import DIFFUSE_KINDS, G_ROUGHNESS, GLASS, LAYERS, ON_BUMP, TRANSLUCENT
 from ..jit import njit
 from ..light import pick, triangle
 from ..light.layout import (
@@ -102,7 +102,7 @@ def next_event(L, geo, closures, scene_closures, lights, shaders, world_shading,
     seen = int(lights.rows[k, LOBES_SEEN])
     f, pdf_bsdf = bsdf_eval(closures, mid, wo_l, wi_l, entering, nd_l, seen)
     if bumped:
-        f = bump.corrected(f, bsdf_eval_lobes(closures, mid, wo_l, wi_l, entering, DIFFUSE & seen, nd_l), n0, nd, n,
+        f = bump.corrected(f, bsdf_eval_lobes(closures, mid, wo_l, wi_l, entering, ON_BUMP & seen, nd_l), n0, nd, n,
                            wi)
     w = 1.0
     if iopt[I_USE_BSDF_EMISSION] != 0 and not delta and lights.rows[k, NO_MIS] == 0.0:
@@ -135,8 +135,8 @@ def next_event(L, geo, closures, scene_closures, lights, shaders, world_shading,
                                 int(lights.tris[tri, TRI_PRIM]), b1, b2, wi, dist, light_ray(bounce + 1)))
     elif tri >= 0:
         emitter = geo.material_ids[int(lights.tris[tri, TRI_PRIM])]
-        if scene_closures.lobes[emitter] & COAT:      # a coated emitter is seen through its coat (Cycles)
-            c = under_coat(scene_closures, emitter, abs(dot3(wi, nq)), c)
+        if scene_closures.lobes[emitter] & LAYERS:    # a coated emitter is seen through its coat (Cycles)
+            c = under_layers(scene_closures, emitter, abs(dot3(wi, nq)), c)
     if not max3(c) > 0.0:
         return True
     group = lights.tris[tri, TRI_GROUP] if tri >= 0 else lights.rows[k, GROUP]
@@ -200,7 +200,7 @@ def shade_surface(L, geo, closures, scene_closures, lights, shaders, world_shadi
         return ENDED
     wi = to_world(wi_l, t, b, ns)
     if bumped and not delta:
-        f = bump.corrected(scale3(weight, pdf), bsdf_eval_lobes(closures, mid, wo_l, wi_l, entering, DIFFUSE, nd_l),
+        f = bump.corrected(scale3(weight, pdf), bsdf_eval_lobes(closures, mid, wo_l, wi_l, entering, ON_BUMP, nd_l),
                            n0, nd, ns, wi)
         weight = scale3(f, 1.0 / pdf)
     recurse = iopt[I_RECURSE]
@@ -235,7 +235,7 @@ def shade_surface(L, geo, closures, scene_closures, lights, shaders, world_shadi
     transmitted = wi_l[2] < 0.0
     if not (transmitted and lobe == GLASS and closures.params[mid, G_ROUGHNESS] <= fopt[F_TRANSPARENT_ROUGHNESS]):
         s[TRANSPARENT_BACKGROUND] = 0.0      # only smooth enough glass keeps the background transparent
-    s[RAY_FLAGS] = scattered_flags(lobe == DIFFUSE or lobe == TRANSLUCENT, delta, transmitted)
-    depth = TRANSMISSION_DEPTH if transmitted else (DIFFUSE_DEPTH if lobe == DIFFUSE else GLOSSY_DEPTH)
+    s[RAY_FLAGS] = scattered_flags(lobe & DIFFUSE_KINDS != 0, delta, transmitted)
+    depth = TRANSMISSION_DEPTH if transmitted else (DIFFUSE_DEPTH if lobe & DIFFUSE_KINDS else GLOSSY_DEPTH)
     s[depth] += 1.0
     return SCATTERED

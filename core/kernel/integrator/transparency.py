@@ -22,6 +22,7 @@ from ..closure.layout import (
     K_WEIGHT,
     L_WEIGHT,
     S_WEIGHT,
+    SH_WEIGHT,
     T_WEIGHT,
     TRANSPARENT,
 )
@@ -58,7 +59,7 @@ def pass_probability(c, m, T):
         return 1.0
     p = c.params
     w = 0.0
-    for col in (D_WEIGHT, C_WEIGHT, S_WEIGHT, G_WEIGHT, K_WEIGHT, L_WEIGHT):
+    for col in (D_WEIGHT, C_WEIGHT, S_WEIGHT, G_WEIGHT, K_WEIGHT, L_WEIGHT, SH_WEIGHT):
         w += p[m, col] + p[m, col + 1] + p[m, col + 2]
     return t / (t + max(w, 0.0))
 

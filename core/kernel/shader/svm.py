@@ -102,13 +102,13 @@ from .voronoi import voronoi_texture
 # average by weight), the emission, the shading normal and whether one was set, the anisotropic
 # lobes' tangent (0 where none was set).
 ST_LOBE_WEIGHT = 0          # by bit position (closure/layout.py): four BSDF lobes, the transparency, the coat,
-                            # the translucent lobe, the holdout
-ST_EMISSION = 8
-ST_NORMAL = 11
-ST_HAS_NORMAL = 14
-ST_TANGENT = 15
-N_STATE = 18
-N_WEIGHTS = 8
+                            # the translucent lobe, the holdout, the sheen
+N_WEIGHTS = 9
+ST_EMISSION = N_WEIGHTS
+ST_NORMAL = ST_EMISSION + 3
+ST_HAS_NORMAL = ST_NORMAL + 3
+ST_TANGENT = ST_HAS_NORMAL + 1
+N_STATE = ST_TANGENT + 3
 
 
 @njit(inline="always")
