@@ -766,6 +766,39 @@ def sheen_fabrics():
 SCENES["sheen_fabrics"] = sheen_fabrics
 
 
+def coat_normals():
+    """Coats with normals of their own, close up in the studio under a small bright lamp whose
+    highlight the coats show: a metallic base tiled by a Normal Map (a checker of two tilts as its
+    colour) under a smooth clear coat (Coat Normal unlinked: the smooth surface), and a faceted coat
+    (the same Normal Map on Coat Normal) over a smooth dark red base, with a sheen over it."""
+    scene = bs._empty()
+    bs._studio(scene)
+    scene.camera.data.lens = 70
+    bs._light(scene, "Spot", "POINT", (0.6, -1.6, 1.8), shadow_soft_size=0.08, energy=60.0)
+
+    def facets(tree, into):
+        checker = _node(tree, "ShaderNodeTexChecker", in_3=4.0)
+        _sock(checker.inputs, "Color1").default_value = (0.8, 0.5, 0.8, 1)
+        _sock(checker.inputs, "Color2").default_value = (0.2, 0.5, 0.8, 1)
+        normal_map = _node(tree, "ShaderNodeNormalMap")
+        _link(tree, checker.outputs["Color"], normal_map.inputs["Color"])
+        _link(tree, normal_map.outputs["Normal"], into)
+
+    tiled, tree, out = _material("TiledMetal")
+    bsdf = _principled(tree, out, **{"Base Color": (0.05, 0.12, 0.45, 1), "Metallic": 0.8, "Roughness": 0.3,
+                                     "Coat Weight": 1.0, "Coat Roughness": 0.05})
+    facets(tree, bsdf.inputs["Normal"])
+    faceted, tree, out = _material("FacetedCoat")
+    bsdf = _principled(tree, out, **{"Base Color": (0.25, 0.02, 0.02, 1), "Roughness": 0.5, "Coat Weight": 1.0,
+                                     "Coat Roughness": 0.05, "Sheen Weight": 0.4, "Sheen Roughness": 0.3})
+    facets(tree, bsdf.inputs["Coat Normal"])
+    bs._sphere_row(scene, [tiled, faceted])
+    return scene
+
+
+SCENES["coat_normals"] = coat_normals
+
+
 def anisotropic_spheres():
     """Anisotropic reflection, in the studio, as artists set it up: a brushed Principled metal on the
     default (radial) tangent; a Principled plastic whose highlight is turned 45 degrees by Anisotropic

@@ -361,15 +361,13 @@ class _Walker(ValueCompiler):
         tint = self.each(lambda r: self._fold("MAXIMUM", max, r, self.b.const(0.0)), self.value(node, "Coat Tint"))
         self.lobe("coat", weight, weight=self.grey(amount), amount=amount, roughness=roughness, tint=tint,
                   eta=max(self.constant(node, "Coat IOR", color=False), 1.0))
-        self._mark(node.inputs["Coat Normal"])
+        # Unlinked, Cycles' Coat Normal is the smooth surface's, whatever drives the Normal below it.
         if self.is_linked(node, "Coat Normal"):
-            self.warn(node, f"Coat Normal (driven by {describe_drivers(node.inputs['Coat Normal'])[0]}) is not "
-                            "supported yet; the coat uses the BSDF's Normal (one shading normal per material)")
-        elif self.is_linked(node, "Normal"):
-            # Cycles' coat then keeps the smooth shading normal: ours would show the bump through it.
-            self.warn(node, f"the coat takes the Normal (driven by {describe_drivers(node.inputs['Normal'])[0]}), "
-                            "where Cycles' unlinked Coat Normal keeps the smooth surface (one shading normal per "
-                            "material is supported yet)")
+            self.b.set_normal(self.value(node, "Coat Normal"), coat=True)
+        else:
+            self._mark(node.inputs["Coat Normal"])
+            if self.is_linked(node, "Normal"):
+                self.b.set_normal(self.b.context(O.CTX_N, 3), coat=True)
         self._layers.append((node, "coat"))
 
     def sheen(self, node, weight):

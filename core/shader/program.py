@@ -154,9 +154,9 @@ class ProgramBuilder:
         self.emit(O.OP_SET_TANGENT, (tangent,), ins=[(tangent, 3)])
         self.varying = True
 
-    def set_normal(self, normal):
-        """The shading normal (always per hit: the constant rows hold no normal)."""
-        self.emit(O.OP_SET_NORMAL, (normal,), ins=[(normal, 3)])
+    def set_normal(self, normal, coat=False):
+        """The shading normal, or the coat's (always per hit: the constant rows hold no normal)."""
+        self.emit(O.OP_SET_NORMAL, (normal, O.NORMAL_COAT if coat else O.NORMAL_SHADING), ins=[(normal, 3)])
         self.varying = True
 
     def build(self):

@@ -23,7 +23,8 @@ SAMPLES = 128
 # variance estimate misses the rare bright paths (ours comes out low beyond 4 sigma in 3-7 blocks of
 # 144; across 12 seeds the mean agrees). 512 spp brings every seed pair tried within the rule.
 CAUSTIC_SAMPLES = 512
-CAUSTICS = {"glossy_spheres", "mirrored_glass_cylinder", "transparent_film", "coated_spheres", "glass_spheres"}
+CAUSTICS = {"glossy_spheres", "mirrored_glass_cylinder", "transparent_film", "coated_spheres", "glass_spheres",
+            "coat_normals"}
 
 
 def _render_ours(bpy_module, name, tmp_path, seed, tweak=None):
@@ -68,7 +69,8 @@ COMPARED = ["cornell", "cornell_emissive", "sun_plane", "uniform_world", "depth_
                "lamp_visibility", "transparent_glass", "transparent_cards",
                "shadowless_sphere", "mesh_attributes", "coated_spheres", "textured_emission", "object_info",
                "lamp_nodes", "anisotropic_spheres", "camera_spaces", "light_groups", "translucent_leaves",
-               "holdout_matte", "object_visibility", "beckmann_spheres", "coated_emitters", "sheen_fabrics"]
+               "holdout_matte", "object_visibility", "beckmann_spheres", "coated_emitters", "sheen_fabrics",
+               "coat_normals"]
 
 
 @pytest.mark.parametrize("name", COMPARED)

@@ -226,24 +226,24 @@ def test_set_but_unsupported_inputs_are_listed(bpy_module, scene):
     tree.links.new(tree.nodes.new("ShaderNodeTexMagic").outputs[0], bsdf.inputs["Subsurface Radius"])
     assert _warnings(bpy, scene, mat) == [
         f"{WHERE}, Principled BSDF: not supported yet, ignored: Thin Film Thickness driven by Noise Texture",
-        f"{WHERE}, Principled BSDF: Coat Normal (driven by Normal Map) is not supported yet; the coat uses "
-        "the BSDF's Normal (one shading normal per material)",
         f"{WHERE}, Principled BSDF: Thin Film IOR is driven by Wave Texture, which is not supported yet; "
         "the link is ignored"]          # Subsurface Radius is moot: Subsurface Weight is 0, as in Cycles
 
 
-def test_a_coat_over_a_bumped_base_warns(bpy_module, scene):
-    """Car paint's usual set-up, flakes on the Normal and a smooth coat: Cycles' unlinked Coat Normal
-    is the smooth surface, where ours takes the Normal."""
+def test_coat_normals_compile_without_warnings(bpy_module, scene):
+    """Car paint's usual set-up, flakes on the Normal and a smooth coat (Cycles' unlinked Coat Normal
+    is the smooth surface), and a coat with a Normal Map of its own: both are supported."""
     bpy = bpy_module
     mat, tree, bsdf, _ = _material(bpy)
     bsdf.inputs["Coat Weight"].default_value = 1.0
     bump = tree.nodes.new("ShaderNodeBump")
     tree.links.new(tree.nodes.new("ShaderNodeTexNoise").outputs["Fac"], bump.inputs["Height"])
     tree.links.new(bump.outputs[0], bsdf.inputs["Normal"])
-    assert _warnings(bpy, scene, mat) == [
-        f"{WHERE}, Principled BSDF: the coat takes the Normal (driven by Bump), where Cycles' unlinked Coat Normal "
-        "keeps the smooth surface (one shading normal per material is supported yet)"]
+    peel, peel_tree, peel_bsdf, _ = _material(bpy, "Peel")
+    peel_bsdf.inputs["Coat Weight"].default_value = 1.0
+    normal_map = peel_tree.nodes.new("ShaderNodeNormalMap")
+    peel_tree.links.new(normal_map.outputs[0], peel_bsdf.inputs["Coat Normal"])
+    assert _warnings(bpy, scene, mat, peel) == []
 
 
 def test_a_coat_over_a_mix_warns(bpy_module, scene):

@@ -12,14 +12,16 @@ lobe under a Principled sheen, the coat included, by what the sheen leaves (clos
 material's transparency (layout.TRANSPARENT) is no lobe here: the integrator passes through it
 (integrator/transparency.py).
 
-``entering`` tells the glass which side the path arrives from (eta or 1/eta). ``nd`` is the
-diffuse lobe's normal in the local frame: (0, 0, 1), except where a bump lifts the frame of the
-glossy lobes and leaves the diffuse on the bumped normal (closure/bump.py).
+``entering`` tells the glass which side the path arrives from (eta or 1/eta). ``nl`` holds the
+lobes' own normals in the local frame, (0, 0, 1) where they have none: the diffuse lobe's (where a
+bump lifts the frame of the glossy lobes and leaves the diffuse on the bumped normal,
+closure/bump.py), the coat's (its Coat Normal, or the smooth surface under a bumped base) and the
+coat's before its lift; the sheen's lies between the first and the last, as in Cycles.
 """
 from numba import prange
 
 from ..jit import njit
-from ..math import add3, dot3, luminance, orthonormal_basis, scale3, to_local, to_world
+from ..math import add3, dot3, luminance, normalize3, orthonormal_basis, scale3, to_local, to_world
 from .coat import coat_below, coat_eval, coat_sample
 from .conductor import conductor_albedo_hint, conductor_eval, conductor_sample
 from .dielectric import specular_albedo_hint, specular_eval, specular_layer_albedo, specular_sample
@@ -82,6 +84,7 @@ from .translucent import translucent_eval, translucent_sample
 N_LOBES = 9            # bit positions; the transparency's (4) and the holdout's (7) are never in a BSDF mask
 ZERO3 = (0.0, 0.0, 0.0)
 UP = (0.0, 0.0, 1.0)
+FLAT = (UP, UP, UP)     # no lobe with a normal of its own
 
 
 @njit(inline="always")
@@ -120,26 +123,28 @@ def _under_sheen(c, m, mu, w):
 
 
 @njit
-def under_layers(c, m, mu, w):
-    """w seen through the material's sheen and coat from mu (w itself without them): what lies below
-    them, the other lobes and, as in Cycles, the Principled BSDF's emission."""
+def under_layers(c, m, mu_coat, mu_sheen, w):
+    """w seen through the material's sheen and coat (w itself without them), from cos theta_o mu_coat
+    to the coat's normal and mu_sheen to the sheen's: what lies below them, the other lobes and, as
+    in Cycles, the Principled BSDF's emission."""
     if c.lobes[m] & COAT:
         p = c.params
-        k = coat_below(p[m, K_AMOUNT], p[m, K_ETA], _row3(p, m, K_TINT), mu, _blend(c, m, LAYER_COAT, mu))
+        k = coat_below(p[m, K_AMOUNT], p[m, K_ETA], _row3(p, m, K_TINT), mu_coat, _blend(c, m, LAYER_COAT, mu_coat))
         w = (w[0] * k[0], w[1] * k[1], w[2] * k[2])
-    return _under_sheen(c, m, mu, w)
+    return _under_sheen(c, m, mu_sheen, w)
 
 
 @njit
-def lobe_weight(c, m, bit, wo):
+def lobe_weight(c, m, bit, wo, nl):
     """The colour weight of one lobe at the point (under its layers: the diffuse's under the
     specular layer, all but the coat under the coat, all but the sheen under the sheen); the
     sheen's includes its albedo from wo."""
     p = c.params
+    mu_s = dot3(wo, sheen_normal(c, m, nl)) if c.lobes[m] & SHEEN else wo[2]
     if bit == SHEEN:
-        return scale3(_row3(p, m, SH_WEIGHT), sheen_ltc(c.sheen_ltc, wo[2], p[m, SH_ROUGHNESS])[2])
+        return scale3(_row3(p, m, SH_WEIGHT), sheen_ltc(c.sheen_ltc, mu_s, p[m, SH_ROUGHNESS])[2])
     if bit == COAT:
-        return _under_sheen(c, m, wo[2], _row3(p, m, K_WEIGHT))
+        return _under_sheen(c, m, mu_s, _row3(p, m, K_WEIGHT))
     if bit == DIFFUSE:
         w = scale3(_row3(p, m, D_WEIGHT), 1.0 - layer_albedo(c, m, wo[2]))
     elif bit == CONDUCTOR:
@@ -150,7 +155,7 @@ def lobe_weight(c, m, bit, wo):
         w = _row3(p, m, L_WEIGHT)
     else:
         w = _row3(p, m, G_WEIGHT)
-    return under_layers(c, m, wo[2], w)
+    return under_layers(c, m, dot3(wo, nl[1]), mu_s, w)
 
 
 @njit(inline="always")
@@ -159,19 +164,39 @@ def _glass_eta(p, m, entering):
 
 
 @njit
-def lobe_eval(c, m, bit, wo, wi, nd, entering):
-    """(f_r |cos theta_i|, pdf) of one lobe of material m."""
+def sheen_normal(c, m, nl):
+    """Cycles' sheen normal: the diffuse lobe's turned towards the coat's (before its lift) by the
+    coat's weight."""
+    if not c.lobes[m] & COAT:
+        return nl[0]
+    k = min(max(c.params[m, K_AMOUNT], 0.0), 1.0)
+    n = normalize3(add3(scale3(nl[0], 1.0 - k), scale3(nl[2], k)))
+    return nl[0] if n[0] == 0.0 and n[1] == 0.0 and n[2] == 0.0 else n
+
+
+@njit(inline="always")
+def _own_normal(c, m, bit, nl):
+    """The lobe's own normal in the frame: the sheen's, the coat's for the coat, the frame's (UP)
+    for the others."""
+    return sheen_normal(c, m, nl) if bit == SHEEN else (nl[1] if bit == COAT else UP)
+
+
+@njit
+def lobe_eval(c, m, bit, wo, wi, nl, entering):
+    """(f_r |cos theta_i|, pdf) of one lobe of material m; ``nl``: the lobes' own normals."""
     p = c.params
     if bit == DIFFUSE:
-        return diffuse_eval(lobe_weight(c, m, DIFFUSE, wo), p[m, D_ROUGHNESS], _row3(p, m, D_COLOR), dot3(wi, nd),
-                            dot3(wo, nd), dot3(wi, wo))
-    if bit == SHEEN:                    # on the diffuse lobe's normal, as Cycles' sheen takes the bumped one
-        if nd[2] != 1.0:
-            t, b = orthonormal_basis(nd)
-            wo, wi = to_local(wo, t, b, nd), to_local(wi, t, b, nd)
-        a, b, albedo = sheen_ltc(c.sheen_ltc, wo[2], p[m, SH_ROUGHNESS])
-        return sheen_eval(scale3(_row3(p, m, SH_WEIGHT), albedo), a, b, wo, wi)
-    w = lobe_weight(c, m, bit, wo)
+        nd = nl[0]
+        return diffuse_eval(lobe_weight(c, m, DIFFUSE, wo, nl), p[m, D_ROUGHNESS], _row3(p, m, D_COLOR),
+                            dot3(wi, nd), dot3(wo, nd), dot3(wi, wo))
+    w = lobe_weight(c, m, bit, wo, nl)
+    n = _own_normal(c, m, bit, nl)
+    if n[2] != 1.0:
+        t, b = orthonormal_basis(n)
+        wo, wi = to_local(wo, t, b, n), to_local(wi, t, b, n)
+    if bit == SHEEN:
+        a, b, _ = sheen_ltc(c.sheen_ltc, wo[2], p[m, SH_ROUGHNESS])
+        return sheen_eval(w, a, b, wo, wi)
     if bit == COAT:
         return coat_eval(w, p[m, K_ROUGHNESS], p[m, K_ETA], p[m, K_MULTISCATTER], c.ggx_e, c.ggx_e_avg, wo, wi)
     if bit == TRANSLUCENT:
@@ -187,30 +212,12 @@ def lobe_eval(c, m, bit, wo, wi, nd, entering):
 
 
 @njit
-def lobe_sample(c, m, bit, wo, nd, entering, u0, u1, u3):
-    """(wi, f cos / pdf, pdf, delta) of one lobe; u3 is the lobe's own discrete choice."""
+def _lobe_sample_local(c, m, bit, w, wo, entering, u0, u1, u3):
+    """(wi, f cos / pdf, pdf, delta) of a lobe other than the diffuse in its own frame."""
     p = c.params
-    if bit == DIFFUSE:
-        weight = lobe_weight(c, m, DIFFUSE, wo)
-        wi, w, pdf, delta = diffuse_sample(weight, u0, u1)
-        if nd[2] != 1.0:
-            t, b = orthonormal_basis(nd)
-            wi = to_world(wi, t, b, nd)
-        if is_rough(p[m, D_ROUGHNESS]) and pdf > 0.0:
-            f, pdf = diffuse_eval(weight, p[m, D_ROUGHNESS], _row3(p, m, D_COLOR), dot3(wi, nd), dot3(wo, nd),
-                                  dot3(wi, wo))
-            w = scale3(f, 1.0 / pdf) if pdf > 0.0 else ZERO3
-        return wi, w, pdf, delta
     if bit == SHEEN:
-        if nd[2] == 1.0:
-            a, b, albedo = sheen_ltc(c.sheen_ltc, wo[2], p[m, SH_ROUGHNESS])
-            return sheen_sample(scale3(_row3(p, m, SH_WEIGHT), albedo), a, b, wo, u0, u1)
-        t, b = orthonormal_basis(nd)
-        wo_d = to_local(wo, t, b, nd)
-        a, bb, albedo = sheen_ltc(c.sheen_ltc, wo_d[2], p[m, SH_ROUGHNESS])
-        wi, w, pdf, delta = sheen_sample(scale3(_row3(p, m, SH_WEIGHT), albedo), a, bb, wo_d, u0, u1)
-        return to_world(wi, t, b, nd), w, pdf, delta
-    w = lobe_weight(c, m, bit, wo)
+        a, b, _ = sheen_ltc(c.sheen_ltc, wo[2], p[m, SH_ROUGHNESS])
+        return sheen_sample(w, a, b, wo, u0, u1)
     if bit == COAT:
         return coat_sample(w, p[m, K_ROUGHNESS], p[m, K_ETA], p[m, K_MULTISCATTER], c.ggx_e, c.ggx_e_avg, wo, u0, u1)
     if bit == TRANSLUCENT:
@@ -228,34 +235,59 @@ def lobe_sample(c, m, bit, wo, nd, entering, u0, u1, u3):
 
 
 @njit
-def _albedo_hint(c, m, bit, wo):
+def lobe_sample(c, m, bit, wo, nl, entering, u0, u1, u3):
+    """(wi, f cos / pdf, pdf, delta) of one lobe; u3 is the lobe's own discrete choice."""
+    p = c.params
+    if bit == DIFFUSE:
+        nd = nl[0]
+        weight = lobe_weight(c, m, DIFFUSE, wo, nl)
+        wi, w, pdf, delta = diffuse_sample(weight, u0, u1)
+        if nd[2] != 1.0:
+            t, b = orthonormal_basis(nd)
+            wi = to_world(wi, t, b, nd)
+        if is_rough(p[m, D_ROUGHNESS]) and pdf > 0.0:
+            f, pdf = diffuse_eval(weight, p[m, D_ROUGHNESS], _row3(p, m, D_COLOR), dot3(wi, nd), dot3(wo, nd),
+                                  dot3(wi, wo))
+            w = scale3(f, 1.0 / pdf) if pdf > 0.0 else ZERO3
+        return wi, w, pdf, delta
+    w = lobe_weight(c, m, bit, wo, nl)
+    n = _own_normal(c, m, bit, nl)
+    if n[2] == 1.0:
+        return _lobe_sample_local(c, m, bit, w, wo, entering, u0, u1, u3)
+    t, b = orthonormal_basis(n)
+    wi, w, pdf, delta = _lobe_sample_local(c, m, bit, w, to_local(wo, t, b, n), entering, u0, u1, u3)
+    return to_world(wi, t, b, n), w, pdf, delta
+
+
+@njit
+def _albedo_hint(c, m, bit, wo, nl):
     """Rough reflectance of a lobe from wo, its luminance the lobe's share of the samples."""
     p = c.params
     if bit == CONDUCTOR:
-        h = conductor_albedo_hint(lobe_weight(c, m, CONDUCTOR, wo), _row3(p, m, C_F0), _row3(p, m, C_F82),
+        h = conductor_albedo_hint(lobe_weight(c, m, CONDUCTOR, wo, nl), _row3(p, m, C_F0), _row3(p, m, C_F82),
                                   p[m, C_SCHLICK], wo)
     elif bit == SPECULAR:
-        h = specular_albedo_hint(lobe_weight(c, m, SPECULAR, wo), p[m, S_ETA], _row3(p, m, S_TINT), wo)
+        h = specular_albedo_hint(lobe_weight(c, m, SPECULAR, wo, nl), p[m, S_ETA], _row3(p, m, S_TINT), wo)
     elif bit == COAT:
-        h = specular_albedo_hint(lobe_weight(c, m, COAT, wo), p[m, K_ETA], (1.0, 1.0, 1.0), wo)
+        h = specular_albedo_hint(lobe_weight(c, m, COAT, wo, nl), p[m, K_ETA], (1.0, 1.0, 1.0), wo)
     else:
-        h = lobe_weight(c, m, bit, wo)
+        h = lobe_weight(c, m, bit, wo, nl)
     return luminance((max(h[0], 0.0), max(h[1], 0.0), max(h[2], 0.0)))
 
 
 @njit(inline="always")
-def _hint(c, m, mask, bit, wo):
-    return _albedo_hint(c, m, bit, wo) if mask & bit else 0.0
+def _hint(c, m, mask, bit, wo, nl):
+    return _albedo_hint(c, m, bit, wo, nl) if mask & bit else 0.0
 
 
 @njit
-def _selection(c, m, wo):
+def _selection(c, m, wo, nl):
     """Probabilities of choosing each lobe (by bit position, N_LOBES of them; 0 for lobes the
     material lacks): by albedo hint, else uniform over its lobes."""
     mask = c.lobes[m] & BSDF_LOBES
-    h = (_hint(c, m, mask, DIFFUSE, wo), _hint(c, m, mask, CONDUCTOR, wo), _hint(c, m, mask, SPECULAR, wo),
-         _hint(c, m, mask, GLASS, wo), 0.0, _hint(c, m, mask, COAT, wo), _hint(c, m, mask, TRANSLUCENT, wo), 0.0,
-         _hint(c, m, mask, SHEEN, wo))
+    h = (_hint(c, m, mask, DIFFUSE, wo, nl), _hint(c, m, mask, CONDUCTOR, wo, nl),
+         _hint(c, m, mask, SPECULAR, wo, nl), _hint(c, m, mask, GLASS, wo, nl), 0.0, _hint(c, m, mask, COAT, wo, nl),
+         _hint(c, m, mask, TRANSLUCENT, wo, nl), 0.0, _hint(c, m, mask, SHEEN, wo, nl))
     total = h[0] + h[1] + h[2] + h[3] + h[5] + h[6] + h[8]
     if not total > 0.0:
         h = ((mask & 1) * 1.0, ((mask >> 1) & 1) * 1.0, ((mask >> 2) & 1) * 1.0, ((mask >> 3) & 1) * 1.0, 0.0,
@@ -266,7 +298,7 @@ def _selection(c, m, wo):
 
 
 @njit
-def bsdf_eval(c, m, wo, wi, entering, nd, lobes=-1):
+def bsdf_eval(c, m, wo, wi, entering, nl, lobes=-1):
     """f_r |cos theta_i| summed over the material's lobes and the mixture pdf (0 and 0 for none).
     ``lobes`` leaves out the lobes not in that bit mask from both (a light that some kinds of
     closure do not see, as Cycles excludes them); the pdf keeps every lobe's selection share."""
@@ -275,30 +307,30 @@ def bsdf_eval(c, m, wo, wi, entering, nd, lobes=-1):
     if mask & lobes == 0:
         return f, pdf
     if mask & (mask - 1) == 0:
-        return lobe_eval(c, m, mask, wo, wi, nd, entering)
+        return lobe_eval(c, m, mask, wo, wi, nl, entering)
     mask &= lobes
-    p_sel = _selection(c, m, wo)
+    p_sel = _selection(c, m, wo, nl)
     for k in range(N_LOBES):
         if mask & (1 << k):
-            f_k, pdf_k = lobe_eval(c, m, 1 << k, wo, wi, nd, entering)
+            f_k, pdf_k = lobe_eval(c, m, 1 << k, wo, wi, nl, entering)
             f = add3(f, f_k)
             pdf += p_sel[k] * pdf_k
     return f, pdf
 
 
 @njit
-def bsdf_eval_lobes(c, m, wo, wi, entering, lobes, nd):
+def bsdf_eval_lobes(c, m, wo, wi, entering, lobes, nl):
     """f_r |cos theta_i| of the lobes in the bit mask ``lobes`` only."""
     mask = c.lobes[m] & lobes & BSDF_LOBES
     f = ZERO3
     for k in range(N_LOBES):
         if mask & (1 << k):
-            f = add3(f, lobe_eval(c, m, 1 << k, wo, wi, nd, entering)[0])
+            f = add3(f, lobe_eval(c, m, 1 << k, wo, wi, nl, entering)[0])
     return f
 
 
 @njit
-def bsdf_sample(c, m, wo, entering, u0, u1, u3, nd):
+def bsdf_sample(c, m, wo, entering, u0, u1, u3, nl):
     """(wi, weight f cos / pdf, pdf, delta, the lobe's bit); u0, u1 the direction (u0 also picks the
     lobe), u3 a lobe's own discrete choice. pdf 0 marks a failed sample (also where the material has
     no lobe)."""
@@ -306,9 +338,9 @@ def bsdf_sample(c, m, wo, entering, u0, u1, u3, nd):
     if mask == 0:
         return ZERO3, ZERO3, 0.0, False, 0
     if mask & (mask - 1) == 0:
-        wi, w, pdf, delta = lobe_sample(c, m, mask, wo, nd, entering, u0, u1, u3)
+        wi, w, pdf, delta = lobe_sample(c, m, mask, wo, nl, entering, u0, u1, u3)
         return wi, w, pdf, delta, mask
-    p_sel = _selection(c, m, wo)
+    p_sel = _selection(c, m, wo, nl)
     chosen, last, cdf, lo = -1, 0, 0.0, 0.0
     for k in range(N_LOBES):
         if mask & (1 << k):
@@ -323,12 +355,12 @@ def bsdf_sample(c, m, wo, entering, u0, u1, u3, nd):
     width = p_sel[chosen]
     u0 = min(max((u0 - lo) / width, 0.0), 1.0 - 1e-16) if width > 0.0 else u0
     bit = 1 << chosen
-    wi, w, lobe_pdf, delta = lobe_sample(c, m, bit, wo, nd, entering, u0, u1, u3)
+    wi, w, lobe_pdf, delta = lobe_sample(c, m, bit, wo, nl, entering, u0, u1, u3)
     if delta:
         return wi, scale3(w, 1.0 / max(width, 1e-12)), width, True, bit
     # A failed lobe sample is no sample of the mixture density: it scores 0, not the other lobes'
     # f at its direction. A valid one of weight 0 (a Fresnel term clipped to 0) still scores.
-    f, pdf = bsdf_eval(c, m, wo, wi, entering, nd)
+    f, pdf = bsdf_eval(c, m, wo, wi, entering, nl)
     if pdf > 0.0 and lobe_pdf > 0.0:
         return wi, scale3(f, 1.0 / pdf), pdf, False, bit
     return wi, ZERO3, pdf, False, bit
@@ -357,19 +389,19 @@ def bsdf_batch(op, c, mid, entering, wo, wi, u, lobes, out_f, out_pdf, out_wi, o
             continue
         wo_i = (wo[i, 0], wo[i, 1], wo[i, 2])
         if op == OP_SAMPLE:
-            wi_s, w, pdf, delta, _ = bsdf_sample(c, m, wo_i, entering[i], u[i, 0], u[i, 1], u[i, 2], UP)
+            wi_s, w, pdf, delta, _ = bsdf_sample(c, m, wo_i, entering[i], u[i, 0], u[i, 1], u[i, 2], FLAT)
             out_wi[i, 0], out_wi[i, 1], out_wi[i, 2] = wi_s[0], wi_s[1], wi_s[2]
             out_f[i, 0], out_f[i, 1], out_f[i, 2] = w[0], w[1], w[2]
             out_pdf[i] = pdf
             out_delta[i] = delta
         elif op == OP_LOBE_WEIGHT:
-            w = lobe_weight(c, m, lobes, wo_i) if c.lobes[m] & lobes & BSDF_LOBES else ZERO3
+            w = lobe_weight(c, m, lobes, wo_i, FLAT) if c.lobes[m] & lobes & BSDF_LOBES else ZERO3
             out_f[i, 0], out_f[i, 1], out_f[i, 2] = w[0], w[1], w[2]
         else:
             wi_i = (wi[i, 0], wi[i, 1], wi[i, 2])
             if op == OP_EVAL:
-                f, pdf = bsdf_eval(c, m, wo_i, wi_i, entering[i], UP)
+                f, pdf = bsdf_eval(c, m, wo_i, wi_i, entering[i], FLAT)
                 out_pdf[i] = pdf
             else:
-                f = bsdf_eval_lobes(c, m, wo_i, wi_i, entering[i], lobes, UP)
+                f = bsdf_eval_lobes(c, m, wo_i, wi_i, entering[i], lobes, FLAT)
             out_f[i, 0], out_f[i, 1], out_f[i, 2] = f[0], f[1], f[2]

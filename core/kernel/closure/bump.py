@@ -2,14 +2,21 @@
 Correction), against the unbumped shading normal n0 and the facet normal ng:
 
 - the BSDF is 0 for light directions on the other side of n0 than n says (wi and n on opposite
-  sides of the unbumped surface), for every lobe;
-- diffuse lobes are softened at the terminator by the Smith G1 of GGX with alpha^2 = tan^2(n0, n) / 8
-  at cos = |n0 . wi| (Conty Estevez et al. 2019, "A microfacet-based shadowing function to solve the
-  bump terminator problem");
-- glossy lobes see n lifted towards ng just enough that the mirror direction of the viewer stays above
-  the facet (threshold min(0.9 cos, 0.01)); the diffuse and sheen lobes keep n.
+  sides of the unbumped surface): for every lobe in light samples, for the diffuse-kind lobes only
+  in BSDF samples (Cycles' bump_shadowing_term: a glossy lobe's sample there is kept);
+- diffuse lobes (the sheen too, on its own normal) are softened at the terminator by the Smith G1
+  of GGX with alpha^2 = tan^2(n0, n) / 8 at cos = |n0 . wi| (Conty Estevez et al. 2019, "A
+  microfacet-based shadowing function to solve the bump terminator problem");
+- glossy lobes see n lifted towards ng just enough that the mirror direction of the viewer stays
+  above the facet (threshold min(0.9 cos, 0.01)); the diffuse lobe keeps n, the sheen lies between
+  it and the coat's; a coat with a normal of its own (Coat Normal, or the smooth surface under a
+  bumped base) is shaded on that, lifted alike, with its own side test.
 
-One integrand for light samples and BSDF samples alike, so the MIS estimators stay consistent."""
+Light samples and BSDF samples see the same integrand except where a glossy lobe reflects light
+from behind the unbumped surface (a sliver where the bump tilts the normal steeply): Cycles' own
+difference, kept so that a sharp coat on a strongly tilted Coat Normal matches it (without it, a
+coat of roughness 0.05 on a 45-degree Coat Normal had 92% of blocks within 4 sigma of Cycles, ours
+darker; with it, 100%)."""
 import math
 
 from ..jit import njit
@@ -58,11 +65,15 @@ def shadowing(n0, n, wi):
 
 
 @njit
-def corrected(f, f_diffuse, n0, nd, ng_lobes, wi):
-    """f_r cos of all lobes with the correction, from f (all lobes) and f_diffuse (the diffuse one):
-    the diffuse lobe shaded on nd, the others on ng_lobes (nd lifted)."""
+def corrected(f, f_diffuse, f_sheen, f_coat, n0, nd, n_sheen, ng_lobes, nc, wi, sampled):
+    """f_r cos of all lobes with the correction, from f (all lobes) and the parts shaded on normals
+    of their own: f_diffuse (the diffuse lobe, on nd), f_sheen (on n_sheen; softened like it) and
+    f_coat (on nc); the others are shaded on ng_lobes (nd lifted). ``sampled``: wi is the BSDF's
+    own sample, which the glossy lobes keep on either side of n0."""
     visible_d, g = shadowing(n0, nd, wi)
-    visible_g = shadowing(n0, ng_lobes, wi)[0]
-    kd, kg = visible_d * g, visible_g
-    return (kg * (f[0] - f_diffuse[0]) + kd * f_diffuse[0], kg * (f[1] - f_diffuse[1]) + kd * f_diffuse[1],
-            kg * (f[2] - f_diffuse[2]) + kd * f_diffuse[2])
+    visible_s, g_s = shadowing(n0, n_sheen, wi)
+    kd, ks = visible_d * g, visible_s * g_s
+    kg, kc = (1.0, 1.0) if sampled else (shadowing(n0, ng_lobes, wi)[0], shadowing(n0, nc, wi)[0])
+    return (kg * (f[0] - f_diffuse[0] - f_sheen[0] - f_coat[0]) + kd * f_diffuse[0] + ks * f_sheen[0] + kc * f_coat[0],
+            kg * (f[1] - f_diffuse[1] - f_sheen[1] - f_coat[1]) + kd * f_diffuse[1] + ks * f_sheen[1] + kc * f_coat[1],
+            kg * (f[2] - f_diffuse[2] - f_sheen[2] - f_coat[2]) + kd * f_diffuse[2] + ks * f_sheen[2] + kc * f_coat[2])

@@ -26,7 +26,6 @@ SHEEN = 256
 BSDF_LOBES = DIFFUSE | CONDUCTOR | SPECULAR | GLASS | COAT | TRANSLUCENT | SHEEN
 DIFFUSE_KINDS = DIFFUSE | TRANSLUCENT | SHEEN      # Cycles' diffuse closures: ray visibility, Light Path, bounces
 LAYERS = COAT | SHEEN                              # the lobes that lie over the others
-ON_BUMP = DIFFUSE | SHEEN                          # shaded on a bump's own normal, softened (closure/bump.py)
 LOBE_BITS = {"diffuse": DIFFUSE, "conductor": CONDUCTOR, "specular": SPECULAR, "glass": GLASS,
              "transparent": TRANSPARENT, "coat": COAT, "translucent": TRANSLUCENT, "holdout": HOLDOUT,
              "sheen": SHEEN}

@@ -34,7 +34,8 @@ def emission_at(shading, sh, geo, fopt, m, prim, u, v, d, t, ray):
         sc.lobes[0] = mask
         if mask & COAT:
             layer_curve(sh, sc, m, LAYER_COAT, sc.params[0, K_ROUGHNESS])
-        le = under_layers(sc, 0, -dot3(d, ns), le)
+        mu = -dot3(d, ns)
+        le = under_layers(sc, 0, mu, mu, le)
     return le
 
 

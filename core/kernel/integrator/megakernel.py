@@ -121,10 +121,10 @@ def trace_path(L, terms, s, shading, world_shading, scene, cam, pixel_filter, io
             break
         p, ng, ns, p_shadow, entering = surface(geo, prim, u, v, d)
         mid = geo.material_ids[prim]
-        c, m, n0, nd, tangent = closures, mid, ns, ns, NO_TANGENT
+        c, m, n0, nd, nc, nc_raw, tangent = closures, mid, ns, ns, ns, ns, NO_TANGENT
         if shaders.programmed[mid]:
-            ns, nd = shade_point(shading, shaders, geo, mid, prim, u, v, p, ng, ns, d, not entering, t,
-                                 fopt[F_PIXEL_WIDTH], fopt[F_PIXEL_ANGLE], ray_of(s, bounce))
+            ns, nd, nc, nc_raw = shade_point(shading, shaders, geo, mid, prim, u, v, p, ng, ns, d, not entering, t,
+                                             fopt[F_PIXEL_WIDTH], fopt[F_PIXEL_ANGLE], ray_of(s, bounce))
             c, m = shading.closures, 0
             st = shading.state
             tangent = (st[ST_TANGENT], st[ST_TANGENT + 1], st[ST_TANGENT + 2])
@@ -142,7 +142,7 @@ def trace_path(L, terms, s, shading, world_shading, scene, cam, pixel_filter, io
             else:
                 Le = (emission[mid, 0], emission[mid, 1], emission[mid, 2])
             if c.lobes[m] & LAYERS:
-                Le = under_layers(c, m, -dot3(d, ns), Le)
+                Le = under_layers(c, m, -dot3(d, nc), -dot3(d, nd), Le)
             surface_emission(L, Le, lights, iopt, fopt, s, prim, o, t, d, ng, bounce)
         if bounce == 0 and aovs_pending:
             T = transparency(c, m)
@@ -160,8 +160,8 @@ def trace_path(L, terms, s, shading, world_shading, scene, cam, pixel_filter, io
         if iopt[I_RECURSE] != RECURSE_ALL:
             if not max3(get3(s, THROUGHPUT)) > 0.0:
                 break
-        step = shade_surface(L, geo, c, closures, lights, shaders, world_shading, iopt, fopt, s, p, ng, ns, nd, n0,
-                             tangent, p_shadow, entering, m, pixel, sample, bounce)
+        step = shade_surface(L, geo, c, closures, lights, shaders, world_shading, iopt, fopt, s, p, ng, ns,
+                             (nd, nc, nc_raw), n0, tangent, p_shadow, entering, m, pixel, sample, bounce)
         if step == PASSED:
             s[RAY_TMIN] = past(t)
         elif step == SCATTERED:

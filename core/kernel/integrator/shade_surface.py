@@ -10,8 +10,8 @@ others give direct light only, through NEE and the BSDF ray that finds an emitte
 import math
 
 from ..closure import bump
-from ..closure.bsdf import bsdf_eval, bsdf_eval_lobes, bsdf_sample, under_layers
-from ..closure.layout import DIFFUSE_KINDS, G_ROUGHNESS, GLASS, LAYERS, ON_BUMP, TRANSLUCENT
+from ..closure.bsdf import UP, bsdf_eval, bsdf_eval_lobes, bsdf_sample, sheen_normal, under_layers
+from ..closure.layout import COAT, DIFFUSE, DIFFUSE_KINDS, G_ROUGHNESS, GLASS, LAYERS, SHEEN, TRANSLUCENT
 from ..jit import njit
 from ..light import pick, triangle
 from ..light.layout import (
@@ -82,6 +82,31 @@ def surface_emission(L, Le, lights, iopt, fopt, s, prim, o, t, d, ng, bounce):
     radiance.add(L, fopt, scale3(mul3(get3(s, THROUGHPUT_EMISSION), Le), w), bounce, group)
 
 
+@njit(inline="always")
+def _differs(a, b):
+    return a[0] != b[0] or a[1] != b[1] or a[2] != b[2]
+
+
+@njit(inline="always")
+def _in_frame(n, t, b, ns):
+    """A lobe's own normal n in the frame (t, b, ns): exactly UP where it is ns."""
+    return to_local(n, t, b, ns) if _differs(n, ns) else UP
+
+
+@njit
+def _bump_corrected(f, closures, mid, wo_l, wi_l, entering, lobes, bump_normals, frame, wi, sampled):
+    """f (all lobes in ``lobes``) with the bump correction (closure/bump.py)."""
+    n0, nd, nc, nl = bump_normals
+    t, b, ns = frame
+    zero = (0.0, 0.0, 0.0)
+    f_d = bsdf_eval_lobes(closures, mid, wo_l, wi_l, entering, DIFFUSE & lobes, nl)
+    has = closures.lobes[mid] & lobes
+    f_s = bsdf_eval_lobes(closures, mid, wo_l, wi_l, entering, SHEEN, nl) if has & SHEEN else zero
+    n_s = to_world(sheen_normal(closures, mid, nl), t, b, ns) if has & SHEEN else nd
+    f_c = bsdf_eval_lobes(closures, mid, wo_l, wi_l, entering, COAT, nl) if has & COAT and _differs(nc, ns) else zero
+    return bump.corrected(f, f_d, f_s, f_c, n0, nd, n_s, ns, nc, wi, sampled)
+
+
 @njit
 def next_event(L, geo, closures, scene_closures, lights, shaders, world_shading, iopt, fopt, beta, p, ng, p_shadow,
                frame, bump_normals, bumped, wo_l, entering, mid, u0, u1, bounce, bsdf_share, transparent_depth):
@@ -89,21 +114,20 @@ def next_event(L, geo, closures, scene_closures, lights, shaders, world_shading,
     ``closures`` row ``mid`` is the vertex's BSDF; the shadow ray looks up the surfaces it crosses in
     the scene's own table ``scene_closures`` (the vertex's may be its program's one-row scratch).
     Returns whether a shadow ray was cast. ``bump_normals``: (the shading normal before a bump, the
-    diffuse lobe's normal (world), the same in the frame), read where ``bumped``. ``bsdf_share``: the
-    chance the path scatters by the BSDF here rather than pass through (transparency.py), which
+    diffuse lobe's normal and the coat's (world), the lobes' normals in the frame), read where ``bumped``.
+    ``bsdf_share``: the chance the path scatters by the BSDF here rather than pass through (transparency.py), which
     scales the BSDF strategy's density in the MIS weight."""
     wi, dist, q, nq, Le, pdf, delta, k, tri = pick.sample(lights, p, u0, u1)
     if not pdf > 0.0:
         return False
     t, b, n = frame
     wi_l = to_local(wi, t, b, n)
-    n0, nd, nd_l = bump_normals
+    nl = bump_normals[3]
     # A light's ray visibility leaves out the closures it is invisible to (as Cycles does).
     seen = int(lights.rows[k, LOBES_SEEN])
-    f, pdf_bsdf = bsdf_eval(closures, mid, wo_l, wi_l, entering, nd_l, seen)
+    f, pdf_bsdf = bsdf_eval(closures, mid, wo_l, wi_l, entering, nl, seen)
     if bumped:
-        f = bump.corrected(f, bsdf_eval_lobes(closures, mid, wo_l, wi_l, entering, ON_BUMP & seen, nd_l), n0, nd, n,
-                           wi)
+        f = _bump_corrected(f, closures, mid, wo_l, wi_l, entering, seen, bump_normals, frame, wi, False)
     w = 1.0
     if iopt[I_USE_BSDF_EMISSION] != 0 and not delta and lights.rows[k, NO_MIS] == 0.0:
         w = radiance.power_heuristic(pdf, pdf_bsdf * bsdf_share)
@@ -136,7 +160,8 @@ def next_event(L, geo, closures, scene_closures, lights, shaders, world_shading,
     elif tri >= 0:
         emitter = geo.material_ids[int(lights.tris[tri, TRI_PRIM])]
         if scene_closures.lobes[emitter] & LAYERS:    # a coated emitter is seen through its coat (Cycles)
-            c = under_layers(scene_closures, emitter, abs(dot3(wi, nq)), c)
+            mu = abs(dot3(wi, nq))
+            c = under_layers(scene_closures, emitter, mu, mu, c)
     if not max3(c) > 0.0:
         return True
     group = lights.tris[tri, TRI_GROUP] if tri >= 0 else lights.rows[k, GROUP]
@@ -155,11 +180,12 @@ def shading_axes(n, tangent):
 
 
 @njit
-def shade_surface(L, geo, closures, scene_closures, lights, shaders, world_shading, iopt, fopt, s, p, ng, ns, nd, n0,
-                  tangent, p_shadow, entering, mid, pixel, sample, bounce):
+def shade_surface(L, geo, closures, scene_closures, lights, shaders, world_shading, iopt, fopt, s, p, ng, ns,
+                  lobe_normals, n0, tangent, p_shadow, entering, mid, pixel, sample, bounce):
     """NEE, then the BSDF sample that continues the path or the pass through the surface (written to
-    s): ENDED, SCATTERED or PASSED. ``ns`` is the shading frame's normal, ``nd`` the diffuse lobe's and
-    ``n0`` the shading normal before a shader's bump or normal map (all three ns where it has none);
+    s): ENDED, SCATTERED or PASSED. ``ns`` is the shading frame's normal, ``lobe_normals`` the lobes' own
+    (svm.shade_point: the diffuse lobe's, the coat's and the coat's before lifting) and ``n0`` the shading
+    normal before a shader's bump or normal map (all ns where it has none);
     ``tangent`` the program's tangent, the frame's first axis (made perpendicular to ns) for the
     anisotropic lobes, or 0."""
     kind = iopt[I_SAMPLER]
@@ -172,9 +198,10 @@ def shade_surface(L, geo, closures, scene_closures, lights, shaders, world_shadi
     wo_l = to_local(scale3(d, -1.0), t, b, ns)
     wo_l = (wo_l[0], wo_l[1], max(wo_l[2], 1e-9))     # ns faces the viewer (intersect.surface)
     beta = get3(s, THROUGHPUT)
-    bumped = n0[0] != ns[0] or n0[1] != ns[1] or n0[2] != ns[2] or nd[0] != ns[0] or nd[1] != ns[1] or nd[2] != ns[2]
-    nd_l = to_local(nd, t, b, ns) if bumped else (0.0, 0.0, 1.0)
-    bump_normals = (n0, nd, nd_l)
+    nd, nc, nc_raw = lobe_normals
+    bumped = _differs(n0, ns) or _differs(nd, ns) or _differs(nc, ns)
+    nl = (_in_frame(nd, t, b, ns), _in_frame(nc, t, b, ns), _in_frame(nc_raw, t, b, ns))
+    bump_normals = (n0, nd, nc, nl)
     T = transparency(closures, mid)
     q = pass_probability(closures, mid, T)
 
@@ -195,13 +222,12 @@ def shade_surface(L, geo, closures, scene_closures, lights, shaders, world_shadi
         beta = scale3(beta, 1.0 / (1.0 - q))
 
     u0, u1 = sample_2d_pixel(kind, pixel, sample, dim + DIM_BSDF)
-    wi_l, weight, pdf, delta, lobe = bsdf_sample(closures, mid, wo_l, entering, u0, u1, u3, nd_l)
+    wi_l, weight, pdf, delta, lobe = bsdf_sample(closures, mid, wo_l, entering, u0, u1, u3, nl)
     if not pdf > 0.0:
         return ENDED
     wi = to_world(wi_l, t, b, ns)
     if bumped and not delta:
-        f = bump.corrected(scale3(weight, pdf), bsdf_eval_lobes(closures, mid, wo_l, wi_l, entering, ON_BUMP, nd_l),
-                           n0, nd, ns, wi)
+        f = _bump_corrected(scale3(weight, pdf), closures, mid, wo_l, wi_l, entering, -1, bump_normals, frame, wi, True)
         weight = scale3(f, 1.0 / pdf)
     recurse = iopt[I_RECURSE]
     beta_e = mul3(beta, weight)
@@ -210,13 +236,15 @@ def shade_surface(L, geo, closures, scene_closures, lights, shaders, world_shadi
     elif recurse == 0:
         beta = (0.0, 0.0, 0.0)
     else:
-        beta = mul3(beta, scale3(bsdf_eval_lobes(closures, mid, wo_l, wi_l, entering, recurse, nd_l), 1.0 / pdf))
+        beta = mul3(beta, scale3(bsdf_eval_lobes(closures, mid, wo_l, wi_l, entering, recurse, nl), 1.0 / pdf))
     if iopt[I_USE_BSDF_EMISSION] == 0:
         beta_e = beta               # emission found by a non-recursing ray would get MIS weight 0
     above = dot3(wi, ng) > 0.0
-    # Reflection must stay above the geometric surface; refraction is trusted, as in Cycles, and
-    # leaves on whichever geometric side it points to; a translucent sample must go below (Cycles).
-    if not (above or wi_l[2] < 0.0) or (above and lobe == TRANSLUCENT) or not max3(beta_e) > 0.0:
+    # Reflection must stay above the geometric surface (a lobe on a normal of its own may reflect
+    # below the frame's); refraction is trusted, as in Cycles, and leaves on whichever geometric side
+    # it points to; a translucent sample must go below (Cycles).
+    transmitted = wi_l[2] < 0.0 and lobe & (GLASS | TRANSLUCENT) != 0
+    if not (above or transmitted) or (above and lobe == TRANSLUCENT) or not max3(beta_e) > 0.0:
         return ENDED
     if bounce >= iopt[I_RR_MIN]:
         # Cycles' rule: survive with sqrt of the throughput (terminates a bit later on average).
@@ -232,7 +260,6 @@ def shade_surface(L, geo, closures, scene_closures, lights, shaders, world_shadi
     set3(s, THROUGHPUT_EMISSION, beta_e)
     s[PREV_PDF] = pdf * (1.0 - q)
     s[PREV_DELTA] = 1.0 if delta else 0.0
-    transmitted = wi_l[2] < 0.0
     if not (transmitted and lobe == GLASS and closures.params[mid, G_ROUGHNESS] <= fopt[F_TRANSPARENT_ROUGHNESS]):
         s[TRANSPARENT_BACKGROUND] = 0.0      # only smooth enough glass keeps the background transparent
     s[RAY_FLAGS] = scattered_flags(lobe & DIFFUSE_KINDS != 0, delta, transmitted)

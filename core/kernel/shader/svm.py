@@ -45,6 +45,7 @@ from .ops import (
     CTX_TANGENT_SIGN,
     CTX_UV,
     CURVE_HEADER,
+    NORMAL_COAT,
     OP_BLACKBODY,
     OP_BRICK,
     OP_BRIGHT_CONTRAST,
@@ -100,7 +101,7 @@ from .voronoi import voronoi_texture
 
 # The evaluation's state row: each lobe's summed weight (parameters of two lobes of one kind
 # average by weight), the emission, the shading normal and whether one was set, the anisotropic
-# lobes' tangent (0 where none was set).
+# lobes' tangent (0 where none was set), the coat's normal and whether one was set.
 ST_LOBE_WEIGHT = 0          # by bit position (closure/layout.py): four BSDF lobes, the transparency, the coat,
                             # the translucent lobe, the holdout, the sheen
 N_WEIGHTS = 9
@@ -108,7 +109,9 @@ ST_EMISSION = N_WEIGHTS
 ST_NORMAL = ST_EMISSION + 3
 ST_HAS_NORMAL = ST_NORMAL + 3
 ST_TANGENT = ST_HAS_NORMAL + 1
-N_STATE = ST_TANGENT + 3
+ST_COAT_NORMAL = ST_TANGENT + 3
+ST_HAS_COAT_NORMAL = ST_COAT_NORMAL + 3
+N_STATE = ST_HAS_COAT_NORMAL + 1
 
 
 @njit(inline="always")
@@ -527,8 +530,9 @@ def evaluate(sh, m, ctx, reg, state, row):
         elif op == OP_SET_NORMAL:
             n = normalize3(_v3(reg, a))
             if n[0] != 0.0 or n[1] != 0.0 or n[2] != 0.0:
-                _put3(state, ST_NORMAL, n)
-                state[ST_HAS_NORMAL] = 1.0
+                slot = ST_COAT_NORMAL if b == NORMAL_COAT else ST_NORMAL
+                _put3(state, slot, n)
+                state[slot + 3] = 1.0
     mask = 0
     for k in range(N_WEIGHTS):
         if state[ST_LOBE_WEIGHT + k] > 0.0:
@@ -550,9 +554,10 @@ def layer_curve(sh, sc, m, layer, roughness):
 @njit
 def shade_point(shading, sh, geo, m, prim, u, v, p, ng, ns, d, back, t, spread_base, spread_angle, ray):
     """Evaluate material m's program at a hit into ``shading.closures`` row 0; returns the shading
-    frame's normal and the diffuse lobe's: where the program set a normal n, n lifted so that the
-    viewer's mirror direction clears the facet (the glossy lobes' normal, closure/bump.py) and n;
-    else ns for both."""
+    frame's normal, the diffuse lobe's, the coat's and the coat's before lifting: where the program set
+    a normal n, n lifted so that the viewer's mirror direction clears the facet (the glossy lobes'
+    normal, closure/bump.py) and n, else ns for both; the coat's likewise where the program set one,
+    else the first two (the sheen lies between the diffuse normal and the unlifted coat's, as in Cycles)."""
     ctx, sc = shading.ctx, shading.closures
     fill_context(ctx, geo, prim, u, v, p, ng, ns, d, back, t, spread_base, spread_angle, sh.space, ray)
     mask = evaluate(sh, m, ctx, shading.reg, shading.state, sc.params)
@@ -563,12 +568,19 @@ def shade_point(shading, sh, geo, m, prim, u, v, p, ng, ns, d, back, t, spread_b
     if mask & COAT:
         layer_curve(sh, sc, m, LAYER_COAT, sc.params[0, K_ROUGHNESS])
     state = shading.state
+    n_lobes, n = ns, ns
     if state[ST_HAS_NORMAL] != 0.0:
-        n = (state[ST_NORMAL], state[ST_NORMAL + 1], state[ST_NORMAL + 2])
-        n_lobes = lift_for_reflection(ng, scale3(d, -1.0), n)
-        if dot3(n_lobes, d) < 0.0:
-            return n_lobes, n
-    return ns, ns
+        nb = (state[ST_NORMAL], state[ST_NORMAL + 1], state[ST_NORMAL + 2])
+        lifted = lift_for_reflection(ng, scale3(d, -1.0), nb)
+        if dot3(lifted, d) < 0.0:
+            n_lobes, n = lifted, nb
+    nc, nc_raw = n_lobes, n
+    if mask & COAT and state[ST_HAS_COAT_NORMAL] != 0.0:
+        nb = (state[ST_COAT_NORMAL], state[ST_COAT_NORMAL + 1], state[ST_COAT_NORMAL + 2])
+        lifted = lift_for_reflection(ng, scale3(d, -1.0), nb)
+        if dot3(lifted, d) < 0.0:
+            nc, nc_raw = lifted, nb
+    return n_lobes, n, nc, nc_raw
 
 
 @njit
