@@ -133,6 +133,7 @@ class MeshCollector:
         """Start placing instances again; the converted meshes are kept."""
         self._parts = []
         self._view_layer_values = {}
+
     def forget(self, name):
         """Convert object ``name`` again at its next instance (its geometry changed)."""
         self._local.pop(name, None)

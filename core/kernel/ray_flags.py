@@ -36,10 +36,10 @@ RAY_VISIBILITY = ("camera", "diffuse", "glossy", "transmission")
 
 def visibility_masks(visible_to):
     """(rays, lobes) for the names of RAY_VISIBILITY that see a light: as Cycles, diffuse visibility
-    covers the diffuse lobes (reflection, the translucent one and the sheen), glossy the glossy reflection lobes
-    (conductor, dielectric layer, coat); the
-    glass lobe, glossy and transmissive at once, is left out only when both are off (Cycles leaves a
-    refraction-only closure out with Transmission alone; here it is the glass lobe's too)."""
+    covers the diffuse lobes (reflection, the translucent one and the sheen), glossy the glossy
+    reflection lobes (conductor, dielectric layer, coat); the glass lobe, glossy and transmissive at
+    once, is left out only when both are off (Cycles leaves a refraction-only closure out with
+    Transmission alone; here it is the glass lobe's too)."""
     rays = lobes = 0
     for name, ray, lobe in (("camera", CAMERA, 0), ("diffuse", DIFFUSE, DIFFUSE_KINDS),
                             ("glossy", GLOSSY, CONDUCTOR | SPECULAR | GLASS | COAT), ("transmission", TRANSMIT, GLASS)):

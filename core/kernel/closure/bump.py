@@ -20,7 +20,7 @@ darker; with it, 100%)."""
 import math
 
 from ..jit import njit
-from ..math import dot3, madd3, normalize3, scale3
+from ..math import add3, dot3, madd3, normalize3, scale3, sub3
 
 
 @njit
@@ -74,6 +74,5 @@ def corrected(f, f_diffuse, f_sheen, f_coat, n0, nd, n_sheen, ng_lobes, nc, wi, 
     visible_s, g_s = shadowing(n0, n_sheen, wi)
     kd, ks = visible_d * g, visible_s * g_s
     kg, kc = (1.0, 1.0) if sampled else (shadowing(n0, ng_lobes, wi)[0], shadowing(n0, nc, wi)[0])
-    return (kg * (f[0] - f_diffuse[0] - f_sheen[0] - f_coat[0]) + kd * f_diffuse[0] + ks * f_sheen[0] + kc * f_coat[0],
-            kg * (f[1] - f_diffuse[1] - f_sheen[1] - f_coat[1]) + kd * f_diffuse[1] + ks * f_sheen[1] + kc * f_coat[1],
-            kg * (f[2] - f_diffuse[2] - f_sheen[2] - f_coat[2]) + kd * f_diffuse[2] + ks * f_sheen[2] + kc * f_coat[2])
+    rest = sub3(sub3(sub3(f, f_diffuse), f_sheen), f_coat)
+    return add3(add3(scale3(rest, kg), scale3(f_diffuse, kd)), add3(scale3(f_sheen, ks), scale3(f_coat, kc)))

@@ -104,6 +104,8 @@ H_WEIGHT = COLUMNS["holdout"]["weight"]
 SH_WEIGHT = COLUMNS["sheen"]["weight"]
 SH_ROUGHNESS = COLUMNS["sheen"]["roughness"]
 SH_COVER = COLUMNS["sheen"]["cover"]
+# The colour-weight columns of the BSDF lobes (what a transparent surface's pass probability weighs).
+BSDF_WEIGHTS = tuple(COLUMNS[name]["weight"] for name, bit in LOBE_BITS.items() if bit & BSDF_LOBES)
 
 # What the kernels get: the table, the masks, each layered material's Fresnel-blend curves over mu
 # (M, 2, n_mu: the specular layer's, then the coat's; zeros where there is none) and the microfacet

@@ -14,18 +14,7 @@ the spare scratch (the world's), since the vertex's own closures are still in us
 """
 import numpy as np
 
-from ..closure.layout import (
-    BSDF_LOBES,
-    C_WEIGHT,
-    D_WEIGHT,
-    G_WEIGHT,
-    K_WEIGHT,
-    L_WEIGHT,
-    S_WEIGHT,
-    SH_WEIGHT,
-    T_WEIGHT,
-    TRANSPARENT,
-)
+from ..closure.layout import BSDF_LOBES, BSDF_WEIGHTS, T_WEIGHT, TRANSPARENT
 from ..jit import njit
 from ..math import max3, mul3
 from ..offset import past
@@ -59,7 +48,7 @@ def pass_probability(c, m, T):
         return 1.0
     p = c.params
     w = 0.0
-    for col in (D_WEIGHT, C_WEIGHT, S_WEIGHT, G_WEIGHT, K_WEIGHT, L_WEIGHT, SH_WEIGHT):
+    for col in BSDF_WEIGHTS:
         w += p[m, col] + p[m, col + 1] + p[m, col + 2]
     return t / (t + max(w, 0.0))
 
