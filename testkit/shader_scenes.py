@@ -799,6 +799,41 @@ def coat_normals():
 SCENES["coat_normals"] = coat_normals
 
 
+def thin_films():
+    """Thin films as artists use them, in the studio with a rim light behind the row for the grazing
+    colours: soap over a dark glossy base (500 nm of IOR 1.33), an anodised metal (a Principled metal
+    under 350 nm of IOR 1.5), a dense film (IOR 2) whose thickness a noise sets through a Map Range
+    (200 to 800 nm) under a tinted specular, and a Metallic BSDF with an edge tint under 250 nm of
+    IOR 1.8."""
+    scene = bs._empty()
+    bs._studio(scene)
+    bs._light(scene, "Rim", "AREA", (0.3, 2.2, 1.6), (-62, 0, 0), shape="RECTANGLE", size=2.5, size_y=0.6,
+              energy=120.0)
+    soap = _principled_material("Soap", **{"Base Color": (0.02, 0.02, 0.03, 1), "Roughness": 0.2,
+                                           "Thin Film Thickness": 500.0, "Thin Film IOR": 1.33})
+    anodised = _principled_material("Anodised", **{"Base Color": (0.75, 0.75, 0.78, 1), "Metallic": 1.0,
+                                                   "Roughness": 0.3, "Thin Film Thickness": 350.0,
+                                                   "Thin Film IOR": 1.5})
+    dense, tree, out = _material("DenseFilm")
+    bsdf = _principled(tree, out, **{"Base Color": (0.05, 0.08, 0.2, 1), "Roughness": 0.25,
+                                     "Specular Tint": (1.0, 0.5, 0.2, 1), "Thin Film IOR": 2.0})
+    noise = _node(tree, "ShaderNodeTexNoise", in_2=6.0)
+    span = _node(tree, "ShaderNodeMapRange", in_3=200.0, in_4=800.0)
+    _link(tree, noise.outputs["Fac"], span.inputs[0])
+    _link(tree, span.outputs[0], bsdf.inputs["Thin Film Thickness"])
+    metal, tree, out = _material("FilmedMetal")
+    bsdf = _node(tree, "ShaderNodeBsdfMetallic")
+    for name, value in (("Base Color", (0.9, 0.6, 0.4, 1)), ("Edge Tint", (0.9, 0.9, 0.6, 1)), ("Roughness", 0.35),
+                        ("Thin Film Thickness", 250.0), ("Thin Film IOR", 1.8)):
+        bsdf.inputs[name].default_value = value
+    _link(tree, bsdf.outputs[0], out.inputs["Surface"])
+    bs._sphere_row(scene, [soap, anodised, dense, metal])
+    return scene
+
+
+SCENES["thin_films"] = thin_films
+
+
 def anisotropic_spheres():
     """Anisotropic reflection, in the studio, as artists set it up: a brushed Principled metal on the
     default (radial) tangent; a Principled plastic whose highlight is turned 45 degrees by Anisotropic

@@ -14,6 +14,7 @@ import numpy as np
 
 from ...core import Material
 from ...core.kernel.closure.layout import COLUMNS, LOBE_BITS, LOBE_PARAMS
+from ...core.kernel.closure.thin_film import CUTOFF as FILM_CUTOFF
 from ...core.kernel.shader import ops as O
 from ...core.materials.microfacet import f0_from_ior, ior_from_f0
 from ...core.shader import ProgramBuilder, ShaderLibrary
@@ -236,6 +237,22 @@ class _Walker(ValueCompiler):
     _ANISOTROPY = ("Anisotropy", 0.0, "Rotation", "Tangent")
     _THIN_FILM = ("Thin Film Thickness", 0.0, "Thin Film IOR")
 
+    def thin_film(self, node):
+        """The node's thin film as lobe parameters (closure/thin_film.py), {} where there is none
+        (a thickness of at most 0.1 nm that nothing drives)."""
+        if "Thin Film Thickness" not in node.inputs:
+            return {}
+        thickness = self.value(node, "Thin Film Thickness", color=False)
+        k = self.b.constant_value(thickness)
+        if k is not None and k <= FILM_CUTOFF:
+            if self.is_linked(node, "Thin Film Thickness"):
+                self.value(node, "Thin Film IOR", color=False)      # what drives it is still named
+            else:
+                self._mark(node.inputs["Thin Film IOR"])
+            return {}
+        ior = self._fold("MAXIMUM", max, self.value(node, "Thin Film IOR", color=False), self.b.const(1e-5))
+        return {"film_thickness": thickness, "film_ior": ior}
+
     def aspect(self, node, name, rotation, signed):
         """The alpha aspect of the node's anisotropic lobes (closure/layout.py: 1 is isotropic) from
         its anisotropy input ``name``, as Cycles stretches alpha: the Glossy BSDF's (``signed``, in
@@ -303,11 +320,11 @@ class _Walker(ValueCompiler):
                 if name in node.inputs:
                     self._mark(node.inputs[name])
         edge = self.value(node, "Edge Tint") if "Edge Tint" in node.inputs else None
-        self.ignored(node, (self._THIN_FILM,))
         aspect = self.aspect(node, "Anisotropy", "Rotation", signed=False)
         self.lobe("conductor", weight, weight=1.0, f0=self.value(node, "Base Color"), f82=edge, aspect=aspect,
                   roughness=self.value(node, "Roughness", color=False),
-                  multiscatter=self._multiscatter(node, beckmann=True), beckmann=self._beckmann(node))
+                  multiscatter=self._multiscatter(node, beckmann=True), beckmann=self._beckmann(node),
+                  **self.thin_film(node))
         self.normal(node)
 
     def node_ShaderNodeBsdfPrincipled(self, node, weight):
@@ -322,18 +339,21 @@ class _Walker(ValueCompiler):
         self.ignored(node, (("Subsurface Weight", 0.0, "Subsurface Radius", "Subsurface Scale", "Subsurface IOR",
                              "Subsurface Anisotropy"),
                             ("Thin Wall", False),
-                            ("Transmission Dispersion Scale", 0.0, "Transmission Dispersion Abbe Number"),
-                            self._THIN_FILM))
+                            ("Transmission Dispersion Scale", 0.0, "Transmission Dispersion Abbe Number")))
         ms = self._multiscatter(node)
         eta = float(ior_from_f0(f0_from_ior(ior) * 2.0 * level)) if level != 0.5 else ior
         aspect = self.aspect(node, "Anisotropic", "Anisotropic Rotation", signed=False)
+        film = self.thin_film(node)
+        if film and self.b.constant_value(transmission) != 0.0:
+            self.warn(node, "thin film over the transmission is not supported yet; it refracts and reflects "
+                            "without the film")
         self.lobe("conductor", weight, weight=self.grey(metallic), f0=base, roughness=roughness, aspect=aspect,
-                  multiscatter=ms)
+                  multiscatter=ms, **film)
         not_metal = self.one_minus(metallic)
         dielectric = self.mul(not_metal, self.one_minus(transmission))
-        if level > 0 and eta > 1.0:
-            self.lobe("specular", weight, weight=self.grey(dielectric), eta=eta, tint=tint, roughness=roughness,
-                      aspect=aspect, multiscatter=ms)
+        if (level > 0 and eta > 1.0) or film:      # a film reflects even where the surface's IOR is 1
+            self.lobe("specular", weight, weight=self.grey(dielectric), eta=max(eta, 1.0), tint=tint,
+                      roughness=roughness, aspect=aspect, multiscatter=ms, **film)
         # The refracted light is tinted by the square root of the base colour at each crossing, so a
         # pass in and out gives the base colour (Cycles' transmission tint); reflection is untinted.
         t = self.each(lambda r: self._fold("SQRT", lambda x, _: max(x, 0.0) ** 0.5, self.clamp01(r)), base)

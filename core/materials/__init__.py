@@ -15,6 +15,7 @@ from .bsdf import BSDF, launch
 from .lobe import LOBES, Lobe
 from .microfacet import AlbedoTable, GlassAlbedoTable, fresnel_blend_curve
 from .sheen import SheenTable
+from .thin_film import ThinFilmTable
 
 _BLEND_NODES = 64          # fresnel_blend_curve's default n_mu
 
@@ -64,8 +65,10 @@ DEFAULT_MATERIAL = Material("Default")
 
 
 def shared_tables():
-    """The closure tables' fields every material shares: the microfacet albedo tables and the sheen's."""
-    return (AlbedoTable.table(), AlbedoTable.average(), *GlassAlbedoTable.tables(), SheenTable.table())
+    """The closure tables' fields every material shares: the microfacet albedo tables, the sheen's and
+    the thin film's."""
+    return (AlbedoTable.table(), AlbedoTable.average(), *GlassAlbedoTable.tables(), SheenTable.table(),
+            ThinFilmTable.table())
 
 
 def _closure_rows(materials):

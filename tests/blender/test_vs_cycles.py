@@ -70,7 +70,7 @@ COMPARED = ["cornell", "cornell_emissive", "sun_plane", "uniform_world", "depth_
                "shadowless_sphere", "mesh_attributes", "coated_spheres", "textured_emission", "object_info",
                "lamp_nodes", "anisotropic_spheres", "camera_spaces", "light_groups", "translucent_leaves",
                "holdout_matte", "object_visibility", "beckmann_spheres", "coated_emitters", "sheen_fabrics",
-               "coat_normals"]
+               "coat_normals", "thin_films"]
 
 
 @pytest.mark.parametrize("name", COMPARED)

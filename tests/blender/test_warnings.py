@@ -219,15 +219,35 @@ def test_set_but_unsupported_inputs_are_listed(bpy_module, scene):
     bpy = bpy_module
     mat, tree, bsdf, _ = _material(bpy)
     bsdf.inputs["Coat Weight"].default_value = 0.25
-    tree.links.new(tree.nodes.new("ShaderNodeTexNoise").outputs["Fac"], bsdf.inputs["Thin Film Thickness"])
+    tree.links.new(tree.nodes.new("ShaderNodeTexNoise").outputs["Fac"], bsdf.inputs["Subsurface Weight"])
     normal_map = tree.nodes.new("ShaderNodeNormalMap")
     tree.links.new(normal_map.outputs[0], bsdf.inputs["Coat Normal"])
-    tree.links.new(tree.nodes.new("ShaderNodeTexWave").outputs[0], bsdf.inputs["Thin Film IOR"])
-    tree.links.new(tree.nodes.new("ShaderNodeTexMagic").outputs[0], bsdf.inputs["Subsurface Radius"])
+    tree.links.new(tree.nodes.new("ShaderNodeTexWave").outputs[0], bsdf.inputs["Subsurface Radius"])
+    tree.links.new(tree.nodes.new("ShaderNodeTexMagic").outputs[0], bsdf.inputs["Transmission Dispersion Abbe Number"])
     assert _warnings(bpy, scene, mat) == [
-        f"{WHERE}, Principled BSDF: not supported yet, ignored: Thin Film Thickness driven by Noise Texture",
-        f"{WHERE}, Principled BSDF: Thin Film IOR is driven by Wave Texture, which is not supported yet; "
-        "the link is ignored"]          # Subsurface Radius is moot: Subsurface Weight is 0, as in Cycles
+        f"{WHERE}, Principled BSDF: not supported yet, ignored: Subsurface Weight driven by Noise Texture",
+        f"{WHERE}, Principled BSDF: Subsurface Radius is driven by Wave Texture, which is not supported yet; "
+        "the link is ignored"]          # the Abbe number is moot: Dispersion Scale is 0, as in Cycles
+
+
+def test_thin_films_compile_without_warnings_but_over_transmission(bpy_module, scene):
+    """A textured film on the Principled BSDF's reflection and a Metallic BSDF's film are supported;
+    a film over the Principled transmission and the Glass BSDF's film are named."""
+    bpy = bpy_module
+    wood, tree, bsdf, _ = _material(bpy)
+    tree.links.new(tree.nodes.new("ShaderNodeTexNoise").outputs["Fac"], bsdf.inputs["Thin Film Thickness"])
+    bsdf.inputs["Thin Film IOR"].default_value = 1.8
+    metal, _, bsdf, _ = _material(bpy, "Metal", "ShaderNodeBsdfMetallic")
+    bsdf.inputs["Thin Film Thickness"].default_value = 300.0
+    bubble, _, bsdf, _ = _material(bpy, "Bubble")
+    bsdf.inputs["Thin Film Thickness"].default_value = 500.0
+    bsdf.inputs["Transmission Weight"].default_value = 1.0
+    glass, _, bsdf, _ = _material(bpy, "Glass", "ShaderNodeBsdfGlass")
+    bsdf.inputs["Thin Film Thickness"].default_value = 300.0
+    assert _warnings(bpy, scene, wood, metal, bubble, glass) == [
+        "Material 'Bubble' (used by Table), Principled BSDF: thin film over the transmission is not supported "
+        "yet; it refracts and reflects without the film",
+        "Material 'Glass' (used by Table), Glass BSDF: not supported yet, ignored: Thin Film Thickness = 300"]
 
 
 def test_coat_normals_compile_without_warnings(bpy_module, scene):

@@ -33,6 +33,7 @@ from .layout import (
     C_BECKMANN,
     C_F0,
     C_F82,
+    C_FILM,
     C_MULTISCATTER,
     C_ROUGHNESS,
     C_SCHLICK,
@@ -66,6 +67,7 @@ from .layout import (
     OP_SAMPLE,
     S_ASPECT,
     S_ETA,
+    S_FILM,
     S_MULTISCATTER,
     S_ROUGHNESS,
     S_TINT,
@@ -79,6 +81,7 @@ from .layout import (
 )
 from .microfacet import anisotropic_alphas
 from .sheen import sheen_below, sheen_eval, sheen_ltc, sheen_sample
+from .thin_film import NO_FILM
 from .translucent import translucent_eval, translucent_sample
 
 N_LOBES = 9            # bit positions; the transparency's (4) and the holdout's (7) are never in a BSDF mask
@@ -90,6 +93,11 @@ FLAT = (UP, UP, UP)     # no lobe with a normal of its own
 @njit(inline="always")
 def _row3(p, m, col):
     return (p[m, col], p[m, col + 1], p[m, col + 2])
+
+
+@njit(inline="always")
+def _row2(p, m, col):
+    return (p[m, col], p[m, col + 1])
 
 
 @njit
@@ -110,8 +118,8 @@ def layer_albedo(c, m, mu):
         return 0.0
     p = c.params
     r = anisotropic_alphas(p[m, S_ROUGHNESS], p[m, S_ASPECT])[2]
-    return specular_layer_albedo(r, p[m, S_ETA], _row3(p, m, S_TINT), p[m, S_MULTISCATTER], c.ggx_e, c.ggx_e_avg,
-                                 mu, _blend(c, m, LAYER_SPECULAR, mu))
+    return specular_layer_albedo(r, p[m, S_ETA], _row3(p, m, S_TINT), p[m, S_MULTISCATTER], _row2(p, m, S_FILM),
+                                 c.ggx_e, c.ggx_e_avg, c.thin_film, mu, _blend(c, m, LAYER_SPECULAR, mu))
 
 
 @njit
@@ -203,10 +211,11 @@ def lobe_eval(c, m, bit, wo, wi, nl, entering):
         return translucent_eval(w, wi[2])
     if bit == CONDUCTOR:
         return conductor_eval(w, p[m, C_ROUGHNESS], p[m, C_ASPECT], _row3(p, m, C_F0), _row3(p, m, C_F82),
-                              p[m, C_SCHLICK], p[m, C_MULTISCATTER], p[m, C_BECKMANN], c.ggx_e, c.ggx_e_avg, wo, wi)
+                              p[m, C_SCHLICK], p[m, C_MULTISCATTER], p[m, C_BECKMANN], _row2(p, m, C_FILM), c.ggx_e,
+                              c.ggx_e_avg, c.thin_film, wo, wi)
     if bit == SPECULAR:
         return specular_eval(w, p[m, S_ROUGHNESS], p[m, S_ASPECT], p[m, S_ETA], _row3(p, m, S_TINT),
-                             p[m, S_MULTISCATTER], c.ggx_e, c.ggx_e_avg, wo, wi)
+                             p[m, S_MULTISCATTER], _row2(p, m, S_FILM), c.ggx_e, c.ggx_e_avg, c.thin_film, wo, wi)
     return glass_eval(w, p[m, G_ROUGHNESS], _glass_eta(p, m, entering), p[m, G_REFRACT_ONLY], p[m, G_TINT_REFLECTION],
                       p[m, G_MULTISCATTER], _row3(p, m, G_MULTISCATTER_COLOR), c.glass_e, c.glass_e_avg, wo, wi)
 
@@ -224,11 +233,12 @@ def _lobe_sample_local(c, m, bit, w, wo, entering, u0, u1, u3):
         return translucent_sample(w, u0, u1)
     if bit == CONDUCTOR:
         return conductor_sample(w, p[m, C_ROUGHNESS], p[m, C_ASPECT], _row3(p, m, C_F0), _row3(p, m, C_F82),
-                                p[m, C_SCHLICK], p[m, C_MULTISCATTER], p[m, C_BECKMANN], c.ggx_e, c.ggx_e_avg, wo,
-                                u0, u1)
+                                p[m, C_SCHLICK], p[m, C_MULTISCATTER], p[m, C_BECKMANN], _row2(p, m, C_FILM), c.ggx_e,
+                                c.ggx_e_avg, c.thin_film, wo, u0, u1)
     if bit == SPECULAR:
         return specular_sample(w, p[m, S_ROUGHNESS], p[m, S_ASPECT], p[m, S_ETA], _row3(p, m, S_TINT),
-                               p[m, S_MULTISCATTER], c.ggx_e, c.ggx_e_avg, wo, u0, u1)
+                               p[m, S_MULTISCATTER], _row2(p, m, S_FILM), c.ggx_e, c.ggx_e_avg, c.thin_film, wo, u0,
+                               u1)
     return glass_sample(w, p[m, G_ROUGHNESS], _glass_eta(p, m, entering), p[m, G_REFRACT_ONLY],
                         p[m, G_TINT_REFLECTION], p[m, G_MULTISCATTER], _row3(p, m, G_MULTISCATTER_COLOR),
                         c.glass_e, c.glass_e_avg, wo, u0, u1, u3)
@@ -265,11 +275,12 @@ def _albedo_hint(c, m, bit, wo, nl):
     p = c.params
     if bit == CONDUCTOR:
         h = conductor_albedo_hint(lobe_weight(c, m, CONDUCTOR, wo, nl), _row3(p, m, C_F0), _row3(p, m, C_F82),
-                                  p[m, C_SCHLICK], wo)
+                                  p[m, C_SCHLICK], _row2(p, m, C_FILM), c.thin_film, wo)
     elif bit == SPECULAR:
-        h = specular_albedo_hint(lobe_weight(c, m, SPECULAR, wo, nl), p[m, S_ETA], _row3(p, m, S_TINT), wo)
+        h = specular_albedo_hint(lobe_weight(c, m, SPECULAR, wo, nl), p[m, S_ETA], _row3(p, m, S_TINT),
+                                 _row2(p, m, S_FILM), c.thin_film, wo)
     elif bit == COAT:
-        h = specular_albedo_hint(lobe_weight(c, m, COAT, wo, nl), p[m, K_ETA], (1.0, 1.0, 1.0), wo)
+        h = specular_albedo_hint(lobe_weight(c, m, COAT, wo, nl), p[m, K_ETA], (1.0, 1.0, 1.0), NO_FILM, None, wo)
     else:
         h = lobe_weight(c, m, bit, wo, nl)
     return luminance((max(h[0], 0.0), max(h[1], 0.0), max(h[2], 0.0)))

@@ -16,6 +16,7 @@ import math
 from ..jit import njit
 from .dielectric import specular_eval, specular_sample
 from .microfacet import f0_from_ior
+from .thin_film import NO_FILM
 
 WHITE = (1.0, 1.0, 1.0)
 
@@ -23,13 +24,14 @@ WHITE = (1.0, 1.0, 1.0)
 @njit
 def coat_eval(weight, roughness, eta, multiscatter, e_table, e_avg_table, wo, wi):
     """(f_r |cos theta_i|, pdf)."""
-    return specular_eval(weight, roughness, 1.0, eta, WHITE, multiscatter, e_table, e_avg_table, wo, wi)
+    return specular_eval(weight, roughness, 1.0, eta, WHITE, multiscatter, NO_FILM, e_table, e_avg_table, None, wo, wi)
 
 
 @njit
 def coat_sample(weight, roughness, eta, multiscatter, e_table, e_avg_table, wo, u0, u1):
     """(wi, f cos / pdf, pdf, delta)."""
-    return specular_sample(weight, roughness, 1.0, eta, WHITE, multiscatter, e_table, e_avg_table, wo, u0, u1)
+    return specular_sample(weight, roughness, 1.0, eta, WHITE, multiscatter, NO_FILM, e_table, e_avg_table, None, wo,
+                           u0, u1)
 
 
 @njit

@@ -36,10 +36,12 @@ LOBE_PARAMS = {
     # aspect: alpha_x = alpha aspect along the shading tangent, alpha_y = alpha / aspect across it
     # (1: isotropic; the tangent is the program's, integrator/shade_surface.py).
     # beckmann: 1 for the Beckmann distribution (single scatter), 0 for GGX.
+    # film_thickness (nm) and film_ior: a thin film over the lobe (closure/thin_film.py; none at 0).
     "conductor": {"weight": (0.0, 0.0, 0.0), "roughness": (0.5,), "aspect": (1.0,), "f0": (1.0, 1.0, 1.0),
-                  "f82": (1.0, 1.0, 1.0), "schlick": (1.0,), "multiscatter": (1.0,), "beckmann": (0.0,)},
+                  "f82": (1.0, 1.0, 1.0), "schlick": (1.0,), "multiscatter": (1.0,), "beckmann": (0.0,),
+                  "film_thickness": (0.0,), "film_ior": (1.33,)},
     "specular": {"weight": (0.0, 0.0, 0.0), "roughness": (0.5,), "aspect": (1.0,), "eta": (1.5,),
-                 "tint": (1.0, 1.0, 1.0), "multiscatter": (1.0,)},
+                 "tint": (1.0, 1.0, 1.0), "multiscatter": (1.0,), "film_thickness": (0.0,), "film_ior": (1.33,)},
     "glass": {"weight": (0.0, 0.0, 0.0), "roughness": (0.0,), "eta": (1.45,), "refract_only": (0.0,),
               "tint_reflection": (1.0,),          # 0: the weight tints refraction only (Principled)
               "multiscatter": (0.0,), "multiscatter_color": (1.0, 1.0, 1.0)},
@@ -79,12 +81,14 @@ C_F82 = COLUMNS["conductor"]["f82"]
 C_SCHLICK = COLUMNS["conductor"]["schlick"]
 C_MULTISCATTER = COLUMNS["conductor"]["multiscatter"]
 C_BECKMANN = COLUMNS["conductor"]["beckmann"]
+C_FILM = COLUMNS["conductor"]["film_thickness"]          # thickness, then IOR
 S_WEIGHT = COLUMNS["specular"]["weight"]
 S_ROUGHNESS = COLUMNS["specular"]["roughness"]
 S_ASPECT = COLUMNS["specular"]["aspect"]
 S_ETA = COLUMNS["specular"]["eta"]
 S_TINT = COLUMNS["specular"]["tint"]
 S_MULTISCATTER = COLUMNS["specular"]["multiscatter"]
+S_FILM = COLUMNS["specular"]["film_thickness"]           # thickness, then IOR
 G_WEIGHT = COLUMNS["glass"]["weight"]
 G_ROUGHNESS = COLUMNS["glass"]["roughness"]
 G_ETA = COLUMNS["glass"]["eta"]
@@ -112,8 +116,9 @@ BSDF_WEIGHTS = tuple(COLUMNS[name]["weight"] for name, bit in LOBE_BITS.items() 
 # albedo tables:
 # ggx_e (mu, roughness) and its average over mu ggx_e_avg (roughness,), on uniform grids over [0, 1];
 # glass_e (side, roughness, mu, F0^(1/4)) and glass_e_avg (side, roughness, F0^(1/4)), side 1 leaving;
-# the sheen's LTC table sheen_ltc (a, b, albedo; roughness, mu).
-Closures = namedtuple("Closures", "params lobes layer_blend ggx_e ggx_e_avg glass_e glass_e_avg sheen_ltc")
+# the sheen's LTC table sheen_ltc (a, b, albedo; roughness, mu); thin-film interference's colour
+# table thin_film (materials/thin_film.py).
+Closures = namedtuple("Closures", "params lobes layer_blend ggx_e ggx_e_avg glass_e glass_e_avg sheen_ltc thin_film")
 
 LAYER_SPECULAR, LAYER_COAT = 0, 1          # layer_blend's second index
 
