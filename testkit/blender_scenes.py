@@ -563,6 +563,36 @@ def beckmann_spheres():
     return scene
 
 
+def beckmann_glass():
+    """Beckmann microfacets on glass, as the Glass and Refraction BSDFs offer them: a frosted Glass
+    BSDF, a Refraction BSDF added to a dim Glossy one (a rough window pane's look), and a GGX Glass
+    BSDF of the same roughness to set them against, in the studio."""
+    scene = _empty()
+    _studio(scene)
+    mixed = bpy.data.materials.new("BeckmannRefraction")
+    mixed.use_nodes = True
+    tree = mixed.node_tree
+    tree.nodes.clear()
+    refraction = tree.nodes.new("ShaderNodeBsdfRefraction")
+    refraction.distribution = "BECKMANN"
+    for name, value in (("Color", (0.85, 0.95, 0.9, 1)), ("Roughness", 0.4), ("IOR", 1.33)):
+        refraction.inputs[name].default_value = value
+    glossy = tree.nodes.new("ShaderNodeBsdfGlossy")
+    glossy.inputs["Color"].default_value = (0.1, 0.1, 0.1, 1)
+    glossy.inputs["Roughness"].default_value = 0.4
+    add = tree.nodes.new("ShaderNodeAddShader")
+    out = tree.nodes.new("ShaderNodeOutputMaterial")
+    tree.links.new(refraction.outputs[0], add.inputs[0])
+    tree.links.new(glossy.outputs[0], add.inputs[1])
+    tree.links.new(add.outputs[0], out.inputs["Surface"])
+    g = "ShaderNodeBsdfGlass"
+    _sphere_row(scene, [
+        node_material("BeckmannFrost", g, Color=(0.95, 0.9, 0.85, 1), Roughness=0.3, IOR=1.5, distribution="BECKMANN"),
+        mixed,
+        node_material("GGXFrost", g, Color=(0.95, 0.9, 0.85, 1), Roughness=0.3, IOR=1.5, distribution="GGX")])
+    return scene
+
+
 def object_visibility():
     """Object > Visibility as artists use it, in the studio around a satin chrome sphere: a sphere
     hidden from the camera (seen in the chrome, casting its shadow), a cube that casts no shadow, a
@@ -644,7 +674,7 @@ SCENES = {f.__name__: f for f in (cornell, cornell_emissive, sun_plane, uniform_
                                   emissive_sphere_wall, ceiling_panel, mirrored_glass_cylinder, principled_cube,
                                   transparent_film, disk_lamps, window_room, lamp_room, lamp_options,
                                   lamp_visibility, transparent_glass, light_groups, object_visibility,
-                                  beckmann_spheres)}
+                                  beckmann_spheres, beckmann_glass)}
 
 from . import shader_scenes  # noqa: E402  (its scenes use the helpers above)
 

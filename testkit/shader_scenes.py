@@ -834,6 +834,31 @@ def thin_films():
 SCENES["thin_films"] = thin_films
 
 
+def filmed_glass():
+    """Films over glass, in the studio: a soap bubble (a smooth Principled transmission of IOR 1 under
+    500 nm of IOR 1.33: straight through, reflecting the film's colours), a rough Principled glass
+    under 450 nm of IOR 1.33, and a rough Glass BSDF under 300 nm of IOR 2."""
+    scene = bs._empty()
+    bs._studio(scene)
+    bubble = _principled_material("Bubble", **{"Base Color": (1, 1, 1, 1), "Roughness": 0.0, "IOR": 1.0,
+                                               "Transmission Weight": 1.0, "Thin Film Thickness": 500.0,
+                                               "Thin Film IOR": 1.33})
+    rough = _principled_material("FilmedGlass", **{"Base Color": (1, 1, 1, 1), "Roughness": 0.15, "IOR": 1.45,
+                                                   "Transmission Weight": 1.0, "Thin Film Thickness": 450.0,
+                                                   "Thin Film IOR": 1.33})
+    glass, tree, out = _material("DenseFilmGlass")
+    bsdf = _node(tree, "ShaderNodeBsdfGlass")
+    for name, value in (("Color", (0.9, 0.95, 1.0, 1)), ("Roughness", 0.25), ("IOR", 1.5),
+                        ("Thin Film Thickness", 300.0), ("Thin Film IOR", 2.0)):
+        bsdf.inputs[name].default_value = value
+    _link(tree, bsdf.outputs[0], out.inputs["Surface"])
+    bs._sphere_row(scene, [bubble, rough, glass])
+    return scene
+
+
+SCENES["filmed_glass"] = filmed_glass
+
+
 def anisotropic_spheres():
     """Anisotropic reflection, in the studio, as artists set it up: a brushed Principled metal on the
     default (radial) tangent; a Principled plastic whose highlight is turned 45 degrees by Anisotropic

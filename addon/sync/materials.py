@@ -235,7 +235,6 @@ class _Walker(ValueCompiler):
         return 1.0 if getattr(node, "distribution", "") == "BECKMANN" else 0.0
 
     _ANISOTROPY = ("Anisotropy", 0.0, "Rotation", "Tangent")
-    _THIN_FILM = ("Thin Film Thickness", 0.0, "Thin Film IOR")
 
     def thin_film(self, node):
         """The node's thin film as lobe parameters (closure/thin_film.py), {} where there is none
@@ -298,13 +297,14 @@ class _Walker(ValueCompiler):
 
     def _glass(self, node, weight, refract_only):
         dist = getattr(node, "distribution", "MULTI_GGX")
-        if dist not in ("GGX", "MULTI_GGX", "SHARP"):
+        if dist not in ("GGX", "MULTI_GGX", "SHARP", "BECKMANN"):
             self.warn(node, f"distribution {enum_name(node, 'distribution')} is not supported; using GGX")
-        self.ignored(node, (self._ANISOTROPY, self._THIN_FILM))
+        self.ignored(node, (self._ANISOTROPY,))
         color = self.value(node, "Color")
         self.lobe("glass", weight, weight=color, roughness=self.value(node, "Roughness", color=False),
                   eta=max(self.constant(node, "IOR", color=False), 1e-3), refract_only=1.0 if refract_only else 0.0,
-                  multiscatter=1.0 if dist == "MULTI_GGX" else 0.0, multiscatter_color=self.each(self.clamp01, color))
+                  multiscatter=1.0 if dist == "MULTI_GGX" else 0.0, multiscatter_color=self.each(self.clamp01, color),
+                  beckmann=self._beckmann(node), **self.thin_film(node))
         self.normal(node)
 
     def node_ShaderNodeBsdfGlass(self, node, weight):
@@ -344,9 +344,6 @@ class _Walker(ValueCompiler):
         eta = float(ior_from_f0(f0_from_ior(ior) * 2.0 * level)) if level != 0.5 else ior
         aspect = self.aspect(node, "Anisotropic", "Anisotropic Rotation", signed=False)
         film = self.thin_film(node)
-        if film and self.b.constant_value(transmission) != 0.0:
-            self.warn(node, "thin film over the transmission is not supported yet; it refracts and reflects "
-                            "without the film")
         self.lobe("conductor", weight, weight=self.grey(metallic), f0=base, roughness=roughness, aspect=aspect,
                   multiscatter=ms, **film)
         not_metal = self.one_minus(metallic)
@@ -359,7 +356,7 @@ class _Walker(ValueCompiler):
         t = self.each(lambda r: self._fold("SQRT", lambda x, _: max(x, 0.0) ** 0.5, self.clamp01(r)), base)
         glass_weight = self.mul(not_metal, transmission)
         self.lobe("glass", weight, weight=self.each(self.mul, t, glass_weight), roughness=roughness, eta=ior,
-                  refract_only=0.0, tint_reflection=0.0, multiscatter=ms, multiscatter_color=t)
+                  refract_only=0.0, tint_reflection=0.0, multiscatter=ms, multiscatter_color=t, **film)
         roughness_d = self.value(node, "Diffuse Roughness", color=False) if "Diffuse Roughness" in node.inputs else 0.0
         self.lobe("diffuse", weight, weight=self.each(self.mul, base, dielectric), roughness=roughness_d, color=base)
         self.coat(node, weight)

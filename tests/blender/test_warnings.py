@@ -230,9 +230,9 @@ def test_set_but_unsupported_inputs_are_listed(bpy_module, scene):
         "the link is ignored"]          # the Abbe number is moot: Dispersion Scale is 0, as in Cycles
 
 
-def test_thin_films_compile_without_warnings_but_over_transmission(bpy_module, scene):
-    """A textured film on the Principled BSDF's reflection and a Metallic BSDF's film are supported;
-    a film over the Principled transmission and the Glass BSDF's film are named."""
+def test_thin_films_compile_without_warnings(bpy_module, scene):
+    """A textured film on the Principled BSDF, a film over its transmission (a soap bubble, IOR 1) and
+    the Metallic and Glass BSDFs' films are supported."""
     bpy = bpy_module
     wood, tree, bsdf, _ = _material(bpy)
     tree.links.new(tree.nodes.new("ShaderNodeTexNoise").outputs["Fac"], bsdf.inputs["Thin Film Thickness"])
@@ -240,14 +240,11 @@ def test_thin_films_compile_without_warnings_but_over_transmission(bpy_module, s
     metal, _, bsdf, _ = _material(bpy, "Metal", "ShaderNodeBsdfMetallic")
     bsdf.inputs["Thin Film Thickness"].default_value = 300.0
     bubble, _, bsdf, _ = _material(bpy, "Bubble")
-    bsdf.inputs["Thin Film Thickness"].default_value = 500.0
-    bsdf.inputs["Transmission Weight"].default_value = 1.0
+    for name, value in (("Thin Film Thickness", 500.0), ("Transmission Weight", 1.0), ("IOR", 1.0)):
+        bsdf.inputs[name].default_value = value
     glass, _, bsdf, _ = _material(bpy, "Glass", "ShaderNodeBsdfGlass")
     bsdf.inputs["Thin Film Thickness"].default_value = 300.0
-    assert _warnings(bpy, scene, wood, metal, bubble, glass) == [
-        "Material 'Bubble' (used by Table), Principled BSDF: thin film over the transmission is not supported "
-        "yet; it refracts and reflects without the film",
-        "Material 'Glass' (used by Table), Glass BSDF: not supported yet, ignored: Thin Film Thickness = 300"]
+    assert _warnings(bpy, scene, wood, metal, bubble, glass) == []
 
 
 def test_coat_normals_compile_without_warnings(bpy_module, scene):

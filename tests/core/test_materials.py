@@ -302,12 +302,13 @@ def test_mirror_is_a_delta():
     assert np.all(bsdf.eval(wo, wi)[0] == 0)
 
 
-@pytest.mark.parametrize("roughness", [0.224, 0.5])
+@pytest.mark.parametrize("roughness,beckmann", [(0.224, 0.0), (0.5, 0.0), (0.3, 1.0), (0.6, 1.0)])
 @pytest.mark.parametrize("eta", [1.5, 1 / 1.5])                 # entering and leaving
 @pytest.mark.parametrize("mu", [0.95, 0.3])
-def test_glass_sampler_matches_pdf(roughness, eta, mu):
+def test_glass_sampler_matches_pdf(roughness, beckmann, eta, mu):
+    """GGX's visible normals and Beckmann's D cos, through reflection and refraction, against eval's pdf."""
     wo = wo_at(mu, N)
-    bsdf = lobe_bsdf("glass", wo, roughness=roughness, weight=(1, 1, 1), eta=eta)
+    bsdf = lobe_bsdf("glass", wo, roughness=roughness, weight=(1, 1, 1), eta=eta, beckmann=beckmann)
     wi, w, pdf, delta = bsdf.sample(wo, uniforms(N, 8))
     assert not delta.any() and np.all(np.isfinite(w)) and np.all(w >= 0)
     nt, nphi = 20, 16
@@ -320,7 +321,8 @@ def test_glass_sampler_matches_pdf(roughness, eta, mu):
     s = np.sqrt(1 - cc ** 2)
     dirs = np.stack([s * np.cos(ff), s * np.sin(ff), cc], -1).reshape(-1, 3)
     wo_d = wo_at(mu, len(dirs))
-    dens = lobe_bsdf("glass", wo_d, roughness=roughness, weight=(1, 1, 1), eta=eta).eval(wo_d, dirs)[1]
+    dens = lobe_bsdf("glass", wo_d, roughness=roughness, weight=(1, 1, 1), eta=eta,
+                     beckmann=beckmann).eval(wo_d, dirs)[1]
     dens = dens.reshape(nt * sc, nphi * sp)
     cell = (2.0 / (nt * sc)) * (2 * np.pi / (nphi * sp))
     expected = dens.reshape(nt, sc, nphi, sp).sum(axis=(1, 3)) * cell * N
@@ -331,6 +333,45 @@ def test_glass_sampler_matches_pdf(roughness, eta, mu):
     assert pval > 1e-4, pval
     ok = (pdf > 0) & valid
     assert np.allclose(w[ok], bsdf.eval(wo, wi)[0][ok] / pdf[ok, None], rtol=1e-5, atol=1e-9)
+
+
+# One of each lobe as scenes set them: tinted, under a film (0.5 nm: its IOR fading), refracting only.
+LOBE_CASES = [
+    ("conductor", {"roughness": 0.4, "f0": (0.9, 0.7, 0.5), "f82": (0.8, 0.9, 1.0)}),
+    ("conductor", {"roughness": 0.4, "f0": (0.9, 0.7, 0.5), "film_thickness": 350.0, "film_ior": 1.6}),
+    ("specular", {"roughness": 0.4, "tint": (1.0, 0.7, 0.4)}),
+    ("specular", {"roughness": 0.4, "film_thickness": 0.5, "film_ior": 1.6}),
+    ("specular", {"roughness": 0.4, "tint": (1.0, 0.7, 0.4), "film_thickness": 350.0, "film_ior": 1.6}),
+    ("glass", {"roughness": 0.5, "eta": 1.5}),
+    ("glass", {"roughness": 0.5, "eta": 1 / 1.5}),
+    ("glass", {"roughness": 0.5, "eta": 1.5, "refract_only": 1.0}),
+    ("glass", {"roughness": 0.5, "eta": 1 / 1.5, "refract_only": 1.0}),
+    ("glass", {"roughness": 0.5, "eta": 1.5, "film_thickness": 400.0, "film_ior": 1.33}),
+    ("glass", {"roughness": 0.3, "eta": 1.0, "film_thickness": 500.0, "film_ior": 1.33}),     # a bubble
+    ("glass", {"roughness": 0.4, "eta": 1.5, "beckmann": 1.0}),
+    ("glass", {"roughness": 0.4, "eta": 1 / 1.5, "beckmann": 1.0}),
+    ("glass", {"roughness": 0.4, "eta": 1.5, "beckmann": 1.0, "refract_only": 1.0}),
+    ("coat", {"roughness": 0.3}),
+    ("sheen", {"roughness": 0.5}),
+    ("translucent", {}),
+]
+
+
+@pytest.mark.parametrize("lobe,params", LOBE_CASES)
+@pytest.mark.parametrize("mu", [0.8, 0.3])
+def test_each_lobe_samples_what_it_evaluates(lobe, params, mu):
+    """A sample's weight times its pdf is eval's f cos at its direction, and its pdf eval's: what
+    BSDF samples carry is what light samples and MIS weigh (the Refraction BSDF has no Fresnel term,
+    as in Cycles: its eval must not have one either)."""
+    n = 4000
+    wo = _off_axis(mu, n)
+    bsdf = lobe_bsdf(lobe, wo, weight=(1, 1, 1), **params)
+    wi, w, pdf, delta = bsdf.sample(wo, uniforms(n, 13))
+    ok = (pdf > 0) & ~delta
+    assert ok.sum() > 100        # few: refracting only from inside at 0.3 (mostly total reflection), a bubble
+    f, pdf_eval = bsdf.eval(wo, wi)
+    np.testing.assert_allclose(w[ok] * pdf[ok, None], f[ok], rtol=1e-9, atol=1e-12)
+    np.testing.assert_allclose(pdf_eval[ok], pdf[ok], rtol=1e-9)
 
 
 @pytest.mark.parametrize("eta", [1.5, 1 / 1.5, 1.0])

@@ -44,7 +44,9 @@ from .layout import (
     D_ROUGHNESS,
     D_WEIGHT,
     DIFFUSE,
+    G_BECKMANN,
     G_ETA,
+    G_FILM,
     G_MULTISCATTER,
     G_MULTISCATTER_COLOR,
     G_REFRACT_ONLY,
@@ -171,6 +173,13 @@ def _glass_eta(p, m, entering):
     return p[m, G_ETA] if entering else 1.0 / p[m, G_ETA]
 
 
+@njit(inline="always")
+def _glass_film(p, m, entering):
+    """The glass's film, its IOR relative to the side the path arrives from (Cycles' back face: the
+    film between the glass and the air seen from inside)."""
+    return (p[m, G_FILM], p[m, G_FILM + 1] if entering else p[m, G_FILM + 1] / p[m, G_ETA])
+
+
 @njit
 def sheen_normal(c, m, nl):
     """Cycles' sheen normal: the diffuse lobe's turned towards the coat's (before its lift) by the
@@ -217,7 +226,8 @@ def lobe_eval(c, m, bit, wo, wi, nl, entering):
         return specular_eval(w, p[m, S_ROUGHNESS], p[m, S_ASPECT], p[m, S_ETA], _row3(p, m, S_TINT),
                              p[m, S_MULTISCATTER], _row2(p, m, S_FILM), c.ggx_e, c.ggx_e_avg, c.thin_film, wo, wi)
     return glass_eval(w, p[m, G_ROUGHNESS], _glass_eta(p, m, entering), p[m, G_REFRACT_ONLY], p[m, G_TINT_REFLECTION],
-                      p[m, G_MULTISCATTER], _row3(p, m, G_MULTISCATTER_COLOR), c.glass_e, c.glass_e_avg, wo, wi)
+                      p[m, G_MULTISCATTER], _row3(p, m, G_MULTISCATTER_COLOR), p[m, G_BECKMANN],
+                      _glass_film(p, m, entering), c.glass_e, c.glass_e_avg, c.thin_film, wo, wi)
 
 
 @njit
@@ -241,7 +251,8 @@ def _lobe_sample_local(c, m, bit, w, wo, entering, u0, u1, u3):
                                u1)
     return glass_sample(w, p[m, G_ROUGHNESS], _glass_eta(p, m, entering), p[m, G_REFRACT_ONLY],
                         p[m, G_TINT_REFLECTION], p[m, G_MULTISCATTER], _row3(p, m, G_MULTISCATTER_COLOR),
-                        c.glass_e, c.glass_e_avg, wo, u0, u1, u3)
+                        p[m, G_BECKMANN], _glass_film(p, m, entering), c.glass_e, c.glass_e_avg, c.thin_film, wo,
+                        u0, u1, u3)
 
 
 @njit

@@ -1,7 +1,16 @@
 """Rough dielectric reflection and refraction (Walter et al. 2007), in Cycles' convention: ``eta`` is
 the relative IOR of the side the path goes into when refracting (IOR when entering, 1/IOR when
 leaving). Reflection and refraction are chosen by the Fresnel term, so both sample weights are
-G2/G1 (a delta below alpha^2 = 5e-7). IOR 1 passes straight through.
+G2/G1 (a delta below alpha^2 = 5e-7). IOR 1 passes straight through. ``refract_only`` (the
+Refraction BSDF) has no Fresnel term, as in Cycles: it refracts all it receives.
+
+Under a thin film (``film``, closure/thin_film.py; its IOR relative to the side the path arrives
+from) the Fresnel term is the film's colour F: reflection weighs F, refraction 1 - F, and the
+choice between them takes the mean over channels. At IOR 1 a filmed surface still reflects the
+film's colour and passes the rest straight through (a soap bubble).
+
+``beckmann`` makes the microfacets Beckmann's (the Glass and Refraction BSDFs' option, single
+scatter as in Cycles): its D and Smith Lambda (microfacet.py), normals sampled from D cos.
 
 With ``multiscatter`` (Cycles' multiscatter GGX glass; not for refract-only) both parts are scaled
 by 1 + F_ms (1 - E) / E, E the glass's single-scatter albedo seen from wo and F_ms the Fresnel of
@@ -13,6 +22,8 @@ from ..jit import njit
 from ..math import dot3, mul3, scale3
 from .microfacet import (
     DELTA_ALPHA2,
+    beckmann_d,
+    beckmann_lambda,
     fresnel_dielectric,
     ggx_d,
     ggx_lambda,
@@ -20,8 +31,10 @@ from .microfacet import (
     multiscatter_fresnel,
     reflect,
     refract,
+    sample_beckmann_normal,
     sample_visible_normal,
 )
+from .thin_film import film_over_dielectric, has_film
 
 _PASSTHROUGH = 1e-4         # |eta - 1| at or below which the surface is invisible
 
@@ -45,8 +58,33 @@ def _tint(weight, tint_reflection, refracted):
 
 
 @njit
-def _glass_parts(roughness, eta, refract_only, wo, wi):
-    """The scalar BSDF (untinted, uncompensated) f_r |cos theta_i| and the pdf at (wo, wi)."""
+def _fresnel(cos, eta, film, tf):
+    """The Fresnel term per channel and the probability of reflecting (its mean)."""
+    c = min(max(cos, 0.0), 1.0)
+    if not has_film(film):
+        f = fresnel_dielectric(c, eta)
+        return (f, f, f), f
+    f0 = ((eta - 1.0) / (eta + 1.0)) ** 2
+    f3 = film_over_dielectric(tf, film, eta, (f0, f0, f0), c)
+    return f3, (f3[0] + f3[1] + f3[2]) / 3.0
+
+
+@njit(inline="always")
+def _microfacets(a, beckmann, wo, wi, h):
+    """D(h), Lambda(wo), Lambda(wi) and the density of the sampler's normal h: GGX's visible normals,
+    Beckmann's D cos."""
+    if beckmann:
+        d = beckmann_d(h, a, a)
+        return d, beckmann_lambda(wo, a, a), beckmann_lambda(wi, a, a), d * h[2]
+    a2 = a * a
+    d = ggx_d(h[2], max(a2, 1e-300))
+    lo = ggx_lambda(wo[2], a2)
+    return d, lo, ggx_lambda(wi[2], a2), max(dot3(wo, h), 0.0) * d / ((1.0 + lo) * max(wo[2], 1e-12))
+
+
+@njit
+def _glass_parts(roughness, eta, refract_only, beckmann, film, tf, wo, wi):
+    """The BSDF (untinted, uncompensated) f_r |cos theta_i| per channel and the pdf at (wo, wi)."""
     r = min(max(roughness, 0.0), 1.0)
     a2 = (r * r) ** 2
     eta = max(eta, 1e-6)
@@ -61,41 +99,41 @@ def _glass_parts(roughness, eta, refract_only, wo, wi):
     h = (x / n, y / n, z / n)
     i_h, o_h = dot3(wo, h), dot3(wi, h)
     ok = (a2 > DELTA_ALPHA2 and i_h > 0.0 and ((o_h < 0.0) if refr else (o_h > 0.0))
-          and abs(eta - 1.0) > _PASSTHROUGH)
+          and (abs(eta - 1.0) > _PASSTHROUGH or (has_film(film) and not refr)))
     if not ok:
-        return 0.0, 0.0
-    f = fresnel_dielectric(min(max(i_h, 0.0), 1.0), eta)
-    d = ggx_d(h[2], max(a2, 1e-300))
-    lo = ggx_lambda(wo[2], a2)
-    g2 = 1.0 / (1.0 + lo + ggx_lambda(wi[2], a2))
+        return (0.0, 0.0, 0.0), 0.0
+    f, p_f = _fresnel(i_h, eta, film, tf)
+    d, lo, li, dn = _microfacets(r * r, beckmann > 0.5, wo, wi, h)
+    g2 = 1.0 / (1.0 + lo + li)
     cos_o = max(wo[2], 1e-12)
-    p_reflect = 0.0 if refract_only > 0.5 else f
-    dv = max(i_h, 0.0) * d / ((1.0 + lo) * cos_o)
+    p_reflect = 0.0 if refract_only > 0.5 else p_f
     if refr:
         denom = max((i_h + eta * o_h) ** 2, 1e-300)
-        val = (1.0 - f) * d * g2 * eta * eta * abs(i_h * o_h) / (cos_o * denom)
-        pdf = dv * eta * eta * abs(o_h) / denom * (1.0 - p_reflect)
+        common = d * g2 * eta * eta * abs(i_h * o_h) / (cos_o * denom)
+        val = (common, common, common) if refract_only > 0.5 else \
+            ((1.0 - f[0]) * common, (1.0 - f[1]) * common, (1.0 - f[2]) * common)
+        pdf = dn * eta * eta * abs(o_h) / denom * (1.0 - p_reflect)
     else:
-        val = 0.0 if refract_only > 0.5 else f * d * g2 / (4.0 * cos_o)
-        pdf = dv / max(4.0 * abs(i_h), 1e-300) * p_reflect
+        val = (0.0, 0.0, 0.0) if refract_only > 0.5 else scale3(f, d * g2 / (4.0 * cos_o))
+        pdf = dn / max(4.0 * abs(i_h), 1e-300) * p_reflect
     return val, pdf
 
 
 @njit
-def glass_eval(weight, roughness, eta, refract_only, tint_reflection, multiscatter, ms_color,
-               glass_e, glass_e_avg, wo, wi):
-    """(f_r |cos theta_i|, pdf)."""
-    val, pdf = _glass_parts(roughness, eta, refract_only, wo, wi)
-    if val == 0.0:
-        return (0.0, 0.0, 0.0), pdf
+def glass_eval(weight, roughness, eta, refract_only, tint_reflection, multiscatter, ms_color, beckmann, film,
+               glass_e, glass_e_avg, tf, wo, wi):
+    """(f_r |cos theta_i|, pdf); ``beckmann`` > 0.5 for Beckmann microfacets (single scatter)."""
+    val, pdf = _glass_parts(roughness, eta, refract_only, beckmann, film, tf, wo, wi)
+    if val[0] == 0.0 and val[1] == 0.0 and val[2] == 0.0:
+        return val, pdf
     r = min(max(roughness, 0.0), 1.0)
     energy = _energy(refract_only, multiscatter, ms_color, glass_e, glass_e_avg, wo, r, max(eta, 1e-6))
-    return scale3(mul3(_tint(weight, tint_reflection, wi[2] < 0.0), energy), val), pdf
+    return mul3(mul3(_tint(weight, tint_reflection, wi[2] < 0.0), energy), val), pdf
 
 
 @njit
-def glass_sample(weight, roughness, eta, refract_only, tint_reflection, multiscatter, ms_color,
-                 glass_e, glass_e_avg, wo, u0, u1, u3):
+def glass_sample(weight, roughness, eta, refract_only, tint_reflection, multiscatter, ms_color, beckmann, film,
+                 glass_e, glass_e_avg, tf, wo, u0, u1, u3):
     """(wi, f cos / pdf, pdf, delta); u3 chooses reflection or refraction. pdf 0 for a direction on
     the wrong side (refract-only under total internal reflection loses the path, as Cycles'
     Refraction BSDF does)."""
@@ -104,15 +142,24 @@ def glass_sample(weight, roughness, eta, refract_only, tint_reflection, multisca
     a2 = a * a
     eta = max(eta, 1e-6)
     passthrough = abs(eta - 1.0) <= _PASSTHROUGH
-    delta = a2 <= DELTA_ALPHA2 or passthrough
-    h = (0.0, 0.0, 1.0) if delta else sample_visible_normal(wo, max(a, 1e-6), max(a, 1e-6), u0, u1)
-    f = fresnel_dielectric(min(max(dot3(wo, h), 0.0), 1.0), eta)
-    p_reflect = 0.0 if (refract_only > 0.5 or passthrough) else f
+    invisible = passthrough and not has_film(film)
+    delta = a2 <= DELTA_ALPHA2 or invisible
+    if delta:
+        h = (0.0, 0.0, 1.0)
+    elif beckmann > 0.5:
+        h = sample_beckmann_normal(a, a, u0, u1)
+        if not dot3(wo, h) > 0.0:                   # a normal wo cannot see
+            return wo, (0.0, 0.0, 0.0), 0.0, False
+    else:
+        h = sample_visible_normal(wo, max(a, 1e-6), max(a, 1e-6), u0, u1)
+    f, p_f = _fresnel(dot3(wo, h), eta, film, tf)
+    p_reflect = 0.0 if (refract_only > 0.5 or invisible) else p_f
     do_refract = u3 >= p_reflect
     wt, ok_t = refract(wo, h, eta)
     wi = wt if do_refract else reflect(wo, h)
-    if passthrough:
+    if passthrough and do_refract:
         wi = (-wo[0], -wo[1], -wo[2])
+        delta = True
     valid = (ok_t and wi[2] < 0.0) if do_refract else wi[2] > 0.0
     if not valid:
         return wi, (0.0, 0.0, 0.0), 0.0, delta
@@ -121,8 +168,14 @@ def glass_sample(weight, roughness, eta, refract_only, tint_reflection, multisca
         pdf = (1.0 - p_reflect) if do_refract else p_reflect
         energy = (1.0, 1.0, 1.0)       # nothing is missing from a smooth surface
     else:
-        lo = ggx_lambda(wo[2], a2)
-        g = (1.0 + lo) / (1.0 + lo + ggx_lambda(wi[2], a2))
-        pdf = _glass_parts(roughness, eta, refract_only, wo, wi)[1]
+        d, lo, li, dn = _microfacets(a, beckmann > 0.5, wo, wi, h)
+        # f cos over the pdf, but for the Fresnel share: D G2 (wo.h) / (cos theta_o density(h)).
+        g = d * dot3(wo, h) / ((1.0 + lo + li) * max(wo[2], 1e-12) * dn) if dn > 0.0 else 0.0
+        pdf = _glass_parts(roughness, eta, refract_only, beckmann, film, tf, wo, wi)[1]
         energy = _energy(refract_only, multiscatter, ms_color, glass_e, glass_e_avg, wo, r, eta)
-    return wi, scale3(mul3(_tint(weight, tint_reflection, do_refract), energy), g), pdf, delta
+    w = scale3(mul3(_tint(weight, tint_reflection, do_refract), energy), g)
+    if has_film(film) and p_reflect > 0.0:          # each channel's Fresnel over the choice's mean
+        share = scale3((1.0 - f[0], 1.0 - f[1], 1.0 - f[2]), 1.0 / (1.0 - p_reflect)) if do_refract else \
+            scale3(f, 1.0 / p_reflect)
+        w = mul3(w, share)
+    return wi, w, pdf, delta

@@ -44,7 +44,8 @@ LOBE_PARAMS = {
                  "tint": (1.0, 1.0, 1.0), "multiscatter": (1.0,), "film_thickness": (0.0,), "film_ior": (1.33,)},
     "glass": {"weight": (0.0, 0.0, 0.0), "roughness": (0.0,), "eta": (1.45,), "refract_only": (0.0,),
               "tint_reflection": (1.0,),          # 0: the weight tints refraction only (Principled)
-              "multiscatter": (0.0,), "multiscatter_color": (1.0, 1.0, 1.0)},
+              "multiscatter": (0.0,), "multiscatter_color": (1.0, 1.0, 1.0), "beckmann": (0.0,),
+              "film_thickness": (0.0,), "film_ior": (1.33,)},
     "transparent": {"weight": (0.0, 0.0, 0.0)},
     # amount: how much of the layers below it covers (the Principled Coat Weight; weight is that
     # times the Mix Shaders' weight); tint: their colour at normal incidence through it.
@@ -96,6 +97,8 @@ G_REFRACT_ONLY = COLUMNS["glass"]["refract_only"]
 G_TINT_REFLECTION = COLUMNS["glass"]["tint_reflection"]
 G_MULTISCATTER = COLUMNS["glass"]["multiscatter"]
 G_MULTISCATTER_COLOR = COLUMNS["glass"]["multiscatter_color"]
+G_BECKMANN = COLUMNS["glass"]["beckmann"]
+G_FILM = COLUMNS["glass"]["film_thickness"]              # thickness, then IOR (relative to the front side)
 T_WEIGHT = COLUMNS["transparent"]["weight"]
 K_WEIGHT = COLUMNS["coat"]["weight"]
 K_ROUGHNESS = COLUMNS["coat"]["roughness"]
