@@ -11,11 +11,10 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from ..kernel.closure.layout import COLUMNS, LAYER_COAT, LAYER_SPECULAR, N_COLUMNS, OP_ALBEDO, Closures
+from . import sheen, thin_film
 from .bsdf import BSDF, launch
 from .lobe import LOBES, Lobe
 from .microfacet import AlbedoTable, GlassAlbedoTable, fresnel_blend_curve
-from .sheen import SheenTable
-from .thin_film import ThinFilmTable
 
 _BLEND_NODES = 64          # fresnel_blend_curve's default n_mu
 
@@ -67,8 +66,8 @@ DEFAULT_MATERIAL = Material("Default")
 def shared_tables():
     """The closure tables' fields every material shares: the microfacet albedo tables, the sheen's and
     the thin film's."""
-    return (AlbedoTable.table(), AlbedoTable.average(), *GlassAlbedoTable.tables(), SheenTable.table(),
-            ThinFilmTable.table())
+    return (AlbedoTable.table(), AlbedoTable.average(), *GlassAlbedoTable.tables(), sheen.ltc_table(),
+            thin_film.colour_table())
 
 
 def _closure_rows(materials):

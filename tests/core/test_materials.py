@@ -203,7 +203,7 @@ def test_sheen_sampler_matches_pdf(roughness, mu):
 def test_sheen_density_is_normalised_and_weighs_its_albedo(roughness, mu):
     """The LTC density integrates to 1 over the hemisphere (its samples all lie above), so f cos
     integrates to the fitted albedo: a midpoint quadrature of eval against the table's value."""
-    from ovtigre.core.materials.sheen import SheenTable
+    from ovtigre.core.materials.sheen import ltc_table
     nt, nphi = 400, 200
     c = (np.arange(nt) + 0.5) / nt
     f = (np.arange(nphi) + 0.5) / nphi * 2 * np.pi
@@ -213,7 +213,7 @@ def test_sheen_density_is_normalised_and_weighs_its_albedo(roughness, mu):
     wo = _off_axis(mu, len(dirs))
     fr, pdf = lobe_bsdf("sheen", wo, roughness=roughness, weight=(1, 1, 1)).eval(wo, dirs)
     cell = (1.0 / nt) * (2 * np.pi / nphi)
-    table = SheenTable.table()
+    table = ltc_table()
     i, j = roughness * 31, mu * 31
     i0, j0 = min(int(i), 30), min(int(j), 30)
     ti, tj = i - i0, j - j0

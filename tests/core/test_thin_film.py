@@ -10,9 +10,9 @@ from ovtigre.core.kernel.closure.microfacet import fresnel_dielectric
 from ovtigre.core.kernel.closure.thin_film import film_over_dielectric, iridescence
 from ovtigre.core.kernel.shader import spectral
 from ovtigre.core.materials import Material, MaterialTable
-from ovtigre.core.materials.thin_film import ThinFilmTable
+from ovtigre.core.materials.thin_film import colour_table
 
-TABLE = ThinFilmTable.table()
+TABLE = colour_table()
 WAVELENGTHS = 380.0 + 5.0 * np.arange(len(spectral._CIE_XYZ))
 RGB_MATCHING = np.asarray(spectral._CIE_XYZ) @ np.array(spectral.XYZ_TO_REC709).T    # (wavelengths, 3)
 

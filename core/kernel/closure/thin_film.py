@@ -16,7 +16,7 @@ at or under ``CUTOFF`` there is no film.
 The film lies over a dielectric of relative IOR eta (real Fresnel, phase 0 or pi) or over a metal
 given as F0 and its F82 tint (Cycles reads n and k from them by Gulbrandsen's mapping, takes the
 phases from n and k and the reflectance at the film's base from the F82 model). ``table``:
-materials/thin_film.ThinFilmTable. Scalar kernels, one colour channel at a time."""
+materials/thin_film.colour_table(). Scalar kernels, one colour channel at a time."""
 import math
 
 from ..jit import njit
