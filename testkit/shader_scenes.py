@@ -859,6 +859,28 @@ def filmed_glass():
 SCENES["filmed_glass"] = filmed_glass
 
 
+def specular_tints():
+    """The Principled BSDF's Specular Tint where Cycles reads it besides the specular layer: on the
+    transmission's F0 (a rough amber tint over clear glass, a smooth blue-tinted glass of IOR 1.45, a
+    frosted green-tinted one) and as a metal's F82 edge tint (a gold whose grazing reflection turns
+    blue), in the studio."""
+    scene = bs._empty()
+    bs._studio(scene)
+    amber = _principled_material("AmberEdge", **{"Base Color": (1, 1, 1, 1), "Roughness": 0.15, "IOR": 1.5,
+                                                 "Transmission Weight": 1.0, "Specular Tint": (1.0, 0.35, 0.1, 1)})
+    blue = _principled_material("BlueEdge", **{"Base Color": (0.9, 0.95, 1.0, 1), "Roughness": 0.0, "IOR": 1.45,
+                                               "Transmission Weight": 1.0, "Specular Tint": (0.2, 0.6, 1.0, 1)})
+    frost = _principled_material("TintedFrost", **{"Base Color": (0.9, 0.9, 0.9, 1), "Roughness": 0.35,
+                                                   "Transmission Weight": 1.0, "Specular Tint": (0.4, 1.0, 0.5, 1)})
+    gold = _principled_material("BlueEdgedGold", **{"Base Color": (1.0, 0.78, 0.34, 1), "Metallic": 1.0,
+                                                    "Roughness": 0.3, "Specular Tint": (0.3, 0.6, 1.0, 1)})
+    bs._sphere_row(scene, [amber, blue, frost, gold])
+    return scene
+
+
+SCENES["specular_tints"] = specular_tints
+
+
 def anisotropic_spheres():
     """Anisotropic reflection, in the studio, as artists set it up: a brushed Principled metal on the
     default (radial) tangent; a Principled plastic whose highlight is turned 45 degrees by Anisotropic

@@ -344,8 +344,10 @@ class _Walker(ValueCompiler):
         eta = float(ior_from_f0(f0_from_ior(ior) * 2.0 * level)) if level != 0.5 else ior
         aspect = self.aspect(node, "Anisotropic", "Anisotropic Rotation", signed=False)
         film = self.thin_film(node)
-        self.lobe("conductor", weight, weight=self.grey(metallic), f0=base, roughness=roughness, aspect=aspect,
-                  multiscatter=ms, **film)
+        # Cycles' metal takes the Specular Tint as its F82 edge tint.
+        edge = None if tint is None else self.each(self.clamp01, tint)
+        self.lobe("conductor", weight, weight=self.grey(metallic), f0=base, f82=edge, roughness=roughness,
+                  aspect=aspect, multiscatter=ms, **film)
         not_metal = self.one_minus(metallic)
         dielectric = self.mul(not_metal, self.one_minus(transmission))
         if (level > 0 and eta > 1.0) or film:      # a film reflects even where the surface's IOR is 1
@@ -356,7 +358,7 @@ class _Walker(ValueCompiler):
         t = self.each(lambda r: self._fold("SQRT", lambda x, _: max(x, 0.0) ** 0.5, self.clamp01(r)), base)
         glass_weight = self.mul(not_metal, transmission)
         self.lobe("glass", weight, weight=self.each(self.mul, t, glass_weight), roughness=roughness, eta=ior,
-                  refract_only=0.0, tint_reflection=0.0, multiscatter=ms, multiscatter_color=t, **film)
+                  refract_only=0.0, tint_reflection=0.0, multiscatter=ms, multiscatter_color=t, f0_tint=tint, **film)
         roughness_d = self.value(node, "Diffuse Roughness", color=False) if "Diffuse Roughness" in node.inputs else 0.0
         self.lobe("diffuse", weight, weight=self.each(self.mul, base, dielectric), roughness=roughness_d, color=base)
         self.coat(node, weight)

@@ -24,7 +24,7 @@ SAMPLES = 128
 # 144; across 12 seeds the mean agrees). 512 spp brings every seed pair tried within the rule.
 CAUSTIC_SAMPLES = 512
 CAUSTICS = {"glossy_spheres", "mirrored_glass_cylinder", "transparent_film", "coated_spheres", "glass_spheres",
-            "coat_normals", "filmed_glass", "beckmann_glass"}
+            "coat_normals", "filmed_glass", "beckmann_glass", "specular_tints"}
 
 
 def _render_ours(bpy_module, name, tmp_path, seed, tweak=None):
@@ -70,7 +70,8 @@ COMPARED = ["cornell", "cornell_emissive", "sun_plane", "uniform_world", "depth_
                "shadowless_sphere", "mesh_attributes", "coated_spheres", "textured_emission", "object_info",
                "lamp_nodes", "anisotropic_spheres", "camera_spaces", "light_groups", "translucent_leaves",
                "holdout_matte", "object_visibility", "beckmann_spheres", "coated_emitters", "sheen_fabrics",
-               "coat_normals", "thin_films", "filmed_glass", "beckmann_glass"]
+               "coat_normals", "thin_films", "filmed_glass", "beckmann_glass",
+               "specular_tints"]
 
 
 @pytest.mark.parametrize("name", COMPARED)

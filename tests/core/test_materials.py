@@ -351,6 +351,8 @@ LOBE_CASES = [
     ("glass", {"roughness": 0.4, "eta": 1.5, "beckmann": 1.0}),
     ("glass", {"roughness": 0.4, "eta": 1 / 1.5, "beckmann": 1.0}),
     ("glass", {"roughness": 0.4, "eta": 1.5, "beckmann": 1.0, "refract_only": 1.0}),
+    ("glass", {"roughness": 0.4, "eta": 1.5, "f0_tint": (1.0, 0.4, 0.1)}),
+    ("glass", {"roughness": 0.4, "eta": 1 / 1.5, "f0_tint": (1.0, 0.4, 0.1), "film_thickness": 300.0}),
     ("coat", {"roughness": 0.3}),
     ("sheen", {"roughness": 0.5}),
     ("translucent", {}),
@@ -384,6 +386,49 @@ def test_smooth_glass_conserves_energy_and_ior_one_is_invisible(eta):
     refracted = wi[:, 2] < 0
     f = fresnel_dielectric(0.4, eta)
     assert abs((~refracted).mean() - f) < 4 * np.sqrt(f * (1 - f) / N) + 1e-12
+
+
+def _tinted_fresnel(mu, eta, tint):
+    """Cycles' generalised Schlick with the real term: mix(F0 tint, 1, s), s = (F - F0) / (1 - F0)."""
+    f0 = ((eta - 1) / (eta + 1)) ** 2
+    s = (fresnel_dielectric(mu, eta) - f0) / (1 - f0)
+    return np.clip(f0 * np.asarray(tint), 0, 1) * (1 - s) + s
+
+
+def _film_fresnel(mu, eta, tint):
+    from ovtigre.core.kernel.closure.thin_film import film_over_dielectric
+    from ovtigre.core.materials.thin_film import colour_table
+    f0 = ((eta - 1) / (eta + 1)) ** 2
+    return np.array(film_over_dielectric(colour_table(), (450.0, 1.33), eta, tuple(f0 * np.asarray(tint)), mu))
+
+
+@pytest.mark.parametrize("eta,tint,film,fresnel", [
+    (1.5, (1.0, 0.4, 0.1), 0.0, _tinted_fresnel),        # Principled Specular Tint on its transmission
+    (1.5, (1.0, 1.0, 1.0), 450.0, _film_fresnel),         # a thin film
+    (1.5, (0.3, 0.6, 1.0), 450.0, _film_fresnel),         # a film scaled towards the tint
+    (1.0, (1.0, 1.0, 1.0), 450.0, _film_fresnel),         # a soap bubble: straight through, reflecting the film
+])
+def test_coloured_glass_reflects_its_fresnel_colour_and_transmits_the_rest(eta, tint, film, fresnel):
+    """Smooth white glass whose Fresnel term F is coloured: the reflected part's mean sample weight is
+    F at the viewing angle and the refracted part's 1 - F per channel (the choice is binomial, by F's
+    mean: within four standard errors)."""
+    n, mu = 100_000, 0.6
+    wo = wo_at(mu, n)
+    bsdf = lobe_bsdf("glass", wo, roughness=0.0, weight=(1, 1, 1), eta=eta, f0_tint=tint, film_thickness=film,
+                     film_ior=1.33)
+    wi, w, pdf, delta = bsdf.sample(wo, uniforms(n, 14))
+    assert delta.all() and (pdf > 0).all()
+    reflected = wi[:, 2] > 0
+    if eta == 1.0:
+        np.testing.assert_allclose(wi[~reflected], -wo[~reflected])
+    f = fresnel(mu, eta, tint)
+    assert np.ptp(f) > 0.02                                          # coloured
+    for part, expected in ((reflected, f), (~reflected, 1 - f)):
+        got = (w * part[:, None]).mean(axis=0)
+        se = (w * part[:, None]).std(axis=0) / np.sqrt(n)
+        assert np.all(np.abs(got - expected) < 4 * se + 1e-12), (got, expected, se)
+    p = f.mean()
+    assert abs(reflected.mean() - p) < 4 * np.sqrt(p * (1 - p) / n)
 
 
 @pytest.mark.parametrize("roughness", [0.3, 0.5])

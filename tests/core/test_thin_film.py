@@ -1,13 +1,13 @@
 """Thin-film interference (closure/thin_film.py) against closed forms: the Fourier-space series
 against the textbook Airy reflectance integrated over the CIE matching functions, a film that
-vanishes optically (its IOR the air's or the base's) against the bare Fresnel term, the film's
-reach into what the lobes scatter, and filmed glass's split of the light."""
+vanishes optically (its IOR the air's or the base's) against the bare Fresnel term, and the film's
+reach into what the lobes scatter (filmed glass: test_materials)."""
 import numpy as np
 import pytest
 
 from ovtigre.core.kernel.closure.conductor import conductor_fresnel
 from ovtigre.core.kernel.closure.microfacet import fresnel_dielectric
-from ovtigre.core.kernel.closure.thin_film import film_over_dielectric, iridescence
+from ovtigre.core.kernel.closure.thin_film import iridescence
 from ovtigre.core.kernel.shader import spectral
 from ovtigre.core.materials import Material, MaterialTable
 from ovtigre.core.materials.thin_film import colour_table
@@ -87,29 +87,3 @@ def test_a_film_colours_the_lobes_albedo(lobe):
     albedo = [table.bsdf(np.full(n, m), wo).sample(wo, rng.random((n, 3)))[1].mean(axis=0) for m in (0, 1)]
     assert np.abs(albedo[0] - albedo[1]).max() > 0.02
 
-
-@pytest.mark.parametrize("eta", [1.5, 1.0])          # 1.0: a soap bubble, straight through but reflecting
-def test_filmed_glass_reflects_the_films_colour_and_transmits_the_rest(eta):
-    """Smooth white glass under a film loses nothing: each channel's mean sample weight is 1, the
-    reflected part's mean is the film's reflectance F at the viewing angle and the refracted part's
-    1 - F (binomial choice by F's mean, so within four standard errors)."""
-    n, mu = 100_000, 0.6
-    film = {"film_thickness": 450.0, "film_ior": 1.33}
-    mat = Material("Filmed", diffuse=(0, 0, 0), lobes={"glass": {"weight": (1, 1, 1), "roughness": 0.0, "eta": eta,
-                                                                 **film}})
-    wo = np.tile([np.sqrt(1 - mu * mu), 0.0, mu], (n, 1))
-    bsdf = MaterialTable([mat]).bsdf(np.zeros(n, int), wo)
-    wi, w, pdf, delta = bsdf.sample(wo, np.random.default_rng(5).random((n, 3)))
-    assert delta.all() and (pdf > 0).all()
-    reflected = wi[:, 2] > 0
-    if eta == 1.0:
-        np.testing.assert_allclose(wi[~reflected], -wo[~reflected])
-    f0 = ((eta - 1) / (eta + 1)) ** 2
-    f = np.array(film_over_dielectric(TABLE, (450.0, 1.33), eta, (f0, f0, f0), mu))
-    assert np.ptp(f) > 0.02                                          # a coloured film
-    p = f.mean()
-    for part, expected in ((reflected, f), (~reflected, 1 - f)):
-        got = (w * part[:, None]).mean(axis=0)
-        se = (w * part[:, None]).std(axis=0) / np.sqrt(n)
-        assert np.all(np.abs(got - expected) < 4 * se + 1e-12), (got, expected, se)
-    assert abs(reflected.mean() - p) < 4 * np.sqrt(p * (1 - p) / n)

@@ -46,6 +46,7 @@ from .layout import (
     DIFFUSE,
     G_BECKMANN,
     G_ETA,
+    G_F0_TINT,
     G_FILM,
     G_MULTISCATTER,
     G_MULTISCATTER_COLOR,
@@ -227,7 +228,8 @@ def lobe_eval(c, m, bit, wo, wi, nl, entering):
                              p[m, S_MULTISCATTER], _row2(p, m, S_FILM), c.ggx_e, c.ggx_e_avg, c.thin_film, wo, wi)
     return glass_eval(w, p[m, G_ROUGHNESS], _glass_eta(p, m, entering), p[m, G_REFRACT_ONLY], p[m, G_TINT_REFLECTION],
                       p[m, G_MULTISCATTER], _row3(p, m, G_MULTISCATTER_COLOR), p[m, G_BECKMANN],
-                      _glass_film(p, m, entering), c.glass_e, c.glass_e_avg, c.thin_film, wo, wi)
+                      _row3(p, m, G_F0_TINT), _glass_film(p, m, entering), c.glass_e, c.glass_e_avg, c.thin_film, wo,
+                      wi)
 
 
 @njit
@@ -251,8 +253,8 @@ def _lobe_sample_local(c, m, bit, w, wo, entering, u0, u1, u3):
                                u1)
     return glass_sample(w, p[m, G_ROUGHNESS], _glass_eta(p, m, entering), p[m, G_REFRACT_ONLY],
                         p[m, G_TINT_REFLECTION], p[m, G_MULTISCATTER], _row3(p, m, G_MULTISCATTER_COLOR),
-                        p[m, G_BECKMANN], _glass_film(p, m, entering), c.glass_e, c.glass_e_avg, c.thin_film, wo,
-                        u0, u1, u3)
+                        p[m, G_BECKMANN], _row3(p, m, G_F0_TINT), _glass_film(p, m, entering), c.glass_e,
+                        c.glass_e_avg, c.thin_film, wo, u0, u1, u3)
 
 
 @njit

@@ -4,9 +4,11 @@ leaving). Reflection and refraction are chosen by the Fresnel term, so both samp
 G2/G1 (a delta below alpha^2 = 5e-7). IOR 1 passes straight through. ``refract_only`` (the
 Refraction BSDF) has no Fresnel term, as in Cycles: it refracts all it receives.
 
-Under a thin film (``film``, closure/thin_film.py; its IOR relative to the side the path arrives
-from) the Fresnel term is the film's colour F: reflection weighs F, refraction 1 - F, and the
-choice between them takes the mean over channels. At IOR 1 a filmed surface still reflects the
+``f0_tint`` (the Principled BSDF's Specular Tint) colours the Fresnel term as Cycles' generalised
+Schlick form does, F = mix(F0 tint, 1, s), s the real term's position between F0 and 1; under a thin
+film (``film``, closure/thin_film.py; its IOR relative to the side the path arrives from) F is the
+film's colour scaled towards that tint. A coloured F weighs reflection by F and refraction by 1 - F,
+the choice between them taking the mean over channels. At IOR 1 a filmed surface still reflects the
 film's colour and passes the rest straight through (a soap bubble).
 
 ``beckmann`` makes the microfacets Beckmann's (the Glass and Refraction BSDFs' option, single
@@ -57,15 +59,30 @@ def _tint(weight, tint_reflection, refracted):
     return weight if (refracted or tint_reflection >= 0.5) else (1.0, 1.0, 1.0)
 
 
+@njit(inline="always")
+def _coloured(f0_tint, film):
+    return has_film(film) or not (f0_tint[0] == 1.0 and f0_tint[1] == 1.0 and f0_tint[2] == 1.0)
+
+
+@njit(inline="always")
+def _towards(f0, s):
+    f0 = min(max(f0, 0.0), 1.0)
+    return f0 + (1.0 - f0) * s
+
+
 @njit
-def _fresnel(cos, eta, film, tf):
+def _fresnel(cos, eta, f0_tint, film, tf):
     """The Fresnel term per channel and the probability of reflecting (its mean)."""
     c = min(max(cos, 0.0), 1.0)
-    if not has_film(film):
-        f = fresnel_dielectric(c, eta)
+    f = fresnel_dielectric(c, eta)
+    if not _coloured(f0_tint, film):
         return (f, f, f), f
     f0 = ((eta - 1.0) / (eta + 1.0)) ** 2
-    f3 = film_over_dielectric(tf, film, eta, (f0, f0, f0), c)
+    if has_film(film):
+        f3 = film_over_dielectric(tf, film, eta, scale3(f0_tint, f0), c)
+    else:
+        s = min(max((f - f0) / (1.0 - f0), 0.0), 1.0) if f0 < 1.0 else 1.0
+        f3 = (_towards(f0 * f0_tint[0], s), _towards(f0 * f0_tint[1], s), _towards(f0 * f0_tint[2], s))
     return f3, (f3[0] + f3[1] + f3[2]) / 3.0
 
 
@@ -83,7 +100,7 @@ def _microfacets(a, beckmann, wo, wi, h):
 
 
 @njit
-def _glass_parts(roughness, eta, refract_only, beckmann, film, tf, wo, wi):
+def _glass_parts(roughness, eta, refract_only, beckmann, f0_tint, film, tf, wo, wi):
     """The BSDF (untinted, uncompensated) f_r |cos theta_i| per channel and the pdf at (wo, wi)."""
     r = min(max(roughness, 0.0), 1.0)
     a2 = (r * r) ** 2
@@ -102,7 +119,7 @@ def _glass_parts(roughness, eta, refract_only, beckmann, film, tf, wo, wi):
           and (abs(eta - 1.0) > _PASSTHROUGH or (has_film(film) and not refr)))
     if not ok:
         return (0.0, 0.0, 0.0), 0.0
-    f, p_f = _fresnel(i_h, eta, film, tf)
+    f, p_f = _fresnel(i_h, eta, f0_tint, film, tf)
     d, lo, li, dn = _microfacets(r * r, beckmann > 0.5, wo, wi, h)
     g2 = 1.0 / (1.0 + lo + li)
     cos_o = max(wo[2], 1e-12)
@@ -120,10 +137,10 @@ def _glass_parts(roughness, eta, refract_only, beckmann, film, tf, wo, wi):
 
 
 @njit
-def glass_eval(weight, roughness, eta, refract_only, tint_reflection, multiscatter, ms_color, beckmann, film,
-               glass_e, glass_e_avg, tf, wo, wi):
+def glass_eval(weight, roughness, eta, refract_only, tint_reflection, multiscatter, ms_color, beckmann, f0_tint,
+               film, glass_e, glass_e_avg, tf, wo, wi):
     """(f_r |cos theta_i|, pdf); ``beckmann`` > 0.5 for Beckmann microfacets (single scatter)."""
-    val, pdf = _glass_parts(roughness, eta, refract_only, beckmann, film, tf, wo, wi)
+    val, pdf = _glass_parts(roughness, eta, refract_only, beckmann, f0_tint, film, tf, wo, wi)
     if val[0] == 0.0 and val[1] == 0.0 and val[2] == 0.0:
         return val, pdf
     r = min(max(roughness, 0.0), 1.0)
@@ -132,8 +149,8 @@ def glass_eval(weight, roughness, eta, refract_only, tint_reflection, multiscatt
 
 
 @njit
-def glass_sample(weight, roughness, eta, refract_only, tint_reflection, multiscatter, ms_color, beckmann, film,
-                 glass_e, glass_e_avg, tf, wo, u0, u1, u3):
+def glass_sample(weight, roughness, eta, refract_only, tint_reflection, multiscatter, ms_color, beckmann, f0_tint,
+                 film, glass_e, glass_e_avg, tf, wo, u0, u1, u3):
     """(wi, f cos / pdf, pdf, delta); u3 chooses reflection or refraction. pdf 0 for a direction on
     the wrong side (refract-only under total internal reflection loses the path, as Cycles'
     Refraction BSDF does)."""
@@ -152,7 +169,7 @@ def glass_sample(weight, roughness, eta, refract_only, tint_reflection, multisca
             return wo, (0.0, 0.0, 0.0), 0.0, False
     else:
         h = sample_visible_normal(wo, max(a, 1e-6), max(a, 1e-6), u0, u1)
-    f, p_f = _fresnel(dot3(wo, h), eta, film, tf)
+    f, p_f = _fresnel(dot3(wo, h), eta, f0_tint, film, tf)
     p_reflect = 0.0 if (refract_only > 0.5 or invisible) else p_f
     do_refract = u3 >= p_reflect
     wt, ok_t = refract(wo, h, eta)
@@ -171,10 +188,10 @@ def glass_sample(weight, roughness, eta, refract_only, tint_reflection, multisca
         d, lo, li, dn = _microfacets(a, beckmann > 0.5, wo, wi, h)
         # f cos over the pdf, but for the Fresnel share: D G2 (wo.h) / (cos theta_o density(h)).
         g = d * dot3(wo, h) / ((1.0 + lo + li) * max(wo[2], 1e-12) * dn) if dn > 0.0 else 0.0
-        pdf = _glass_parts(roughness, eta, refract_only, beckmann, film, tf, wo, wi)[1]
+        pdf = _glass_parts(roughness, eta, refract_only, beckmann, f0_tint, film, tf, wo, wi)[1]
         energy = _energy(refract_only, multiscatter, ms_color, glass_e, glass_e_avg, wo, r, eta)
     w = scale3(mul3(_tint(weight, tint_reflection, do_refract), energy), g)
-    if has_film(film) and p_reflect > 0.0:          # each channel's Fresnel over the choice's mean
+    if _coloured(f0_tint, film) and p_reflect > 0.0:          # each channel's Fresnel over the choice's mean
         share = scale3((1.0 - f[0], 1.0 - f[1], 1.0 - f[2]), 1.0 / (1.0 - p_reflect)) if do_refract else \
             scale3(f, 1.0 / p_reflect)
         w = mul3(w, share)

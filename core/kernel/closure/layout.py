@@ -45,6 +45,7 @@ LOBE_PARAMS = {
     "glass": {"weight": (0.0, 0.0, 0.0), "roughness": (0.0,), "eta": (1.45,), "refract_only": (0.0,),
               "tint_reflection": (1.0,),          # 0: the weight tints refraction only (Principled)
               "multiscatter": (0.0,), "multiscatter_color": (1.0, 1.0, 1.0), "beckmann": (0.0,),
+              "f0_tint": (1.0, 1.0, 1.0),         # F0's colour (the Principled Specular Tint)
               "film_thickness": (0.0,), "film_ior": (1.33,)},
     "transparent": {"weight": (0.0, 0.0, 0.0)},
     # amount: how much of the layers below it covers (the Principled Coat Weight; weight is that
@@ -98,6 +99,7 @@ G_TINT_REFLECTION = COLUMNS["glass"]["tint_reflection"]
 G_MULTISCATTER = COLUMNS["glass"]["multiscatter"]
 G_MULTISCATTER_COLOR = COLUMNS["glass"]["multiscatter_color"]
 G_BECKMANN = COLUMNS["glass"]["beckmann"]
+G_F0_TINT = COLUMNS["glass"]["f0_tint"]
 G_FILM = COLUMNS["glass"]["film_thickness"]              # thickness, then IOR (relative to the front side)
 T_WEIGHT = COLUMNS["transparent"]["weight"]
 K_WEIGHT = COLUMNS["coat"]["weight"]
