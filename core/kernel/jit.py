@@ -94,11 +94,12 @@ def configure(cache_dir=None):
         candidates = [c for c in (cache_dir, _user_cache_env, user_cache_dir(),
                                   os.path.join(tempfile.gettempdir(), "ovtigre-numba")) if c]
         for base in candidates:
-            path = os.path.join(base, tag)
+            # A child process (a farm worker) inherits NUMBA_CACHE_DIR as its parent set it, tagged.
+            path = base if os.path.basename(os.path.normpath(base)) == tag else os.path.join(base, tag)
             if _writable(path):
                 chosen = path
                 os.utime(path)                      # marks it in use for _prune_stale
-                _prune_stale(base, tag)
+                _prune_stale(os.path.dirname(path), tag)
                 break
             _note(f"kernel cache directory {base} is not writable; trying the next one")
         else:

@@ -8,7 +8,7 @@ from pathlib import Path
 
 import numpy as np
 
-from ..kernel.shader.spectral import XYZ_TO_REC709
+from ..colorimetry import XYZ_TO_REC709
 
 _TABLE_FILE = Path(__file__).with_name("thin_film_cmf.npy")
 

@@ -224,6 +224,19 @@ def test_configuring_the_cache_does_not_import_numba(tmp_path):
     assert out[0].startswith(str(tmp_path)) and out[1] == "[]"
 
 
+def test_a_child_process_shares_its_parents_kernel_cache(tmp_path):
+    """A farm worker inherits NUMBA_CACHE_DIR as its parent set it, <base>/<tag>: it must reuse that
+    directory, not nest another tag under it (each worker compiled every kernel cold). A base the user
+    set still gets the tag."""
+    probe = "import sys; sys.path.insert(0, sys.argv[1]); import checkout; from ovtigre.core.kernel import jit; " \
+            "print(jit.configure())"
+    tagged = str(tmp_path / jit.cache_tag())
+    for given, expected in ((tagged, tagged), (str(tmp_path), tagged)):
+        out = subprocess.run([sys.executable, "-c", probe, str(ROOT / "tools")], capture_output=True, text=True,
+                             check=True, env={**os.environ, "NUMBA_CACHE_DIR": given}).stdout.split()
+        assert out == [expected], (given, out)
+
+
 def test_set_threads_counts_as_scene_threads_does():
     numba = jit.numba_module()
     cores = numba.config.NUMBA_NUM_THREADS

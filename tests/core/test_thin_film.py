@@ -5,6 +5,7 @@ reach into what the lobes scatter (filmed glass: test_materials)."""
 import numpy as np
 import pytest
 
+from ovtigre.core.colorimetry import XYZ_TO_REC709
 from ovtigre.core.kernel.closure.conductor import conductor_fresnel
 from ovtigre.core.kernel.closure.microfacet import fresnel_dielectric
 from ovtigre.core.kernel.closure.thin_film import iridescence
@@ -14,7 +15,7 @@ from ovtigre.core.materials.thin_film import colour_table
 
 TABLE = colour_table()
 WAVELENGTHS = 380.0 + 5.0 * np.arange(len(spectral._CIE_XYZ))
-RGB_MATCHING = np.asarray(spectral._CIE_XYZ) @ np.array(spectral.XYZ_TO_REC709).T    # (wavelengths, 3)
+RGB_MATCHING = np.asarray(spectral._CIE_XYZ) @ np.array(XYZ_TO_REC709).T    # (wavelengths, 3)
 
 
 def airy_reflectance(thickness, film_ior, base_ior, cos_1):

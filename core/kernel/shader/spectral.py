@@ -8,6 +8,7 @@ decimals), linearly interpolated, taken from XYZ (D65) to linear Rec.709 and sca
 channel exceeds 1), negative channels clipped. Scalar kernels over registers."""
 import numpy as np
 
+from ...colorimetry import XYZ_TO_REC709
 from ..jit import njit
 
 _BLACKBODY_STARTS = (965.0, 1167.0, 1449.0, 1902.0, 3315.0, 6365.0)   # interval i begins at _STARTS[i - 1]
@@ -70,8 +71,6 @@ _CIE_XYZ = np.array([
     (0.0002, 0.0001, 0.0000), (0.0002, 0.0001, 0.0000), (0.0001, 0.0000, 0.0000),
     (0.0001, 0.0000, 0.0000), (0.0001, 0.0000, 0.0000), (0.0000, 0.0000, 0.0000),
 ])
-XYZ_TO_REC709 = ((3.2409699, -1.5373832, -0.4986108), (-0.9692436, 1.8759675, 0.0415551),
-                  (0.0556301, -0.2039770, 1.0569715))
 
 
 @njit
