@@ -6,22 +6,8 @@ interference colour; the multiscatter compensation keeps the bare metal's averag
 Multiscatter-compensated as microfacet.ggx_energy; scalar kernels."""
 from ..jit import njit
 from ..math import dot3, mul3, scale3
-from .microfacet import anisotropic_alphas, ggx_energy, ggx_reflection, ggx_reflection_sample
+from .microfacet import anisotropic_alphas, f82_b, f82_fresnel, ggx_energy, ggx_reflection, ggx_reflection_sample
 from .thin_film import film_over_metal, has_film
-
-_MU_BAR = 1.0 / 7.0
-
-
-@njit(inline="always")
-def _f82_a(f0, f82):
-    s_bar = f0 + (1.0 - f0) * (1.0 - _MU_BAR) ** 5
-    return s_bar * (1.0 - f82) / (_MU_BAR * (1.0 - _MU_BAR) ** 6)
-
-
-@njit(inline="always")
-def _fresnel1(f0, f82, c):
-    s = f0 + (1.0 - f0) * (1.0 - c) ** 5
-    return min(max(s - _f82_a(f0, f82) * c * (1.0 - c) ** 6, 0.0), 1.0)
 
 
 @njit
@@ -31,13 +17,13 @@ def conductor_fresnel(f0, f82, schlick, cos, film, tf):
     c = min(max(cos, 0.0), 1.0)
     if has_film(film):
         return film_over_metal(tf, film, f0, f82, c)
-    return (_fresnel1(f0[0], f82[0], c), _fresnel1(f0[1], f82[1], c), _fresnel1(f0[2], f82[2], c))
+    return (f82_fresnel(f0[0], f82[0], c), f82_fresnel(f0[1], f82[1], c), f82_fresnel(f0[2], f82[2], c))
 
 
 @njit(inline="always")
 def _average1(f0, f82):
     # 2 int mu F dmu: Schlick gives f0 + (1 - f0) / 21, the tint term a / 126.
-    return f0 + (1.0 - f0) / 21.0 - _f82_a(f0, f82) / 126.0
+    return f0 + (1.0 - f0) / 21.0 - f82_b(f0, f82) / 126.0
 
 
 @njit

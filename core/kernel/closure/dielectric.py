@@ -23,10 +23,15 @@ from .thin_film import film_over_dielectric, has_film
 
 
 @njit(inline="always")
+def _towards_white(f0, s):
+    f0 = min(max(f0, 0.0), 1.0)             # Cycles saturates the tinted F0
+    return f0 + (1.0 - f0) * s
+
+
+@njit(inline="always")
 def _mix(eta, tint, s):
     f0 = f0_from_ior(eta)
-    return (f0 * tint[0] + (1.0 - f0 * tint[0]) * s, f0 * tint[1] + (1.0 - f0 * tint[1]) * s,
-            f0 * tint[2] + (1.0 - f0 * tint[2]) * s)
+    return (_towards_white(f0 * tint[0], s), _towards_white(f0 * tint[1], s), _towards_white(f0 * tint[2], s))
 
 
 @njit(inline="always")

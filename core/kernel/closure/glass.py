@@ -22,6 +22,7 @@ import math
 
 from ..jit import njit
 from ..math import dot3, mul3, scale3
+from .dielectric import specular_fresnel
 from .microfacet import (
     DELTA_ALPHA2,
     beckmann_d,
@@ -36,7 +37,7 @@ from .microfacet import (
     sample_beckmann_normal,
     sample_visible_normal,
 )
-from .thin_film import film_over_dielectric, has_film
+from .thin_film import has_film
 
 _PASSTHROUGH = 1e-4         # |eta - 1| at or below which the surface is invisible
 
@@ -64,25 +65,14 @@ def _coloured(f0_tint, film):
     return has_film(film) or not (f0_tint[0] == 1.0 and f0_tint[1] == 1.0 and f0_tint[2] == 1.0)
 
 
-@njit(inline="always")
-def _towards(f0, s):
-    f0 = min(max(f0, 0.0), 1.0)
-    return f0 + (1.0 - f0) * s
-
-
 @njit
 def _fresnel(cos, eta, f0_tint, film, tf):
-    """The Fresnel term per channel and the probability of reflecting (its mean)."""
-    c = min(max(cos, 0.0), 1.0)
-    f = fresnel_dielectric(c, eta)
+    """The Fresnel term per channel and the probability of reflecting (its mean): coloured, the
+    specular layer's (dielectric.py), whose tinted, filmed form is Cycles' generalised Schlick."""
     if not _coloured(f0_tint, film):
+        f = fresnel_dielectric(min(max(cos, 0.0), 1.0), eta)
         return (f, f, f), f
-    f0 = ((eta - 1.0) / (eta + 1.0)) ** 2
-    if has_film(film):
-        f3 = film_over_dielectric(tf, film, eta, scale3(f0_tint, f0), c)
-    else:
-        s = min(max((f - f0) / (1.0 - f0), 0.0), 1.0) if f0 < 1.0 else 1.0
-        f3 = (_towards(f0 * f0_tint[0], s), _towards(f0 * f0_tint[1], s), _towards(f0 * f0_tint[2], s))
+    f3 = specular_fresnel(eta, f0_tint, cos, film, tf)
     return f3, (f3[0] + f3[1] + f3[2]) / 3.0
 
 

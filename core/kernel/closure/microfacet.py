@@ -149,6 +149,24 @@ def f0_from_ior(eta):
     return ((eta - 1.0) / (eta + 1.0)) ** 2
 
 
+F82_MU = 1.0 / 7.0          # cos theta of the F82 model's tint (about 82 degrees)
+
+
+@njit(inline="always")
+def f82_b(f0, tint):
+    """b of the F82-tint model (Hoffman 2019), F(mu) = Schlick(mu) - b mu (1 - mu)^6, for
+    F(1/7) = tint Schlick(1/7)."""
+    s_bar = f0 + (1.0 - f0) * (1.0 - F82_MU) ** 5
+    return s_bar * (1.0 - tint) / (F82_MU * (1.0 - F82_MU) ** 6)
+
+
+@njit(inline="always")
+def f82_fresnel(f0, tint, c):
+    """One channel of the F82-tint Fresnel term at cos theta c in [0, 1], clipped to [0, 1]."""
+    s = f0 + (1.0 - f0) * (1.0 - c) ** 5
+    return min(max(s - f82_b(f0, tint) * c * (1.0 - c) ** 6, 0.0), 1.0)
+
+
 @njit
 def fresnel_dielectric(cos_i, eta):
     """Unpolarised Fresnel reflectance for relative IOR eta, light arriving at cos_i > 0."""

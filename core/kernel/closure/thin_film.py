@@ -20,11 +20,11 @@ materials/thin_film.colour_table(). Scalar kernels, one colour channel at a time
 import math
 
 from ..jit import njit
+from .microfacet import F82_MU, f0_from_ior, f82_fresnel
 
 CUTOFF = 0.1                 # nm
 NO_FILM = (0.0, 1.0)         # (thickness, IOR)
 _OPD_RANGE = 60000.0 / (2.0 * math.pi)      # the table's path differences, nm
-_MU_BAR = 1.0 / 7.0
 
 
 @njit(inline="always")
@@ -81,19 +81,6 @@ def _unit(re, im):
 
 
 @njit(inline="always")
-def _f82(cos, f0, b):
-    s = min(max(1.0 - cos, 0.0), 1.0)
-    return min(max(f0 + (1.0 - f0) * s ** 5 - b * cos * s ** 6, 0.0), 1.0)
-
-
-@njit(inline="always")
-def _f82_b(f0, f82):
-    """b of the F82 model for a reflectance f82 at cos theta = 1/7."""
-    schlick = f0 + (1.0 - f0) * (1.0 - _MU_BAR) ** 5
-    return (schlick - f82) / (_MU_BAR * (1.0 - _MU_BAR) ** 6)
-
-
-@njit(inline="always")
 def _conductor_base(cos, eta1, n, k, g):
     """Reflectance (both polarisations: the F82 model's) and the s and p phasors at a metal of
     complex IOR n + ik under a medium of IOR eta1 (Born and Wolf 14.4.1, n + ik convention)."""
@@ -103,7 +90,7 @@ def _conductor_base(cos, eta1, n, k, g):
     u, v = math.sqrt(u2), math.sqrt(v2)
     nr, kr2 = n / eta1, (k / eta1) ** 2
     f0 = ((nr - 1.0) ** 2 + kr2) / ((nr + 1.0) ** 2 + kr2)
-    r = _f82(cos, f0, _f82_b(f0, g))
+    r = f82_fresnel(f0, g / (f0 + (1.0 - f0) * (1.0 - F82_MU) ** 5), cos)     # the tint that keeps F(1/7) = g
     ps = _unit(-u2 - v2 + (eta1 * cos) ** 2, -2.0 * eta1 * cos * v)
     pp = _unit(((n * n + k * k) * cos) ** 2 - eta1 * eta1 * (u2 + v2),
                2.0 * eta1 * cos * (2.0 * n * k * u - (n * n - k * k) * v))
@@ -138,7 +125,7 @@ def iridescence(table, ch, film, cos_1, eta, k, g, conductor):
 @njit(inline="always")
 def _over_metal(table, ch, film, f0, f82, cos):
     r = min(f0, 0.999)
-    g = min(max((f0 + (1.0 - f0) * (1.0 - _MU_BAR) ** 5) * f82, 0.0), 1.0)      # the model's F(1/7)
+    g = f82_fresnel(f0, f82, F82_MU)
     sr = math.sqrt(max(r, 0.0))
     n = (1.0 + sr) / (1.0 - sr) * (1.0 - g) + (1.0 - r) / (1.0 + r) * g
     k = math.sqrt(max((r * (n + 1.0) ** 2 - (n - 1.0) ** 2) / (1.0 - r), 0.0))
@@ -166,7 +153,7 @@ def film_over_dielectric(table, film, eta, f0_tinted, cos):
     F0(eta) (the tint is artistic control; the film's reflectance may lie below F0)."""
     f = (iridescence(table, 0, film, cos, eta, 0.0, 0.0, False), iridescence(table, 1, film, cos, eta, 0.0, 0.0, False),
          iridescence(table, 2, film, cos, eta, 0.0, 0.0, False))
-    f0 = ((eta - 1.0) / (eta + 1.0)) ** 2
+    f0 = f0_from_ior(eta)
     if not f0 > 1e-5 or (f[0] == 1.0 and f[1] == 1.0 and f[2] == 1.0):
         return f
     return (_towards_tint(f[0], f0, f0_tinted[0]), _towards_tint(f[1], f0, f0_tinted[1]),
