@@ -618,16 +618,27 @@ def object_visibility():
     return scene
 
 
+PHYSICAL_SKIES = ("MULTIPLE_SCATTERING", "SINGLE_SCATTERING")
+
+
+def _sky_suns(scene):
+    """The world's Sky Texture nodes that draw a sun disc (the physical models)."""
+    tree = scene.world.node_tree if scene.world is not None else None
+    return [n for n in (tree.nodes if tree is not None else ()) if n.bl_idname == "ShaderNodeTexSky"
+            and n.sky_type in PHYSICAL_SKIES and n.sun_disc]
+
+
 def has_delta_lights(scene):
     """Lamps that only a light sample can reach: points and spots of radius 0, suns of angle 0, and
-    lamps whose Multiple Importance is off."""
+    lamps whose Multiple Importance is off; and a sky's sun disc (half a degree wide: a BSDF sample
+    of a diffuse surface finds it once in some 10^4, too seldom to estimate the image)."""
     for obj in scene.objects:
         light = obj.data if obj.type == "LIGHT" else None
         if light is not None and (light.type in ("POINT", "SPOT") and light.shadow_soft_size == 0
                                   or light.type == "SUN" and light.angle == 0
                                   or not light.cycles.use_multiple_importance_sampling):
             return True
-    return False
+    return bool(_sky_suns(scene))
 
 
 def mirror_x(scene):
@@ -647,8 +658,10 @@ def mirror_x(scene):
 
 def _mirror_world_x(scene):
     """Mirror the world's directions in x with the objects: every direction its graph reads (the
-    Texture Coordinate node's outputs, an Environment Texture's unlinked Vector, which is the ray's
-    direction) passes through a Vector Math that multiplies it by (-1, 1, 1)."""
+    Texture Coordinate node's outputs, an Environment or Sky Texture's unlinked Vector, which is the
+    ray's direction) passes through a Vector Math that multiplies it by (-1, 1, 1). The physical skies
+    have no Vector input (Blender hides it): their sun's rotation is negated, their sky being
+    symmetric about the sun's azimuth."""
     tree = scene.world.node_tree if scene.world is not None else None
     if tree is None:
         return
@@ -664,8 +677,11 @@ def _mirror_world_x(scene):
         source, target = link.from_socket, link.to_socket
         tree.links.remove(link)
         tree.links.new(flipped(source), target)
-    for env in [n for n in tree.nodes if n.bl_idname == "ShaderNodeTexEnvironment" and not n.inputs[0].is_linked]:
+    for env in [n for n in tree.nodes if n.bl_idname in ("ShaderNodeTexEnvironment", "ShaderNodeTexSky")
+                and n.inputs[0].enabled and not n.inputs[0].is_linked]:
         tree.links.new(flipped(tree.nodes.new("ShaderNodeTexCoord").outputs["Generated"]), env.inputs[0])
+    for sky in [n for n in tree.nodes if n.bl_idname == "ShaderNodeTexSky" and n.sky_type in PHYSICAL_SKIES]:
+        sky.sun_rotation = -sky.sun_rotation        # no Vector input: the sun turned the other way round
 
 
 SCENES = {f.__name__: f for f in (cornell, cornell_emissive, sun_plane, uniform_world, depth_of_field,

@@ -204,4 +204,66 @@ def light_path_rays():
     return scene
 
 
-SCENES = {f.__name__: f for f in (hdri_spheres, camera_backdrop, world_visibility, light_path_rays)}
+def _spheres_in_daylight(scene):
+    """Matte, rough gold, red plastic and a satin white on a grey ground: no perfect mirror, whose
+    ground caustic of a sun 0.5 degrees wide only BSDF samples could find."""
+    bs._plane(scene, size=8.0, color=(0.5, 0.5, 0.5))
+    materials = []
+    for name, settings in (("Matte", {"Base Color": (0.8, 0.8, 0.8, 1), "Roughness": 1.0, "Specular IOR Level": 0.0}),
+                           ("BrushedGold", {"Base Color": (0.95, 0.7, 0.35, 1), "Metallic": 1.0, "Roughness": 0.3}),
+                           ("RedPlastic", {"Base Color": (0.7, 0.1, 0.08, 1), "Roughness": 0.15}),
+                           ("Satin", {"Base Color": (0.9, 0.88, 0.85, 1), "Roughness": 0.5})):
+        mat, tree, out = _material(name)
+        _principled(tree, out, **settings)
+        materials.append(mat)
+    bs._sphere_row(scene, materials)
+    bs._camera(scene, (0.0, -3.8, 1.1), (82, 0, 0), lens=35)
+
+
+def _sky_scene(name, strength, **settings):
+    """The daylight spheres under a Sky Texture of ``settings`` on a Background of ``strength`` (the
+    physical skies are in W/(m^2 sr): artists turn them down, or the exposure)."""
+    scene = bs._empty()
+    _spheres_in_daylight(scene)
+    world, tree, out = _world(scene, name)
+    sky = _node(tree, "ShaderNodeTexSky")
+    for key, value in settings.items():
+        setattr(sky, key, value)
+    bg = _node(tree, "ShaderNodeBackground", in_1=strength)
+    _link(tree, sky.outputs["Color"], bg.inputs["Color"])
+    _link(tree, bg.outputs[0], out.inputs["Surface"])
+    return scene
+
+
+def sky_noon():
+    """Blender's default sky model (Multiple Scattering) with the sun high (60 degrees) and turned
+    35 degrees: short shadows, a bright sun disc the light samples must find."""
+    return _sky_scene("Noon", 0.02, sky_type="MULTIPLE_SCATTERING", sun_elevation=math.radians(60),
+                      sun_rotation=math.radians(35))
+
+
+def sky_low_sun():
+    """Single Scattering (Nishita) at sunset: the sun 6 degrees up, off to the left, seen from 500 m
+    through a hazier, ozone-rich air; long warm shadows."""
+    return _sky_scene("Sunset", 0.15, sky_type="SINGLE_SCATTERING", sun_elevation=math.radians(6),
+                      sun_rotation=math.radians(-60), altitude=500.0, aerosol_density=2.0, ozone_density=2.0,
+                      sun_size=math.radians(1.0))
+
+
+def sky_hosek():
+    """Hosek-Wilkie at turbidity 4 over a 0.3 albedo ground, the sun 25 degrees up (the analytic
+    models have no sun disc: the sky's bright circumsolar region lights the scene)."""
+    e, a = math.radians(25), math.radians(-20)
+    return _sky_scene("Hosek", 4.0, sky_type="HOSEK_WILKIE", turbidity=4.0, ground_albedo=0.3,
+                      sun_direction=(math.cos(e) * math.sin(a), math.cos(e) * math.cos(a), math.sin(e)))
+
+
+def sky_preetham():
+    """Preetham's sky at turbidity 3, the sun 45 degrees up behind the camera."""
+    e = math.radians(45)
+    return _sky_scene("Preetham", 1.0, sky_type="PREETHAM", turbidity=3.0,
+                      sun_direction=(0.3 * math.cos(e), -math.cos(e), math.sin(e)))
+
+
+SCENES = {f.__name__: f for f in (hdri_spheres, camera_backdrop, world_visibility, light_path_rays, sky_noon,
+                                  sky_low_sun, sky_hosek, sky_preetham)}

@@ -9,6 +9,7 @@ Cycles: a colour becomes a float by its luminance, a vector by its average, a fl
 import numpy as np
 
 from ...core.kernel.shader import ops as O
+from ...core.shader import sky
 from ...core.shader.library import ATTRIBUTE_SCOPES, OBJECT_COLOR, OBJECT_INDEX, OBJECT_LOCATION_RANDOM, OBJECT_MATRIX
 from .node_graph import enum_name, link, muted_input, node_title, show
 
@@ -375,6 +376,34 @@ class ValueCompiler:
         color, alpha = b.scalar_op(O.OP_ENVIRONMENT, (tex, vec), ins=[(vec, 3)], n_out=2,
                                    after=(O.INTERP.get(node.interpolation, 1), O.ENV[node.projection]))
         return {"Color": (color, 3), "Alpha": (alpha, 1)}
+
+    def val_ShaderNodeTexSky(self, node, groups):
+        """Blender's four sky models (core/shader/sky.py): their parameters are worked out here, a
+        physical atmosphere's radiance table precomputed and stored as a float texture."""
+        b = self.b
+        vec = self._vector_or(node, groups, O.CTX_GENERATED)
+        kind = sky.SKY_TYPES.get(node.sky_type)
+        if kind is None:
+            self.warn(node, f"sky type '{node.sky_type}' is not supported; rendering black")
+            return {"Color": (b.const(0.0, 0.0, 0.0), 3)}
+        table = -1
+        if kind in (O.SKY_PREETHAM, O.SKY_HOSEK):
+            direction = np.array(node.sun_direction[:], float)
+            length = float(np.linalg.norm(direction))
+            direction = direction / length if length > 0.0 and np.isfinite(length) else np.array([0.0, 0.0, 1.0])
+            block = (sky.preetham(direction, node.turbidity) if kind == O.SKY_PREETHAM
+                     else sky.hosek(direction, node.turbidity, node.ground_albedo))
+        else:
+            settings = (kind == O.SKY_MULTIPLE, bool(node.sun_disc), float(node.sun_size),
+                        float(node.sun_intensity), float(node.sun_elevation), float(node.sun_rotation),
+                        float(node.altitude), float(node.air_density), float(node.aerosol_density),
+                        float(node.ozone_density))
+            block, rgb = sky.atmosphere(*settings)
+            pixels = np.ones(rgb.shape[:2] + (4,), np.float32)
+            pixels[..., :3] = rgb
+            table = self.library.image(("\x00sky",) + settings, pixels, name=f"{node.name} (sky table)")
+        color = b.scalar_op(O.OP_SKY, (kind, vec, b.const(*block), table), ins=[(vec, 3)])
+        return {"Color": (color, 3)}
 
     def environment_image(self, node, image):
         """Told of each environment image (the world's sampling map takes its resolution)."""

@@ -60,6 +60,8 @@ OP_TRANSFORM = 41    # a: SPACE_* from, b: SPACE_* to, c: XFORM_*, d: vector, e:
                      # of [M | t], object to world), f: out           (Vector Transform, camera coordinates)
 OP_IMAGE_BOX = 42    # a: texture, b: vector, c: block (object-space normal, blend), d: out colour, e: out alpha,
                      # f: INTERP_*, g: EXTEND_*
+OP_SKY = 43          # a: SKY_*, b: direction, c: parameter block (core/shader/sky.py), d: table texture (the
+                     # atmospheres'), e: out colour
 
 # The shading point's context: what OP_CONTEXT reads (world space, camera-relative).
 CTX_P = 0            # position
@@ -135,6 +137,8 @@ XFORM = {"POINT": 0, "VECTOR": 1, "NORMAL": 2}
 TANGENT_UV = 3       # OP_TANGENT's kinds: 0, 1, 2 radial about X, Y, Z; the UV map's
 TANGENT_RADIAL = {"X": 0, "Y": 1, "Z": 2}
 ENV = {"EQUIRECTANGULAR": 0, "MIRROR_BALL": 1}
+SKY_PREETHAM, SKY_HOSEK, SKY_SINGLE, SKY_MULTIPLE = 0, 1, 2, 3
+SKY_BLOCK_ANALYTIC, SKY_BLOCK_NISHITA = 32, 11     # floats in each kind's parameter block
 NOISE = {"MULTIFRACTAL": 0, "FBM": 1, "HYBRID_MULTIFRACTAL": 2, "RIDGED_MULTIFRACTAL": 3, "HETERO_TERRAIN": 4}
 DIMENSIONS = {"1D": 1, "2D": 2, "3D": 3, "4D": 4}
 VORONOI = {"F1": 0, "F2": 1, "SMOOTH_F1": 2, "DISTANCE_TO_EDGE": 3, "N_SPHERE_RADIUS": 4}

@@ -79,6 +79,7 @@ from .ops import (
     OP_SEPARATE_HSV,
     OP_SET_NORMAL,
     OP_SET_TANGENT,
+    OP_SKY,
     OP_TABLE,
     OP_TANGENT,
     OP_TRANSFORM,
@@ -94,6 +95,7 @@ from .ops import (
     WIDTH,
 )
 from .patterns import brick, magic, wave
+from .sky import sky_texture
 from .spectral import blackbody, wavelength
 from .texture import box_image, checker, environment_uv, gradient, image_lookup, projected_uv
 from .transform import vector_transform
@@ -408,6 +410,8 @@ def evaluate(sh, m, ctx, reg, state, row):
                                       f, g)
             _put3(reg, d, (r, gg, bb))
             reg[e] = al
+        elif op == OP_SKY:
+            _put3(reg, e, sky_texture(a, reg, c, _v3(reg, b), sh.tex_info, sh.tex_bytes, sh.tex_floats, d))
         elif op == OP_ENVIRONMENT:
             eu, ev = environment_uv(f, _v3(reg, b))
             r, gg, bb, al = image_lookup(sh.tex_info, sh.tex_bytes, sh.tex_floats, a, eu, ev, e, 0)
