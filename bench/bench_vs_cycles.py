@@ -95,8 +95,8 @@ def lamps_no_tree():
 SCENES = {"cornell": bs.cornell, "glossy": bs.glossy_spheres, "principled": bs.principled_spheres,
           "glass": bs.glass_spheres, "textured": bs.SCENES["image_textures"], "bumped": bs.SCENES["bumped_spheres"],
           "hdri": bs.SCENES["hdri_spheres"], "mesh_1m": mesh_1m, "window_room": bs.window_room,
-          "lamps": bs.lamp_room, "lamps_no_tree": lamps_no_tree}
-QUICK = ("cornell", "glossy", "glass", "textured", "hdri", "lamps", "lamps_no_tree")
+          "lamps": bs.lamp_room, "lamps_no_tree": lamps_no_tree, "sky": bs.SCENES["sky_noon"]}
+QUICK = ("cornell", "glossy", "glass", "textured", "hdri", "lamps", "lamps_no_tree", "sky")
 
 
 class CyclesStats:

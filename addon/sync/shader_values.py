@@ -494,6 +494,16 @@ class ValueCompiler:
                                  n_out=2)
         return {"Color": (color, 3), "Fac": (fac, 1)}
 
+    def val_ShaderNodeTexGabor(self, node, groups):
+        b = self.b
+        vec = self._vector_or(node, groups, O.CTX_GENERATED)
+        parts = [(vec, 3)] + [(self._in(node, groups, name, 1), 1)
+                              for name in ("Scale", "Frequency", "Anisotropy", "Orientation 2D")]
+        block = b.block(parts + [(self._in(node, groups, "Orientation 3D", 3), 3)])
+        value, phase, intensity = b.scalar_op(O.OP_GABOR, (block, 3 if node.gabor_type == "3D" else 2),
+                                              ins=[(block, 10)], out_width=1, n_out=3)
+        return {"Value": (value, 1), "Phase": (phase, 1), "Intensity": (intensity, 1)}
+
     def val_ShaderNodeTexBrick(self, node, groups):
         b = self.b
         vec = self._vector_or(node, groups, O.CTX_GENERATED)

@@ -1,14 +1,15 @@
-"""The Noise, Voronoi and White Noise textures against Cycles value for value: the world's colour is the
+"""The procedural textures (Noise, Voronoi, White Noise, Wave, Magic, Brick, Gabor) and converters
+against Cycles value for value: the world's colour is the
 texture of the camera ray's direction, so one sample per pixel with a 0.01-pixel filter reads the
 texture at (nearly) the same point in both engines, with no Monte Carlo noise.
 
 Claims: every configuration of each texture (each dimension count, fractal type, feature and
-metric, wave type and profile, magic depth, brick offset and squash, distortion, detail, each
-output), at scales where its features span pixels, agrees with Cycles at 99% of the pixels within
+metric, wave type and profile, magic depth, brick offset and squash, Gabor's two kinds, isotropic
+and not, distortion, detail, each output), at scales where its features span pixels, agrees with Cycles at 99% of the pixels within
 what the two engines' sample positions allow: they lie within 0.01 pixel of each other, so the
 values may differ by 0.01 of the texture's change to the next pixel (the bound takes twice that)
 or by float32 rounding where it is flat. A W shifted by a quarter breaks that agreement at most
-pixels (the claim can fail)."""
+pixels (the claim can fail), and so does a Gabor noise turned by a twentieth of a radian."""
 import numpy as np
 import pytest
 
@@ -182,7 +183,7 @@ def test_white_noise_is_cycles_white_noise(bpy_module, tmp_path, dims, output):
 
 
 def _pattern(kind, output, **props):
-    """A Wave, Magic or Brick texture of the direction, its node properties and inputs set."""
+    """A Wave, Magic, Brick or Gabor texture of the direction, its node properties and inputs set."""
     def build(tree, direction):
         n = tree.nodes.new(kind)
         for key, value in props.items():
@@ -211,6 +212,15 @@ PATTERN_CASES = {
                                                           in_Bias=0.1)),
     "brick-squashed": ("ShaderNodeTexBrick", "Fac", dict(in_Scale=1.0, offset=0.3, offset_frequency=3, squash=0.6,
                                                           squash_frequency=2, in_Mortar_Size=0.1)),
+    "gabor-2d-value": ("ShaderNodeTexGabor", "Value", dict(in_Scale=3.0, in_Frequency=1.5, in_Anisotropy=0.6,
+                                                            in_Orientation_2D=0.4)),
+    "gabor-2d-phase-isotropic": ("ShaderNodeTexGabor", "Phase", dict(in_Scale=2.0, in_Frequency=1.0,
+                                                                      in_Anisotropy=0.0)),
+    "gabor-3d-intensity": ("ShaderNodeTexGabor", "Intensity", dict(gabor_type="3D", in_Scale=2.5, in_Frequency=1.2,
+                                                                    in_Anisotropy=0.3,
+                                                                    in_Orientation_3D=(0.3, 0.5, 0.8))),
+    "gabor-3d-value-anisotropic": ("ShaderNodeTexGabor", "Value", dict(gabor_type="3D", in_Scale=2.0,
+                                                                        in_Frequency=0.8)),
 }
 
 
@@ -218,6 +228,14 @@ PATTERN_CASES = {
 def test_pattern_texture_is_cycles_pattern(bpy_module, tmp_path, case):
     kind, output, props = PATTERN_CASES[case]
     _agree(bpy_module, lambda shift: _pattern(kind, output, **props), "3D", tmp_path)
+
+
+def test_a_turned_gabor_is_told_apart(bpy_module, tmp_path):
+    kind, output, props = PATTERN_CASES["gabor-2d-value"]
+    ours = _render(bpy_module, _pattern(kind, output, **props), "OVTIGRE", tmp_path)
+    cycles = _render(bpy_module, _pattern(kind, output, **{**props, "in_Orientation_2D": 0.45}), "CYCLES", tmp_path)
+    bound = 0.02 * _local_change(cycles) + 1e-4 * max(float(np.abs(cycles).max()), 1.0)
+    assert (np.abs(ours - cycles) <= bound).all(axis=-1).mean() < 0.5
 
 
 def _converter(kind, output, setup):

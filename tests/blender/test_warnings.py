@@ -70,16 +70,16 @@ def test_missing_image_renders_magenta_and_is_named(bpy_module, scene):
 
 
 def test_supported_textures_compile_and_unsupported_ones_are_named(bpy_module, scene):
-    """A Checker on a Diffuse colour is evaluated per hit, without a warning; a Gabor texture is
+    """A Checker on a Diffuse colour is evaluated per hit, without a warning; a Wireframe node is
     named with the input it would drive, which keeps its own value."""
     from ovtigre.addon.sync import sync_scene
     bpy = bpy_module
     mat, tree, bsdf, _ = _material(bpy, shader="ShaderNodeBsdfDiffuse")
     tree.links.new(tree.nodes.new("ShaderNodeTexChecker").outputs["Color"], bsdf.inputs["Color"])
     brick_mat, brick_tree, brick_bsdf, _ = _material(bpy, "Bricks", shader="ShaderNodeBsdfDiffuse")
-    brick_tree.links.new(brick_tree.nodes.new("ShaderNodeTexGabor").outputs[0], brick_bsdf.inputs["Color"])
+    brick_tree.links.new(brick_tree.nodes.new("ShaderNodeWireframe").outputs[0], brick_bsdf.inputs["Color"])
     assert _warnings(bpy, scene, mat, brick_mat) == [
-        "Material 'Bricks' (used by Table), Diffuse BSDF: Color is driven by Gabor Texture, which is not "
+        "Material 'Bricks' (used by Table), Diffuse BSDF: Color is driven by Wireframe, which is not "
         "supported yet; using the input's own value (0.8, 0.8, 0.8)"]
     core_scene, _ = sync_scene(bpy.context.evaluated_depsgraph_get(), 8, 8)
     by_name = {m.name: m for m in core_scene.materials}
@@ -90,14 +90,14 @@ def test_bump_and_normal_map_compile_and_name_what_they_drop(bpy_module, scene):
     bpy = bpy_module
     mat, tree, bsdf, _ = _material(bpy)
     bump = tree.nodes.new("ShaderNodeBump")
-    noise = tree.nodes.new("ShaderNodeTexGabor")
+    noise = tree.nodes.new("ShaderNodeWireframe")
     tree.links.new(noise.outputs[0], bump.inputs["Height"])
     tree.links.new(bump.outputs["Normal"], bsdf.inputs["Normal"])
     glossy_mat, glossy_tree, glossy, _ = _material(bpy, "Tiles", "ShaderNodeBsdfGlossy")
     normal_map = glossy_tree.nodes.new("ShaderNodeNormalMap")
     glossy_tree.links.new(normal_map.outputs["Normal"], glossy.inputs["Normal"])
     assert _warnings(bpy, scene, mat, glossy_mat) == [
-        f"{WHERE}, Bump: Height is driven by Gabor Texture, which is not supported yet; using the input's "
+        f"{WHERE}, Bump: Height is driven by Wireframe, which is not supported yet; using the input's "
         "own value 1"]
 
 
@@ -124,8 +124,8 @@ def test_texture_inside_a_node_group_is_found(bpy_module, scene):
     group.interface.new_socket("Scale", in_out="INPUT", socket_type="NodeSocketFloat")
     group.interface.new_socket("Color", in_out="OUTPUT", socket_type="NodeSocketColor")
     g_in, g_out = group.nodes.new("NodeGroupInput"), group.nodes.new("NodeGroupOutput")
-    wave = group.nodes.new("ShaderNodeTexGabor")
-    group.links.new(g_in.outputs["Scale"], wave.inputs["Scale"])
+    wave = group.nodes.new("ShaderNodeWireframe")
+    group.links.new(g_in.outputs["Scale"], wave.inputs["Size"])
     group.links.new(wave.outputs[0], g_out.inputs["Color"])
     mat, tree, bsdf, _ = _material(bpy)
     node = tree.nodes.new("ShaderNodeGroup")
@@ -140,7 +140,7 @@ def test_texture_inside_a_node_group_is_found(bpy_module, scene):
     shader_node.node_tree = shader_group
     group_tree.links.new(shader_node.outputs[0], out.inputs["Surface"])
     assert _warnings(bpy, scene, mat, group_mat) == [
-        f"{WHERE}, Principled BSDF: Base Color is driven by Gabor Texture in Group 'Grain', which is not "
+        f"{WHERE}, Principled BSDF: Base Color is driven by Wireframe in Group 'Grain', which is not "
         "supported yet; using the input's own value (0.8, 0.8, 0.8)",
         "Material 'Grouped' (used by Table), Group 'MyShader': node groups are not supported yet; rendering "
         "it as grey diffuse (Ungroup it to render the nodes inside)"]
@@ -159,13 +159,13 @@ def test_group_input_leads_back_out_of_the_group(bpy_module, scene):
     mat, tree, bsdf, _ = _material(bpy, shader="ShaderNodeBsdfDiffuse")
     node = tree.nodes.new("ShaderNodeGroup")
     node.node_tree = group
-    brick = tree.nodes.new("ShaderNodeTexGabor")
+    brick = tree.nodes.new("ShaderNodeWireframe")
     reroute = tree.nodes.new("NodeReroute")
     tree.links.new(brick.outputs[0], reroute.inputs[0])
     tree.links.new(reroute.outputs[0], node.inputs["In"])
     tree.links.new(node.outputs["Out"], bsdf.inputs["Color"])
     assert _warnings(bpy, scene, mat) == [
-        f"{WHERE}, Invert Color in Group 'Tint': Color is driven by Gabor Texture, which is not supported yet; "
+        f"{WHERE}, Invert Color in Group 'Tint': Color is driven by Wireframe, which is not supported yet; "
         "using the input's own value (0, 0, 0)"]
 
 
@@ -176,7 +176,7 @@ def test_labels_and_duplicate_titles(bpy_module, scene):
     tree.links.new(first.outputs[0], mix.inputs[1])
     tree.links.new(second.outputs[0], mix.inputs[2])
     mat2, tree2, bsdf, _ = _material(bpy, "Plank")
-    tex = tree2.nodes.new("ShaderNodeTexGabor")
+    tex = tree2.nodes.new("ShaderNodeWireframe")
     tex.label = "Wood grain"
     math = tree2.nodes.new("ShaderNodeMath")
     math.operation = "MULTIPLY"
@@ -192,8 +192,8 @@ def test_labels_and_duplicate_titles(bpy_module, scene):
 def test_shared_material_names_its_objects(bpy_module, scene):
     bpy = bpy_module
     mat, tree, bsdf, _ = _material(bpy, shader="ShaderNodeBsdfDiffuse")
-    tree.links.new(tree.nodes.new("ShaderNodeTexGabor").outputs[0], bsdf.inputs["Color"])
-    message = ("Diffuse BSDF: Color is driven by Gabor Texture, which is not supported yet; "
+    tree.links.new(tree.nodes.new("ShaderNodeWireframe").outputs[0], bsdf.inputs["Color"])
+    message = ("Diffuse BSDF: Color is driven by Wireframe, which is not supported yet; "
                "using the input's own value (0.8, 0.8, 0.8)")
     assert _warnings(bpy, scene, mat, objects=("Table", "Chair")) == [
         f"Material 'Wood' (used by Chair and Table), {message}"]
@@ -350,7 +350,7 @@ def test_every_linked_input_is_mentioned(bpy_module, scene):
     for node in [mix, out] + shaders:
         for sock in node.inputs:
             if sock.enabled and sock.bl_idname != "NodeSocketShader" and not sock.is_linked:
-                source = tree.nodes.new("ShaderNodeTexGabor")          # not supported: each link is named
+                source = tree.nodes.new("ShaderNodeWireframe")          # not supported: each link is named
                 source.label = f"src {node.name}/{sock.identifier}"
                 tree.links.new(source.outputs[0], sock)
                 expected[source.label] = (node, sock)
@@ -371,14 +371,14 @@ def test_each_warning_is_printed_once(bpy_module, scene, capfd, tmp_path):
     from ovtigre.testkit import blender_scenes as bs
     bpy = bpy_module
     mat, tree, bsdf, _ = _material(bpy, shader="ShaderNodeBsdfDiffuse")
-    tree.links.new(tree.nodes.new("ShaderNodeTexGabor").outputs[0], bsdf.inputs["Color"])
+    tree.links.new(tree.nodes.new("ShaderNodeWireframe").outputs[0], bsdf.inputs["Color"])
     add_mesh(scene, "Table", SQUARE, [(0, 1, 2, 3)], mat)
     bs.configure_ovtigre(scene, 1, 0)
     scene.render.resolution_x = scene.render.resolution_y = 4
     capfd.readouterr()
     bs.render_exr(scene, tmp_path / "once.exr")
     console = "".join(capfd.readouterr())
-    text = ("Material 'Wood' (used by Table), Diffuse BSDF: Color is driven by Gabor Texture, which is not "
+    text = ("Material 'Wood' (used by Table), Diffuse BSDF: Color is driven by Wireframe, which is not "
             "supported yet; using the input's own value (0.8, 0.8, 0.8)")
     (warning,) = engine.last_result().warnings
     assert console.count(warning) == 1, console
@@ -405,11 +405,11 @@ def test_users_are_the_objects_rendered(bpy_module, scene):
     """An object outside the scene that has the material in a slot is not one of its users here."""
     bpy = bpy_module
     mat, tree, bsdf, _ = _material(bpy, shader="ShaderNodeBsdfDiffuse")
-    tree.links.new(tree.nodes.new("ShaderNodeTexGabor").outputs[0], bsdf.inputs["Color"])
+    tree.links.new(tree.nodes.new("ShaderNodeWireframe").outputs[0], bsdf.inputs["Color"])
     elsewhere = bpy.data.objects.new("Elsewhere", bpy.data.meshes.new("Elsewhere"))
     elsewhere.data.materials.append(mat)
     assert _warnings(bpy, scene, mat) == [
-        f"{WHERE}, Diffuse BSDF: Color is driven by Gabor Texture, which is not supported yet; "
+        f"{WHERE}, Diffuse BSDF: Color is driven by Wireframe, which is not supported yet; "
         "using the input's own value (0.8, 0.8, 0.8)"]
 
 

@@ -111,10 +111,10 @@ def test_what_the_world_drops_is_named(bpy_module, scene):
     diffuse = tree.nodes.new("ShaderNodeBsdfDiffuse")
     add = tree.nodes.new("ShaderNodeAddShader")
     bg = tree.nodes.new("ShaderNodeBackground")
-    gabor = tree.nodes.new("ShaderNodeTexGabor")
+    wire = tree.nodes.new("ShaderNodeWireframe")
     path = tree.nodes.new("ShaderNodeLightPath")
     bg2 = tree.nodes.new("ShaderNodeBackground")
-    tree.links.new(gabor.outputs["Value"], bg.inputs["Color"])
+    tree.links.new(wire.outputs["Fac"], bg.inputs["Color"])
     tree.links.new(path.outputs["Is Diffuse Ray"], bg2.inputs["Strength"])
     tree.links.new(diffuse.outputs[0], add.inputs[0])
     tree.links.new(bg.outputs[0], add.inputs[1])
@@ -126,6 +126,6 @@ def test_what_the_world_drops_is_named(bpy_module, scene):
     core_scene, log = _sync(bpy_module)
     text = "\n".join(log.warnings)
     assert "World 'Sky' / node 'Diffuse BSDF': a BSDF in the world emits nothing" in text
-    assert "node 'Background (Background)': Color is driven by Gabor Texture, which is not supported yet" in text
+    assert "node 'Background (Background)': Color is driven by Wireframe, which is not supported yet" in text
     assert len(log.warnings) == 2, log.warnings          # Light Path's outputs and ray visibility are read
     assert core_scene.background.visible_to == {"camera", "diffuse", "transmission"}

@@ -62,6 +62,8 @@ OP_IMAGE_BOX = 42    # a: texture, b: vector, c: block (object-space normal, ble
                      # f: INTERP_*, g: EXTEND_*
 OP_SKY = 43          # a: SKY_*, b: direction, c: parameter block (core/shader/sky.py), d: table texture (the
                      # atmospheres'), e: out colour
+OP_GABOR = 44        # a: block (vector, scale, frequency, anisotropy, orientation 2D, orientation 3D), b: 2 or 3
+                     # dimensions, c: out value, d: out phase, e: out intensity
 
 # The shading point's context: what OP_CONTEXT reads (world space, camera-relative).
 CTX_P = 0            # position

@@ -24,6 +24,7 @@ from ..math import add3, cross3, dot3, normalize3, scale3
 from ..ray_kind import light_ray
 from .context import background_context, fill_context
 from .node_math import blend, hsl_to_rgb, hsv_to_rgb, math_op, rgb_to_hsl, rgb_to_hsv, vector_math
+from .gabor import gabor_texture
 from .noise import noise_texture, white_noise
 from .ops import (
     CTX_BACKFACING,
@@ -58,6 +59,7 @@ from .ops import (
     OP_EMIT,
     OP_ENVIRONMENT,
     OP_FRESNEL,
+    OP_GABOR,
     OP_GAMMA,
     OP_GRADIENT,
     OP_HUE_SAT,
@@ -410,6 +412,9 @@ def evaluate(sh, m, ctx, reg, state, row):
                                       f, g)
             _put3(reg, d, (r, gg, bb))
             reg[e] = al
+        elif op == OP_GABOR:
+            reg[c], reg[d], reg[e] = gabor_texture(b, _v3(reg, a), reg[a + 3], reg[a + 4], reg[a + 5], reg[a + 6],
+                                                   _v3(reg, a + 7))
         elif op == OP_SKY:
             _put3(reg, e, sky_texture(a, reg, c, _v3(reg, b), sh.tex_info, sh.tex_bytes, sh.tex_floats, d))
         elif op == OP_ENVIRONMENT:
