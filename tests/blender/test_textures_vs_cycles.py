@@ -5,8 +5,8 @@ texture at (nearly) the same point in both engines, with no Monte Carlo noise.
 
 Claims: every configuration of each texture (each dimension count, fractal type, feature and
 metric, wave type and profile, magic depth, brick offset and squash, Gabor's two kinds, isotropic
-and not, distortion, detail, each output), at scales where its features span pixels, agrees with Cycles at 99% of the pixels within
-what the two engines' sample positions allow: they lie within 0.01 pixel of each other, so the
+and not, distortion, detail, each output), at scales where its features span pixels, agrees with
+Cycles at 99% of the pixels within what the two engines' sample positions allow: they lie within 0.01 pixel of each other, so the
 values may differ by 0.01 of the texture's change to the next pixel (the bound takes twice that)
 or by float32 rounding where it is flat. A W shifted by a quarter breaks that agreement at most
 pixels (the claim can fail), and so does a Gabor noise turned by a twentieth of a radian."""

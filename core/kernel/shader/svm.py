@@ -23,8 +23,8 @@ from ..light.world import map_direction
 from ..math import add3, cross3, dot3, normalize3, scale3
 from ..ray_kind import light_ray
 from .context import background_context, fill_context
-from .node_math import blend, hsl_to_rgb, hsv_to_rgb, math_op, rgb_to_hsl, rgb_to_hsv, vector_math
 from .gabor import gabor_texture
+from .node_math import blend, hsl_to_rgb, hsv_to_rgb, math_op, rgb_to_hsl, rgb_to_hsv, vector_math
 from .noise import noise_texture, white_noise
 from .ops import (
     CTX_BACKFACING,
