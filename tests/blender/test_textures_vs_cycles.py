@@ -1,15 +1,16 @@
 """The procedural textures (Noise, Voronoi, White Noise, Wave, Magic, Brick, Gabor) and converters
-against Cycles value for value: the world's colour is the
-texture of the camera ray's direction, so one sample per pixel with a 0.01-pixel filter reads the
-texture at (nearly) the same point in both engines, with no Monte Carlo noise.
+against Cycles value for value: the world's colour is the texture of the camera ray's direction,
+so one sample per pixel with a 0.01-pixel filter reads the texture at (nearly) the same point in
+both engines, with no Monte Carlo noise.
 
 Claims: every configuration of each texture (each dimension count, fractal type, feature and
 metric, wave type and profile, magic depth, brick offset and squash, Gabor's two kinds, isotropic
 and not, distortion, detail, each output), at scales where its features span pixels, agrees with
-Cycles at 99% of the pixels within what the two engines' sample positions allow: they lie within 0.01 pixel of each other, so the
-values may differ by 0.01 of the texture's change to the next pixel (the bound takes twice that)
-or by float32 rounding where it is flat. A W shifted by a quarter breaks that agreement at most
-pixels (the claim can fail), and so does a Gabor noise turned by a twentieth of a radian."""
+Cycles at 99% of the pixels within what the two engines' sample positions allow: they lie within
+0.01 pixel of each other, so the values may differ by 0.01 of the texture's change to the next
+pixel (the bound takes twice that) or by float32 rounding where it is flat. A W shifted by a
+quarter breaks that agreement at most pixels (the claim can fail), and so does a Gabor noise
+turned by a twentieth of a radian."""
 import numpy as np
 import pytest
 
