@@ -618,6 +618,29 @@ def object_visibility():
     return scene
 
 
+def emitter_visibility():
+    """Emissive panels whose Object > Visibility an artist has trimmed, in the studio around a
+    satin chrome sphere and a matte one: a warm panel that lights nothing diffusely (Diffuse off:
+    seen in the chrome only), a cool one missing from reflections (Glossy off: it lights the floor
+    and the matte sphere), and a sign that only the camera sees (Diffuse, Glossy and Transmission
+    off: it glows and lights nothing)."""
+    scene = _empty()
+    _studio(scene, world_color=(0.05, 0.05, 0.06))
+    _sphere_row(scene, [node_material("Chrome", "ShaderNodeBsdfMetallic",
+                                      **{"Base Color": (0.9, 0.9, 0.9, 1), "Roughness": 0.3}),
+                        diffuse_material("Matte", (0.8, 0.8, 0.8))])
+    warm = add_mesh(scene, "WarmPanel", [(-1.6, -0.3, 0.2), (-1.1, 0.4, 0.2), (-1.1, 0.4, 1.2), (-1.6, -0.3, 1.2)],
+                    [(0, 1, 2, 3)], _emission_material("Warm", 6.0, (1.0, 0.6, 0.3)))
+    warm.visible_diffuse = False
+    cool = add_mesh(scene, "CoolPanel", [(1.1, 0.4, 0.2), (1.6, -0.3, 0.2), (1.6, -0.3, 1.2), (1.1, 0.4, 1.2)],
+                    [(0, 1, 2, 3)], _emission_material("Cool", 6.0, (0.3, 0.6, 1.0)))
+    cool.visible_glossy = False
+    sign = add_mesh(scene, "Sign", [(-0.4, 0.9, 1.1), (0.4, 0.9, 1.1), (0.4, 0.9, 1.4), (-0.4, 0.9, 1.4)],
+                    [(0, 1, 2, 3)], _emission_material("Neon", 20.0, (1.0, 0.2, 0.6)))
+    sign.visible_diffuse = sign.visible_glossy = sign.visible_transmission = False
+    return scene
+
+
 PHYSICAL_SKIES = ("MULTIPLE_SCATTERING", "SINGLE_SCATTERING")
 
 
@@ -690,7 +713,7 @@ SCENES = {f.__name__: f for f in (cornell, cornell_emissive, sun_plane, uniform_
                                   emissive_sphere_wall, ceiling_panel, mirrored_glass_cylinder, principled_cube,
                                   transparent_film, disk_lamps, window_room, lamp_room, lamp_options,
                                   lamp_visibility, transparent_glass, light_groups, object_visibility,
-                                  beckmann_spheres, beckmann_glass)}
+                                  beckmann_spheres, beckmann_glass, emitter_visibility)}
 
 from . import shader_scenes  # noqa: E402  (its scenes use the helpers above)
 

@@ -10,7 +10,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from ..kernel.light import layout as L
-from ..kernel.ray_flags import ALL_RAYS, visibility_masks
+from ..kernel.ray_flags import ALL_RAYS, DIFFUSE, GLOSSY, TRANSMIT, lobes_seen, visibility_masks
 from ..scene import AreaLight, PointLight, SunLight
 from ..vecmath import LUMINANCE
 
@@ -133,6 +133,7 @@ def _triangle_table(scene, shift, materials, emissive, Le, w):
     tris[:, L.TRI_PRIM] = emissive
     tris[:, L.TRI_SHADER] = np.where(materials.emission_varying[mids], mids, -1)
     tris[:, L.TRI_GROUP] = scene.triangle_groups[emissive]
+    tris[:, L.TRI_LOBES_SEEN] = -1 if scene.ray_visibility is None else lobes_seen(scene.ray_visibility[emissive])
     prims[emissive, L.PRIM_PROB] = prob
     return tris, prims
 
@@ -163,6 +164,8 @@ def build(scene, origin_shift, materials, lamps=None, triangles=True, estimate=N
                + [(lamp, "ellipse") for lamp in lamps if isinstance(lamp, AreaLight) and lamp.shape == "ELLIPSE"
                   and np.linalg.norm(np.cross(*_rect_edges(lamp))) > 0])
     emissive = scene.emissive_triangles(materials) if triangles else np.zeros(0, np.int64)
+    if scene.ray_visibility is not None:     # an object no BSDF ray sees is no light (as in Cycles)
+        emissive = emissive[scene.ray_visibility[emissive] & (DIFFUSE | GLOSSY | TRANSMIT) != 0]
     Le, w = _emitted(scene, materials, emissive, estimate)
     if not w.sum() > 0:                      # nothing emits after all: no triangle light
         emissive, Le, w = emissive[:0], Le[:0], w[:0]

@@ -40,9 +40,17 @@ def visibility_masks(visible_to):
     reflection lobes (conductor, dielectric layer, coat); the glass lobe, glossy and transmissive at
     once, is left out only when both are off (Cycles leaves a refraction-only closure out with
     Transmission alone; here it is the glass lobe's too)."""
-    rays = lobes = 0
-    for name, ray, lobe in (("camera", CAMERA, 0), ("diffuse", DIFFUSE, DIFFUSE_KINDS),
-                            ("glossy", GLOSSY, CONDUCTOR | SPECULAR | GLASS | COAT), ("transmission", TRANSMIT, GLASS)):
+    rays = 0
+    for name, ray in (("camera", CAMERA), ("diffuse", DIFFUSE), ("glossy", GLOSSY), ("transmission", TRANSMIT)):
         if name in visible_to:
-            rays, lobes = rays | ray, lobes | lobe
-    return rays, lobes
+            rays |= ray
+    return rays, lobes_seen(rays)
+
+
+def lobes_seen(rays):
+    """The closure lobes a light reaches whose ray visibility is ``rays`` (CAMERA, DIFFUSE, GLOSSY,
+    TRANSMIT bits; an int or an integer array)."""
+    lobes = 0
+    for ray, lobe in ((DIFFUSE, DIFFUSE_KINDS), (GLOSSY, CONDUCTOR | SPECULAR | GLASS | COAT), (TRANSMIT, GLASS)):
+        lobes = lobes | ((rays & ray) != 0) * lobe
+    return lobes

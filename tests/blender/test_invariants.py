@@ -25,7 +25,8 @@ SCENE_NAMES = ["cornell", "cornell_emissive", "sun_plane", "uniform_world", "dep
                "lamp_nodes", "anisotropic_spheres", "camera_spaces", "light_groups", "translucent_leaves",
                "holdout_matte", "object_visibility", "beckmann_spheres", "coated_emitters", "sheen_fabrics",
                "coat_normals", "thin_films", "filmed_glass", "beckmann_glass",
-               "specular_tints", "sky_noon", "sky_low_sun", "sky_hosek", "sky_preetham"]
+               "specular_tints", "sky_noon", "sky_low_sun", "sky_hosek", "sky_preetham",
+               "emitter_visibility"]
 # Scenes whose strategies differ by Cycles' own definition, left out of the estimators' agreement
 # (the mirror check still runs): a light sample of a world invisible to glossy rays leaves the glossy
 # lobes out of its evaluation, while a BSDF ray is judged by the lobe that sampled it and carries the
@@ -33,7 +34,8 @@ SCENE_NAMES = ["cornell", "cornell_emissive", "sun_plane", "uniform_world", "dep
 # lamp invisible to glossy rays still lights the coat through it). Likewise a shader that is
 # transparent to shadow rays only (Is Shadow Ray) is a different surface to each strategy, and so is
 # an object whose Shadow visibility is off (a shadow ray passes it, a diffuse ray does not).
-STRATEGY_DEPENDENT = {"world_visibility", "lamp_visibility", "shadowless_sphere", "object_visibility"}
+STRATEGY_DEPENDENT = {"world_visibility", "lamp_visibility", "shadowless_sphere", "object_visibility",
+                      "emitter_visibility"}
 # Scenes textured in the camera's own coordinates (Camera, Window, Camera Data), left out of the mirror
 # check: the mirrored camera's x axis is reversed, so such a texture is not mirrored with the scene.
 MIRROR_DEPENDENT = {"camera_spaces"}

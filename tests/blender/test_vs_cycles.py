@@ -71,7 +71,8 @@ COMPARED = ["cornell", "cornell_emissive", "sun_plane", "uniform_world", "depth_
                "lamp_nodes", "anisotropic_spheres", "camera_spaces", "light_groups", "translucent_leaves",
                "holdout_matte", "object_visibility", "beckmann_spheres", "coated_emitters", "sheen_fabrics",
                "coat_normals", "thin_films", "filmed_glass", "beckmann_glass",
-               "specular_tints", "sky_noon", "sky_low_sun", "sky_hosek", "sky_preetham"]
+               "specular_tints", "sky_noon", "sky_low_sun", "sky_hosek", "sky_preetham",
+               "emitter_visibility"]
 
 
 @pytest.mark.parametrize("name", COMPARED)

@@ -23,6 +23,7 @@ from ..light.layout import (
     PRIM_GROUP,
     PRIM_PROB,
     TRI_GROUP,
+    TRI_LOBES_SEEN,
     TRI_PRIM,
     TRI_SHADER,
 )
@@ -123,8 +124,9 @@ def next_event(L, geo, closures, scene_closures, lights, shaders, world_shading,
     t, b, n = frame
     wi_l = to_local(wi, t, b, n)
     nl = bump_normals[3]
-    # A light's ray visibility leaves out the closures it is invisible to (as Cycles does).
-    seen = int(lights.rows[k, LOBES_SEEN])
+    # A light's ray visibility (an emissive triangle's: its object's) leaves out the closures it is
+    # invisible to (as Cycles does).
+    seen = int(lights.tris[tri, TRI_LOBES_SEEN]) if tri >= 0 else int(lights.rows[k, LOBES_SEEN])
     f, pdf_bsdf = bsdf_eval(closures, mid, wo_l, wi_l, entering, nl, seen)
     if bumped:
         f = _bump_corrected(f, closures, mid, wo_l, wi_l, entering, seen, bump_normals, frame, wi, False)

@@ -54,7 +54,8 @@ TRI_CDF = 17       # running sum of TRI_PROB
 TRI_PRIM = 18      # the scene triangle's index
 TRI_SHADER = 19    # its material's index where the emission varies (evaluated at the sampled point), else -1
 TRI_GROUP = 20     # its object's light group (-1: none)
-TRI_WIDTH = 21
+TRI_LOBES_SEEN = 21   # the closure lobes its light samples reach (its object's ray visibility; -1: all)
+TRI_WIDTH = 22
 
 # Columns of ``prims`` (F, PRIM_WIDTH), by scene triangle: what a ray that hits an emitter reads.
 PRIM_PROB = 0      # the pick probability among the emissive triangles (0: none)
