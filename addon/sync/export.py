@@ -84,7 +84,8 @@ class SceneExport:
 
     def _world(self, scene, depsgraph):
         self.exports["world"] += 1
-        return sync_world(scene.world, self.log, self.materials.library, light_groups(depsgraph))
+        return sync_world(scene.world, self.log, self.materials.library, light_groups(depsgraph), depsgraph.view_layer,
+                          scene)
 
     def build(self, depsgraph, width, height, camera=None):
         """Translate everything; the core Scene, seen through ``camera`` (a core Camera), else through

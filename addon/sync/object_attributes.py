@@ -51,6 +51,11 @@ def _first(owners, name):
     return NOT_FOUND
 
 
+def view_layer_value(view_layer, scene, name):
+    """The View Layer type's RGBA for ``name``: the view layer's, the scene's, then the world's."""
+    return _first([view_layer, scene, getattr(scene, "world", None)], name)
+
+
 def instance_values(inst, names, view_layer, scene, per_render):
     """{reserved name: RGBA} of the scoped attribute names among ``names`` for one depsgraph
     instance (read now: the instance is gone once the depsgraph iterator moves on). View Layer
@@ -68,7 +73,7 @@ def instance_values(inst, names, view_layer, scene, per_render):
                 owners = [psys.settings if psys else None, inst.parent] + owners
             elif scope == "VIEW_LAYER":
                 if name not in per_render:
-                    per_render[name] = _first([view_layer, scene, getattr(scene, "world", None)], attribute)
+                    per_render[name] = view_layer_value(view_layer, scene, attribute)
                 out[name] = per_render[name]
                 continue
             out[name] = _first(owners, attribute)

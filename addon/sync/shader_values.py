@@ -11,7 +11,7 @@ import numpy as np
 from ...core.kernel.shader import ops as O
 from ...core.shader import sky
 from ...core.shader.library import ATTRIBUTE_SCOPES, OBJECT_COLOR, OBJECT_INDEX, OBJECT_LOCATION_RANDOM, OBJECT_MATRIX
-from .node_graph import enum_name, link, muted_input, node_title, show
+from .node_graph import link, muted_input, node_title, show
 
 # Cycles' luminance for colour -> float links (Rec. 709, the scene's working space).
 _LUMINANCE = (0.2126, 0.7152, 0.0722)
@@ -294,10 +294,12 @@ class ValueCompiler:
         channels (a float attribute's own value), Alpha a colour's alpha and 1 for the others (as Cycles)."""
         kind = node.attribute_type
         if kind != "GEOMETRY" and self.background:
-            self.warn(node, f"attribute type {enum_name(node, 'attribute_type')} is not supported in a world yet")
-            return {}
-        found = self._mesh_attribute(node, node.attribute_name if kind == "GEOMETRY" else
-                                     ATTRIBUTE_SCOPES[kind] + node.attribute_name, node.attribute_name)
+            # The world has no object: Object and Instancer find nothing (0); View Layer is one value a render.
+            rgba = self.view_layer_value(node.attribute_name) if kind == "VIEW_LAYER" else (0.0, 0.0, 0.0, 0.0)
+            found = self.b.const(*rgba[:3]), self.b.const(rgba[3])
+        else:
+            found = self._mesh_attribute(node, node.attribute_name if kind == "GEOMETRY" else
+                                         ATTRIBUTE_SCOPES[kind] + node.attribute_name, node.attribute_name)
         if found is None:
             return {}
         color, alpha = found
@@ -407,6 +409,10 @@ class ValueCompiler:
 
     def environment_image(self, node, image):
         """Told of each environment image (the world's sampling map takes its resolution)."""
+
+    def view_layer_value(self, name):
+        """The world's View Layer attribute ``name`` (RGBA); the world's walker knows the view layer."""
+        return (0.0, 0.0, 0.0, 0.0)
 
     def image_texture(self, node):
         """The library id of the node's image, or None (magenta, as Cycles renders a missing image)."""

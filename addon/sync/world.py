@@ -6,6 +6,7 @@ from ...core.shader import ShaderLibrary
 from ...core.world import World
 from .materials import _Walker
 from .node_graph import active_output, shader_source
+from .object_attributes import view_layer_value
 
 _SHADERS = {"ShaderNodeBackground", "ShaderNodeEmission", "ShaderNodeMixShader", "ShaderNodeAddShader"}
 
@@ -13,9 +14,10 @@ _SHADERS = {"ShaderNodeBackground", "ShaderNodeEmission", "ShaderNodeMixShader",
 class _WorldWalker(_Walker):
     background = True
 
-    def __init__(self, world, log, library):
+    def __init__(self, world, log, library, view_layer=None, scene=None):
         super().__init__(world, log, library)
         self.environment_sizes = []
+        self.view_layer, self.scene = view_layer, scene
 
     def warn(self, node, message, groups=()):
         self.log.warn(_owner(self.material), message, node=self.title(node, groups))
@@ -35,6 +37,9 @@ class _WorldWalker(_Walker):
 
     def environment_image(self, node, image):
         self.environment_sizes.append(tuple(image.size[:]))
+
+    def view_layer_value(self, name):
+        return view_layer_value(self.view_layer, self.scene, name)
 
     def output(self, node):
         self.shader(node.inputs["Surface"], self.b.const(1.0))
@@ -59,9 +64,9 @@ def _visible_to(world):
     return tuple(name for name in RAY_VISIBILITY if getattr(visibility, name, True))
 
 
-def sync_world(world, log, library=None, groups=None):
+def sync_world(world, log, library=None, groups=None, view_layer=None, scene=None):
     """The scene's world as a core.World (black where there is none); ``groups``: {light group name:
-    index} of the view layer."""
+    index} of the view layer; ``view_layer`` and ``scene`` what its View Layer attributes read."""
     if world is None:
         return World()
     visible_to = _visible_to(world)
@@ -73,7 +78,7 @@ def sync_world(world, log, library=None, groups=None):
     if out is None:
         log.warn(_owner(world), "no World Output node; the world is black")
         return World()
-    walker = _WorldWalker(world, log, library if library is not None else ShaderLibrary())
+    walker = _WorldWalker(world, log, library if library is not None else ShaderLibrary(), view_layer, scene)
     walker.output(out)
     method, resolution = _sampling(world, log)
     sizes = walker.environment_sizes

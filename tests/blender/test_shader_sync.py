@@ -206,7 +206,8 @@ def test_object_instancer_and_view_layer_attributes_equal_cycles_value_for_value
                                                                            centres)
 
 
-def test_a_world_attribute_other_than_geometry_warns(bpy_module):
+def test_a_world_view_layer_attribute_folds_to_the_value_it_finds(bpy_module):
+    """Without a warning: the view layer's property before the scene's, a constant world."""
     from ovtigre.addon.sync.log import SyncLog
     from ovtigre.addon.sync.world import sync_world
     from ovtigre.core.shader import ShaderLibrary
@@ -217,9 +218,12 @@ def test_a_world_attribute_other_than_geometry_warns(bpy_module):
     attr = tree.nodes.new("ShaderNodeAttribute")
     attr.attribute_type, attr.attribute_name = "VIEW_LAYER", "mood"
     tree.links.new(attr.outputs["Color"], tree.nodes["Background"].inputs["Color"])
+    scene, view_layer = bpy.context.scene, bpy.context.view_layer
+    view_layer["mood"], scene["mood"] = (0.1, 0.2, 0.3), (0.9, 0.9, 0.9)
     log = SyncLog()
-    sync_world(world, log, ShaderLibrary())
-    assert any("attribute type View Layer is not supported in a world yet" in w for w in log.warnings), log.warnings
+    core_world = sync_world(world, log, ShaderLibrary(), view_layer=view_layer, scene=scene)
+    assert log.warnings == []
+    assert core_world.program is None and list(core_world.color) == pytest.approx([0.1, 0.2, 0.3])
 
 
 def test_object_info_equals_cycles_value_for_value(bpy_module, tmp_path):

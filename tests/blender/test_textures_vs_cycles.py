@@ -332,3 +332,37 @@ def test_converter_is_cycles_converter(bpy_module, tmp_path, case):
     Cycles, as the textures: one sample per pixel of the world's colour."""
     kind, output, setup = CONVERTER_CASES[case]
     _agree(bpy_module, lambda shift: _converter(kind, output, setup), "3D", tmp_path)
+
+
+def test_a_worlds_attributes_are_cycles_attributes(bpy_module, tmp_path):
+    """The Attribute node in a world: View Layer looks in the view layer, then the scene, then the
+    world (one value a render); Object and Instancer find nothing there (the world has no object).
+    The world's colour tint x level + glow + the object's colour is Cycles' (and is what the lookup
+    rule gives)."""
+    bpy = bpy_module
+
+    def build(tree, direction):
+        bpy.context.view_layer["tint"] = (0.2, 0.5, 0.9)
+        bpy.context.scene["level"] = 0.7
+        bpy.context.scene["tint"] = (9.0, 9.0, 9.0)              # the view layer's comes first
+        bpy.data.worlds["Probe"]["glow"] = (0.05, 0.1, 0.0)          # the probe's world
+
+        def attribute(name, kind):
+            n = tree.nodes.new("ShaderNodeAttribute")
+            n.attribute_type, n.attribute_name = kind, name
+            return n
+        scale = tree.nodes.new("ShaderNodeVectorMath")
+        scale.operation = "SCALE"
+        tree.links.new(attribute("tint", "VIEW_LAYER").outputs["Vector"], scale.inputs[0])
+        tree.links.new(attribute("level", "VIEW_LAYER").outputs["Fac"], _sock(scale, "Scale"))
+        total = scale.outputs[0]
+        for name, kind in (("glow", "VIEW_LAYER"), ("color", "OBJECT"), ("tint", "INSTANCER")):
+            add = tree.nodes.new("ShaderNodeVectorMath")
+            tree.links.new(total, add.inputs[0])
+            tree.links.new(attribute(name, kind).outputs["Vector"], add.inputs[1])
+            total = add.outputs[0]
+        return total
+    ours = _render(bpy, build, "OVTIGRE", tmp_path)
+    cycles = _render(bpy, build, "CYCLES", tmp_path)
+    expected = np.array([0.2 * 0.7 + 0.05, 0.5 * 0.7 + 0.1, 0.9 * 0.7])
+    assert np.allclose(cycles, expected, rtol=1e-5) and np.allclose(ours, expected, rtol=1e-5)
