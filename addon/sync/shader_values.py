@@ -9,7 +9,7 @@ Cycles: a colour becomes a float by its luminance, a vector by its average, a fl
 import numpy as np
 
 from ...core.kernel.shader import ops as O
-from ...core.shader import sky
+from ...core.shader import sky, texture_mapping
 from ...core.shader.library import ATTRIBUTE_SCOPES, OBJECT_COLOR, OBJECT_INDEX, OBJECT_LOCATION_RANDOM, OBJECT_MATRIX
 from .node_graph import link, muted_input, node_title, show
 
@@ -146,8 +146,24 @@ class ValueCompiler:
         return self.input_value(node, name, width, groups, default)
 
     def _vector_or(self, node, groups, slot, name="Vector"):
-        """A texture's Vector input, or the context coordinate Cycles uses when it is unlinked."""
-        return self._in(node, groups, name, 3, default=lambda: self.b.context(slot, 3))
+        """A texture's Vector input, or the context coordinate Cycles uses when it is unlinked, through
+        the node's own Texture Mapping."""
+        return self._texture_mapping(node, self._in(node, groups, name, 3, default=lambda: self.b.context(slot, 3)))
+
+    def _texture_mapping(self, node, vec):
+        """Cycles' TextureMapping of a texture node (its sidebar's Texture Mapping): the matrix, and a
+        normal's normalisation; nothing where it is the identity. Its Min and Max are not read (Cycles'
+        Blender sync copies them only for the old Mapping node)."""
+        tm = getattr(node, "texture_mapping", None)
+        if tm is None:
+            return vec
+        parts = (tm.vector_type, np.array(tm.translation), np.array(tm.rotation), np.array(tm.scale),
+                 (tm.mapping_x, tm.mapping_y, tm.mapping_z))
+        if texture_mapping.is_identity(*parts):
+            return vec
+        b = self.b
+        out = self.transform("OBJECT", "WORLD", "POINT", vec, rows=b.const(*texture_mapping.matrix(*parts).reshape(-1)))
+        return b.vector_math("NORMALIZE", out)[0] if tm.vector_type == "NORMAL" else out
 
     def _normal_in(self, node, groups, name="Normal"):
         return self._in(node, groups, name, 3, default=lambda: self.b.context(O.CTX_N, 3))

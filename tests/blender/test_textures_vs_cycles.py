@@ -366,3 +366,39 @@ def test_a_worlds_attributes_are_cycles_attributes(bpy_module, tmp_path):
     cycles = _render(bpy, build, "CYCLES", tmp_path)
     expected = np.array([0.2 * 0.7 + 0.05, 0.5 * 0.7 + 0.1, 0.9 * 0.7])
     assert np.allclose(cycles, expected, rtol=1e-5) and np.allclose(ours, expected, rtol=1e-5)
+
+
+TEXTURE_MAPPINGS = {
+    "point": dict(vector_type="POINT", translation=(0.3, -0.2, 0.1), rotation=(0.2, 0.5, -0.4), scale=(1.5, 0.7, 2.0)),
+    "texture": dict(vector_type="TEXTURE", translation=(0.1, 0.4, 0.0), rotation=(0.0, 0.3, 0.9),
+                    scale=(0.6, 1.2, 1.0)),
+    "vector-axes": dict(vector_type="VECTOR", rotation=(0.4, 0.0, 0.2), scale=(2.0, 1.0, 1.5), mapping_x="Y",
+                        mapping_y="Z", mapping_z="NONE"),
+    # Min and Max are set but not read: Cycles' Blender sync copies them only for the old Mapping node.
+    "normal-min-max": dict(vector_type="NORMAL", rotation=(0.3, -0.6, 0.1), scale=(1.0, 0.5, 1.0), use_min=True,
+                           min=(-0.4, -0.5, -0.3), use_max=True, max=(0.6, 0.5, 0.7)),
+}
+
+
+@pytest.mark.parametrize("node", ["ShaderNodeTexNoise", "ShaderNodeTexChecker", "ShaderNodeTexGabor"])
+@pytest.mark.parametrize("mapping", list(TEXTURE_MAPPINGS))
+def test_a_texture_nodes_own_mapping_is_cycles_mapping(bpy_module, tmp_path, node, mapping):
+    """A texture node's sidebar Texture Mapping (type, translation, rotation, scale, axis projection)
+    moves its Vector as Cycles' TextureMapping does; a texture without it differs (a checker agrees
+    with a moved one at about half of the pixels by chance)."""
+    def build(with_mapping):
+        def make(tree, direction):
+            n = tree.nodes.new(node)
+            _sock(n, "Scale").default_value = {"ShaderNodeTexChecker": 3.0, "ShaderNodeTexGabor": 1.5}.get(node, 5.0)
+            if with_mapping:
+                for key, value in TEXTURE_MAPPINGS[mapping].items():
+                    setattr(n.texture_mapping, key, value)
+            tree.links.new(direction, _sock(n, "Vector"))
+            return _positive(tree, n.outputs[0])
+        return make
+    ours = _render(bpy_module, build(True), "OVTIGRE", tmp_path)
+    cycles = _render(bpy_module, build(True), "CYCLES", tmp_path)
+    bound = 0.02 * _local_change(cycles) + 1e-4 * max(float(np.abs(cycles).max()), 1.0)
+    assert (np.abs(ours - cycles) <= bound).all(axis=-1).mean() >= 0.99
+    unmapped = _render(bpy_module, build(False), "CYCLES", tmp_path)
+    assert (np.abs(unmapped - cycles) <= bound).all(axis=-1).mean() < 0.75
