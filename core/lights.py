@@ -28,7 +28,20 @@ batches of points for host code (radiosity's lamp term, tests); the megakernel c
 import numpy as np
 
 from .device import light_table, light_tree
-from .kernel.light.layout import DIR, ELLIPSE, POINT, RADIUS, RECT, SPOT, SUN, SUN_ONE_MINUS_COS, TREE_MIN_LIGHTS, WORLD
+from .kernel.light.layout import (
+    DIR,
+    ELLIPSE,
+    POINT,
+    RADIUS,
+    RAYS_SEEN,
+    RECT,
+    SPOT,
+    SUN,
+    SUN_ONE_MINUS_COS,
+    TREE_MIN_LIGHTS,
+    WORLD,
+)
+from .kernel.ray_flags import CAMERA
 
 INF = np.inf
 
@@ -81,6 +94,8 @@ class LightSet:
         self.hit_rows = np.flatnonzero(spheres | np.isin(t.tag, (RECT, ELLIPSE)))
         omc = t.rows[:, SUN_ONE_MINUS_COS]
         self.escape_rows = np.flatnonzero((t.tag == SUN) & (omc > 0))
+        seen = t.rows[np.concatenate([self.hit_rows, self.escape_rows]), RAYS_SEEN].astype(np.int64)
+        self.camera_visible = bool((seen & CAMERA).any())
         world = np.flatnonzero(t.tag == WORLD)
         self.world_row = int(world[0]) if len(world) else -1
         self._kernel = None

@@ -13,6 +13,8 @@ from .kernel.ray_flags import ALL_RAYS, CAMERA, RAY_VISIBILITY, SHADOW
 from .materials import DEFAULT_MATERIAL
 from .world import World
 
+LAMP_VISIBILITY = RAY_VISIBILITY[1:]     # a lamp the camera does not see unless asked, as Blender's default
+
 
 @dataclass
 class PointLight:
@@ -31,7 +33,7 @@ class PointLight:
     spot_blend: float = 0.0
     cast_shadow: bool = True      # False: its light passes through everything (Blender's Cast Shadow)
     use_mis: bool = True          # False: reached by light samples only (Cycles' Multiple Importance)
-    visible_to: tuple = RAY_VISIBILITY   # the Ray Visibility that is on (kernel/ray_flags.py)
+    visible_to: tuple = LAMP_VISIBILITY  # the Ray Visibility that is on (kernel/ray_flags.py)
     light_group: int = -1         # its index in Scene.light_groups (-1: none)
 
 
@@ -44,7 +46,7 @@ class SunLight:
     name: str = "Sun"
     cast_shadow: bool = True
     use_mis: bool = True
-    visible_to: tuple = RAY_VISIBILITY
+    visible_to: tuple = LAMP_VISIBILITY
     light_group: int = -1
 
 
@@ -61,7 +63,7 @@ class AreaLight:
     spread: float = np.pi         # Blender's Spread: the beam's full angle, radians (pi: Lambertian)
     cast_shadow: bool = True
     use_mis: bool = True
-    visible_to: tuple = RAY_VISIBILITY
+    visible_to: tuple = LAMP_VISIBILITY
     light_group: int = -1
 
 

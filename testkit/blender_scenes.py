@@ -641,6 +641,34 @@ def emitter_visibility():
     return scene
 
 
+def camera_lamps():
+    """Lamps the camera sees (Object > Visibility > Camera on, as artists show a softbox or a bulb
+    in frame), over a floor with two matte spheres: a rectangular softbox with a 70-degree
+    Spread turned towards the camera, a disk whose Multiple Importance is off (Cycles still shows it
+    to the camera), a soft-falloff bulb, a spot's globe and a low sun of 8 degrees ahead; and an area
+    lamp in frame that the camera must not see (its default)."""
+    scene = _empty()
+    _plane(scene, color=(0.5, 0.5, 0.5))
+    black_world(scene).node_tree.nodes["Background"].inputs["Color"].default_value = (0.03, 0.03, 0.035, 1.0)
+    # No chrome: a glossy sphere's silhouette reflecting the small, MIS-off disk at grazing angles
+    # differs from Cycles' (noted in the README), which is not what this scene is about.
+    _sphere_row(scene, [diffuse_material("Matte", (0.8, 0.8, 0.8)), diffuse_material("Terracotta", (0.7, 0.35, 0.2))])
+    shown = [_light(scene, "Softbox", "AREA", (-1.3, 1.0, 1.4), (70, 0, 200), shape="RECTANGLE", size=0.8,
+                    size_y=0.5, energy=60.0, spread=math.radians(70)),
+             _light(scene, "Disk", "AREA", (1.2, 1.2, 1.5), (-75, 0, 20), shape="DISK", size=0.5, energy=40.0),
+             _light(scene, "Bulb", "POINT", (0.0, 1.4, 1.1), shadow_soft_size=0.12, energy=30.0,
+                    use_soft_falloff=True),
+             _light(scene, "SpotGlobe", "SPOT", (-0.6, 1.8, 0.5), (100, 0, 180), shadow_soft_size=0.1, energy=80.0,
+                    spot_size=math.radians(100), spot_blend=0.3),
+             _light(scene, "Sun", "SUN", rotation_deg=(-80, 0, 0), angle=math.radians(8), energy=1.5)]
+    for obj in shown:
+        obj.visible_camera = True
+    shown[1].data.cycles.use_multiple_importance_sampling = False
+    _light(scene, "Hidden", "AREA", (0.6, 1.6, 0.9), (-90, 0, 0), size=0.4, energy=20.0)
+    _camera(scene, (0.0, -3.6, 1.2), (84, 0, 0), lens=32)
+    return scene
+
+
 PHYSICAL_SKIES = ("MULTIPLE_SCATTERING", "SINGLE_SCATTERING")
 
 
@@ -713,7 +741,7 @@ SCENES = {f.__name__: f for f in (cornell, cornell_emissive, sun_plane, uniform_
                                   emissive_sphere_wall, ceiling_panel, mirrored_glass_cylinder, principled_cube,
                                   transparent_film, disk_lamps, window_room, lamp_room, lamp_options,
                                   lamp_visibility, transparent_glass, light_groups, object_visibility,
-                                  beckmann_spheres, beckmann_glass, emitter_visibility)}
+                                  beckmann_spheres, beckmann_glass, emitter_visibility, camera_lamps)}
 
 from . import shader_scenes  # noqa: E402  (its scenes use the helpers above)
 

@@ -15,15 +15,15 @@ def _strength(light):
 
 
 def _options(obj, log, groups):
-    """Cast Shadow, Multiple Importance, Ray Visibility (Object > Visibility: Volume Scatter has
-    no volumes to act on) and the light group, as Cycles reads them. Camera rays never see a lamp here."""
+    """Cast Shadow, Multiple Importance, Ray Visibility (Object > Visibility, Camera included: off by
+    Blender's default for lamps; Volume Scatter has no volumes to act on) and the light group, as
+    Cycles reads them."""
     light = obj.data
-    if getattr(obj, "visible_camera", False) and light.type != "SUN":
-        log.warn(obj.name, "camera ray visibility of a lamp is not supported yet; the lamp is not seen by the camera")
     cycles = getattr(light, "cycles", None)
     return {"cast_shadow": bool(getattr(light, "use_shadow", True)),
             "use_mis": bool(getattr(cycles, "use_multiple_importance_sampling", True)),
-            "visible_to": tuple(name for name in RAY_VISIBILITY[1:] if getattr(obj, f"visible_{name}", True)),
+            "visible_to": tuple(name for name in RAY_VISIBILITY
+                                if getattr(obj, f"visible_{name}", name != "camera")),
             "light_group": groups.get(getattr(obj, "lightgroup", ""), -1)}
 
 

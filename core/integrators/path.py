@@ -93,6 +93,7 @@ class PathTracer:
         iopt[P.I_HAS_EMISSION] = self.materials.has_emission
         iopt[P.I_FILM_TRANSPARENT] = settings.film_transparent
         iopt[P.I_WORLD_RAYS] = visibility_masks(scene.background.visible_to)[0]
+        iopt[P.I_CAMERA_LAMPS] = self.lights.camera_visible
         # Shadow rays walk their segment where a surface may let them through: a transparency, or an
         # object whose Shadow visibility is off.
         shadowless = scene.ray_visibility is not None and not (scene.ray_visibility & SHADOW).all()

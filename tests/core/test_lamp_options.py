@@ -1,7 +1,8 @@
 """Per-lamp options, as Cycles defines them: Cast Shadow off lets a lamp's light through every
 occluder (its image equals the scene without the occluder, within noise), and Multiple Importance off
 leaves the lamp to light samples alone, weight 1 (the same image as with MIS, within noise, and a
-BSDF-only render no longer finds it)."""
+BSDF-only render no longer finds it); Camera visibility shows the lamp itself to camera rays (its
+radiance, in closed form), with Multiple Importance on or off, and hides it by default."""
 import numpy as np
 
 from ovtigre.core import Camera, Material, PointLight, RenderSettings, Scene, render
@@ -89,3 +90,39 @@ def test_spread_narrows_the_beam_and_keeps_the_power():
         assert abs(beam.mean()[..., 0].mean() - expected) < 4 * se and se < 0.01 * expected
         wide = _spread_film(np.pi, seed + 2, shape)
         assert beam.mean()[outside].max() == 0.0 and wide.mean()[outside].min() > 0.0
+
+
+def test_a_lamp_visible_to_the_camera_shows_its_radiance():
+    """An orthographic camera looks straight into a 1 m square lamp of power P (Spread 180 degrees)
+    and a sun of angle a off to the side of the frame: the pixels wholly on the lamp read P / (pi A) exactly
+    (nothing else is in view; no floor), with MIS on or off; hidden from the camera (Blender's
+    default), the image is black. A sun visible to the camera shows its disc, radiance E / (pi sin^2(a/2))."""
+    from ovtigre.core import AreaLight, SunLight
+    from ovtigre.core.kernel.ray_flags import RAY_VISIBILITY
+    m = np.eye(4)
+    m[:3, 3] = (0.0, 0.0, 2.0)              # facing down -z, the camera above looks down onto its back:
+    m[:3, :3] = np.diag([1.0, -1.0, -1.0])  # turned over, it faces the camera
+    cam = np.eye(4)
+    cam[:3, 3] = (0.0, 0.0, 5.0)
+    camera = Camera(cam, projection="ORTHO", ortho_scale=2.0)
+    c = (np.arange(RES) + 0.5) / RES * 2.0 - 1.0
+    inside = (np.abs(c)[None, :] < 0.45) & (np.abs(c)[:, None] < 0.45)
+    for mis in (True, False):
+        for seen in (True, False):
+            lamp = AreaLight(m, 1.0, 1.0, (20.0, 10.0, 5.0), use_mis=mis,
+                             visible_to=RAY_VISIBILITY if seen else RAY_VISIBILITY[1:])
+            img = _film(Scene(lights=[lamp], camera=camera), 1).mean()
+            if seen:
+                assert np.allclose(img[inside], np.array([20.0, 10.0, 5.0]) / np.pi, rtol=1e-9)
+            else:
+                assert img.max() == 0.0
+    angle = np.radians(10.0)
+    sun = SunLight((0.0, 0.0, -1.0), (3.0, 3.0, 3.0), angle, visible_to=RAY_VISIBILITY)
+    perspective = Camera(cam, fov=np.radians(5.0))
+    img = _film(Scene(lights=[sun], camera=perspective), 1).mean()
+    # The camera looks down -z; the sun's light travels -z: its disc is behind the camera. Turned round:
+    up = Camera(np.diag([1.0, -1.0, -1.0, 1.0]) @ cam, fov=np.radians(5.0))
+    disc = _film(Scene(lights=[sun], camera=up), 1).mean()
+    assert img.max() == 0.0
+    assert np.allclose(disc[RES // 2 - 4:RES // 2 + 4, RES // 2 - 4:RES // 2 + 4],
+                       3.0 / (np.pi * np.sin(0.5 * angle) ** 2), rtol=1e-9)

@@ -30,6 +30,7 @@ from .params import (
     F_PIXEL_ANGLE,
     F_PIXEL_WIDTH,
     F_WORLD_GROUP,
+    I_CAMERA_LAMPS,
     I_FILM_TRANSPARENT,
     I_HAS_EMISSION,
     I_MAX_BOUNCES,
@@ -62,7 +63,7 @@ from .path_state import (
 )
 from .radiance import add, add_terms
 from .radiance_cache import lookup
-from .shade_background import shade_background, shade_lights_crossed, world_le
+from .shade_background import shade_background, shade_lights_crossed, shade_suns, world_le
 from .shade_surface import PASSED, SCATTERED, shade_surface, surface_emission
 from .transparency import transparency
 
@@ -98,7 +99,7 @@ def trace_path(L, terms, s, shading, world_shading, scene, cam, pixel_filter, io
         prim, t, u, v = intersect(geo, o, d, tmin, s[RAY_TMAX], ray_of(s, bounce))
         s[RAYS] += 1.0
         collect = bsdf_emission or s[PREV_DELTA] != 0.0
-        if bounce > 0 and collect and lights.hit_rows.shape[0] > 0:
+        if lights.hit_rows.shape[0] > 0 and (collect if bounce > 0 else iopt[I_CAMERA_LAMPS] != 0):
             shade_lights_crossed(L, lights, iopt, fopt, s, o, d, tmin, t if prim >= 0 else INF, bounce)
         if prim < 0:
             # Film > Transparent: the world the camera (or smooth glass, Transparent Glass) shows is
@@ -113,6 +114,8 @@ def trace_path(L, terms, s, shading, world_shading, scene, cam, pixel_filter, io
                     w = (0.0, 0.0, 0.0)          # the world's camera visibility off: black behind
                 if not hidden:
                     add(L, fopt, mul3(get3(s, THROUGHPUT_EMISSION), w), 0, int(fopt[F_WORLD_GROUP]))
+                if iopt[I_CAMERA_LAMPS] != 0:
+                    shade_suns(L, lights, iopt, fopt, s, o, d, 0)
                 if aovs_pending:
                     add_aovs(block, MISS_DEPTH, (0.0, 0.0, 0.0),
                              (min(max(w[0], 0.0), 1.0), min(max(w[1], 0.0), 1.0), min(max(w[2], 0.0), 1.0)))

@@ -18,7 +18,8 @@ I_FILM_TRANSPARENT = 12  # camera rays that escape give alpha 0 and no world col
 I_WORLD_RAYS = 13        # the rays that see the world: ray_flags.CAMERA, DIFFUSE, GLOSSY, TRANSMIT bits
 I_HAS_TRANSPARENT = 14   # some material may be transparent: shadow rays pass through such surfaces
 I_MAX_TRANSPARENT = 15   # Cycles' Transparent max bounces: surfaces a path or a shadow ray passes through
-N_INT = 16
+I_CAMERA_LAMPS = 16      # some lamp is visible to camera rays (its Object > Visibility > Camera)
+N_INT = 17
 
 RECURSE_ALL = -1
 TERMINAL_NONE, TERMINAL_FLAT, TERMINAL_SMOOTH = 0, 1, 2

@@ -1,6 +1,7 @@
 """Emission that a ray finds off the triangles: the lamps it crosses (spheres, disks, rectangles are
 not geometry, as in Cycles) and, when it leaves the scene, the world and the sun discs. Camera rays
-see the world only; the others are weighted by MIS against next-event estimation."""
+see the world and the lamps visible to the camera (weight 1); the others are weighted by MIS
+against next-event estimation."""
 from ..jit import njit
 from ..light import pick, tree
 from ..light.layout import GROUP, INF, LINK_LIGHT, RAYS_SEEN
@@ -26,7 +27,7 @@ def world_le(lights, shaders, world_shading, d, ray):
 def _add_crossed(L, lights, iopt, fopt, s, beta_e, ray, k, o, d, t_min, t_surface, bounce):
     if not visible(ray, int(lights.rows[k, RAYS_SEEN])):
         return
-    Le, pdf = pick.hit(lights, k, o, d, t_min, t_surface)
+    Le, pdf = pick.hit(lights, k, o, d, t_min, t_surface, bounce == 0)
     if Le[0] > 0.0 or Le[1] > 0.0 or Le[2] > 0.0:
         w = radiance.emission_weight(iopt, s[PREV_PDF], s[PREV_DELTA] != 0.0, pdf)
         radiance.add(L, fopt, scale3(mul3(beta_e, Le), w), bounce, int(lights.rows[k, GROUP]))
@@ -36,7 +37,8 @@ def _add_crossed(L, lights, iopt, fopt, s, beta_e, ray, k, o, d, t_min, t_surfac
 def shade_lights_crossed(L, lights, iopt, fopt, s, o, d, t_min, t_surface, bounce):
     """The lamps crossed between t_min (past a transparent surface: integrator/transparency.py) and
     t_surface: each one a ray can meet, or with many lamps those whose
-    light-tree boxes the ray crosses (pick.hit tells which of them it meets)."""
+    light-tree boxes the ray crosses (pick.hit tells which of them it meets). Camera rays (bounce
+    0) see the lamps visible to the camera, with weight 1."""
     beta_e = get3(s, THROUGHPUT_EMISSION)
     ray = ray_of(s, bounce)
     nodes = lights.tree_nodes
@@ -63,6 +65,14 @@ def shade_background(L, lights, shaders, world_shading, iopt, fopt, s, o, d, bou
         Le = world_le(lights, shaders, world_shading, d, ray)
         w = radiance.emission_weight(iopt, s[PREV_PDF], s[PREV_DELTA] != 0.0, pick.world_pdf(lights, o, d))
         radiance.add(L, fopt, scale3(mul3(beta_e, Le), w), bounce, int(fopt[F_WORLD_GROUP]))
+    shade_suns(L, lights, iopt, fopt, s, o, d, bounce)
+
+
+@njit
+def shade_suns(L, lights, iopt, fopt, s, o, d, bounce):
+    """The sun discs a ray leaving the scene meets (a camera ray: those visible to the camera)."""
+    beta_e = get3(s, THROUGHPUT_EMISSION)
+    ray = ray_of(s, bounce)
     for j in range(lights.escape_rows.shape[0]):
         k = lights.escape_rows[j]
         if not visible(ray, int(lights.rows[k, RAYS_SEEN])):

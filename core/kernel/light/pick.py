@@ -72,12 +72,13 @@ def sample(lights, p, u0, u1):
 
 
 @njit
-def hit(lights, k, o, d, tmin, tmax):
+def hit(lights, k, o, d, tmin, tmax, camera=False):
     """(Le, pdf) of analytic light k (sphere, disk or rectangle) met by the ray (o, d) between tmin and tmax; 0 for
-    any other light, and for a lamp whose Multiple Importance is off."""
+    any other light, and for a lamp whose Multiple Importance is off unless ``camera`` (Cycles shows
+    such a lamp to camera rays)."""
     rows = lights.rows
     kind = lights.tag[k]
-    if rows[k, NO_MIS] != 0.0:
+    if rows[k, NO_MIS] != 0.0 and not camera:
         return ZERO3, 0.0
     if kind == POINT:
         Le, pdf = point.hit(rows, k, o, d, tmin, tmax)
