@@ -25,7 +25,8 @@ def _noise(tree, dims="3D", kind="FBM", scale=4.0, detail=4.0, distortion=0.0, c
 def noise_textures():
     """In the studio: a marbled floor (3D fBM, distorted, through a Color Ramp, Generated
     coordinates); a sphere whose colour is 4D noise's Color and whose roughness is its Fac; a sphere
-    bumped by ridged multifractal noise; a sphere of White Noise voxels (object coordinates snapped
+    bumped by ridged multifractal noise, its colour streaked by an anisotropic Gabor grain; a sphere
+    of White Noise voxels (object coordinates snapped
     to 8 cm cells) mixed with bricks by a ring Wave, its roughness a Magic texture; a sphere of
     Voronoi tiles (F1 colours, a bump that drops along the cells' edges)."""
     scene = bs._empty()
@@ -51,7 +52,17 @@ def noise_textures():
     _link(tree, n.outputs["Fac"], bsdf.inputs["Roughness"])
 
     bumped, tree, out = _material("RidgedBump")
-    bsdf = _principled(tree, out, **{"Base Color": (0.6, 0.45, 0.3, 1), "Roughness": 0.35})
+    bsdf = _principled(tree, out, **{"Roughness": 0.35})
+    # A grain over the base colour, as artists streak wood or brushed metal: an anisotropic 2D Gabor.
+    grain = _node(tree, "ShaderNodeTexGabor", gabor_type="2D")
+    _sock(grain, "Scale").default_value = 6.0
+    _sock(grain, "Anisotropy").default_value = 0.8
+    _sock(grain, "Orientation 2D").default_value = 0.6
+    tint = _node(tree, "ShaderNodeMix", data_type="RGBA")
+    _sock(tint, "A_Color").default_value = (0.35, 0.25, 0.15, 1)
+    _sock(tint, "B_Color").default_value = (0.75, 0.58, 0.4, 1)
+    _link(tree, grain.outputs["Value"], _sock(tint, "Factor_Float"))
+    _link(tree, _socket(tint.outputs, "Result_Color"), bsdf.inputs["Base Color"])
     n = _noise(tree, kind="RIDGED_MULTIFRACTAL", scale=6.0, detail=3.0, coordinates="Object")
     _sock(n, "Offset").default_value = 1.0
     bump = _node(tree, "ShaderNodeBump")
