@@ -11,7 +11,7 @@ import numpy as np
 from ...core.kernel.shader import ops as O
 from ...core.shader import sky, texture_mapping
 from ...core.shader.library import ATTRIBUTE_SCOPES, OBJECT_COLOR, OBJECT_INDEX, OBJECT_LOCATION_RANDOM, OBJECT_MATRIX
-from .node_graph import link, muted_input, node_title, show
+from .node_graph import enum_name, link, muted_input, node_title, show
 
 # Cycles' luminance for colour -> float links (Rec. 709, the scene's working space).
 _LUMINANCE = (0.2126, 0.7152, 0.0722)
@@ -401,9 +401,9 @@ class ValueCompiler:
         b = self.b
         vec = self._vector_or(node, groups, O.CTX_GENERATED)
         kind = sky.SKY_TYPES.get(node.sky_type)
-        if kind is None:
-            self.warn(node, f"sky type '{node.sky_type}' is not supported; rendering black")
-            return {"Color": (b.const(0.0, 0.0, 0.0), 3)}
+        if kind is None:        # Blender 4.x's Nishita: another table and sun disc than 5.x's Single Scattering
+            self.warn(node, f"sky type {enum_name(node, 'sky_type')} is not supported (Blender 5's four are)")
+            return {}
         table = -1
         if kind in (O.SKY_PREETHAM, O.SKY_HOSEK):
             direction = np.array(node.sun_direction[:], float)

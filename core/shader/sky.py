@@ -8,8 +8,8 @@ them out, for the kernel half (kernel/shader/sky.py) to evaluate along each dire
   linear in turbidity and ground albedo.
 * Single and multiple scattering (sky_atmosphere.py): a precomputed radiance table and the sun disc.
 
-The block the kernel reads: Preetham and Hosek (SKY_BLOCK_ANALYTIC floats) the sun's phi and theta,
-the three channels' scales, then 9 coefficients per channel; the atmospheres (SKY_BLOCK_NISHITA) the
+The block the kernel reads: Preetham and Hosek (32 floats) the sun's phi and theta, the three
+channels' scales, then 9 coefficients per channel; the atmospheres (11) the
 sun's elevation, rotation, diameter (negative: no disc) and intensity, the elevation under which the
 Earth hides the sun, and the disc's lowest and highest radiance in linear Rec.709."""
 import math

@@ -103,8 +103,9 @@ def _spectrum_to_xyz(spectrum):
     return spectrum @ _single_coefficients()[3] * _LAMBDA_STEP
 
 
-def _latitudes(half_height):
-    return np.pi / 2.0 * (np.arange(half_height) / half_height - 1.0) ** 2
+def _latitudes(rows, half_height):
+    """The table's rows' latitudes (the same for the lower rows' mirror images above the horizon)."""
+    return np.pi / 2.0 * (np.asarray(rows) / half_height - 1.0) ** 2
 
 
 def _direction(lat, lon):
@@ -116,7 +117,7 @@ def single_scattering_table(width, height, elevation, altitude, air, aerosol, oz
     altitude = min(max(altitude, 1.0), _SINGLE_MAX_ALTITUDE)
     half_w, half_h = width // 2, height // 2
     sun = _direction(elevation, 0.0)
-    lat = np.pi / 2.0 * (np.arange(half_h, height) / half_h - 1.0) ** 2     # the upper rows
+    lat = _latitudes(np.arange(half_h, height), half_h)
     lon = 2.0 * np.pi / width * np.arange(half_w) - np.pi
     d = _direction(lat[:, None], lon[None, :]).reshape(-1, 3)
     origin = np.array([0.0, 0.0, _EARTH + altitude])
@@ -125,7 +126,7 @@ def single_scattering_table(width, height, elevation, altitude, air, aerosol, oz
     upper = xyz.reshape(height - half_h, half_w, 3)
     table[half_h:, :half_w] = upper
     table[half_h:, width - half_w:] = upper[:, ::-1]
-    z = np.sin(_latitudes(half_h))
+    z = np.sin(_latitudes(np.arange(half_h), half_h))
     fade = np.where(z < 0.4, (1.0 - 2.5 * z) ** 3, 0.0)
     table[:half_h] = table[half_h][None] * fade[:, None, None]
     return table

@@ -26,7 +26,7 @@ def matrix(kind, translation, rotation, scale, axes):
     axis it takes, or NONE for 0)."""
     s = np.array(scale, np.float64)
     if kind in ("TEXTURE", "NORMAL"):            # keep the matrix invertible, as Cycles does
-        s = np.where(np.abs(s) < 1e-5, np.copysign(1e-5, s), s)
+        s = np.where(np.abs(s) < 1e-5, np.where(s < 0.0, -1e-5, 1e-5), s)     # Cycles' signf(-0) is +1
     rs = _euler_xyz(np.asarray(rotation, np.float64)) @ np.diag(s)
     m = np.eye(4)
     if kind == "POINT" or kind == "TEXTURE":

@@ -90,8 +90,8 @@ def test_bump_and_normal_map_compile_and_name_what_they_drop(bpy_module, scene):
     bpy = bpy_module
     mat, tree, bsdf, _ = _material(bpy)
     bump = tree.nodes.new("ShaderNodeBump")
-    noise = tree.nodes.new("ShaderNodeWireframe")
-    tree.links.new(noise.outputs[0], bump.inputs["Height"])
+    wire = tree.nodes.new("ShaderNodeWireframe")
+    tree.links.new(wire.outputs[0], bump.inputs["Height"])
     tree.links.new(bump.outputs["Normal"], bsdf.inputs["Normal"])
     glossy_mat, glossy_tree, glossy, _ = _material(bpy, "Tiles", "ShaderNodeBsdfGlossy")
     normal_map = glossy_tree.nodes.new("ShaderNodeNormalMap")
@@ -124,9 +124,9 @@ def test_texture_inside_a_node_group_is_found(bpy_module, scene):
     group.interface.new_socket("Scale", in_out="INPUT", socket_type="NodeSocketFloat")
     group.interface.new_socket("Color", in_out="OUTPUT", socket_type="NodeSocketColor")
     g_in, g_out = group.nodes.new("NodeGroupInput"), group.nodes.new("NodeGroupOutput")
-    wave = group.nodes.new("ShaderNodeWireframe")
-    group.links.new(g_in.outputs["Scale"], wave.inputs["Size"])
-    group.links.new(wave.outputs[0], g_out.inputs["Color"])
+    wire = group.nodes.new("ShaderNodeWireframe")
+    group.links.new(g_in.outputs["Scale"], wire.inputs["Size"])
+    group.links.new(wire.outputs[0], g_out.inputs["Color"])
     mat, tree, bsdf, _ = _material(bpy)
     node = tree.nodes.new("ShaderNodeGroup")
     node.node_tree = group
@@ -159,9 +159,9 @@ def test_group_input_leads_back_out_of_the_group(bpy_module, scene):
     mat, tree, bsdf, _ = _material(bpy, shader="ShaderNodeBsdfDiffuse")
     node = tree.nodes.new("ShaderNodeGroup")
     node.node_tree = group
-    brick = tree.nodes.new("ShaderNodeWireframe")
+    wire = tree.nodes.new("ShaderNodeWireframe")
     reroute = tree.nodes.new("NodeReroute")
-    tree.links.new(brick.outputs[0], reroute.inputs[0])
+    tree.links.new(wire.outputs[0], reroute.inputs[0])
     tree.links.new(reroute.outputs[0], node.inputs["In"])
     tree.links.new(node.outputs["Out"], bsdf.inputs["Color"])
     assert _warnings(bpy, scene, mat) == [

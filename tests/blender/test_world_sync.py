@@ -70,8 +70,8 @@ def test_an_environment_texture_is_a_program_sampled_at_its_resolution(bpy_modul
 def test_a_sky_texture_is_a_program_whose_map_finds_the_sun(bpy_module, scene, sky_type):
     """Each sky model compiles without a warning; the physical ones store their radiance table once
     however many nodes show the same sky; the world's light-sampling map is brightest towards the
-    sun (the disc itself for the atmospheres; for the analytic models, which have no disc, the
-    horizon under the sun)."""
+    sun (the disc itself for the atmospheres; for the analytic models, which have no disc, a cell at
+    the sun's azimuth)."""
     import math
 
     import numpy as np
@@ -101,7 +101,7 @@ def test_a_sky_texture_is_a_program_whose_map_finds_the_sun(bpy_module, scene, s
     brightest = np.array([math.sin(theta) * math.cos(phi), math.sin(theta) * math.sin(phi), math.cos(theta)])
     if physical:
         assert math.degrees(math.acos(min(brightest @ sun, 1.0))) < 1.0
-    else:                                   # the horizon under the sun outshines the sky around it
+    else:                                   # no disc: the brightest sky (circumsolar or the horizon) is under the sun
         azimuth = math.degrees(math.atan2(brightest[1], brightest[0]) - math.atan2(sun[1], sun[0]))
         assert abs((azimuth + 180.0) % 360.0 - 180.0) < 1.0
 

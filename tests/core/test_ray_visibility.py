@@ -1,8 +1,13 @@
 """Ray visibility masks as Cycles reads Blender's checkboxes (kernel/ray_flags.py): which rays see a
 light, and which closures its light samples reach."""
+import numpy as np
+
+from ovtigre.core import Camera, Material, RenderSettings, Scene, render
+from ovtigre.core.device import light_table
 from ovtigre.core.kernel.closure.layout import COAT, CONDUCTOR, DIFFUSE, GLASS, SHEEN, SPECULAR, TRANSLUCENT
-from ovtigre.core.kernel.ray_flags import CAMERA, GLOSSY, RAY_VISIBILITY, TRANSMIT, visibility_masks
+from ovtigre.core.kernel.ray_flags import CAMERA, GLOSSY, RAY_VISIBILITY, SHADOW, TRANSMIT, visibility_masks
 from ovtigre.core.kernel.ray_flags import DIFFUSE as DIFFUSE_RAYS
+from ovtigre.core.materials import MaterialTable
 
 
 def test_every_checkbox_on_reaches_every_ray_and_lobe():
@@ -22,10 +27,6 @@ def test_glass_is_left_out_only_when_glossy_and_transmission_both_are():
 def _panel_over_floor(panel_rays):
     """A Lambertian floor lit by an emissive panel whose Object > Visibility is ``panel_rays``
     (kernel/ray_flags.py bits), the camera looking down at the floor; a black world."""
-    import numpy as np
-
-    from ovtigre.core import Camera, Material, Scene
-    from ovtigre.core.kernel.ray_flags import SHADOW
     floor = [[-2, -2, 0], [2, -2, 0], [2, 2, 0], [-2, 2, 0.0]]
     panel = [[-0.5, -0.5, 1.0], [0.5, -0.5, 1.0], [0.5, 0.5, 1.0], [-0.5, 0.5, 1.0]]
     white = Material("White", diffuse=(0.8, 0.8, 0.8))
@@ -39,7 +40,6 @@ def _panel_over_floor(panel_rays):
 
 
 def _render(scene, mode="MIS"):
-    from ovtigre.core import RenderSettings, render
     return render(scene, RenderSettings(samples=8, seed=3, light_sampling=mode, max_bounces=2), 12, 12).mean()
 
 
@@ -48,9 +48,6 @@ def test_an_emitters_own_visibility_limits_its_light_samples():
     do not see lights a Lambertian floor by neither strategy (black), and one the glossy rays do not
     see lights it exactly as a panel every ray sees (the same samples: a diffuse floor has no glossy
     lobe to leave out). The camera does not see the panel in either."""
-    import numpy as np
-
-    from ovtigre.core.kernel.ray_flags import SHADOW
     rest = DIFFUSE_RAYS | GLOSSY | TRANSMIT | SHADOW
     for mode in ("MIS", "LIGHTS"):
         assert _render(_panel_over_floor(rest & ~DIFFUSE_RAYS), mode).max() == 0.0
@@ -61,8 +58,6 @@ def test_an_emitters_own_visibility_limits_its_light_samples():
 
 def test_an_emitter_no_bsdf_ray_sees_is_no_light():
     """Cycles leaves such an object out of its lights (Object::usable_as_light): only the camera sees it."""
-    from ovtigre.core.device import light_table
-    from ovtigre.core.materials import MaterialTable
     for rays, lit in ((CAMERA, False), (CAMERA | TRANSMIT, True)):
         scene = _panel_over_floor(rays)
         table = light_table.build(scene, (0.0, 0.0, 0.0), MaterialTable(scene.materials))

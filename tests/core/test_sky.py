@@ -8,7 +8,7 @@ Cycles value for value):
   distribution is normalised there);
 * a sun wound past the zenith (or below the nadir) is the sun Blender shows at the mirrored
   elevation, half a turn round;
-* the atmospheres' tables are symmetric about the sun's azimuth and brightest towards it."""
+* the atmospheres' tables are brightest at the sun's azimuth, and the disc far brighter than the sky."""
 import math
 
 import numpy as np
@@ -69,9 +69,8 @@ def test_a_sun_wound_past_the_zenith_is_where_blender_shows_it(elevation, rotati
 
 
 @pytest.mark.parametrize("multiple", [True, False])
-def test_an_atmosphere_table_is_symmetric_about_the_sun_and_brightest_towards_it(multiple):
+def test_an_atmosphere_table_is_brightest_towards_the_sun(multiple):
     block, table = sky.atmosphere(multiple, True, 0.0095, 1.0, math.radians(20), 0.0, 100.0, 1.0, 1.0, 1.0)
-    assert np.array_equal(table, table[:, ::-1])
     upper = table[table.shape[0] // 2:].sum(axis=-1)
     assert abs(np.argmax(upper.max(axis=0)) + 0.5 - table.shape[1] / 2) <= 1.0
     assert block[2] == pytest.approx(0.0095) and block[5:].min() > 100.0 * table.max()

@@ -24,13 +24,18 @@ def world_le(lights, shaders, world_shading, d, ray):
 
 
 @njit(inline="always")
-def _add_crossed(L, lights, iopt, fopt, s, beta_e, ray, k, o, d, t_min, t_surface, bounce):
-    if not visible(ray, int(lights.rows[k, RAYS_SEEN])):
-        return
-    Le, pdf = pick.hit(lights, k, o, d, t_min, t_surface, bounce == 0)
+def _add_found(L, lights, iopt, fopt, s, beta_e, k, Le, pdf, bounce):
+    """Le of lamp k that a BSDF (or camera) ray found, weighted by MIS against its light sample."""
     if Le[0] > 0.0 or Le[1] > 0.0 or Le[2] > 0.0:
         w = radiance.emission_weight(iopt, s[PREV_PDF], s[PREV_DELTA] != 0.0, pdf)
         radiance.add(L, fopt, scale3(mul3(beta_e, Le), w), bounce, int(lights.rows[k, GROUP]))
+
+
+@njit(inline="always")
+def _add_crossed(L, lights, iopt, fopt, s, beta_e, ray, k, o, d, t_min, t_surface, bounce):
+    if visible(ray, int(lights.rows[k, RAYS_SEEN])):
+        Le, pdf = pick.hit(lights, k, o, d, t_min, t_surface, bounce == 0)
+        _add_found(L, lights, iopt, fopt, s, beta_e, k, Le, pdf, bounce)
 
 
 @njit
@@ -75,9 +80,6 @@ def shade_suns(L, lights, iopt, fopt, s, o, d, bounce):
     ray = ray_of(s, bounce)
     for j in range(lights.escape_rows.shape[0]):
         k = lights.escape_rows[j]
-        if not visible(ray, int(lights.rows[k, RAYS_SEEN])):
-            continue
-        Le, pdf = pick.escaped(lights, k, o, d)
-        if Le[0] > 0.0 or Le[1] > 0.0 or Le[2] > 0.0:
-            w = radiance.emission_weight(iopt, s[PREV_PDF], s[PREV_DELTA] != 0.0, pdf)
-            radiance.add(L, fopt, scale3(mul3(beta_e, Le), w), bounce, int(lights.rows[k, GROUP]))
+        if visible(ray, int(lights.rows[k, RAYS_SEEN])):
+            Le, pdf = pick.escaped(lights, k, o, d)
+            _add_found(L, lights, iopt, fopt, s, beta_e, k, Le, pdf, bounce)
