@@ -18,7 +18,6 @@ import pytest
 
 pytestmark = pytest.mark.blender
 
-RES = 32
 WIDE_VIEWS = {"towards": (95, 0, 0), "away": (80, 0, 180), "up": (170, 0, 40), "down": (10, 0, 0),
               "side": (95, 0, 70)}
 
@@ -51,30 +50,15 @@ def _sun_view(settings):
 
 
 def _render(bpy, settings, rotation, lens, engine, tmp_path):
-    from ovtigre.core import read_exr_rgb
-    from ovtigre.testkit import blender_scenes as bs
-    scene = bs._empty()
-    bs._camera(scene, (0, 0, 0), rotation, lens=lens)
-    scene.render.resolution_x = scene.render.resolution_y = RES
-    world = bpy.data.worlds.new("SkyProbe")
-    tree = world.node_tree
-    tree.nodes.clear()
-    out = tree.nodes.new("ShaderNodeOutputWorld")
-    bg = tree.nodes.new("ShaderNodeBackground")
-    sky = tree.nodes.new("ShaderNodeTexSky")
-    for key, value in settings.items():
-        setattr(sky, key, value)
-    tree.links.new(sky.outputs["Color"], bg.inputs["Color"])
-    tree.links.new(bg.outputs[0], out.inputs["Surface"])
-    world.cycles.sampling_method = "NONE"        # camera rays only: no importance map to bake
-    scene.world = world
-    if engine == "CYCLES":
-        bs.configure_cycles(scene, 1, 1)
-        scene.cycles.filter_width = 0.01
-    else:
-        bs.configure_ovtigre(scene, 1, 1)
-        scene.ovtigre.filter_width = 0.01
-    return read_exr_rgb(bs.render_exr(scene, tmp_path / f"{engine}.exr"))
+    """The sky of ``settings`` (its Vector unlinked: the ray's direction) seen by a camera at the origin."""
+    from ovtigre.testkit.probe import render_probe, world_probe
+
+    def build(tree, direction):
+        sky = tree.nodes.new("ShaderNodeTexSky")
+        for key, value in settings.items():
+            setattr(sky, key, value)
+        return sky.outputs["Color"]
+    return render_probe(world_probe(build, rotation, lens), engine, tmp_path / f"{engine}.exr")
 
 
 def _agreement(ours, cycles):

@@ -16,43 +16,15 @@ import pytest
 
 pytestmark = pytest.mark.blender
 
-RES = 32
 
 
 def _sock(node, identifier):
     return next(s for s in node.inputs if s.identifier == identifier)
 
 
-def _world_probe(bpy, build):
-    """A scene of nothing but a world Background whose colour is ``build(tree, direction socket)``."""
-    from ovtigre.testkit import blender_scenes as bs
-    scene = bs._empty()
-    bs._camera(scene, (0, 0, 0), (60, 0, 20), lens=18)
-    scene.render.resolution_x = scene.render.resolution_y = RES
-    world = bpy.data.worlds.new("Probe")
-    tree = world.node_tree
-    tree.nodes.clear()
-    out = tree.nodes.new("ShaderNodeOutputWorld")
-    bg = tree.nodes.new("ShaderNodeBackground")
-    coord = tree.nodes.new("ShaderNodeTexCoord")
-    tree.links.new(bg.outputs[0], out.inputs["Surface"])
-    tree.links.new(build(tree, coord.outputs["Generated"]), bg.inputs["Color"])
-    world.cycles.sampling_method = "NONE"        # camera rays only: no importance map to bake
-    scene.world = world
-    return scene
-
-
 def _render(bpy, build, engine, tmp_path):
-    from ovtigre.core import read_exr_rgb
-    from ovtigre.testkit import blender_scenes as bs
-    scene = _world_probe(bpy, build)
-    if engine == "CYCLES":
-        bs.configure_cycles(scene, 1, 1)
-        scene.cycles.filter_width = 0.01
-    else:
-        bs.configure_ovtigre(scene, 1, 1)
-        scene.ovtigre.filter_width = 0.01
-    return read_exr_rgb(bs.render_exr(scene, tmp_path / f"{engine}.exr"))
+    from ovtigre.testkit.probe import render_probe, world_probe
+    return render_probe(world_probe(build), engine, tmp_path / f"{engine}.exr")
 
 
 def _w_from_z(tree, direction, node, shift):

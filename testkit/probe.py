@@ -1,0 +1,39 @@
+"""World probes for value-for-value comparisons with Cycles: a scene of nothing but a world
+Background whose colour a node graph makes from the camera ray's direction, rendered at one sample
+per pixel with a 0.01-pixel filter, so both engines read the graph at (nearly) the same direction
+with no Monte Carlo noise."""
+import bpy
+
+from . import blender_scenes as bs
+
+RES = 32
+
+
+def world_probe(build, rotation=(60, 0, 20), lens=18.0):
+    """The scene: ``build(tree, direction socket)`` returns the socket that colours the Background."""
+    scene = bs._empty()
+    bs._camera(scene, (0, 0, 0), rotation, lens=lens)
+    scene.render.resolution_x = scene.render.resolution_y = RES
+    world = bpy.data.worlds.new("Probe")
+    tree = world.node_tree
+    tree.nodes.clear()
+    out = tree.nodes.new("ShaderNodeOutputWorld")
+    bg = tree.nodes.new("ShaderNodeBackground")
+    coord = tree.nodes.new("ShaderNodeTexCoord")
+    tree.links.new(bg.outputs[0], out.inputs["Surface"])
+    tree.links.new(build(tree, coord.outputs["Generated"]), bg.inputs["Color"])
+    world.cycles.sampling_method = "NONE"        # camera rays only: no importance map to bake
+    scene.world = world
+    return scene
+
+
+def render_probe(scene, engine, path):
+    """The probe's image by ``engine`` (CYCLES or OVTIGRE), written to ``path``."""
+    from ..core import read_exr_rgb
+    if engine == "CYCLES":
+        bs.configure_cycles(scene, 1, 1)
+        scene.cycles.filter_width = 0.01
+    else:
+        bs.configure_ovtigre(scene, 1, 1)
+        scene.ovtigre.filter_width = 0.01
+    return read_exr_rgb(bs.render_exr(scene, path))
