@@ -31,10 +31,13 @@ from .device import light_table, light_tree
 from .kernel.light.layout import (
     DIR,
     ELLIPSE,
+    LE,
     POINT,
     RADIUS,
     RAYS_SEEN,
     RECT,
+    SHADER,
+    SHADER_SCALE,
     SPOT,
     SUN,
     SUN_ONE_MINUS_COS,
@@ -78,13 +81,24 @@ class LightSet:
     the light kernels (core/kernel/light/) over batches of points."""
 
     def __init__(self, scene, origin_shift, materials, lamps=None, triangles=True, tree=True, estimate=None,
-                 constant_world=True):
+                 constant_world=True, lamp_graphs=None):
         """``lamps`` replaces the scene's lamp list; ``triangles`` False leaves emissive triangles out;
         ``tree`` False picks many lights uniformly instead of by the light tree (which still finds the
         lamps a ray crosses); ``estimate`` weighs the triangles of a varying emission and
-        ``constant_world`` False leaves out a world that does not vary (light_table.build)."""
+        ``constant_world`` False leaves out a world that does not vary (light_table.build).
+        ``lamp_graphs``: (the lamp_shaders of light_table.build, and (tag, rows, lamp rows) -> the
+        mean of each one's graph, core/shader/emission.lamp_estimator), for lamps whose node graph
+        varies; without it they emit their power alone."""
+        shaders, lamp_estimate = lamp_graphs or (None, None)
         self.table = t = light_table.build(scene, origin_shift, materials, lamps, triangles, estimate,
-                                           constant_world)
+                                           constant_world, shaders)
+        graphs = np.flatnonzero(t.rows[:, SHADER] >= 0)
+        if len(graphs):
+            # The pick weighs such a lamp by its graph's mean (kernel/integrator/lamp_emission.py).
+            mean = lamp_estimate(t.tag, t.rows, graphs)
+            mean = np.where(mean > 0, mean, 1.0)
+            t.rows[graphs, LE:LE + 3] *= mean[:, None]
+            t.rows[graphs, SHADER_SCALE] = 1.0 / mean
         self.tree = light_tree.build(t) if t.count >= TREE_MIN_LIGHTS else light_tree.LightTree.empty(t.count)
         self.tree_pick = bool(tree) and len(self.tree.nodes) > 0
         self.world = np.asarray(scene.world, np.float64)

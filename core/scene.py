@@ -35,6 +35,11 @@ class PointLight:
     use_mis: bool = True          # False: reached by light samples only (Cycles' Multiple Importance)
     visible_to: tuple = LAMP_VISIBILITY  # the Ray Visibility that is on (kernel/ray_flags.py)
     light_group: int = -1         # its index in Scene.light_groups (-1: none)
+    # A node graph that varies over the lamp or with distance: its Program, whose emission multiplies
+    # ``power`` where a ray reaches the lamp (None: power is all), and the lamp's 4x4 light-to-world
+    # transform, whose axes its UV is taken in (None: the world's).
+    emission: object = None
+    matrix: np.ndarray = None
 
 
 @dataclass
@@ -48,6 +53,8 @@ class SunLight:
     use_mis: bool = True
     visible_to: tuple = LAMP_VISIBILITY
     light_group: int = -1
+    emission: object = None       # as PointLight's
+    matrix: np.ndarray = None
 
 
 @dataclass
@@ -65,6 +72,7 @@ class AreaLight:
     use_mis: bool = True
     visible_to: tuple = LAMP_VISIBILITY
     light_group: int = -1
+    emission: object = None       # as PointLight's
 
 
 @dataclass

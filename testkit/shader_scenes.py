@@ -1259,3 +1259,66 @@ def lamp_nodes():
 
 
 SCENES["lamp_nodes"] = lamp_nodes
+
+
+def lamp_textures():
+    """Lamp node graphs that vary over the lamp or with distance, as artists light with them: a spot
+    projecting a checker gobo through its UV (with a Mix towards white), a softbox whose strength a
+    Gradient across its UV ramps up, a point lamp (no soft falloff) banded by a Wave along its
+    sphere's UV, and a point lamp whose Strength is Light Falloff's Constant output (no falloff
+    with distance: Light Falloff undoes the inverse square); a glossy sphere sees the softbox and
+    the banded lamp, the camera the banded lamp itself."""
+    scene = bs._empty()
+    bs._studio(scene)
+    key = scene.objects["Key"]
+    key.data.energy = 60.0
+
+    def ramp(tree, emission):
+        coords = _node(tree, "ShaderNodeTexCoord")
+        gradient = _node(tree, "ShaderNodeTexGradient")
+        _link(tree, coords.outputs["UV"], gradient.inputs["Vector"])
+        scale = _node(tree, "ShaderNodeMath", operation="MULTIPLY_ADD", in_1=1.6, in_2=0.2)
+        _link(tree, gradient.outputs["Fac"], scale.inputs[0])
+        _link(tree, scale.outputs[0], emission.inputs["Strength"])
+    _lamp_graph(key, ramp)
+
+    def gobo(tree, emission):
+        coords = _node(tree, "ShaderNodeTexCoord")
+        checker = _node(tree, "ShaderNodeTexChecker", in_3=5.0)
+        checker.inputs["Color1"].default_value = (1.0, 0.8, 0.5, 1)
+        checker.inputs["Color2"].default_value = (0.05, 0.1, 0.3, 1)
+        _link(tree, coords.outputs["UV"], checker.inputs["Vector"])
+        mix = _node(tree, "ShaderNodeMix", data_type="RGBA", in_0=0.8)
+        mix.inputs["A"].default_value = (1.0, 1.0, 1.0, 1)
+        _link(tree, checker.outputs["Color"], mix.inputs["B"])
+        _link(tree, mix.outputs["Result"], emission.inputs["Color"])
+    _lamp_graph(bs._light(scene, "Gobo", "SPOT", (0.3, -0.4, 2.6), (-8, 10, 0), energy=120.0, spot_size=0.8,
+                          spot_blend=0.1, shadow_soft_size=0.25), gobo)
+
+    def bands(tree, emission):
+        coords = _node(tree, "ShaderNodeTexCoord")
+        wave = _node(tree, "ShaderNodeTexWave", bands_direction="Y", in_1=3.0)
+        _link(tree, coords.outputs["UV"], wave.inputs["Vector"])
+        tint = _node(tree, "ShaderNodeMix", data_type="RGBA")
+        tint.inputs["A"].default_value = (0.2, 0.5, 1.0, 1)
+        tint.inputs["B"].default_value = (1.0, 0.6, 0.2, 1)
+        _link(tree, wave.outputs["Fac"], tint.inputs["Factor"])
+        _link(tree, tint.outputs["Result"], emission.inputs["Color"])
+    banded = bs._light(scene, "Bands", "POINT", (1.2, 0.2, 0.7), (20, 30, 0), energy=25.0, shadow_soft_size=0.25,
+                       use_soft_falloff=False)
+    banded.visible_camera = True
+    _lamp_graph(banded, bands)
+
+    def constant(tree, emission):
+        fall = _node(tree, "ShaderNodeLightFalloff", in_0=1.5)
+        _link(tree, fall.outputs["Constant"], emission.inputs["Strength"])
+        emission.inputs["Color"].default_value = (0.6, 1.0, 0.6, 1)
+    _lamp_graph(bs._light(scene, "Even", "POINT", (-1.5, 0.6, 0.8), energy=4.0, shadow_soft_size=0.3), constant)
+
+    bs._sphere_row(scene, [bs.node_material("Matte", "ShaderNodeBsdfDiffuse", Color=(0.8, 0.8, 0.8, 1)),
+                           bs.node_material("Shiny", "ShaderNodeBsdfGlossy", Color=(0.9, 0.9, 0.9, 1),
+                                            Roughness=0.15)])
+    return scene
+
+
+SCENES["lamp_textures"] = lamp_textures

@@ -80,7 +80,8 @@ class SceneExport:
         self.exports["lights"] += 1
         groups = light_groups(depsgraph)
         return [light for inst in depsgraph.object_instances if inst.object.type == "LIGHT"
-                for light in [sync_light(inst.object, inst.matrix_world, self.log, groups)] if light is not None]
+                for light in [sync_light(inst.object, inst.matrix_world, self.log, groups, self.materials.library)]
+                if light is not None]
 
     def _world(self, scene, depsgraph):
         self.exports["world"] += 1

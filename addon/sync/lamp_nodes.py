@@ -1,13 +1,16 @@
-"""A lamp's node graph -> the colour its emission multiplies the lamp's Color x Power by, as Cycles
+"""A lamp's node graph -> what its emission multiplies the lamp's Color x Power by, as Cycles
 multiplies a lamp's strength by its shader's emission.
 
-The graph compiles like a world's (Emission, Mix and Add Shader over any value nodes), then is
-evaluated once: a graph that folds to a constant (a Blackbody, an RGB, Math on values, Light
-Falloff's Quadratic output without smoothing) is exact. One that varies over the lamp or with the
-distance to it (a texture, Light Falloff's Linear or Constant output) is not supported yet: it is
-warned and rendered at its value for a ray of length 1."""
+The graph compiles like a world's (Emission, Mix and Add Shader over any value nodes). One that folds
+to a constant (a Blackbody, an RGB, Math on values, Light Falloff's Quadratic output without
+smoothing) is evaluated once, here. One that varies over the lamp or with the distance to it (a
+texture, Light Falloff's Linear or Constant output) is compiled for the kernels, which evaluate it
+where a ray reaches the lamp (core/kernel/integrator/lamp_emission.py), with Cycles' lamp
+coordinates: the lamp's UV, its normal, the ray's length; Object and Generated are the position in
+the lamp's own space, as Cycles has them for lamps."""
 import numpy as np
 
+from ...core.kernel.shader import ops as O
 from ...core.shader import ShaderLibrary
 from ...core.shader.tables import evaluate
 from .node_graph import active_output
@@ -17,30 +20,39 @@ from .world import _WorldWalker
 class _LampWalker(_WorldWalker):
     background = False
 
-    def __init__(self, obj, log, library):
+    def __init__(self, obj, matrix_world, log, library):
         super().__init__(obj.data, log, library)
         self.obj = obj
+        self.rows = np.asarray(matrix_world, np.float64)[:3].ravel()
 
     def warn(self, node, message, groups=()):
         self.log.warn(self.obj.name, message, node=self.title(node, groups))
 
+    def object_rows(self, node=None):
+        """The lamp's transform, a constant of its own program."""
+        return self.b.const(*self.rows)
 
-def lamp_emission(obj, log):
-    """The RGB factor of lamp ``obj``'s node graph (1 without one that uses nodes)."""
+    def val_ShaderNodeTexCoord(self, node, groups):
+        out = super().val_ShaderNodeTexCoord(node, groups)
+        lamp_space = lambda: (self.transform("WORLD", "OBJECT", "POINT", self.b.context(O.CTX_P, 3)), 3)  # noqa: E731
+        out["Generated"] = lamp_space
+        if getattr(node, "object", None) is None:
+            out["Object"] = lamp_space
+        return out
+
+
+def lamp_emission(obj, matrix_world, log, library=None):
+    """(RGB factor, Program or None) of lamp ``obj``'s node graph: the constant factor of a graph
+    that does not vary (1 without one that uses nodes), else 1 and the graph's Program (compiled into
+    ``library``, the scene's)."""
     light = obj.data
     tree = light.node_tree if getattr(light, "use_nodes", False) else None
     out = None if tree is None else active_output(tree, "ShaderNodeOutputLight")
     if out is None:
-        return np.ones(3)
-    walker = _LampWalker(obj, log, ShaderLibrary())
+        return np.ones(3), None
+    walker = _LampWalker(obj, matrix_world, log, library if library is not None else ShaderLibrary())
     walker.output(out)
     program = walker.b.build()
-    ctx = None
     if program.varying or program.emission_varying:
-        log.warn(obj.name, "a lamp node graph that varies over the lamp or with distance (a texture, Light "
-                           "Falloff's Linear or Constant output) is not supported yet; using its value at distance 1")
-        from ...core.kernel.shader import ops as O
-        from ...core.shader.tables import neutral_context
-        ctx = neutral_context()
-        ctx[O.CTX_RAY_LENGTH] = 1.0
-    return np.maximum(evaluate(program, ctx)[2], 0.0)
+        return np.ones(3), program
+    return np.maximum(evaluate(program)[2], 0.0), None

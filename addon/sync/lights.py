@@ -27,12 +27,15 @@ def _options(obj, log, groups):
             "light_group": groups.get(getattr(obj, "lightgroup", ""), -1)}
 
 
-def sync_light(obj, matrix_world, log, groups=None):
-    """``groups``: {light group name: index} of the view layer."""
+def sync_light(obj, matrix_world, log, groups=None, library=None):
+    """``groups``: {light group name: index} of the view layer; ``library``: the scene's
+    ShaderLibrary, which a lamp's varying node graph is compiled into."""
     light = obj.data
     m = np.array(matrix_world, np.float64)
     options = _options(obj, log, groups or {})
-    power = _strength(light) * lamp_emission(obj, log)
+    factor, graph = lamp_emission(obj, m, log, library)
+    power = _strength(light) * factor
+    options.update(emission=graph)
     normalize = getattr(light, "normalize", True)
     kind = light.type
     if kind in ("POINT", "SPOT"):
@@ -47,10 +50,10 @@ def sync_light(obj, matrix_world, log, groups=None):
             spot = dict(spot_direction=tuple(-m[:3, 2] / max(scale[2], 1e-300)),
                         spot_half_angle=0.5 * float(light.spot_size), spot_blend=float(light.spot_blend))
         return PointLight(tuple(m[:3, 3]), tuple(power), r, name=obj.name,
-                          soft_falloff=bool(getattr(light, "use_soft_falloff", False)), **spot, **options)
+                          soft_falloff=bool(getattr(light, "use_soft_falloff", False)), matrix=m, **spot, **options)
     if kind == "SUN":
         direction = -m[:3, 2]
-        return SunLight(tuple(direction), tuple(power), float(light.angle), name=obj.name, **options)
+        return SunLight(tuple(direction), tuple(power), float(light.angle), name=obj.name, matrix=m, **options)
     if kind == "AREA":
         sx = float(light.size)
         sy = float(light.size_y) if light.shape in ("RECTANGLE", "ELLIPSE") else sx

@@ -148,11 +148,26 @@ def _triangles_row(row, scene, shift, emissive, Le, w):
     row[L.AREA] = area.sum()
 
 
-def build(scene, origin_shift, materials, lamps=None, triangles=True, estimate=None, constant_world=True):
+def _lamp_axes(row, lamp):
+    """The rows of the inverse of the lamp's 3x3 transform (the identity without one): the axes a
+    varying node graph's UV is taken in (kernel/light/surface.py)."""
+    m = getattr(lamp, "matrix", None)
+    a = np.eye(3) if m is None else np.asarray(m, np.float64)[:3, :3]
+    try:
+        inverse = np.linalg.inv(a)
+    except np.linalg.LinAlgError:        # a lamp scaled to 0 on an axis: that axis reads 0
+        inverse = np.linalg.pinv(a)
+    row[L.LOCAL:L.LOCAL + 9] = inverse.ravel()
+
+
+def build(scene, origin_shift, materials, lamps=None, triangles=True, estimate=None, constant_world=True,
+          lamp_shaders=None):
     """The table of ``lamps`` (default the scene's), the emissive triangles (unless ``triangles`` is
     False) and the world, positions relative to ``origin_shift``. ``estimate``: prims -> the mean
     radiance of those of them whose emission varies (core/shader/emission.py), their pick weight.
-    ``constant_world`` False leaves a world that does not vary out (World.sampled)."""
+    ``constant_world`` False leaves a world that does not vary out (World.sampled). ``lamp_shaders``:
+    {id of a lamp's emission Program: its index in the Shaders table}; a lamp whose graph is not in it
+    emits its power alone."""
     shift = np.asarray(origin_shift, np.float64)
     lamps = scene.lights if lamps is None else lamps
     points = [lamp for lamp in lamps if isinstance(lamp, PointLight)]
@@ -176,9 +191,12 @@ def build(scene, origin_shift, materials, lamps=None, triangles=True, estimate=N
 
     rows = np.zeros((len(names), L.ROW_WIDTH))
     rows[:, L.RAYS_SEEN], rows[:, L.LOBES_SEEN], rows[:, L.GROUP] = ALL_RAYS, -1, -1
+    rows[:, L.SHADER], rows[:, L.SHADER_SCALE] = -1, 1
     tag = np.zeros(len(names), np.int64)
     for k, (lamp, name) in enumerate(ordered):
         rows[k, L.GROUP] = lamp.light_group
+        rows[k, L.SHADER] = (lamp_shaders or {}).get(id(lamp.emission), -1) if lamp.emission is not None else -1
+        _lamp_axes(rows[k], lamp)
         rows[k, L.NO_SHADOW] = 0.0 if lamp.cast_shadow else 1.0
         rows[k, L.NO_MIS] = 0.0 if lamp.use_mis else 1.0
         rows[k, L.RAYS_SEEN], rows[k, L.LOBES_SEEN] = visibility_masks(lamp.visible_to)

@@ -127,3 +127,13 @@ def zero_rows(array):
     """Set every row of an (N, 3) array to the zero vector."""
     for i in range(array.shape[0]):
         store3(array, i, (0.0, 0.0, 0.0))
+
+
+@njit(inline="always")
+def map_to_sphere(x, y, z):
+    """Cycles' sphere map of direction (x, y, z): u the azimuth from +Y turning to -X, v from the -Z pole."""
+    r2 = x * x + y * y + z * z
+    if not r2 > 0.0:
+        return 0.0, 0.0
+    u = 0.0 if x == 0.0 and y == 0.0 else 0.5 - math.atan2(x, y) / (2.0 * math.pi)
+    return u, 1.0 - math.acos(min(max(z / math.sqrt(r2), -1.0), 1.0)) / math.pi

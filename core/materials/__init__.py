@@ -106,14 +106,12 @@ class MaterialTable:
         self.programs = [p for p in programs if p is not None]
         self.library = self.programs[0].library if self.programs else None
 
-    def shaders(self, shift=(0.0, 0.0, 0.0), world=None):
+    def shaders(self, shift=(0.0, 0.0, 0.0), world=None, lamps=()):
         """The kernels' Shaders table (positions relative to ``shift``); a ``world`` program goes
-        after the materials' (at index len(materials))."""
+        after the materials' (at index len(materials)), then the ``lamps``' node graph programs."""
         from ..shader import tables
-        programs = [m.program for m in self.materials]
-        if world is not None:
-            programs.append(world)
-        library = self.library or (world.library if world is not None else None)
+        programs = [m.program for m in self.materials] + ([world] if world is not None else []) + list(lamps)
+        library = self.library or next((p.library for p in programs[len(self.materials):]), None)
         return tables.table(programs, library, shift)
 
     @property

@@ -1,7 +1,7 @@
-"""The estimate that weighs the light sampling of emissive triangles whose emission varies over the
-surface: each one's mean radiance at four points, from its material's program
-(kernel/integrator/emission.py). It only steers where light samples go; the radiance of a sample is
-evaluated at its point."""
+"""The estimates that weigh the light sampling of emitters whose emission varies: an emissive
+triangle's mean radiance at four points, from its material's program (kernel/integrator/emission.py),
+and a lamp's node graph's mean over the light it sends out (kernel/integrator/lamp_emission.py).
+They only steer where light samples go; the radiance of a sample is evaluated at its point."""
 import numpy as np
 
 from ..kernel.integrator.params import N_FLOAT
@@ -21,6 +21,20 @@ def estimator(materials, shaders, geometry):
         with parallel_launch(1):
             estimates(tables.scratch(shaders, materials.closures), shaders, geometry, np.zeros(N_FLOAT),
                       np.ascontiguousarray(prims, np.int64), out)
+        return np.nan_to_num(out, nan=0.0, posinf=0.0, neginf=0.0)
+
+    return estimate
+
+
+def lamp_estimator(materials, shaders):
+    """(tag, rows, ks) -> (K,) the mean of the node graph of each of lamps ks of a light table (its
+    rows[k, SHADER] programs, in the kernels' Shaders table)."""
+    def estimate(tag, rows, ks):
+        from ..kernel.integrator.lamp_emission import estimates
+        out = np.zeros(len(ks))
+        with parallel_launch(1):
+            estimates(tables.scratch(shaders, materials.closures), shaders, np.ascontiguousarray(tag, np.int64),
+                      np.ascontiguousarray(rows, np.float64), np.ascontiguousarray(ks, np.int64), out)
         return np.nan_to_num(out, nan=0.0, posinf=0.0, neginf=0.0)
 
     return estimate

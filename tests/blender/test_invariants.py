@@ -26,7 +26,7 @@ SCENE_NAMES = ["cornell", "cornell_emissive", "sun_plane", "uniform_world", "dep
                "holdout_matte", "object_visibility", "beckmann_spheres", "coated_emitters", "sheen_fabrics",
                "coat_normals", "thin_films", "filmed_glass", "beckmann_glass",
                "specular_tints", "sky_noon", "sky_low_sun", "sky_hosek", "sky_preetham",
-               "emitter_visibility", "camera_lamps"]
+               "emitter_visibility", "camera_lamps", "lamp_textures"]
 # Scenes whose strategies differ by Cycles' own definition, left out of the estimators' agreement
 # (the mirror check still runs): a light sample of a world invisible to glossy rays leaves the glossy
 # lobes out of its evaluation, while a BSDF ray is judged by the lobe that sampled it and carries the

@@ -72,7 +72,7 @@ COMPARED = ["cornell", "cornell_emissive", "sun_plane", "uniform_world", "depth_
                "holdout_matte", "object_visibility", "beckmann_spheres", "coated_emitters", "sheen_fabrics",
                "coat_normals", "thin_films", "filmed_glass", "beckmann_glass",
                "specular_tints", "sky_noon", "sky_low_sun", "sky_hosek", "sky_preetham",
-               "emitter_visibility", "camera_lamps"]
+               "emitter_visibility", "camera_lamps", "lamp_textures"]
 
 
 @pytest.mark.parametrize("name", COMPARED)

@@ -465,8 +465,9 @@ def test_muted_nodes_pass_through_as_in_cycles(bpy_module, scene):
 
 def test_lamp_node_graphs_and_ray_visibility_are_named(bpy_module, scene):
     """A lamp's default Emission nodes say nothing; a Blackbody into its colour scales its power (as
-    Cycles multiplies a lamp's strength by its shader); a texture into its strength is named with the
-    lamp; Cast Shadow, Multiple Importance, Spread and Ray Visibility reach the core."""
+    Cycles multiplies a lamp's strength by its shader); a texture into its strength is compiled for
+    the kernels, its power left as it was; Cast Shadow, Multiple Importance, Spread and Ray Visibility
+    reach the core."""
     from ovtigre.addon.sync import SyncLog
     from ovtigre.addon.sync.lights import sync_light
     from ovtigre.testkit import blender_scenes as bs
@@ -489,6 +490,6 @@ def test_lamp_node_graphs_and_ray_visibility_are_named(bpy_module, scene):
     assert core.visible_to == ("diffuse", "transmission")
     tree.links.new(tree.nodes.new("ShaderNodeTexNoise").outputs["Fac"], tree.nodes["Emission"].inputs["Strength"])
     log = SyncLog()
-    sync_light(lamp, lamp.matrix_world, log)
-    assert log.warnings == ["Softbox: a lamp node graph that varies over the lamp or with distance (a texture, Light "
-                            "Falloff's Linear or Constant output) is not supported yet; using its value at distance 1"]
+    textured = sync_light(lamp, lamp.matrix_world, log)
+    assert log.warnings == [] and core.emission is None and textured.emission is not None
+    assert textured.emission.emission_varying and np.allclose(textured.power, plain)

@@ -82,7 +82,7 @@ def _scalar_hits(lights, k, o, d, tmax):
     n = o.shape[0]
     Le, pdf = np.zeros((n, 3)), np.zeros(n)
     for i in range(n):
-        e, pdf[i] = pick.hit(lights, k, (o[i, 0], o[i, 1], o[i, 2]), (d[i, 0], d[i, 1], d[i, 2]), 0.0, tmax[i])
+        e, pdf[i], _ = pick.hit(lights, k, (o[i, 0], o[i, 1], o[i, 2]), (d[i, 0], d[i, 1], d[i, 2]), 0.0, tmax[i])
         Le[i, 0], Le[i, 1], Le[i, 2] = e
     return Le, pdf
 

@@ -6,11 +6,16 @@ Greater Than): each of its two triangles straddles the step, so a light sample t
 triangle's estimate for the radiance at its point would be wrong. The ground's radiance is
 rho / pi times the irradiance, integrated over the strip by a fine midpoint rule, averaged over each
 pixel (box filter). Every light strategy must agree with it within standard errors.
+
+The same strip as an area lamp whose node graph steps its strength by the lamp's UV (u across its
+X extent: kernel/light/surface.py) makes the same image; and a point lamp whose strength is the
+ray's length squared (Light Falloff's Constant output) lights the ground without the inverse
+square: rho / pi I s cos.
 """
 import numpy as np
 import pytest
 
-from ovtigre.core import Camera, Material, RenderSettings, Scene, render
+from ovtigre.core import AreaLight, Camera, Material, PointLight, RenderSettings, Scene, render
 from ovtigre.core.kernel.shader import ops as O
 from ovtigre.core.shader import ProgramBuilder, ShaderLibrary
 from ovtigre.testkit.shapes import merge, quad
@@ -30,15 +35,45 @@ def _emitter():
     return Material.from_program("Strip", b.build())
 
 
+def _camera():
+    cam = np.eye(4)
+    cam[:3, 3] = (0, 0, 5)
+    return Camera(cam, projection="ORTHO", ortho_scale=2.0)
+
+
+def _ground():
+    return quad((0, 0, 0), (6, 0, 0), (0, 6, 0))
+
+
 def _scene():
     (x0, x1), (y0, y1), z = STRIP["x"], STRIP["y"], STRIP["z"]
     strip = quad(((x0 + x1) / 2, (y0 + y1) / 2, z), (0, y1 - y0, 0), (x1 - x0, 0, 0))     # faces down
-    v, t = merge(quad((0, 0, 0), (6, 0, 0), (0, 6, 0)), strip)
-    cam = np.eye(4)
-    cam[:3, 3] = (0, 0, 5)
+    v, t = merge(_ground(), strip)
     return Scene(v, t, material_ids=np.array([0, 0, 1, 1]), materials=[Material("Ground", diffuse=(RHO,) * 3),
-                                                                        _emitter()],
-                 camera=Camera(cam, projection="ORTHO", ortho_scale=2.0))
+                                                                        _emitter()], camera=_camera())
+
+
+def _stepped_graph():
+    b = ProgramBuilder(ShaderLibrary())
+    u = b.context(O.CTX_UV, 3)
+    step = b.math("GREATER_THAN", u, b.const(0.5))
+    b.emission(b.const(1.0, 1.0, 1.0), b.math("MULTIPLY_ADD", step, b.const(HIGH - LOW), b.const(LOW)), b.const(1.0))
+    return b.build()
+
+
+def _lamp_scene(lamp):
+    v, t = _ground()
+    return Scene(v, t, material_ids=np.zeros(2, np.int64), materials=[Material("Ground", diffuse=(RHO,) * 3)],
+                 lights=[lamp], camera=_camera())
+
+
+def _strip_lamp():
+    """The strip as an area lamp of radiance 1 times its graph's strength (power pi A)."""
+    (x0, x1), (y0, y1), z = STRIP["x"], STRIP["y"], STRIP["z"]
+    m = np.eye(4)
+    m[:3, 3] = ((x0 + x1) / 2, (y0 + y1) / 2, z)
+    area = (x1 - x0) * (y1 - y0)
+    return AreaLight(m, x1 - x0, y1 - y0, (np.pi * area,) * 3, emission=_stepped_graph())
 
 
 def _expected(n_sub=6, n_q=240):
@@ -68,15 +103,40 @@ def expected():
     return _expected()
 
 
-@pytest.mark.parametrize("mode, samples", [("MIS", 256), ("LIGHTS", 256), ("BSDF", 4096)])
-def test_ground_lit_by_a_stepped_emitter_is_the_quadrature(mode, samples, expected):
-    """BSDF sampling alone finds the strip in ~1% of its paths from the far pixels: it needs 4096 of
-    them for each pixel's variance estimate to hold."""
-    settings = RenderSettings(samples=samples, light_sampling=mode, max_bounces=1, filter_type="BOX", seed=3)
-    film = render(_scene(), settings, RES, RES)
+def _holds(scene, mode, samples, expected, seed=3):
+    settings = RenderSettings(samples=samples, light_sampling=mode, max_bounces=1, filter_type="BOX", seed=seed)
+    film = render(scene, settings, RES, RES)
     img = film.mean()[..., 0]
     se = np.sqrt(film.variance_of_mean()[..., 0])
     rows = expected[::-1]             # film rows from the top (the image is symmetric in y)
     z = (img - rows) / se
     assert np.abs(z).max() <= 4.5, (mode, np.abs(z).max(), img.mean(), rows.mean())
     assert abs(img.mean() - rows.mean()) <= 4 * np.sqrt((se ** 2).mean() / img.size), (mode, img.mean(), rows.mean())
+
+
+@pytest.mark.parametrize("mode, samples", [("MIS", 256), ("LIGHTS", 256), ("BSDF", 4096)])
+def test_ground_lit_by_a_stepped_emitter_is_the_quadrature(mode, samples, expected):
+    """BSDF sampling alone finds the strip in ~1% of its paths from the far pixels: it needs 4096 of
+    them for each pixel's variance estimate to hold."""
+    _holds(_scene(), mode, samples, expected)
+
+
+@pytest.mark.parametrize("mode, samples", [("MIS", 256), ("LIGHTS", 256), ("BSDF", 4096)])
+def test_an_area_lamp_stepped_by_its_graph_is_the_quadrature(mode, samples, expected):
+    """Light samples evaluate the graph at their point, BSDF rays where they meet the lamp."""
+    _holds(_lamp_scene(_strip_lamp()), mode, samples, expected)
+
+
+def test_light_falloff_constant_undoes_the_inverse_square():
+    """A delta point lamp of intensity I = P / (4 pi) at height h, strength s t^2: the ground's
+    radiance rho / pi I s cos(theta), averaged over each pixel."""
+    h, s, power = 1.5, 0.7, 40.0
+    b = ProgramBuilder(ShaderLibrary())
+    t = b.context(O.CTX_RAY_LENGTH, 1)
+    b.emission(b.const(1.0, 1.0, 1.0), b.math("MULTIPLY", b.math("MULTIPLY", t, t), b.const(s)), b.const(1.0))
+    lamp = PointLight((0.3, 0.0, h), (power,) * 3, emission=b.build())
+    sub = (np.arange(RES * 8) + 0.5) / (RES * 8) * 2 - 1
+    gx, gy = np.meshgrid(sub, sub)
+    cos = h / np.sqrt((gx - 0.3) ** 2 + gy ** 2 + h * h)
+    expected = (RHO / np.pi * power / (4 * np.pi) * s * cos).reshape(RES, 8, RES, 8).mean(axis=(1, 3))
+    _holds(_lamp_scene(lamp), "LIGHTS", 64, expected)

@@ -100,7 +100,8 @@ def trace_path(L, terms, s, shading, world_shading, scene, cam, pixel_filter, io
         s[RAYS] += 1.0
         collect = bsdf_emission or s[PREV_DELTA] != 0.0
         if lights.hit_rows.shape[0] > 0 and (collect if bounce > 0 else iopt[I_CAMERA_LAMPS] != 0):
-            shade_lights_crossed(L, lights, iopt, fopt, s, o, d, tmin, t if prim >= 0 else INF, bounce)
+            shade_lights_crossed(L, lights, shaders, world_shading, iopt, fopt, s, o, d, tmin, t if prim >= 0 else INF,
+                                 bounce)
         if prim < 0:
             # Film > Transparent: the world the camera (or smooth glass, Transparent Glass) shows is
             # transparent, alpha less the path's mean throughput, as Cycles counts it.
@@ -115,7 +116,7 @@ def trace_path(L, terms, s, shading, world_shading, scene, cam, pixel_filter, io
                 if not hidden:
                     add(L, fopt, mul3(get3(s, THROUGHPUT_EMISSION), w), 0, int(fopt[F_WORLD_GROUP]))
                 if iopt[I_CAMERA_LAMPS] != 0:
-                    shade_suns(L, lights, iopt, fopt, s, o, d, 0)
+                    shade_suns(L, lights, shaders, world_shading, iopt, fopt, s, o, d, 0)
                 if aovs_pending:
                     add_aovs(block, MISS_DEPTH, (0.0, 0.0, 0.0),
                              (min(max(w[0], 0.0), 1.0), min(max(w[1], 0.0), 1.0), min(max(w[2], 0.0), 1.0)))

@@ -4,11 +4,12 @@ see the world and the lamps visible to the camera (weight 1); the others are wei
 against next-event estimation."""
 from ..jit import njit
 from ..light import pick, tree
-from ..light.layout import GROUP, INF, LINK_LIGHT, RAYS_SEEN
-from ..math import max3, mul3, scale3
-from ..ray_kind import visible
+from ..light.layout import GROUP, INF, LINK_LIGHT, RAYS_SEEN, SHADER
+from ..math import madd3, max3, mul3, scale3
+from ..ray_kind import light_ray, visible
 from ..shader.svm import world_radiance
 from . import radiance
+from .lamp_emission import lamp_le
 from .params import F_WORLD_GROUP, I_WORLD_RAYS
 from .path_state import PREV_DELTA, PREV_PDF, THROUGHPUT_EMISSION, get3, ray_of
 
@@ -32,14 +33,23 @@ def _add_found(L, lights, iopt, fopt, s, beta_e, k, Le, pdf, bounce):
 
 
 @njit(inline="always")
-def _add_crossed(L, lights, iopt, fopt, s, beta_e, ray, k, o, d, t_min, t_surface, bounce):
+def _graph_le(lights, shaders, world_shading, k, Le, q, d, t, bounce):
+    """Le of lamp k found at q, its varying node graph's factor applied (lamp_emission.py)."""
+    if lights.rows[k, SHADER] < 0.0 or not max3(Le) > 0.0:
+        return Le
+    return mul3(Le, lamp_le(world_shading, shaders, lights.tag, lights.rows, k, q, d, t, light_ray(bounce)))
+
+
+@njit(inline="always")
+def _add_crossed(L, lights, shaders, world_shading, iopt, fopt, s, beta_e, ray, k, o, d, t_min, t_surface, bounce):
     if visible(ray, int(lights.rows[k, RAYS_SEEN])):
-        Le, pdf = pick.hit(lights, k, o, d, t_min, t_surface, bounce == 0)
+        Le, pdf, t = pick.hit(lights, k, o, d, t_min, t_surface, bounce == 0)
+        Le = _graph_le(lights, shaders, world_shading, k, Le, madd3(o, d, t), d, t, bounce)
         _add_found(L, lights, iopt, fopt, s, beta_e, k, Le, pdf, bounce)
 
 
 @njit
-def shade_lights_crossed(L, lights, iopt, fopt, s, o, d, t_min, t_surface, bounce):
+def shade_lights_crossed(L, lights, shaders, world_shading, iopt, fopt, s, o, d, t_min, t_surface, bounce):
     """The lamps crossed between t_min (past a transparent surface: integrator/transparency.py) and
     t_surface: each one a ray can meet, or with many lamps those whose
     light-tree boxes the ray crosses (pick.hit tells which of them it meets). Camera rays (bounce
@@ -49,13 +59,14 @@ def shade_lights_crossed(L, lights, iopt, fopt, s, o, d, t_min, t_surface, bounc
     nodes = lights.tree_nodes
     if nodes.shape[0] == 0:
         for j in range(lights.hit_rows.shape[0]):
-            _add_crossed(L, lights, iopt, fopt, s, beta_e, ray, lights.hit_rows[j], o, d, t_min, t_surface, bounce)
+            _add_crossed(L, lights, shaders, world_shading, iopt, fopt, s, beta_e, ray, lights.hit_rows[j], o, d,
+                         t_min, t_surface, bounce)
         return
     inv = (1.0 / d[0] if d[0] != 0.0 else INF, 1.0 / d[1] if d[1] != 0.0 else INF, 1.0 / d[2] if d[2] != 0.0 else INF)
     i = tree.next_crossed(nodes, lights.tree_links, 0, o, inv, t_min, t_surface)
     while i >= 0:
-        _add_crossed(L, lights, iopt, fopt, s, beta_e, ray, lights.tree_links[i, LINK_LIGHT], o, d, t_min, t_surface,
-                     bounce)
+        _add_crossed(L, lights, shaders, world_shading, iopt, fopt, s, beta_e, ray, lights.tree_links[i, LINK_LIGHT],
+                     o, d, t_min, t_surface, bounce)
         i = tree.next_crossed(nodes, lights.tree_links, i + 1, o, inv, t_min, t_surface)
 
 
@@ -70,11 +81,11 @@ def shade_background(L, lights, shaders, world_shading, iopt, fopt, s, o, d, bou
         Le = world_le(lights, shaders, world_shading, d, ray)
         w = radiance.emission_weight(iopt, s[PREV_PDF], s[PREV_DELTA] != 0.0, pick.world_pdf(lights, o, d))
         radiance.add(L, fopt, scale3(mul3(beta_e, Le), w), bounce, int(fopt[F_WORLD_GROUP]))
-    shade_suns(L, lights, iopt, fopt, s, o, d, bounce)
+    shade_suns(L, lights, shaders, world_shading, iopt, fopt, s, o, d, bounce)
 
 
 @njit
-def shade_suns(L, lights, iopt, fopt, s, o, d, bounce):
+def shade_suns(L, lights, shaders, world_shading, iopt, fopt, s, o, d, bounce):
     """The sun discs a ray leaving the scene meets (a camera ray: those visible to the camera)."""
     beta_e = get3(s, THROUGHPUT_EMISSION)
     ray = ray_of(s, bounce)
@@ -82,4 +93,5 @@ def shade_suns(L, lights, iopt, fopt, s, o, d, bounce):
         k = lights.escape_rows[j]
         if visible(ray, int(lights.rows[k, RAYS_SEEN])):
             Le, pdf = pick.escaped(lights, k, o, d)
+            Le = _graph_le(lights, shaders, world_shading, k, Le, o, d, INF, bounce)
             _add_found(L, lights, iopt, fopt, s, beta_e, k, Le, pdf, bounce)

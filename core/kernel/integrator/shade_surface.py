@@ -22,6 +22,7 @@ from ..light.layout import (
     PRIM_AREA,
     PRIM_GROUP,
     PRIM_PROB,
+    SHADER,
     TRI_GROUP,
     TRI_LOBES_SEEN,
     TRI_PRIM,
@@ -41,6 +42,7 @@ from ..sample.sampler import sample_2d_pixel
 from ..shader.svm import world_radiance
 from . import radiance
 from .emission import emission_at
+from .lamp_emission import lamp_le
 from .params import F_TRANSPARENT_ROUGHNESS, I_RECURSE, I_RR_MIN, I_SAMPLER, I_USE_BSDF_EMISSION, I_USE_NEE, RECURSE_ALL
 from .path_state import (
     DIFFUSE_DEPTH,
@@ -135,9 +137,10 @@ def next_event(L, geo, closures, scene_closures, lights, shaders, world_shading,
         w = radiance.power_heuristic(pdf, pdf_bsdf * bsdf_share)
     beta_f = mul3(beta, f)
     # A world shader's radiance, and a varying emission's, is evaluated only where the shadow ray
-    # finds the light unblocked.
+    # finds the light unblocked; a lamp's varying graph scales its Le there.
     world = k == lights.world_row and lights.world_shader >= 0
     shaded = tri >= 0 and lights.tris[tri, TRI_SHADER] >= 0.0
+    lamp_graph = tri < 0 and lights.rows[k, SHADER] >= 0.0
     c = scale3(beta_f if world or shaded else mul3(beta_f, Le), w / pdf)
     if not max3(c) > 0.0:
         return False
@@ -155,6 +158,8 @@ def next_event(L, geo, closures, scene_closures, lights, shaders, world_shading,
     if world:
         c = scale3(mul3(beta_f, world_radiance(world_shading, shaders, lights.world_shader, wi, light_ray(bounce + 1))),
                    w / pdf)
+    elif lamp_graph:
+        c = mul3(c, lamp_le(world_shading, shaders, lights.tag, lights.rows, k, q, wi, dist, light_ray(bounce + 1)))
     elif shaded:
         b1, b2 = triangle.barycentrics(lights.tris, tri, q)
         c = mul3(c, emission_at(world_shading, shaders, geo, fopt, int(lights.tris[tri, TRI_SHADER]),

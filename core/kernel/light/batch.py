@@ -27,7 +27,7 @@ def hit_batch(lights, which, o, d, tmax, Le, pdf):
     for i in range(o.shape[0]):
         oi, di = load3(o, i), load3(d, i)
         for j in range(which.shape[0]):
-            e, pdf[j, i] = pick.hit(lights, which[j], oi, di, 0.0, tmax[i])
+            e, pdf[j, i], _ = pick.hit(lights, which[j], oi, di, 0.0, tmax[i])
             Le[j, i, 0], Le[j, i, 1], Le[j, i, 2] = e
 
 

@@ -8,7 +8,7 @@ from ..jit import njit
 from ..math import madd3
 from ..sample.warp import concentric_disk
 from .area import area_pdf, area_sample, lamp_front_hit
-from .layout import AREA, DIR, EDGE_U, EDGE_V, LE, POS, ZERO3
+from .layout import AREA, DIR, EDGE_U, EDGE_V, INF, LE, POS, ZERO3
 from .row import col3
 
 
@@ -22,8 +22,9 @@ def sample(rows, k, p, u0, u1):
 
 @njit
 def hit(rows, k, o, d, tmin, tmax):
-    """(Le, pdf) of the ellipse's front met by the ray (o, d) between tmin and tmax; pdf 0 on a miss."""
+    """(Le, pdf, t) of the ellipse's front met by the ray (o, d) at t between tmin and tmax; pdf 0 on a
+    miss."""
     t, cos_l, a, b = lamp_front_hit(rows, k, o, d, tmin, tmax)      # a, b in diameters
     if t < 0.0 or 4.0 * (a * a + b * b) > 1.0:
-        return ZERO3, 0.0
-    return col3(rows, k, LE), area_pdf(rows[k, AREA], t, cos_l)
+        return ZERO3, 0.0, INF
+    return col3(rows, k, LE), area_pdf(rows[k, AREA], t, cos_l), t

@@ -39,7 +39,10 @@ SPREAD_NORM = 25   # 1 / (tan a - a), a = spread / 2; 0: a spread of 180 degrees
 RAYS_SEEN = 26     # ray visibility: the ray_flags kinds of BSDF ray that find the light (lamps it can meet)
 LOBES_SEEN = 27    # the closure lobes its light samples reach (-1: all)
 GROUP = 28         # its light group (-1: none)
-ROW_WIDTH = 29
+SHADER = 29        # its node graph's program in the Shaders table where the graph varies (else -1)
+SHADER_SCALE = 30  # 1 / that graph's estimated mean (LE holds the strength times the mean, for the pick)
+LOCAL = 31         # the rows of the inverse of the lamp's 3x3 transform: world -> lamp directions
+ROW_WIDTH = 40
 
 # Columns of ``tris``.
 CORNER0 = 0

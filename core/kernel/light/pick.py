@@ -10,7 +10,7 @@ import math
 from ..jit import njit
 from ..math import scale3
 from . import ellipse, importance, point, rect, spot, sun, triangle, world
-from .layout import DIR, ELLIPSE, NO_MIS, POINT, RECT, SPOT, SPREAD_NORM, SPREAD_TAN, SUN, TRIANGLES, ZERO3
+from .layout import DIR, ELLIPSE, INF, NO_MIS, POINT, RECT, SPOT, SPREAD_NORM, SPREAD_TAN, SUN, TRIANGLES, WORLD, ZERO3
 from .row import no_sample
 
 
@@ -35,9 +35,8 @@ def _spread_sample(rows, k, s):
 
 
 @njit
-def sample_light(lights, k, p, u0, u1):
-    """The sample of light k (density without the pick)."""
-    tag, rows = lights.tag, lights.rows
+def sample_lamp(tag, rows, k, p, u0, u1):
+    """The sample of lamp k, a point, spot, sun, rectangle or ellipse (density without the pick)."""
     kind = tag[k]
     if kind == POINT:
         return point.sample(rows, k, p, u0, u1)
@@ -47,12 +46,19 @@ def sample_light(lights, k, p, u0, u1):
         return sun.sample(rows, k, p, u0, u1)
     if kind == RECT:
         return _spread_sample(rows, k, rect.sample(rows, k, p, u0, u1))
-    if kind == ELLIPSE:
-        return _spread_sample(rows, k, ellipse.sample(rows, k, p, u0, u1))
+    return _spread_sample(rows, k, ellipse.sample(rows, k, p, u0, u1))
+
+
+@njit
+def sample_light(lights, k, p, u0, u1):
+    """The sample of light k (density without the pick)."""
+    kind = lights.tag[k]
     if kind == TRIANGLES:
         wi, dist, q, n, Le, pdf, delta, _ = triangle.sample(lights.tris, p, u0, u1)
         return wi, dist, q, n, Le, pdf, delta
-    return world.sample(rows, k, lights.env_marginal, lights.env_conditional, u0, u1)
+    if kind == WORLD:
+        return world.sample(lights.rows, k, lights.env_marginal, lights.env_conditional, u0, u1)
+    return sample_lamp(lights.tag, lights.rows, k, p, u0, u1)
 
 
 @njit
@@ -73,28 +79,28 @@ def sample(lights, p, u0, u1):
 
 @njit
 def hit(lights, k, o, d, tmin, tmax, camera=False):
-    """(Le, pdf) of analytic light k (sphere, disk or rectangle) met by the ray (o, d) between tmin and tmax; 0 for
-    any other light, and for a lamp whose Multiple Importance is off unless ``camera`` (Cycles shows
-    such a lamp to camera rays)."""
+    """(Le, pdf, t) of analytic light k (sphere, disk or rectangle) met by the ray (o, d) at t between tmin
+    and tmax; 0 for any other light, and for a lamp whose Multiple Importance is off unless ``camera``
+    (Cycles shows such a lamp to camera rays)."""
     rows = lights.rows
     kind = lights.tag[k]
     if rows[k, NO_MIS] != 0.0 and not camera:
-        return ZERO3, 0.0
+        return ZERO3, 0.0, INF
     if kind == POINT:
-        Le, pdf = point.hit(rows, k, o, d, tmin, tmax)
+        Le, pdf, t = point.hit(rows, k, o, d, tmin, tmax)
     elif kind == SPOT:
-        Le, pdf = spot.hit(rows, k, o, d, tmin, tmax)
+        Le, pdf, t = spot.hit(rows, k, o, d, tmin, tmax)
     elif kind == RECT:
-        Le, pdf = rect.hit(rows, k, o, d, tmin, tmax)
+        Le, pdf, t = rect.hit(rows, k, o, d, tmin, tmax)
         Le = scale3(Le, spread_attenuation(rows, k, d))
     elif kind == ELLIPSE:
-        Le, pdf = ellipse.hit(rows, k, o, d, tmin, tmax)
+        Le, pdf, t = ellipse.hit(rows, k, o, d, tmin, tmax)
         Le = scale3(Le, spread_attenuation(rows, k, d))
     else:
-        Le, pdf = ZERO3, 0.0
+        Le, pdf, t = ZERO3, 0.0, INF
     if not pdf > 0.0:
-        return Le, 0.0
-    return Le, pdf * importance.probability(lights, k, o)
+        return Le, 0.0, t
+    return Le, pdf * importance.probability(lights, k, o), t
 
 
 @njit

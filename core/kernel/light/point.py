@@ -12,7 +12,7 @@ from ..jit import njit
 from ..math import dot3, madd3, normalize3, orthonormal_basis, scale3, sub3, to_world
 from ..sample.warp import UNIFORM_SPHERE_PDF, concentric_disk, uniform_cone, uniform_cone_pdf, uniform_sphere
 from .area import area_pdf, area_sample, front_hit
-from .layout import AREA, LE, POS, RADIUS, SOFT, ZERO3
+from .layout import AREA, INF, LE, POS, RADIUS, SOFT, ZERO3
 from .row import col3, no_sample
 
 
@@ -72,25 +72,25 @@ def sample(rows, k, p, u0, u1):
 
 @njit
 def hit(rows, k, o, d, tmin, tmax):
-    """(Le, pdf) of the sphere or disk met by the ray (o, d) between tmin and tmax; pdf 0 on a miss (and for
-    the delta point, which no ray meets). A ray from inside the sphere collects nothing."""
+    """(Le, pdf, t) of the sphere or disk met by the ray (o, d) at t between tmin and tmax; pdf 0 on a miss
+    (and for the delta point, which no ray meets). A ray from inside the sphere collects nothing."""
     r = rows[k, RADIUS]
     if r <= 0.0:
-        return ZERO3, 0.0
+        return ZERO3, 0.0, INF
     Le = col3(rows, k, LE)
     if rows[k, SOFT] != 0.0:
         c, r, n = _facing_disk(rows, k, o)
         t, cos_l, q = front_hit(o, d, c, n, tmin, tmax)
         if t < 0.0 or dot3(q, q) > r * r:
-            return ZERO3, 0.0
-        return Le, area_pdf(rows[k, AREA], t, cos_l)
+            return ZERO3, 0.0, INF
+        return Le, area_pdf(rows[k, AREA], t, cos_l), t
     c = sub3(col3(rows, k, POS), o)
     proj = dot3(d, c)
     c2 = dot3(c, c)
     perp2 = max(c2 - proj * proj, 0.0)
     if perp2 > r * r or c2 <= r * r:
-        return ZERO3, 0.0
+        return ZERO3, 0.0, INF
     t = proj - math.sqrt(max(r * r - perp2, 0.0))
     if not (t > tmin and t < tmax):
-        return ZERO3, 0.0
-    return Le, uniform_cone_pdf(max(sphere_one_minus_cos(r * r, c2), 1e-300))
+        return ZERO3, 0.0, INF
+    return Le, uniform_cone_pdf(max(sphere_one_minus_cos(r * r, c2), 1e-300)), t

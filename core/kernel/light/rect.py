@@ -10,7 +10,7 @@ import math
 from ..jit import njit
 from ..math import TWO_PI, add3, cross3, dot3, length3, madd3, neg3, normalize3, scale3, sub3
 from .area import area_pdf, area_sample, lamp_front_hit
-from .layout import AREA, DIR, EDGE_U, EDGE_V, LE, ORTHOGONAL, POS, ZERO3
+from .layout import AREA, DIR, EDGE_U, EDGE_V, INF, LE, ORTHOGONAL, POS, ZERO3
 from .row import col3, no_sample
 
 MIN_SOLID_ANGLE = 1e-3
@@ -102,10 +102,11 @@ def sample(rows, k, p, u0, u1):
 
 @njit
 def hit(rows, k, o, d, tmin, tmax):
-    """(Le, pdf) of the rectangle's front met by the ray (o, d) between tmin and tmax; pdf 0 on a miss."""
+    """(Le, pdf, t) of the rectangle's front met by the ray (o, d) at t between tmin and tmax; pdf 0 on a
+    miss."""
     t, cos_l, a, b = lamp_front_hit(rows, k, o, d, tmin, tmax)
     if t < 0.0 or abs(a) > 0.5 or abs(b) > 0.5:
-        return ZERO3, 0.0
+        return ZERO3, 0.0, INF
     _, S, use = _seen_from(rows, k, o)
     pdf = 1.0 / max(S, 1e-300) if use else area_pdf(rows[k, AREA], t, cos_l)
-    return col3(rows, k, LE), pdf
+    return col3(rows, k, LE), pdf, t

@@ -29,5 +29,5 @@ def sample(rows, k, p, u0, u1):
 
 @njit
 def hit(rows, k, o, d, tmin, tmax):
-    Le, pdf = point.hit(rows, k, o, d, tmin, tmax)
-    return scale3(Le, falloff(rows, k, neg3(d))), pdf
+    Le, pdf, t = point.hit(rows, k, o, d, tmin, tmax)
+    return scale3(Le, falloff(rows, k, neg3(d))), pdf, t

@@ -140,3 +140,25 @@ def background_context(ctx, d, ray):
         _put(ctx, slot, d)
     for slot in (CTX_N, CTX_NG, CTX_I):
         _put(ctx, slot, back)
+
+
+@njit
+def lamp_context(ctx, p, n, uv, d, t, ray):
+    """A lamp's context at its point p (in world space; for a sun its direction -d, as Cycles
+    places it), normal n and UV (light/surface.py), reached along d at distance t, as Cycles sets it
+    for a lamp's shader: the Light Path node's ray kinds all read 0 (Cycles evaluates lamps as
+    emission, for every ray alike), its ray length is t; generated and object coordinates are the
+    program's own (the lamp's transform at sync, applied to the position); no tangent."""
+    for k in range(ctx.shape[0]):
+        ctx[k] = 0.0
+    ctx[CTX_RAY_LENGTH] = t
+    ctx[CTX_RAY_DEPTH] = ray[rk.DEPTH]
+    ctx[CTX_DIFFUSE_DEPTH] = ray[rk.DIFFUSE_DEPTH]
+    ctx[CTX_GLOSSY_DEPTH] = ray[rk.GLOSSY_DEPTH]
+    ctx[CTX_TRANSMISSION_DEPTH] = ray[rk.TRANSMISSION_DEPTH]
+    ctx[CTX_TRANSPARENT_DEPTH] = ray[rk.TRANSPARENT_DEPTH]
+    _put(ctx, CTX_P, p)
+    for slot in (CTX_N, CTX_NG):
+        _put(ctx, slot, n)
+    _put(ctx, CTX_I, scale3(d, -1.0))
+    ctx[CTX_UV], ctx[CTX_UV + 1] = uv[0], uv[1]

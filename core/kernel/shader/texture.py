@@ -8,6 +8,7 @@ as Cycles does for images it keeps compressed as sRGB."""
 import math
 
 from ..jit import njit
+from ..math import map_to_sphere
 from .ops import N_TEX, TEX_HEIGHT, TEX_OFFSET, TEX_POOL, TEX_SRGB, TEX_WIDTH  # noqa: F401
 
 
@@ -151,17 +152,13 @@ def environment_uv(projection, d):
 @njit
 def projected_uv(projection, co):
     """Image coordinates of ``co`` by the Image Texture's projection (ops.PROJECT_*): flat (x, y), or
-    the texture space (0..1)^3 taken about its centre onto a sphere (u the azimuth from +Y turning
-    to -X, v from the -Z pole) or a tube about Z (v the height), as Cycles maps them."""
+    the texture space (0..1)^3 taken about its centre onto a sphere (math.map_to_sphere) or a tube
+    about Z (v the height), as Cycles maps them."""
     if projection == 0:
         return co[0], co[1]
     x, y, z = 2.0 * co[0] - 1.0, 2.0 * co[1] - 1.0, 2.0 * co[2] - 1.0
     if projection == 1:
-        r2 = x * x + y * y + z * z
-        if not r2 > 0.0:
-            return 0.0, 0.0
-        u = 0.0 if x == 0.0 and y == 0.0 else 0.5 - math.atan2(x, y) / (2.0 * math.pi)
-        return u, 1.0 - math.acos(min(max(z / math.sqrt(r2), -1.0), 1.0)) / math.pi
+        return map_to_sphere(x, y, z)
     r = math.sqrt(x * x + y * y)
     if not r > 0.0:
         return 0.0, 0.0
