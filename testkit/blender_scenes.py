@@ -669,7 +669,7 @@ def camera_lamps():
     return scene
 
 
-PHYSICAL_SKIES = ("MULTIPLE_SCATTERING", "SINGLE_SCATTERING")
+PHYSICAL_SKIES = ("MULTIPLE_SCATTERING", "SINGLE_SCATTERING", "NISHITA")     # NISHITA: Blender 4's
 
 
 def _sky_suns(scene):

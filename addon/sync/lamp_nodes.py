@@ -28,17 +28,19 @@ class _LampWalker(_WorldWalker):
     def warn(self, node, message, groups=()):
         self.log.warn(self.obj.name, message, node=self.title(node, groups))
 
+    @property
+    def infinite_rays(self):
+        return self.obj.data.type == "SUN"
+
     def object_rows(self, node=None):
         """The lamp's transform, a constant of its own program."""
         return self.b.const(*self.rows)
 
-    def val_ShaderNodeTexCoord(self, node, groups):
-        out = super().val_ShaderNodeTexCoord(node, groups)
-        lamp_space = lambda: (self.transform("WORLD", "OBJECT", "POINT", self.b.context(O.CTX_P, 3)), 3)  # noqa: E731
-        out["Generated"] = lamp_space
-        if getattr(node, "object", None) is None:
-            out["Object"] = lamp_space
-        return out
+    def coordinate(self, slot):
+        """Generated and Object: the position in the lamp's space (a texture's default Vector too)."""
+        if slot in (O.CTX_GENERATED, O.CTX_OBJECT):
+            return self.transform("WORLD", "OBJECT", "POINT", self.b.context(O.CTX_P, 3))
+        return super().coordinate(slot)
 
 
 def lamp_emission(obj, matrix_world, log, library=None):

@@ -40,6 +40,11 @@ class ValueCompiler:
 
     background = False
 
+    @property
+    def infinite_rays(self):
+        """The rays that reach this graph are of infinite length (Cycles' FLT_MAX: the world's)."""
+        return self.background
+
     def _init_values(self):
         self._outputs = {}                  # (node, groups, tap) -> {identifier: (register, width)}
         self._tap = 0
@@ -148,7 +153,11 @@ class ValueCompiler:
     def _vector_or(self, node, groups, slot, name="Vector"):
         """A texture's Vector input, or the context coordinate Cycles uses when it is unlinked, through
         the node's own Texture Mapping."""
-        return self._texture_mapping(node, self._in(node, groups, name, 3, default=lambda: self.b.context(slot, 3)))
+        return self._texture_mapping(node, self._in(node, groups, name, 3, default=lambda: self.coordinate(slot)))
+
+    def coordinate(self, slot):
+        """The register of the shading point's texture coordinate at context ``slot`` (3 wide)."""
+        return self.b.context(slot, 3)
 
     def _texture_mapping(self, node, vec):
         """Cycles' TextureMapping of a texture node (its sidebar's Texture Mapping): the matrix, and a
@@ -185,7 +194,7 @@ class ValueCompiler:
         b = self.b
         world = self.background
         other = getattr(node, "object", None)
-        out = {"Generated": self._context(O.CTX_GENERATED), "UV": self._context(O.CTX_UV),
+        out = {"Generated": lambda: (self.coordinate(O.CTX_GENERATED), 3), "UV": self._context(O.CTX_UV),
                "Reflection": self._reflection,
                "Normal": self._context(O.CTX_N) if world else
                lambda: (self.transform("WORLD", "OBJECT", "NORMAL", b.context(O.CTX_N, 3)), 3),
@@ -194,7 +203,7 @@ class ValueCompiler:
                "Window": lambda: (self.transform("WORLD", O.SPACE_WINDOW, "VECTOR" if world else "POINT",
                                                  b.context(O.CTX_P, 3)), 3)}
         if other is None:
-            out["Object"] = self._context(O.CTX_OBJECT)
+            out["Object"] = lambda: (self.coordinate(O.CTX_OBJECT), 3)
         elif not world:
             rows = b.const(*np.asarray(other.matrix_world, np.float64)[:3].ravel())
             out["Object"] = lambda: (self.transform("WORLD", "OBJECT", "POINT", b.context(O.CTX_P, 3), rows), 3)
@@ -401,8 +410,8 @@ class ValueCompiler:
         b = self.b
         vec = self._vector_or(node, groups, O.CTX_GENERATED)
         kind = sky.SKY_TYPES.get(node.sky_type)
-        if kind is None:        # Blender 4.x's Nishita: another table and sun disc than 5.x's Single Scattering
-            self.warn(node, f"sky type {enum_name(node, 'sky_type')} is not supported (Blender 5's four are)")
+        if kind is None:
+            self.warn(node, f"sky type {enum_name(node, 'sky_type')} is not supported")
             return {}
         table = -1
         if kind in (O.SKY_PREETHAM, O.SKY_HOSEK):
@@ -412,10 +421,10 @@ class ValueCompiler:
             block = (sky.preetham(direction, node.turbidity) if kind == O.SKY_PREETHAM
                      else sky.hosek(direction, node.turbidity, node.ground_albedo))
         else:
-            settings = (kind == O.SKY_MULTIPLE, bool(node.sun_disc), float(node.sun_size),
-                        float(node.sun_intensity), float(node.sun_elevation), float(node.sun_rotation),
-                        float(node.altitude), float(node.air_density), float(node.aerosol_density),
-                        float(node.ozone_density))
+            aerosol = node.aerosol_density if hasattr(node, "aerosol_density") else node.dust_density   # 4.x: Dust
+            settings = (kind, bool(node.sun_disc), float(node.sun_size), float(node.sun_intensity),
+                        float(node.sun_elevation), float(node.sun_rotation), float(node.altitude),
+                        float(node.air_density), float(aerosol), float(node.ozone_density))
             block, rgb = sky.atmosphere(*settings)
             pixels = np.ones(rgb.shape[:2] + (4,), np.float32)
             pixels[..., :3] = rgb
@@ -601,12 +610,12 @@ class ValueCompiler:
 
     def val_ShaderNodeLightFalloff(self, node, groups):
         """Cycles' Light Falloff: Strength times 1, the ray's length or its square, then times
-        r^2 / (Smooth + r^2); the world's rays (of infinite length) leave Strength as it is."""
+        r^2 / (Smooth + r^2); rays of infinite length (the world's, a sun's) leave Strength as it is."""
         b = self.b
         strength = self._in(node, groups, "Strength", 1)
-        if self.background:
+        smooth = self._in(node, groups, "Smooth", 1)        # read either way: it is handled, not ignored
+        if self.infinite_rays:
             return {name: (strength, 1) for name in ("Quadratic", "Linear", "Constant")}
-        smooth = self._in(node, groups, "Smooth", 1)
 
         def output(power):
             def compile_output():

@@ -65,11 +65,8 @@ class PathTracer:
         self.materials = MaterialTable(as_diffuse(scene.materials) if self.method.diffuse_only else scene.materials,
                                        threads=settings.threads)
         world = scene.background.program
-        graphs = list({id(lamp.emission): lamp.emission for lamp in scene.lights
-                       if lamp.emission is not None}.values())
+        graphs = emission.lamp_programs(scene.lights)
         self.shaders = self.materials.shaders(self.shift, world, graphs)
-        first = len(self.materials.materials) + (world is not None)
-        lamp_shaders = {id(g): first + i for i, g in enumerate(graphs)}
         geometry = tables.geometry(scene, embree_scene, self.shift, self.materials.needs)
         lamps = hard_lamps(scene.lights) if self.method.hard_lamps else None
         mode = settings.light_sampling
@@ -78,7 +75,8 @@ class PathTracer:
         self.lights = LightSet(scene, origin_shift, self.materials, lamps, tree=settings.use_light_tree,
                                estimate=emission.estimator(self.materials, self.shaders, geometry),
                                constant_world=mode == "LIGHTS",
-                               lamp_graphs=(lamp_shaders, emission.lamp_estimator(self.materials, self.shaders)))
+                               lamp_graphs=emission.lamp_graphs(self.materials, self.shaders, graphs,
+                                                                len(self.materials.materials) + (world is not None)))
         self.filter = PixelFilter(settings.filter_type, settings.filter_width)
         sampler = Sampler(settings.seed, settings.sampler)
         use_nee = mode != "BSDF" and self.lights.count > 0

@@ -9,6 +9,7 @@ from ..accel import offset_origin, shadow_rays
 from ..lights import LightSet
 from ..materials import MaterialTable, as_diffuse
 from ..settings import MAX_FORM_FACTOR_RAYS
+from ..shader import emission as emission_estimates
 from ..vecmath import dot
 from . import form_factors
 from .interpolate import SmoothRadiance
@@ -186,7 +187,12 @@ def solve(scene, settings, accel, origin_shift, should_stop=None, progress=None)
     ff = form_factors.estimate(patches, accel, settings.radiosity_rays, rng,
                                _ticker("form factors", should_stop, progress))
     t1 = time.perf_counter()
-    lamps = LightSet(scene, origin_shift, materials, triangles=False)
+    # A lamp whose node graph varies lights the patches at the graph's mean.
+    graphs = emission_estimates.lamp_programs(scene.lights)
+    shaders = materials.shaders(origin_shift, None, graphs) if graphs else None
+    lamps = LightSet(scene, origin_shift, materials, triangles=False,
+                     lamp_graphs=emission_estimates.lamp_graphs(materials, shaders, graphs, len(materials.materials))
+                     if graphs else None)
     direct = albedo / np.pi * lamp_irradiance(patches, lamps, accel, settings.radiosity_rays, rng,
                                               _ticker("lamps", should_stop, progress))
     t2 = time.perf_counter()

@@ -26,6 +26,17 @@ def estimator(materials, shaders, geometry):
     return estimate
 
 
+def lamp_programs(lights):
+    """The distinct programs of the lamps whose node graph varies (core/scene.py's ``emission``)."""
+    return list({id(lamp.emission): lamp.emission for lamp in lights if lamp.emission is not None}.values())
+
+
+def lamp_graphs(materials, shaders, programs, first):
+    """LightSet's ``lamp_graphs`` for ``programs``, placed in the Shaders table from index ``first``
+    on: {id of each program: its index}, and the estimator of their means."""
+    return {id(g): first + i for i, g in enumerate(programs)}, lamp_estimator(materials, shaders)
+
+
 def lamp_estimator(materials, shaders):
     """(tag, rows, ks) -> (K,) the mean of the node graph of each of lamps ks of a light table (its
     rows[k, SHADER] programs, in the kernels' Shaders table)."""

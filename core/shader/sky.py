@@ -6,7 +6,9 @@ them out, for the kernel half (kernel/shader/sky.py) to evaluate along each dire
 * Hosek and Wilkie (2012), its XYZ variant: nine coefficients per channel and the zenith radiance,
   quintic Bezier curves in (solar elevation / 90 degrees)^(1/3) between stored control points,
   linear in turbidity and ground albedo.
-* Single and multiple scattering (sky_atmosphere.py): a precomputed radiance table and the sun disc.
+* Single and multiple scattering (sky_atmosphere.py): a precomputed radiance table and the sun disc;
+  Blender 4's Nishita is the same single scattering in another table (the upper hemisphere only)
+  with another sun disc.
 
 The block the kernel reads: Preetham and Hosek (32 floats) the sun's phi and theta, the three
 channels' scales, then 9 coefficients per channel; the atmospheres (11) the
@@ -18,13 +20,14 @@ from functools import lru_cache
 import numpy as np
 
 from ..colorimetry import XYZ_TO_REC709
-from ..kernel.shader.ops import SKY_HOSEK, SKY_MULTIPLE, SKY_PREETHAM, SKY_SINGLE
+from ..kernel.shader.ops import SKY_HOSEK, SKY_MULTIPLE, SKY_NISHITA, SKY_PREETHAM, SKY_SINGLE
 from . import sky_atmosphere
 from .sky_tables import tables
 
 SKY_TYPES = {"PREETHAM": SKY_PREETHAM, "HOSEK_WILKIE": SKY_HOSEK, "SINGLE_SCATTERING": SKY_SINGLE,
-             "MULTIPLE_SCATTERING": SKY_MULTIPLE}
-TABLE_SIZE = (512, 256)            # the atmospheres' table, width x height (Cycles')
+             "MULTIPLE_SCATTERING": SKY_MULTIPLE, "NISHITA": SKY_NISHITA}
+TABLE_SIZE = {SKY_SINGLE: (512, 256), SKY_MULTIPLE: (512, 256), SKY_NISHITA: (512, 128)}   # width x height, Cycles'
+
 MIN_SUN_SIZE = 0.0005              # radians; Cycles' floor for the disc's angular diameter
 _XYZ_TO_RGB = np.array(XYZ_TO_REC709)
 
@@ -109,18 +112,18 @@ def sun_position(elevation, rotation):
 
 
 @lru_cache(maxsize=8)
-def atmosphere(multiple, sun_disc, sun_size, sun_intensity, elevation, rotation, altitude, air, aerosol,
-               ozone):
-    """(block, table) of a physical sky: the table (H, W, 3) in linear Rec.709, rows from the nadir
-    up. Cached: the viewport syncs the same sky again at each edit."""
+def atmosphere(kind, sun_disc, sun_size, sun_intensity, elevation, rotation, altitude, air, aerosol, ozone):
+    """(block, table) of a physical sky (SKY_SINGLE, SKY_MULTIPLE or SKY_NISHITA): the table (H, W, 3)
+    in linear Rec.709, rows upwards. Cached: the viewport syncs the same sky again at each edit."""
     elevation, rotation = sun_position(elevation, rotation)
     size = max(sun_size, MIN_SUN_SIZE)
-    w, h = TABLE_SIZE
-    if multiple:
+    w, h = TABLE_SIZE[kind]
+    if kind == SKY_MULTIPLE:
         xyz = sky_atmosphere.multiple_scattering_table(w, h, elevation, altitude, air, aerosol, ozone)
         bottom, top = sky_atmosphere.multiple_scattering_sun(elevation, size, altitude, air, aerosol, ozone)
     else:
-        xyz = sky_atmosphere.single_scattering_table(w, h, elevation, altitude, air, aerosol, ozone)
+        table = sky_atmosphere.nishita_table if kind == SKY_NISHITA else sky_atmosphere.single_scattering_table
+        xyz = table(w, h, elevation, altitude, air, aerosol, ozone)
         bottom, top = sky_atmosphere.single_scattering_sun(elevation, size, altitude, air, aerosol)
     block = np.concatenate([[elevation, rotation, size if sun_disc else -1.0, sun_intensity,
                              -sky_atmosphere.earth_angle(altitude)],

@@ -112,20 +112,34 @@ def _direction(lat, lon):
     return np.stack(np.broadcast_arrays(np.cos(lat) * np.cos(lon), np.cos(lat) * np.sin(lon), np.sin(lat)), axis=-1)
 
 
+def _sky_rows(lat, width, elevation, altitude, air, aerosol, ozone):
+    """(len(lat), width, 3) XYZ scattered once into the rows at latitudes ``lat``: the half of each row
+    from azimuth -pi computed, the other half its mirror image about the sun's azimuth."""
+    altitude = min(max(altitude, 1.0), _SINGLE_MAX_ALTITUDE)
+    half_w = width // 2
+    lon = 2.0 * np.pi / width * np.arange(half_w) - np.pi
+    d = _direction(np.asarray(lat)[:, None], lon[None, :]).reshape(-1, 3)
+    origin = np.array([0.0, 0.0, _EARTH + altitude])
+    xyz = _spectrum_to_xyz(_single_inscattering(d, _direction(elevation, 0.0), origin, np.array([air, aerosol, ozone])))
+    rows = np.zeros((len(lat), width, 3))
+    rows[:, :half_w] = xyz.reshape(len(lat), half_w, 3)
+    rows[:, width - half_w:] = rows[:, :half_w][:, ::-1]
+    return rows
+
+
+def nishita_table(width, height, elevation, altitude, air, dust, ozone):
+    """Blender 4's Nishita sky (the same single scattering): (height, width, 3) XYZ of the upper
+    hemisphere only, row y at latitude (pi/2 + half a row) (y / height)^2, from the horizon up."""
+    lat = (np.pi / 2.0 + np.pi / (4.0 * height)) * (np.arange(height) / height) ** 2
+    return _sky_rows(lat, width, elevation, altitude, air, dust, ozone)
+
+
 def single_scattering_table(width, height, elevation, altitude, air, aerosol, ozone):
     """(height, width, 3) XYZ: rows from the nadir up; below the horizon, the horizon's row faded."""
-    altitude = min(max(altitude, 1.0), _SINGLE_MAX_ALTITUDE)
-    half_w, half_h = width // 2, height // 2
-    sun = _direction(elevation, 0.0)
-    lat = _latitudes(np.arange(half_h, height), half_h)
-    lon = 2.0 * np.pi / width * np.arange(half_w) - np.pi
-    d = _direction(lat[:, None], lon[None, :]).reshape(-1, 3)
-    origin = np.array([0.0, 0.0, _EARTH + altitude])
-    xyz = _spectrum_to_xyz(_single_inscattering(d, sun, origin, np.array([air, aerosol, ozone])))
+    half_h = height // 2
     table = np.zeros((height, width, 3))
-    upper = xyz.reshape(height - half_h, half_w, 3)
-    table[half_h:, :half_w] = upper
-    table[half_h:, width - half_w:] = upper[:, ::-1]
+    table[half_h:] = _sky_rows(_latitudes(np.arange(half_h, height), half_h), width, elevation, altitude, air,
+                               aerosol, ozone)
     z = np.sin(_latitudes(np.arange(half_h), half_h))
     fade = np.where(z < 0.4, (1.0 - 2.5 * z) ** 3, 0.0)
     table[:half_h] = table[half_h][None] * fade[:, None, None]

@@ -34,3 +34,25 @@ def test_bpy42_renders_cornell_like_cycles(bpy42_python, tmp_path):
     t = block_ztest(0.5 * (d["img1"] + d["img2"]), 0.25 * (d["var1"] + d["var2"]),
                     0.5 * (ra + rb), two_seed_variance(ra, rb))
     assert t.passed(min_fraction=0.98, mean_tolerance=0.015), str(t)
+
+
+def test_bpy42_nishita_sky_is_cycles_sky(bpy42_python, tmp_path):
+    """Blender 4's default sky, Nishita (core/shader/sky.py), against Cycles 4.2 value for value in
+    every view of tests/blender/compat_sky.py (four wide views and the sun disc, four settings), with
+    test_sky_vs_cycles' claim: 99% of the pixels within 0.3% plus 2% of the change to the next pixel.
+    Another setting's sky breaks it (the claim can fail)."""
+    from ovtigre.testkit.probe import agreement
+    out = tmp_path / "sky.npz"
+    r = subprocess.run([str(bpy42_python), str(ROOT / "tests" / "blender" / "compat_sky.py"), str(out)],
+                       capture_output=True, text=True, timeout=1800)
+    assert r.returncode == 0, r.stderr[-3000:]
+    d = np.load(out)
+    assert str(d["version"]).startswith("4.2")
+    views = sorted({key.rsplit("/", 1)[0] for key in d.files if key.count("/") == 2})
+    assert len(views) == 20
+    for view in views:
+        cycles = d[f"{view}/CYCLES"]
+        assert cycles.max() > 0.0 or view.endswith(("/up", "/down")), f"{view}: Cycles renders it black"
+        within = agreement(d[f"{view}/OVTIGRE"], cycles, 3e-3)
+        assert within >= 0.99, f"{view}: {within:.3f} of the pixels agree"
+    assert agreement(d["default/towards/OVTIGRE"], d["every-parameter/towards/CYCLES"], 3e-3) < 0.5

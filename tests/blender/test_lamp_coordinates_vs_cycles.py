@@ -70,17 +70,11 @@ def _interior(*images):
 
 
 def _agreement(ours, cycles):
-    """The fraction of interior pixels within 0.5% of the value plus 2% of the change to the next pixel."""
-    change = np.zeros_like(cycles)
-    for axis in (0, 1):
-        step = np.abs(np.diff(cycles, axis=axis))
-        pad = [(0, 0)] * 3
-        pad[axis] = (0, 1)
-        change = np.maximum(change, np.pad(step, pad))
+    """(The fraction of interior pixels within the module's bound, their number.)"""
+    from ovtigre.testkit.probe import agreement
     inside = _interior(ours, cycles)
     # The floor: Cycles' float32 coordinates, a few 1e-7 of the lamp's distance, times its radiance.
-    ok = (np.abs(ours - cycles) <= 0.005 * np.abs(cycles) + 0.02 * change + 1e-4 * cycles.max()).all(axis=-1)
-    return float(ok[inside].mean()), int(inside.sum())
+    return agreement(ours, cycles, 0.005, floor=1e-4 * cycles.max(), where=inside), int(inside.sum())
 
 
 @pytest.mark.parametrize("output", OUTPUTS)

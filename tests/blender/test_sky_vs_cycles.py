@@ -13,7 +13,6 @@ atmospheres with their own float rounding: ours in float64, Cycles' in float32).
 higher, or a turbidity one higher, breaks that agreement at most pixels (the claim can fail)."""
 import math
 
-import numpy as np
 import pytest
 
 pytestmark = pytest.mark.blender
@@ -63,11 +62,8 @@ def _render(bpy, settings, rotation, lens, engine, tmp_path):
 
 def _agreement(ours, cycles):
     """The fraction of pixels within the bound of the module's claim."""
-    pad = np.pad(cycles, ((1, 1), (1, 1), (0, 0)), mode="edge")
-    change = np.max([np.abs(pad[1:-1, :-2] - cycles), np.abs(pad[1:-1, 2:] - cycles),
-                     np.abs(pad[:-2, 1:-1] - cycles), np.abs(pad[2:, 1:-1] - cycles)], axis=0)
-    bound = 0.02 * change + 3e-3 * np.abs(cycles) + 1e-7
-    return float((np.abs(ours - cycles) <= bound).all(axis=-1).mean())
+    from ovtigre.testkit.probe import agreement
+    return agreement(ours, cycles, 3e-3)
 
 
 def _views(settings):

@@ -493,3 +493,22 @@ def test_lamp_node_graphs_and_ray_visibility_are_named(bpy_module, scene):
     textured = sync_light(lamp, lamp.matrix_world, log)
     assert log.warnings == [] and core.emission is None and textured.emission is not None
     assert textured.emission.emission_varying and np.allclose(textured.power, plain)
+
+
+def test_a_suns_light_falloff_leaves_its_strength(bpy_module, scene):
+    """A sun's rays are of infinite length: each of Light Falloff's outputs is its Strength, smoothing
+    and all, as Cycles has it (the ray length would overflow), so the graph folds to a constant."""
+    from ovtigre.addon.sync import SyncLog
+    from ovtigre.addon.sync.lights import sync_light
+    from ovtigre.testkit import blender_scenes as bs
+    sun = bs._light(scene, "Noon", "SUN", energy=3.0)
+    sun.data.use_nodes = True
+    tree = sun.data.node_tree
+    plain = np.asarray(sync_light(sun, sun.matrix_world, SyncLog()).irradiance)
+    for output in ("Quadratic", "Linear", "Constant"):
+        fall = tree.nodes.new("ShaderNodeLightFalloff")
+        fall.inputs["Strength"].default_value, fall.inputs["Smooth"].default_value = 2.5, 0.5
+        tree.links.new(fall.outputs[output], tree.nodes["Emission"].inputs["Strength"])
+        log = SyncLog()
+        core = sync_light(sun, sun.matrix_world, log)
+        assert log.warnings == [] and core.emission is None and np.allclose(core.irradiance, 2.5 * plain), output

@@ -15,7 +15,7 @@ import numpy as np
 import pytest
 
 from ovtigre.core.colorimetry import XYZ_TO_REC709
-from ovtigre.core.kernel.shader.ops import SKY_PREETHAM
+from ovtigre.core.kernel.shader.ops import SKY_MULTIPLE, SKY_NISHITA, SKY_PREETHAM, SKY_SINGLE
 from ovtigre.core.kernel.shader.sky import sky_texture
 from ovtigre.core.shader import sky, sky_atmosphere
 from ovtigre.core.shader.sky_tables import tables
@@ -68,9 +68,10 @@ def test_a_sun_wound_past_the_zenith_is_where_blender_shows_it(elevation, rotati
     assert math.degrees(2.0 * math.pi - r) % 360.0 == pytest.approx(expected[1], abs=1e-9)
 
 
-@pytest.mark.parametrize("multiple", [True, False])
-def test_an_atmosphere_table_is_brightest_towards_the_sun(multiple):
-    block, table = sky.atmosphere(multiple, True, 0.0095, 1.0, math.radians(20), 0.0, 100.0, 1.0, 1.0, 1.0)
-    upper = table[table.shape[0] // 2:].sum(axis=-1)
+@pytest.mark.parametrize("kind", [SKY_MULTIPLE, SKY_SINGLE, SKY_NISHITA])
+def test_an_atmosphere_table_is_brightest_towards_the_sun(kind):
+    """Blender 4's Nishita table holds the upper hemisphere only."""
+    block, table = sky.atmosphere(kind, True, 0.0095, 1.0, math.radians(20), 0.0, 100.0, 1.0, 1.0, 1.0)
+    upper = (table if kind == SKY_NISHITA else table[table.shape[0] // 2:]).sum(axis=-1)
     assert abs(np.argmax(upper.max(axis=0)) + 0.5 - table.shape[1] / 2) <= 1.0
     assert block[2] == pytest.approx(0.0095) and block[5:].min() > 100.0 * table.max()

@@ -61,19 +61,23 @@ def _stepped_graph():
     return b.build()
 
 
-def _lamp_scene(lamp):
+def _lamp_scene(*lamps):
     v, t = _ground()
     return Scene(v, t, material_ids=np.zeros(2, np.int64), materials=[Material("Ground", diffuse=(RHO,) * 3)],
-                 lights=[lamp], camera=_camera())
+                 lights=list(lamps), camera=_camera())
 
 
-def _strip_lamp():
-    """The strip as an area lamp of radiance 1 times its graph's strength (power pi A)."""
+def _strip_lamp(graph, scale=1.0, mirrored=False):
+    """The strip as an area lamp of radiance ``scale`` times its ``graph``'s strength (power pi A
+    scale); ``mirrored``: its mirror image in x = 0 (the lamp's transform mirrored, and with it its
+    UV)."""
     (x0, x1), (y0, y1), z = STRIP["x"], STRIP["y"], STRIP["z"]
     m = np.eye(4)
     m[:3, 3] = ((x0 + x1) / 2, (y0 + y1) / 2, z)
+    if mirrored:
+        m = np.diag([-1.0, 1.0, 1.0, 1.0]) @ m
     area = (x1 - x0) * (y1 - y0)
-    return AreaLight(m, x1 - x0, y1 - y0, (np.pi * area,) * 3, emission=_stepped_graph())
+    return AreaLight(m, x1 - x0, y1 - y0, (np.pi * area * scale,) * 3, emission=graph)
 
 
 def _expected(n_sub=6, n_q=240):
@@ -122,9 +126,13 @@ def test_ground_lit_by_a_stepped_emitter_is_the_quadrature(mode, samples, expect
 
 
 @pytest.mark.parametrize("mode, samples", [("MIS", 256), ("LIGHTS", 256), ("BSDF", 4096)])
-def test_an_area_lamp_stepped_by_its_graph_is_the_quadrature(mode, samples, expected):
-    """Light samples evaluate the graph at their point, BSDF rays where they meet the lamp."""
-    _holds(_lamp_scene(_strip_lamp()), mode, samples, expected)
+def test_area_lamps_stepped_by_their_graphs_are_the_quadrature(mode, samples, expected):
+    """Light samples evaluate the graph at their point, BSDF rays where they meet the lamp. Beside
+    the strip lamp, its mirror image three times as bright: the pick weighs each lamp by its graph's
+    mean (LE scaled), and the MIS weights must use the same probabilities as the light samples."""
+    graph = _stepped_graph()
+    _holds(_lamp_scene(_strip_lamp(graph), _strip_lamp(graph, 3.0, mirrored=True)), mode, samples,
+           expected + 3.0 * expected[:, ::-1])
 
 
 def test_light_falloff_constant_undoes_the_inverse_square():

@@ -11,7 +11,7 @@ along d (from the viewer to the lamp), as Cycles sets them for a lamp's shader:
 import math
 
 from ..jit import njit
-from ..math import dot3, map_to_sphere, neg3, normalize3, sub3
+from ..math import dot3, map_to_sphere, neg3, normalize3, sub3, to_local
 from .layout import (
     DIR,
     EDGE_U,
@@ -33,7 +33,7 @@ from .row import col3
 @njit(inline="always")
 def _local(rows, k, v):
     """Direction v in lamp k's own axes."""
-    return (dot3(col3(rows, k, LOCAL), v), dot3(col3(rows, k, LOCAL + 3), v), dot3(col3(rows, k, LOCAL + 6), v))
+    return to_local(v, col3(rows, k, LOCAL), col3(rows, k, LOCAL + 3), col3(rows, k, LOCAL + 6))
 
 
 @njit

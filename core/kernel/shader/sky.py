@@ -6,7 +6,7 @@ import math
 
 from ...colorimetry import XYZ_TO_REC709
 from ..jit import njit
-from .ops import SKY_HOSEK, SKY_PREETHAM, SKY_SINGLE
+from .ops import SKY_HOSEK, SKY_NISHITA, SKY_PREETHAM, SKY_SINGLE
 from .texture import image_lookup
 
 _M = XYZ_TO_REC709
@@ -98,8 +98,48 @@ def _atmosphere(reg, p, d, tex_info, tex_bytes, tex_floats, tex):
 
 
 @njit
+def _nishita(reg, p, d, tex_info, tex_bytes, tex_floats, tex):
+    """Blender 4's Nishita sky: above the horizon, the sun disc in place of the sky (its colour from
+    its lowest to its highest point, or where it is setting from the horizon to its top), else the
+    table of the upper hemisphere; below it, the horizon's row fading out by 0.4 down."""
+    sun_elevation, sun_rotation, diameter, intensity = reg[p], reg[p + 1], reg[p + 2], reg[p + 3]
+    u = (-math.atan2(d[1], d[0]) - math.pi / 2.0 + sun_rotation) / (2.0 * math.pi)
+    u -= math.floor(u)
+    if d[2] < 0.0:
+        if d[2] < -0.4:
+            return 0.0, 0.0, 0.0
+        fade = (1.0 + 2.5 * d[2]) ** 3
+        tr, tg, tb, _ = image_lookup(tex_info, tex_bytes, tex_floats, tex, u, -0.5, 1, 1)
+        return max(tr * fade, 0.0), max(tg * fade, 0.0), max(tb * fade, 0.0)
+    elevation = math.pi / 2.0 - _acos(d[2])
+    half = 0.5 * diameter
+    if diameter >= 0.0:
+        ce = math.cos(sun_elevation)
+        sx, sy, sz = -ce * math.sin(sun_rotation), ce * math.cos(sun_rotation), math.sin(sun_elevation)
+        minus = math.sqrt((d[0] - sx) ** 2 + (d[1] - sy) ** 2 + (d[2] - sz) ** 2)
+        plus = math.sqrt((d[0] + sx) ** 2 + (d[1] + sy) ** 2 + (d[2] + sz) ** 2)
+        angle = 2.0 * math.atan2(minus, plus)
+        if angle < half:
+            if sun_elevation - half > 0.0:
+                t = (elevation - sun_elevation) / diameter + 0.5
+            elif sun_elevation + half > 0.0:
+                t = elevation / (sun_elevation + half)
+            else:
+                return 0.0, 0.0, 0.0
+            k = intensity * (1.0 - 0.6 * (1.0 - math.sqrt(1.0 - (angle / half) ** 2)))
+            return (max((reg[p + 5] + (reg[p + 8] - reg[p + 5]) * t) * k, 0.0),
+                    max((reg[p + 6] + (reg[p + 9] - reg[p + 6]) * t) * k, 0.0),
+                    max((reg[p + 7] + (reg[p + 10] - reg[p + 7]) * t) * k, 0.0))
+    v = math.sqrt(max(elevation, 0.0) * 2.0 / math.pi)     # more rows towards the horizon
+    tr, tg, tb, _ = image_lookup(tex_info, tex_bytes, tex_floats, tex, u, v, 1, 1)
+    return max(tr, 0.0), max(tg, 0.0), max(tb, 0.0)
+
+
+@njit
 def sky_texture(kind, reg, p, d, tex_info, tex_bytes, tex_floats, tex):
     """The sky's radiance (linear Rec.709) along d, the block at reg[p:]."""
+    if kind == SKY_NISHITA:
+        return _nishita(reg, p, d, tex_info, tex_bytes, tex_floats, tex)
     if kind >= SKY_SINGLE:
         return _atmosphere(reg, p, d, tex_info, tex_bytes, tex_floats, tex)
     if kind == SKY_PREETHAM or kind == SKY_HOSEK:
