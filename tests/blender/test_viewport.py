@@ -114,6 +114,28 @@ def test_a_transform_converts_no_mesh_and_a_lamp_edit_touches_only_lamps(live):
     assert session.renderer.embree_scene is accelerator
 
 
+def test_a_node_group_edit_exports_the_lamps_whose_graph_uses_it(live):
+    """A lamp's node graph may use a node group (or an image): editing it exports the lamps again."""
+    bpy, scene, session, view = live
+    lamp = scene.objects["Light"].data
+    lamp.use_nodes = True
+    group = bpy.data.node_groups.new("Dimmer", "ShaderNodeTree")
+    group.interface.new_socket("Level", in_out="OUTPUT", socket_type="NodeSocketFloat")
+    level = group.nodes.new("ShaderNodeValue")
+    level.outputs[0].default_value = 1.0
+    group.links.new(level.outputs[0], group.nodes.new("NodeGroupOutput").inputs[0])
+    tree = lamp.node_tree
+    node = tree.nodes.new("ShaderNodeGroup")
+    node.node_tree = group
+    _edit(bpy, lambda: tree.links.new(node.outputs[0], tree.nodes["Emission"].inputs["Strength"]))
+    session.wait(samples=1, timeout=WAIT)
+    exports, power = dict(session.export.exports), np.asarray(session.renderer.scene.lights[0].power)
+    _edit(bpy, lambda: setattr(level.outputs[0], "default_value", 0.25))
+    assert session.export.exports["lights"] == exports["lights"] + 1
+    session.wait(samples=1, timeout=WAIT)
+    assert np.allclose(session.renderer.scene.lights[0].power, 0.25 * power)
+
+
 def test_accumulated_passes_converge_to_the_final_render(bpy_module, tmp_path):
     """The viewport through the scene camera at the render's size, against an F12 render of another
     seed: the same picture within noise (both variances from each pixel's own samples)."""
