@@ -47,8 +47,8 @@ def test_a_dimmer_lamp_in_ovtigre_differs(bpy_module, tmp_path, monkeypatch):
     from ovtigre.testkit import blender_scenes as bs
     original = export.sync_light
 
-    def dimmer(obj, matrix, log, groups=None):
-        light = original(obj, matrix, log, groups)
+    def dimmer(*args, **kwargs):
+        light = original(*args, **kwargs)
         light.power = tuple(0.9 * np.asarray(light.power))
         return light
     monkeypatch.setattr(export, "sync_light", dimmer)
