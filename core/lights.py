@@ -89,9 +89,9 @@ class LightSet:
         ``lamp_graphs``: (the lamp_shaders of light_table.build, and (tag, rows, lamp rows) -> the
         mean of each one's graph, core/shader/emission.lamp_estimator), for lamps whose node graph
         varies; without it they emit their power alone."""
-        shaders, lamp_estimate = lamp_graphs or (None, None)
+        lamp_shaders, lamp_estimate = lamp_graphs or (None, None)
         self.table = t = light_table.build(scene, origin_shift, materials, lamps, triangles, estimate,
-                                           constant_world, shaders)
+                                           constant_world, lamp_shaders)
         graphs = np.flatnonzero(t.rows[:, SHADER] >= 0)
         if len(graphs):
             # The pick weighs such a lamp by its graph's mean (kernel/integrator/lamp_emission.py).

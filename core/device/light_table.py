@@ -152,12 +152,8 @@ def _lamp_axes(row, lamp):
     """The rows of the inverse of the lamp's 3x3 transform (the identity without one): the axes a
     varying node graph's UV is taken in (kernel/light/surface.py)."""
     m = getattr(lamp, "matrix", None)
-    a = np.eye(3) if m is None else np.asarray(m, np.float64)[:3, :3]
-    try:
-        inverse = np.linalg.inv(a)
-    except np.linalg.LinAlgError:        # a lamp scaled to 0 on an axis: that axis reads 0
-        inverse = np.linalg.pinv(a)
-    row[L.LOCAL:L.LOCAL + 9] = inverse.ravel()
+    # The pseudo-inverse: a lamp scaled to 0 on an axis reads 0 along it.
+    row[L.LOCAL:L.LOCAL + 9] = np.linalg.pinv(np.eye(3) if m is None else np.asarray(m, np.float64)[:3, :3]).ravel()
 
 
 def build(scene, origin_shift, materials, lamps=None, triangles=True, estimate=None, constant_world=True,
@@ -195,7 +191,7 @@ def build(scene, origin_shift, materials, lamps=None, triangles=True, estimate=N
     tag = np.zeros(len(names), np.int64)
     for k, (lamp, name) in enumerate(ordered):
         rows[k, L.GROUP] = lamp.light_group
-        rows[k, L.SHADER] = (lamp_shaders or {}).get(id(lamp.emission), -1) if lamp.emission is not None else -1
+        rows[k, L.SHADER] = (lamp_shaders or {}).get(id(lamp.emission), -1)
         _lamp_axes(rows[k], lamp)
         rows[k, L.NO_SHADOW] = 0.0 if lamp.cast_shadow else 1.0
         rows[k, L.NO_MIS] = 0.0 if lamp.use_mis else 1.0

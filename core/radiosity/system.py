@@ -189,10 +189,9 @@ def solve(scene, settings, accel, origin_shift, should_stop=None, progress=None)
     t1 = time.perf_counter()
     # A lamp whose node graph varies lights the patches at the graph's mean.
     graphs = emission_estimates.lamp_programs(scene.lights)
-    shaders = materials.shaders(origin_shift, None, graphs) if graphs else None
-    lamps = LightSet(scene, origin_shift, materials, triangles=False,
-                     lamp_graphs=emission_estimates.lamp_graphs(materials, shaders, graphs, len(materials.materials))
-                     if graphs else None)
+    lamp_graphs = (emission_estimates.lamp_graphs(materials, materials.shaders(origin_shift, None, graphs), graphs,
+                                                  len(materials.materials)) if graphs else None)
+    lamps = LightSet(scene, origin_shift, materials, triangles=False, lamp_graphs=lamp_graphs)
     direct = albedo / np.pi * lamp_irradiance(patches, lamps, accel, settings.radiosity_rays, rng,
                                               _ticker("lamps", should_stop, progress))
     t2 = time.perf_counter()

@@ -27,7 +27,6 @@ from .sky_tables import tables
 SKY_TYPES = {"PREETHAM": SKY_PREETHAM, "HOSEK_WILKIE": SKY_HOSEK, "SINGLE_SCATTERING": SKY_SINGLE,
              "MULTIPLE_SCATTERING": SKY_MULTIPLE, "NISHITA": SKY_NISHITA}
 TABLE_SIZE = {SKY_SINGLE: (512, 256), SKY_MULTIPLE: (512, 256), SKY_NISHITA: (512, 128)}   # width x height, Cycles'
-
 MIN_SUN_SIZE = 0.0005              # radians; Cycles' floor for the disc's angular diameter
 _XYZ_TO_RGB = np.array(XYZ_TO_REC709)
 

@@ -69,6 +69,32 @@ def _analytic(kind, reg, p, d):
     return r * _HOSEK_SCALE, g * _HOSEK_SCALE, b * _HOSEK_SCALE
 
 
+@njit(inline="always")
+def _sun_angle(sun_elevation, sun_rotation, d):
+    """The angle between d and the sun (atan2 of the chord lengths: precise near 0)."""
+    ce = math.cos(sun_elevation)
+    sx, sy, sz = -ce * math.sin(sun_rotation), ce * math.cos(sun_rotation), math.sin(sun_elevation)
+    minus = math.sqrt((d[0] - sx) ** 2 + (d[1] - sy) ** 2 + (d[2] - sz) ** 2)
+    plus = math.sqrt((d[0] + sx) ** 2 + (d[1] + sy) ** 2 + (d[2] + sz) ** 2)
+    return 2.0 * math.atan2(minus, plus)
+
+
+@njit(inline="always")
+def _disc(reg, p, t, angle, half, intensity):
+    """The limb-darkened disc at ``angle`` from its centre: its colour t of the way from its lowest
+    point (reg[p + 5:]) to its highest (reg[p + 8:])."""
+    k = intensity * (1.0 - 0.6 * (1.0 - math.sqrt(1.0 - (angle / half) ** 2)))
+    return ((reg[p + 5] + (reg[p + 8] - reg[p + 5]) * t) * k, (reg[p + 6] + (reg[p + 9] - reg[p + 6]) * t) * k,
+            (reg[p + 7] + (reg[p + 10] - reg[p + 7]) * t) * k)
+
+
+@njit(inline="always")
+def _table_u(d, sun_rotation):
+    """The table's column coordinate of d: the azimuth from the sun's."""
+    u = (-math.atan2(d[1], d[0]) - math.pi / 2.0 + sun_rotation) / (2.0 * math.pi)
+    return u - math.floor(u)
+
+
 @njit
 def _atmosphere(reg, p, d, tex_info, tex_bytes, tex_floats, tex):
     """A physical sky: the sun disc (limb-darkened, its colour from its lowest to its highest
@@ -77,23 +103,12 @@ def _atmosphere(reg, p, d, tex_info, tex_bytes, tex_floats, tex):
     elevation = math.pi / 2.0 - _acos(d[2])
     r = g = b = 0.0
     if diameter >= 0.0 and elevation > earth:
-        ce = math.cos(sun_elevation)
-        sx, sy, sz = -ce * math.sin(sun_rotation), ce * math.cos(sun_rotation), math.sin(sun_elevation)
-        minus = math.sqrt((d[0] - sx) ** 2 + (d[1] - sy) ** 2 + (d[2] - sz) ** 2)
-        plus = math.sqrt((d[0] + sx) ** 2 + (d[1] + sy) ** 2 + (d[2] + sz) ** 2)
-        angle = 2.0 * math.atan2(minus, plus)
+        angle = _sun_angle(sun_elevation, sun_rotation, d)
         half = 0.5 * diameter
         if angle < half:
-            t = (elevation - sun_elevation) / diameter + 0.5
-            limb = 1.0 - 0.6 * (1.0 - math.sqrt(1.0 - (angle / half) ** 2))
-            k = intensity * limb
-            r = (reg[p + 5] + (reg[p + 8] - reg[p + 5]) * t) * k
-            g = (reg[p + 6] + (reg[p + 9] - reg[p + 6]) * t) * k
-            b = (reg[p + 7] + (reg[p + 10] - reg[p + 7]) * t) * k
-    u = (-math.atan2(d[1], d[0]) - math.pi / 2.0 + sun_rotation) / (2.0 * math.pi)
-    u -= math.floor(u)
+            r, g, b = _disc(reg, p, (elevation - sun_elevation) / diameter + 0.5, angle, half, intensity)
     v = math.copysign(math.sqrt(abs(elevation) * 2.0 / math.pi), elevation) * 0.5 + 0.5
-    tr, tg, tb, _ = image_lookup(tex_info, tex_bytes, tex_floats, tex, u, v, 1, 1)
+    tr, tg, tb, _ = image_lookup(tex_info, tex_bytes, tex_floats, tex, _table_u(d, sun_rotation), v, 1, 1)
     return max(r + tr, 0.0), max(g + tg, 0.0), max(b + tb, 0.0)
 
 
@@ -103,8 +118,7 @@ def _nishita(reg, p, d, tex_info, tex_bytes, tex_floats, tex):
     its lowest to its highest point, or where it is setting from the horizon to its top), else the
     table of the upper hemisphere; below it, the horizon's row fading out by 0.4 down."""
     sun_elevation, sun_rotation, diameter, intensity = reg[p], reg[p + 1], reg[p + 2], reg[p + 3]
-    u = (-math.atan2(d[1], d[0]) - math.pi / 2.0 + sun_rotation) / (2.0 * math.pi)
-    u -= math.floor(u)
+    u = _table_u(d, sun_rotation)
     if d[2] < 0.0:
         if d[2] < -0.4:
             return 0.0, 0.0, 0.0
@@ -114,11 +128,7 @@ def _nishita(reg, p, d, tex_info, tex_bytes, tex_floats, tex):
     elevation = math.pi / 2.0 - _acos(d[2])
     half = 0.5 * diameter
     if diameter >= 0.0:
-        ce = math.cos(sun_elevation)
-        sx, sy, sz = -ce * math.sin(sun_rotation), ce * math.cos(sun_rotation), math.sin(sun_elevation)
-        minus = math.sqrt((d[0] - sx) ** 2 + (d[1] - sy) ** 2 + (d[2] - sz) ** 2)
-        plus = math.sqrt((d[0] + sx) ** 2 + (d[1] + sy) ** 2 + (d[2] + sz) ** 2)
-        angle = 2.0 * math.atan2(minus, plus)
+        angle = _sun_angle(sun_elevation, sun_rotation, d)
         if angle < half:
             if sun_elevation - half > 0.0:
                 t = (elevation - sun_elevation) / diameter + 0.5
@@ -126,10 +136,8 @@ def _nishita(reg, p, d, tex_info, tex_bytes, tex_floats, tex):
                 t = elevation / (sun_elevation + half)
             else:
                 return 0.0, 0.0, 0.0
-            k = intensity * (1.0 - 0.6 * (1.0 - math.sqrt(1.0 - (angle / half) ** 2)))
-            return (max((reg[p + 5] + (reg[p + 8] - reg[p + 5]) * t) * k, 0.0),
-                    max((reg[p + 6] + (reg[p + 9] - reg[p + 6]) * t) * k, 0.0),
-                    max((reg[p + 7] + (reg[p + 10] - reg[p + 7]) * t) * k, 0.0))
+            r, g, b = _disc(reg, p, t, angle, half, intensity)
+            return max(r, 0.0), max(g, 0.0), max(b, 0.0)
     v = math.sqrt(max(elevation, 0.0) * 2.0 / math.pi)     # more rows towards the horizon
     tr, tg, tb, _ = image_lookup(tex_info, tex_bytes, tex_floats, tex, u, v, 1, 1)
     return max(tr, 0.0), max(tg, 0.0), max(tb, 0.0)
