@@ -17,3 +17,7 @@ e, e_avg = microfacet.compute_glass_albedo_tables(n=128, n_avg=64, m_avg=48)
 np.savez(microfacet._GLASS_FILE, e=e, e_avg=e_avg)
 print(f"wrote {microfacet._GLASS_FILE} E {e.shape}, E_avg {e_avg.shape}; E_avg(r=1, IOR 1.5 side) ~ "
       f"{glass_albedo(e, e_avg, 1.0, 1.0, 1.5)[1]:.4f}")
+
+blend = microfacet.compute_fresnel_blend_table(n=96)
+np.save(microfacet._BLEND_FILE, blend.astype(np.float32))
+print(f"wrote {microfacet._BLEND_FILE} {blend.shape}")

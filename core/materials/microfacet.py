@@ -4,7 +4,8 @@ quadrature.py; the lobe math itself is in core/kernel/closure/microfacet.py).
 
 ``fresnel_blend`` is what Cycles' Principled BSDF uses to estimate the albedo of its dielectric
 specular layer (the amount the diffuse below is attenuated by): the mean, over visible normals, of the
-position of F(wo.h) between F0 and 1. ``GlassAlbedoTable`` holds rough glass's albedo on Cycles'
+position of F(wo.h) between F0 and 1; ``FresnelBlendTable`` stores it for IORs 1..3 at the
+programmed layers' roughness nodes. ``GlassAlbedoTable`` holds rough glass's albedo on Cycles'
 16^3 grid of (roughness, mu, F0^(1/4)) for its multiscatter glass.
 """
 from functools import lru_cache
@@ -18,6 +19,8 @@ _TABLE_N = 32
 _TABLE_FILE = Path(__file__).with_name("ggx_albedo.npy")      # written by tools/make_tables.py
 _GLASS_N = 16
 _GLASS_FILE = Path(__file__).with_name("ggx_glass_albedo.npz")   # written by tools/make_tables.py
+_BLEND_R, _BLEND_Z, _BLEND_MU, _BLEND_MAX_IOR = 17, 65, 64, 3.0
+_BLEND_FILE = Path(__file__).with_name("fresnel_blend.npy")   # written by tools/make_tables.py
 
 
 def f0_from_ior(eta):
@@ -87,14 +90,74 @@ class AlbedoTable:
         return cls._avg
 
 
+def blend_mu_nodes(n_mu=_BLEND_MU):
+    """The mu nodes of a Fresnel-blend curve, uniform on [0, 1], the first at 1e-4."""
+    return np.maximum(np.linspace(0.0, 1.0, n_mu), 1e-4)
+
+
+def blend_table_grid():
+    """The (roughness, z = F0^(1/4)) nodes of the Fresnel-blend table: the roughness nodes of the
+    programmed layers' curves (i / 16, core/shader/tables.py), and 65 z from IOR 1 to IOR 3."""
+    return np.linspace(0.0, 1.0, _BLEND_R), np.linspace(0.0, f0_from_ior(_BLEND_MAX_IOR) ** 0.25, _BLEND_Z)
+
+
+def compute_fresnel_blend_table(n=96):
+    """fresnel_blend on the (roughness, z, mu) grid: (17, 65, 64)."""
+    r, z = blend_table_grid()
+    rr, zz, mm = np.meshgrid(r, z, blend_mu_nodes(), indexing="ij")
+    return fresnel_blend(mm.ravel(), (rr * rr).ravel(), ior_from_f0(zz ** 4).ravel(), n).reshape(rr.shape)
+
+
+class FresnelBlendTable:
+    """fresnel_blend over (roughness node, z = F0^(1/4), mu), so that a programmed layer's 17 curves
+    cost a lookup instead of 17 quadratures of 96^2 visible normals per mu node (about 1.1 s). Linear
+    in z: the clip at 0 in the integrand puts kinks in z at low roughness, where a cubic overshoots.
+    Within IOR 1..3 it is within 3e-4 of the quadrature, below the quadrature's own error at
+    n = 96 (up to 8e-4 against n = 384 at low roughness)."""
+    _table = None
+
+    @classmethod
+    def table(cls):
+        if cls._table is None:
+            t = np.load(_BLEND_FILE) if _BLEND_FILE.exists() else None
+            cls._table = t if t is not None and t.shape == (_BLEND_R, _BLEND_Z, _BLEND_MU) else None
+        return cls._table
+
+    @classmethod
+    def curves(cls, eta):
+        """(17, 64): the curves at every roughness node for this eta; None without the table or
+        outside it (eta below 1 or above 3: past 3 the Brewster dip's kink in z is too sharp for
+        its spacing at low roughness)."""
+        t = cls.table()
+        if t is None or not 1.0 <= eta <= _BLEND_MAX_IOR:
+            return None
+        _, z = blend_table_grid()
+        x = min(f0_from_ior(eta) ** 0.25 / z[-1], 1.0) * (_BLEND_Z - 1)
+        i = min(int(x), _BLEND_Z - 2)
+        f = x - i
+        return (1.0 - f) * t[:, i] + f * t[:, i + 1]
+
+
 @lru_cache(maxsize=1024)
-def fresnel_blend_curve(roughness, eta, n_mu=64, n=96):
-    """fresnel_blend at n_mu mu nodes, uniform on [0, 1] (the first at 1e-4): (nodes, s), read-only.
-    (n = 96 keeps the quadrature's error, largest at grazing mu, near 1e-4.)"""
-    mu = np.maximum(np.linspace(0.0, 1.0, n_mu), 1e-4)
+def fresnel_blend_curve(roughness, eta, n_mu=_BLEND_MU, n=96):
+    """fresnel_blend at n_mu mu nodes (blend_mu_nodes): (nodes, s), read-only. (n = 96 keeps the
+    quadrature's error, largest at grazing mu, near 1e-4.)"""
+    mu = blend_mu_nodes(n_mu)
     s = fresnel_blend(mu, np.full(n_mu, roughness * roughness), np.full(n_mu, eta), n)
     mu.flags.writeable = s.flags.writeable = False
     return mu, s
+
+
+@lru_cache(maxsize=256)
+def fresnel_blend_curves(eta):
+    """fresnel_blend_curve at each of the table's roughness nodes for this eta, (17, 64), read-only:
+    from the table, or by quadrature where it does not hold eta."""
+    s = FresnelBlendTable.curves(eta)
+    if s is None:
+        s = np.stack([fresnel_blend_curve(float(r), eta)[1] for r in blend_table_grid()[0]])
+    s = np.array(s, np.float64)
+    s.flags.writeable = False
+    return s
 
 
 def ior_from_f0(f0):

@@ -22,7 +22,7 @@ from ..kernel.shader import ops as O
 from ..kernel.shader.layout import SPACE_CAMERA, Shaders, Shading
 from .library import ShaderLibrary
 
-LAYER_ROUGHNESS_NODES = 17          # the layer's blend curves at roughness i / 16
+LAYER_ROUGHNESS_NODES = 17          # the layer's blend curves at roughness i / 16 (materials.microfacet)
 
 
 def defaults_row():
@@ -94,9 +94,8 @@ def scratch(shaders, closures=None):
 def _layer_blend(programs):
     """Per programmed material that can have a specular layer or a coat, each one's Fresnel-blend
     curve at each roughness node, for its IOR where nothing varies."""
-    from ..materials.microfacet import fresnel_blend_curve
-    n_mu = len(fresnel_blend_curve(0.5, 1.5)[0])
-    out = np.zeros((len(programs), 2, LAYER_ROUGHNESS_NODES if any(programs) else 1, n_mu))
+    from ..materials.microfacet import blend_mu_nodes, fresnel_blend_curves
+    out = np.zeros((len(programs), 2, LAYER_ROUGHNESS_NODES if any(programs) else 1, len(blend_mu_nodes())))
     for i, p in enumerate(programs):
         layers = [] if p is None else [(lay, col) for lay, bit, col in ((LAYER_SPECULAR, SPECULAR, S_ETA),
                                                                       (LAYER_COAT, COAT, K_ETA)) if p.may_add(bit)]
@@ -104,8 +103,7 @@ def _layer_blend(programs):
             continue
         row, _, _ = evaluate(p)
         for layer, col in layers:
-            for k, r in enumerate(np.linspace(0.0, 1.0, LAYER_ROUGHNESS_NODES)):
-                out[i, layer, k] = fresnel_blend_curve(float(r), float(row[col]))[1]
+            out[i, layer] = fresnel_blend_curves(float(row[col]))
     return out
 
 

@@ -166,6 +166,20 @@ def test_stored_albedo_table_matches_quadrature():
         assert abs(t[i, j] - mf.single_scatter_albedo([mu[i]], [r[j] ** 2], n=64)[0]) < 2e-3
 
 
+@pytest.mark.parametrize("ior", [1.02, 1.33, 1.5, 1.77, 2.42, 2.95])
+def test_fresnel_blend_table_matches_quadrature(ior):
+    """The stored Fresnel-blend curves, linear between IOR nodes, agree with the quadrature they
+    replace at every roughness node within 5e-4: below that quadrature's own error at n = 96 (up to
+    8e-4 against n = 384 at low roughness). IORs past the table's 3 are the quadrature's."""
+    r, _ = mf.blend_table_grid()
+    table = mf.FresnelBlendTable.curves(ior)
+    assert table is not None
+    quadrature = np.stack([mf.fresnel_blend_curve(float(x), ior)[1] for x in r])
+    assert np.abs(table - quadrature).max() <= 5e-4, np.abs(table - quadrature).max()
+    assert mf.FresnelBlendTable.curves(3.5) is None and mf.FresnelBlendTable.curves(0.9) is None
+    np.testing.assert_array_equal(mf.fresnel_blend_curves(3.5)[4], mf.fresnel_blend_curve(0.25, 3.5)[1])
+
+
 @pytest.mark.parametrize("mu", [0.9, 0.3])
 def test_translucent_sampler_and_furnace(mu):
     """Lambertian transmission: the samples go below, cosine-distributed (chi^2 against the pdf eval

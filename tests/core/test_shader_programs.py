@@ -249,7 +249,7 @@ def test_a_layer_whose_weight_is_zero_at_the_neutral_point_keeps_its_ior_for_its
     point reads it: a coat weight that is 0 there (a mask) must still leave the IOR (2.0) in the row,
     not the default 1.5."""
     from ovtigre.core.kernel.closure.layout import COAT, COLUMNS, LAYER_COAT
-    from ovtigre.core.materials.microfacet import fresnel_blend_curve
+    from ovtigre.core.materials.microfacet import fresnel_blend_curves
     from ovtigre.core.shader import tables
     b = ProgramBuilder(ShaderLibrary())
     p = b.context(O.CTX_P, 3)
@@ -259,6 +259,5 @@ def test_a_layer_whose_weight_is_zero_at_the_neutral_point_keeps_its_ior_for_its
            b.const(1.0))
     program = b.build()
     sh = tables.table([program], program.library)
-    r = np.linspace(0.0, 1.0, tables.LAYER_ROUGHNESS_NODES)
-    for k in (0, 4, 16):
-        np.testing.assert_allclose(sh.layer_blend[0, LAYER_COAT, k], fresnel_blend_curve(float(r[k]), 2.0)[1])
+    np.testing.assert_allclose(sh.layer_blend[0, LAYER_COAT], fresnel_blend_curves(2.0))
+    assert np.abs(fresnel_blend_curves(2.0) - fresnel_blend_curves(1.5)).max() > 0.01
