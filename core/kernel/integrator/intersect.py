@@ -54,7 +54,7 @@ def intersect(geo, o, d, tmin, tmax, ray):
     return prim, t + travelled, u, v
 
 
-@njit
+@njit(inline="always")
 def surface(geo, prim, u, v, d):
     """The hit's float32 point, unit geometric and shading normals facing the incoming ray d, the
     lifted origin for shadow rays, and whether the ray arrived on the front (entering) side.

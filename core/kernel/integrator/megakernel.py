@@ -10,6 +10,13 @@ bounce, transparency.py).
 ``render_pixels`` is the launch: a loop over a batch of pixels that releases the GIL, so the host
 (core/integrators/path.py) runs one batch per thread, and honours Esc and updates the image between
 batches. The scene comes as named tuples of flat arrays (core/device/tables.py).
+
+The stages run once per path, bounce or light sample are inlined into this kernel
+(``inline="always"``: trace_path, shade_surface, next_event, the lamps crossed, the background and
+sun discs, shadow_transmittance, the light pick and its probability, the hit's geometry). numba
+passes a named tuple as all its arrays' fields, so an out-of-line call of a stage that takes the
+light or shader table pushes 100-740 words onto the stack; before inlining, those calls were about
+40% of the Cornell box's time (perf: pushes and stack loads) and the kernel ran 1.7x slower.
 """
 import numpy as np
 
@@ -81,7 +88,7 @@ def scratch_rows(bounce_passes, light_groups=0):
     return np.zeros(N_FIELDS), np.zeros((rows, 3)), np.zeros(3 * (k + 2) if k >= 0 else 3), pixel_block(rows)
 
 
-@njit
+@njit(inline="always")
 def trace_path(L, terms, s, shading, world_shading, scene, cam, pixel_filter, iopt, fopt, block, pixel, sample, px,
                py):
     """One path of sample ``sample`` in pixel (px, py), added to the pixel's block."""

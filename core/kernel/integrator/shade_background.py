@@ -48,7 +48,7 @@ def _add_crossed(L, lights, shaders, world_shading, iopt, fopt, s, beta_e, ray, 
         _add_found(L, lights, iopt, fopt, s, beta_e, k, Le, pdf, bounce)
 
 
-@njit
+@njit(inline="always")
 def shade_lights_crossed(L, lights, shaders, world_shading, iopt, fopt, s, o, d, t_min, t_surface, bounce):
     """The lamps crossed between t_min (past a transparent surface: integrator/transparency.py) and
     t_surface: each one a ray can meet, or with many lamps those whose
@@ -70,7 +70,7 @@ def shade_lights_crossed(L, lights, shaders, world_shading, iopt, fopt, s, o, d,
         i = tree.next_crossed(nodes, lights.tree_links, i + 1, o, inv, t_min, t_surface)
 
 
-@njit
+@njit(inline="always")
 def shade_background(L, lights, shaders, world_shading, iopt, fopt, s, o, d, bounce, world_hidden):
     """A ray that left the scene after ``bounce`` > 0 scatterings (camera rays: the megakernel);
     ``world_hidden``: the world shows as transparent there (Film > Transparent), the sun discs do not."""
@@ -84,7 +84,7 @@ def shade_background(L, lights, shaders, world_shading, iopt, fopt, s, o, d, bou
     shade_suns(L, lights, shaders, world_shading, iopt, fopt, s, o, d, bounce)
 
 
-@njit
+@njit(inline="always")
 def shade_suns(L, lights, shaders, world_shading, iopt, fopt, s, o, d, bounce):
     """The sun discs a ray leaving the scene meets (a camera ray: those visible to the camera)."""
     beta_e = get3(s, THROUGHPUT_EMISSION)

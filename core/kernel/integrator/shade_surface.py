@@ -110,7 +110,7 @@ def _bump_corrected(f, closures, mid, wo_l, wi_l, entering, lobes, bump_normals,
     return bump.corrected(f, f_d, f_s, f_c, n0, nd, n_s, ns, nc, wi, sampled)
 
 
-@njit
+@njit(inline="always")
 def next_event(L, geo, closures, scene_closures, lights, shaders, world_shading, iopt, fopt, beta, p, ng, p_shadow,
                frame, bump_normals, bumped, wo_l, entering, mid, u0, u1, bounce, bsdf_share, transparent_depth):
     """A light sample in the area form with its shadow ray: light that scatters once more at x.
@@ -186,7 +186,7 @@ def shading_axes(n, tangent):
     return t, cross3(n, t)
 
 
-@njit
+@njit(inline="always")
 def shade_surface(L, geo, closures, scene_closures, lights, shaders, world_shading, iopt, fopt, s, p, ng, ns,
                   lobe_normals, n0, tangent, p_shadow, entering, mid, pixel, sample, bounce):
     """NEE, then the BSDF sample that continues the path or the pass through the surface (written to

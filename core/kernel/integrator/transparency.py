@@ -63,7 +63,7 @@ def _transparency_at(geo, closures, shaders, spare, fopt, m, prim, u, v, t, d, r
     return transparency(spare.closures, 0)
 
 
-@njit
+@njit(inline="always")
 def shadow_transmittance(geo, closures, shaders, spare, iopt, fopt, origin, direction, length, bounce,
                          transparent_depth):
     """What reaches ``origin`` along the shadow segment: 1 unblocked, 0 blocked, the product of the

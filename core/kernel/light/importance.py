@@ -90,7 +90,7 @@ def _tree_total(lights, p):
     return w_tree, t
 
 
-@njit
+@njit(inline="always")
 def probability(lights, k, p):
     """The pick's probability of light k at p."""
     tag, rows = lights.tag, lights.rows
@@ -126,7 +126,7 @@ def _choose_beside_tree(lights, p, u):
     return lights.tree_distant[m - 1], 1.0 / n, u
 
 
-@njit
+@njit(inline="always")
 def choose(lights, p, u):
     """(k, its probability, u rescaled within k's interval) for u in [0, 1)."""
     tag, rows = lights.tag, lights.rows

@@ -61,7 +61,7 @@ def sample_light(lights, k, p, u0, u1):
     return sample_lamp(lights.tag, lights.rows, k, p, u0, u1)
 
 
-@njit
+@njit(inline="always")
 def sample(lights, p, u0, u1):
     """Next-event sample at p: a light picked with u0, sampled with (u0 rescaled, u1). The light's
     row index follows (-1 for none), then the emissive triangle's row in ``tris`` (-1 for any other
@@ -77,7 +77,7 @@ def sample(lights, p, u0, u1):
     return wi, dist, q, n, Le, pdf * prob, delta, k, -1
 
 
-@njit
+@njit(inline="always")
 def hit(lights, k, o, d, tmin, tmax, camera=False):
     """(Le, pdf, t) of analytic light k (sphere, disk or rectangle) met by the ray (o, d) at t between tmin
     and tmax; 0 for any other light, and for a lamp whose Multiple Importance is off unless ``camera``
@@ -114,7 +114,7 @@ def escaped(lights, k, o, d):
     return Le, pdf * importance.probability(lights, k, o)
 
 
-@njit
+@njit(inline="always")
 def world_pdf(lights, o, d):
     """NEE density, with the pick, of direction d for a ray from o that leaves the scene (0 where the
     world is not among the lights: black, or its Multiple Importance turned off)."""
