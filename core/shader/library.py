@@ -1,10 +1,24 @@
 """A scene's textures and baked tables (ramps, curves), shared by its shader programs.
 
 Images keep their bit depth: 8-bit images stay bytes (sRGB ones decoded on lookup, after filtering,
-as Cycles does), float images are float32. Pixels are RGBA rows from the bottom row up."""
+as Cycles does), float images are float32, or half floats where that loses nothing (a half EXR's
+pixels); grey opaque images keep one channel. Pixels are rows from the bottom row up."""
 import numpy as np
 
-from ..kernel.shader.ops import MAX_ATTRIBUTES, N_TEX, TABLE_SIZE, TEX_HEIGHT, TEX_OFFSET, TEX_POOL, TEX_SRGB, TEX_WIDTH
+from ..kernel.shader.ops import (
+    MAX_ATTRIBUTES,
+    N_TEX,
+    POOL_BYTES,
+    POOL_FLOATS,
+    POOL_HALVES,
+    TABLE_SIZE,
+    TEX_CHANNELS,
+    TEX_HEIGHT,
+    TEX_OFFSET,
+    TEX_POOL,
+    TEX_SRGB,
+    TEX_WIDTH,
+)
 
 # Object Info's values, and the object's transform, travel as mesh attributes of reserved names (no
 # mesh can have them), RGBA each, filled per object instance at export: (location, random), (colour,
@@ -49,25 +63,36 @@ class ShaderLibrary:
 
     def image(self, key, pixels, srgb=False, name=None):
         """The texture id of ``pixels`` (H, W, 4) uint8 or float; ``key`` identifies the image (one
-        image used by many nodes is stored once)."""
+        image used by many nodes is stored once). Stored no larger than Cycles stores it, and
+        losslessly: one channel where the image is grey and opaque, float images whose every value
+        a half float holds (a half EXR's) as halves."""
         if key in self._keys:
             return self._keys[key]
         pixels = np.asarray(pixels)
         h, w = pixels.shape[:2]
+        channels = 1 if _grey_opaque(pixels) else 4
+        pixels = pixels[..., :channels]
         if pixels.dtype == np.uint8:
-            flat = np.ascontiguousarray(pixels, np.uint8).reshape(-1)
-            row = (0, self._byte_size, w, h, 1 if srgb else 0)
-            self._bytes.append(flat)
-            self._byte_size += flat.size
+            row = self._store_bytes(np.ascontiguousarray(pixels, np.uint8), POOL_BYTES)
         else:
-            flat = np.ascontiguousarray(pixels, np.float32).reshape(-1)
-            row = (1, self._float_size, w, h, 0)
-            self._floats.append(flat)
-            self._float_size += flat.size
-        self._tex_rows.append(row)
+            floats = np.ascontiguousarray(pixels, np.float32)
+            if _halves_hold(floats):
+                row = self._store_bytes(floats.astype("<f2"), POOL_HALVES)
+            else:
+                row = (POOL_FLOATS, self._float_size)
+                self._floats.append(floats.reshape(-1))
+                self._float_size += floats.size
+        self._tex_rows.append(row + (w, h, 1 if srgb and pixels.dtype == np.uint8 else 0, channels))
         self.names.append(name or str(key))
         self._keys[key] = len(self._tex_rows) - 1
         return self._keys[key]
+
+    def _store_bytes(self, values, pool):
+        """(pool, byte offset) of ``values`` appended to the byte pool as their raw bytes."""
+        flat = values.reshape(-1).view(np.uint8)
+        self._bytes.append(flat)
+        self._byte_size += flat.size
+        return pool, self._byte_size - flat.size
 
     def table(self, values):
         """The offset of a baked table (floats) in the table pool."""
@@ -92,8 +117,26 @@ class ShaderLibrary:
     def arrays(self):
         """(tex_info, tex_bytes, tex_floats, tables) for the kernels."""
         info = np.array(self._tex_rows, np.int64).reshape(-1, N_TEX)
-        assert (TEX_POOL, TEX_OFFSET, TEX_WIDTH, TEX_HEIGHT, TEX_SRGB) == (0, 1, 2, 3, 4)
+        assert (TEX_POOL, TEX_OFFSET, TEX_WIDTH, TEX_HEIGHT, TEX_SRGB, TEX_CHANNELS) == (0, 1, 2, 3, 4, 5)
         tex_bytes = np.concatenate(self._bytes) if self._bytes else np.zeros(1, np.uint8)
         tex_floats = np.concatenate(self._floats) if self._floats else np.zeros(1, np.float32)
         tables = np.concatenate(self._tables) if self._tables else np.zeros(1)
         return info, tex_bytes, tex_floats, tables
+
+
+def _grey_opaque(pixels):
+    """Whether every pixel of (H, W, 4) ``pixels`` has R = G = B and full alpha."""
+    opaque = 255 if pixels.dtype == np.uint8 else 1.0
+    return bool(np.all(pixels[..., 3] == opaque) and np.array_equal(pixels[..., 0], pixels[..., 1])
+                and np.array_equal(pixels[..., 0], pixels[..., 2]))
+
+
+def _halves_hold(floats, chunk=1 << 20):
+    """Whether every value of ``floats`` is a half float's (NaN included); by chunks, so that a large
+    HDRI's check costs no more memory than a chunk."""
+    flat = floats.reshape(-1)
+    for i in range(0, flat.size, chunk):
+        part = flat[i:i + chunk]
+        if not np.array_equal(part.astype(np.float16).astype(np.float32), part, equal_nan=True):
+            return False
+    return True

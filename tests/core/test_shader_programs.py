@@ -121,11 +121,50 @@ def test_image_cubic_is_the_uniform_b_spline():
 def test_bytes_stay_bytes_and_srgb_decodes_after_filtering():
     lib = ShaderLibrary()
     lib.image("a", np.zeros((4, 8, 4), np.uint8), srgb=True)
-    lib.image("b", np.zeros((2, 2, 4), np.float32))
+    lib.image("b", np.full((2, 2, 4), 0.1, np.float32))
     assert lib.texture_bytes == 4 * 8 * 4 + 4 * 2 * 2 * 4
     two = np.array([[[0, 0, 0, 255], [255, 255, 255, 255]]], np.uint8)
     mid = _image_program(two, (0.5, 0.5), "Linear", "EXTEND", srgb=True)[0]
     assert mid == pytest.approx(((0.5 + 0.055) / 1.055) ** 2.4)       # decode(mean), not mean(decode)
+
+
+def _kinds_of_image(rng, h=3, w=5):
+    """(pixels, bytes per pixel as stored) of each storage: RGBA bytes, grey bytes, float32, halves
+    (with a negative, the smallest normal and subnormal halves and the largest), grey halves."""
+    rgba8 = rng.integers(0, 256, (h, w, 4)).astype(np.uint8)
+    grey8 = np.repeat(rng.integers(0, 256, (h, w, 1)), 4, axis=2).astype(np.uint8)
+    grey8[..., 3] = 255
+    floats = rng.normal(size=(h, w, 4)).astype(np.float32)
+    halves = rng.normal(size=(h, w, 4)).astype(np.float16)
+    halves.flat[:4] = (-2.5, 2.0 ** -14, 2.0 ** -24, 65504.0)
+    grey_halves = np.ones((h, w, 4), np.float16)
+    grey_halves[..., :3] = rng.uniform(0, 4, (h, w, 1)).astype(np.float16)
+    return [(rgba8, 4), (grey8, 1), (floats, 16), (halves.astype(np.float32), 8), (grey_halves.astype(np.float32), 2)]
+
+
+def test_images_are_stored_as_small_as_cycles_stores_them_and_read_back_exactly():
+    """Cycles keeps a grey image in one channel and a half EXR as halves; so do we, judged by the
+    pixels (grey and opaque; every value a half float holds), and each texel reads back as given."""
+    rng = np.random.default_rng(5)
+    for pixels, size in _kinds_of_image(rng):
+        lib = ShaderLibrary()
+        lib.image("img", pixels)
+        assert lib.texture_bytes == size * pixels.shape[0] * pixels.shape[1], (pixels.dtype, size)
+        expected = pixels * (1.0 / 255.0) if pixels.dtype == np.uint8 else pixels
+        for y in range(pixels.shape[0]):
+            for x in range(pixels.shape[1]):
+                got = _image_program(pixels, ((x + 0.5) / pixels.shape[1], (y + 0.5) / pixels.shape[0]),
+                                     "Closest", "REPEAT")
+                np.testing.assert_array_equal(got, expected[y, x, :3])
+
+
+def test_half_floats_decode_as_ieee_halves():
+    """Every one of the 65536 half bit patterns, read from the byte pool, is numpy's float16 value."""
+    from ovtigre.core.kernel.shader.texture import _half
+    every = np.arange(65536, dtype=np.uint16)
+    pool = every.astype("<u2").view(np.uint8)
+    decoded = np.array([_half(pool, 2 * i) for i in range(65536)])
+    np.testing.assert_array_equal(decoded, every.view(np.float16).astype(np.float64))
 
 
 def test_checker_cells():

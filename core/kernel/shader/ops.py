@@ -158,9 +158,11 @@ TABLE_RAMP, TABLE_RAMP_CONSTANT = 0, 1
 CURVE_RGB, CURVE_VECTOR, CURVE_FLOAT = 0, 1, 2
 CURVE_HEADER = 3
 
-# Texture table rows: pool (0 bytes, 1 float), offset, width, height, sRGB (bytes decoded on lookup).
-TEX_POOL, TEX_OFFSET, TEX_WIDTH, TEX_HEIGHT, TEX_SRGB = 0, 1, 2, 3, 4
-N_TEX = 5
+# Texture table rows: pool, offset in it, width, height, sRGB (bytes decoded on lookup), channels
+# (4: RGBA; 1: grey, opaque). Half floats are little-endian pairs in the byte pool.
+TEX_POOL, TEX_OFFSET, TEX_WIDTH, TEX_HEIGHT, TEX_SRGB, TEX_CHANNELS = 0, 1, 2, 3, 4, 5
+N_TEX = 6
+POOL_BYTES, POOL_FLOATS, POOL_HALVES = 0, 1, 2
 
 # Each operation also as a module constant, MATH_ADD, VMATH_DOT_PRODUCT, BLEND_SCREEN...: numba
 # folds module-level ints into kernels, not dict lookups.

@@ -1,6 +1,7 @@
 """Image and procedural textures as Cycles evaluates them.
 
-Images are RGBA rows from the bottom (Blender's pixel order), bytes or float32 in two pools. Pixel
+Images are rows from the bottom (Blender's pixel order), RGBA or one grey channel, as bytes, half
+floats (byte pairs in the byte pool) or float32 (core/shader/library.py stores them). Pixel
 centres sit at (i + 0.5) / width. Interpolation is Closest, Linear or Cubic (a uniform cubic
 B-spline, Cycles' "Cubic"); extension is Repeat, Extend, Clip (transparent black outside [0, 1])
 or Mirror. Bytes of an sRGB image are filtered as stored and decoded to linear after filtering,
@@ -9,7 +10,17 @@ import math
 
 from ..jit import njit
 from ..math import map_to_sphere
-from .ops import N_TEX, TEX_HEIGHT, TEX_OFFSET, TEX_POOL, TEX_SRGB, TEX_WIDTH  # noqa: F401
+from .ops import (  # noqa: F401
+    N_TEX,
+    POOL_BYTES,
+    POOL_HALVES,
+    TEX_CHANNELS,
+    TEX_HEIGHT,
+    TEX_OFFSET,
+    TEX_POOL,
+    TEX_SRGB,
+    TEX_WIDTH,
+)
 
 
 @njit(inline="always")
@@ -30,13 +41,38 @@ def _wrap(i, n, extension):
 
 
 @njit(inline="always")
-def _texel(tex_bytes, tex_floats, pool, offset, width, x, y):
+def _half(tex_bytes, k):
+    """The IEEE half float at byte k of the byte pool (little-endian)."""
+    h = int(tex_bytes[k]) | (int(tex_bytes[k + 1]) << 8)
+    e, m = (h >> 10) & 0x1F, h & 0x3FF
+    if e == 31:
+        v = math.inf if m == 0 else math.nan
+    else:
+        v = math.ldexp(float(m), -24) if e == 0 else math.ldexp(float(m + 1024), e - 25)
+    return -v if h & 0x8000 else v
+
+
+@njit(inline="always")
+def _texel(tex_bytes, tex_floats, pool, channels, offset, width, x, y):
     if x < 0 or y < 0:
         return 0.0, 0.0, 0.0, 0.0
-    k = offset + 4 * (y * width + x)
-    if pool == 0:
-        s = 1.0 / 255.0
+    i = channels * (y * width + x)
+    if pool == POOL_BYTES:
+        k, s = offset + i, 1.0 / 255.0
+        if channels == 1:
+            c = tex_bytes[k] * s
+            return c, c, c, 1.0
         return tex_bytes[k] * s, tex_bytes[k + 1] * s, tex_bytes[k + 2] * s, tex_bytes[k + 3] * s
+    if pool == POOL_HALVES:
+        k = offset + 2 * i
+        if channels == 1:
+            c = _half(tex_bytes, k)
+            return c, c, c, 1.0
+        return _half(tex_bytes, k), _half(tex_bytes, k + 2), _half(tex_bytes, k + 4), _half(tex_bytes, k + 6)
+    k = offset + i
+    if channels == 1:
+        c = float(tex_floats[k])
+        return c, c, c, 1.0
     return (float(tex_floats[k]), float(tex_floats[k + 1]), float(tex_floats[k + 2]),
             float(tex_floats[k + 3]))
 
@@ -58,7 +94,7 @@ def srgb_to_linear(c):
 @njit
 def image_lookup(tex_info, tex_bytes, tex_floats, tex, u, v, interpolation, extension):
     """(r, g, b, a) of texture ``tex`` at (u, v)."""
-    pool, offset = tex_info[tex, TEX_POOL], tex_info[tex, TEX_OFFSET]
+    pool, offset, channels = tex_info[tex, TEX_POOL], tex_info[tex, TEX_OFFSET], tex_info[tex, TEX_CHANNELS]
     w, h = tex_info[tex, TEX_WIDTH], tex_info[tex, TEX_HEIGHT]
     if not (math.isfinite(u) and math.isfinite(v)):
         return 0.0, 0.0, 0.0, 0.0
@@ -67,7 +103,7 @@ def image_lookup(tex_info, tex_bytes, tex_floats, tex, u, v, interpolation, exte
     r = g = b = a = 0.0
     if interpolation == 0:
         x, y = _wrap(int(math.floor(u * w)), w, extension), _wrap(int(math.floor(v * h)), h, extension)
-        r, g, b, a = _texel(tex_bytes, tex_floats, pool, offset, w, x, y if x >= 0 else -1)
+        r, g, b, a = _texel(tex_bytes, tex_floats, pool, channels, offset, w, x, y if x >= 0 else -1)
     elif interpolation == 1:
         fx, fy = u * w - 0.5, v * h - 0.5
         ix, iy = int(math.floor(fx)), int(math.floor(fy))
@@ -78,7 +114,7 @@ def image_lookup(tex_info, tex_bytes, tex_floats, tex, u, v, interpolation, exte
             for i in range(2):
                 xi = _wrap(ix + i, w, extension)
                 wgt = wy * (tx if i else 1.0 - tx)
-                t = _texel(tex_bytes, tex_floats, pool, offset, w, xi, yj if xi >= 0 else -1)
+                t = _texel(tex_bytes, tex_floats, pool, channels, offset, w, xi, yj if xi >= 0 else -1)
                 r, g, b, a = r + wgt * t[0], g + wgt * t[1], b + wgt * t[2], a + wgt * t[3]
     else:
         fx, fy = u * w - 0.5, v * h - 0.5
@@ -89,7 +125,7 @@ def image_lookup(tex_info, tex_bytes, tex_floats, tex, u, v, interpolation, exte
             for i in range(4):
                 xi = _wrap(ix + i - 1, w, extension)
                 wgt = wy[j] * wx[i]
-                t = _texel(tex_bytes, tex_floats, pool, offset, w, xi, yj if xi >= 0 else -1)
+                t = _texel(tex_bytes, tex_floats, pool, channels, offset, w, xi, yj if xi >= 0 else -1)
                 r, g, b, a = r + wgt * t[0], g + wgt * t[1], b + wgt * t[2], a + wgt * t[3]
     if tex_info[tex, TEX_SRGB] != 0:
         r, g, b = srgb_to_linear(r), srgb_to_linear(g), srgb_to_linear(b)
