@@ -49,7 +49,7 @@ def sample_lamp(tag, rows, k, p, u0, u1):
     return _spread_sample(rows, k, ellipse.sample(rows, k, p, u0, u1))
 
 
-@njit
+@njit(inline="always")
 def sample_light(lights, k, p, u0, u1):
     """The sample of light k (density without the pick)."""
     kind = lights.tag[k]

@@ -7,6 +7,10 @@ independence between pairs. A power-of-two prefix of the shuffled index is still
 so the first 2^m samples of a pixel form a (0,m,2)-net.
 """
 import numpy as np
+from llvmlite import ir
+from numba import types
+from numba.core import cgutils
+from numba.extending import intrinsic
 
 from ..jit import njit
 from .hash import MASK32, hash_step, hash_u32, to_unit, u32
@@ -18,8 +22,6 @@ _OWEN_1 = np.uint64(0x3D20ADEA)
 _OWEN_2 = np.uint64(0x05526C56)
 _OWEN_3 = np.uint64(0x53A22864)
 _ONE = np.uint64(1)
-_S = tuple(np.uint64(s) for s in (1, 2, 4, 8, 16))          # reverse_bits' swap widths
-_BITS = tuple(np.uint64(m) for m in (0x55555555, 0x33333333, 0x0F0F0F0F, 0x00FF00FF))
 _BYTE = np.uint64(255)
 _8, _16, _24 = np.uint64(8), np.uint64(16), np.uint64(24)
 
@@ -41,25 +43,35 @@ def _dim1_byte_tables():
 _DIM1 = _dim1_byte_tables()
 
 
-@njit
-def reverse_bits(x):
-    x = ((x >> _S[0]) & _BITS[0]) | ((x & _BITS[0]) << _S[0])
-    x = ((x >> _S[1]) & _BITS[1]) | ((x & _BITS[1]) << _S[1])
-    x = ((x >> _S[2]) & _BITS[2]) | ((x & _BITS[2]) << _S[2])
-    x = ((x >> _S[3]) & _BITS[3]) | ((x & _BITS[3]) << _S[3])
-    return ((x >> _S[4]) | (x << _S[4])) & MASK32
+@intrinsic
+def reverse_bits(typingctx, x):
+    """The low 32 bits of uint64 ``x`` in reverse order, as a uint64 (LLVM's bitreverse: a few
+    instructions where five mask-and-shift steps took twenty)."""
+    if x != types.uint64:
+        return None
+
+    def codegen(context, builder, sig, args):
+        i32 = ir.IntType(32)
+        fn = cgutils.get_or_insert_function(builder.module, ir.FunctionType(i32, [i32]), "llvm.bitreverse.i32")
+        return builder.zext(builder.call(fn, [builder.trunc(args[0], i32)]), ir.IntType(64))
+    return types.uint64(types.uint64), codegen
 
 
 @njit
-def owen_scramble(x, seed):
-    """Nested uniform scramble of the bits of x (most significant first), keyed by seed."""
-    x = reverse_bits(x)
+def _scramble_reversed(x, seed):
+    """Owen's nested uniform scramble on bit-reversed words (least significant bit first)."""
     x ^= (x * _OWEN_1) & MASK32
     x = (x + seed) & MASK32
     x = (x * ((seed >> _16) | _ONE)) & MASK32
     x ^= (x * _OWEN_2) & MASK32
     x ^= (x * _OWEN_3) & MASK32
-    return reverse_bits(x)
+    return x
+
+
+@njit
+def owen_scramble(x, seed):
+    """Nested uniform scramble of the bits of x (most significant first), keyed by seed."""
+    return reverse_bits(_scramble_reversed(reverse_bits(x), seed))
 
 
 @njit
@@ -74,6 +86,6 @@ def sobol_2d_pixel(pixel_hash, sample_index, dimension):
     """sobol_2d with the hash of (seed, pixel key) computed once per pixel (sampler.pixel_hash)."""
     key = hash_step(pixel_hash, dimension)
     index = owen_scramble(u32(sample_index), hash_u32(key ^ _SHUFFLE_KEY))
-    x = owen_scramble(reverse_bits(index), hash_u32(key ^ _X_KEY))
+    x = reverse_bits(_scramble_reversed(index, hash_u32(key ^ _X_KEY)))      # owen_scramble(reverse_bits(index))
     y = owen_scramble(sobol_dim1(index), hash_u32(key ^ _Y_KEY))
     return to_unit(x), to_unit(y)
