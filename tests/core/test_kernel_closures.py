@@ -2,7 +2,7 @@
 does) give what the batch path gives, bit for bit."""
 import numpy as np
 
-from ovtigre.core.kernel.closure.bsdf import FLAT, bsdf_eval, bsdf_eval_lobes, bsdf_sample, material_albedo
+from ovtigre.core.kernel.closure.bsdf import FLAT, bsdf_at, bsdf_eval, bsdf_eval_lobes, bsdf_sample, material_albedo
 from ovtigre.core.kernel.closure.layout import CONDUCTOR, GLASS
 from ovtigre.core.kernel.jit import njit
 from ovtigre.core.materials import Material, MaterialTable
@@ -31,10 +31,12 @@ def one_point_at_a_time(c, mid, entering, wo, wi, u, lobes):
     for i in range(n):
         wo_i = (wo[i, 0], wo[i, 1], wo[i, 2])
         wi_i = (wi[i, 0], wi[i, 1], wi[i, 2])
-        f_i, pdf[i] = bsdf_eval(c, mid[i], wo_i, wi_i, entering[i], FLAT)
-        fl_i = bsdf_eval_lobes(c, mid[i], wo_i, wi_i, entering[i], lobes, FLAT)
+        at = bsdf_at(c, mid[i], wo_i, FLAT)
+        f_i, pdf[i] = bsdf_eval(c, mid[i], at, wo_i, wi_i, entering[i], FLAT)
+        fl_i = bsdf_eval_lobes(c, mid[i], at, wo_i, wi_i, entering[i], lobes, FLAT)
         a_i = material_albedo(c, mid[i])
-        d_i, w_i, pdf_s[i], delta_s[i], _ = bsdf_sample(c, mid[i], wo_i, entering[i], u[i, 0], u[i, 1], u[i, 2], FLAT)
+        d_i, w_i, pdf_s[i], delta_s[i], _ = bsdf_sample(c, mid[i], at, wo_i, entering[i], u[i, 0], u[i, 1], u[i, 2],
+                                                        FLAT)
         for k in range(3):
             f[i, k], f_lobes[i, k], albedo[i, k] = f_i[k], fl_i[k], a_i[k]
             wi_s[i, k], w_s[i, k] = d_i[k], w_i[k]

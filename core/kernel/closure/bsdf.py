@@ -200,14 +200,13 @@ def _own_normal(c, m, bit, nl):
 
 
 @njit
-def lobe_eval(c, m, bit, wo, wi, nl, entering):
-    """(f_r |cos theta_i|, pdf) of one lobe of material m; ``nl``: the lobes' own normals."""
+def lobe_eval(c, m, bit, w, wo, wi, nl, entering):
+    """(f_r |cos theta_i|, pdf) of one lobe of material m, of colour weight w (lobe_weight's);
+    ``nl``: the lobes' own normals."""
     p = c.params
     if bit == DIFFUSE:
         nd = nl[0]
-        return diffuse_eval(lobe_weight(c, m, DIFFUSE, wo, nl), p[m, D_ROUGHNESS], _row3(p, m, D_COLOR),
-                            dot3(wi, nd), dot3(wo, nd), dot3(wi, wo))
-    w = lobe_weight(c, m, bit, wo, nl)
+        return diffuse_eval(w, p[m, D_ROUGHNESS], _row3(p, m, D_COLOR), dot3(wi, nd), dot3(wo, nd), dot3(wi, wo))
     n = _own_normal(c, m, bit, nl)
     if n[2] != 1.0:
         t, b = orthonormal_basis(n)
@@ -258,12 +257,13 @@ def _lobe_sample_local(c, m, bit, w, wo, entering, u0, u1, u3):
 
 
 @njit
-def lobe_sample(c, m, bit, wo, nl, entering, u0, u1, u3):
-    """(wi, f cos / pdf, pdf, delta) of one lobe; u3 is the lobe's own discrete choice."""
+def lobe_sample(c, m, bit, w, wo, nl, entering, u0, u1, u3):
+    """(wi, f cos / pdf, pdf, delta) of one lobe of colour weight w; u3 is the lobe's own discrete
+    choice."""
     p = c.params
     if bit == DIFFUSE:
         nd = nl[0]
-        weight = lobe_weight(c, m, DIFFUSE, wo, nl)
+        weight = w
         wi, w, pdf, delta = diffuse_sample(weight, u0, u1)
         if nd[2] != 1.0:
             t, b = orthonormal_basis(nd)
@@ -273,7 +273,6 @@ def lobe_sample(c, m, bit, wo, nl, entering, u0, u1, u3):
                                   dot3(wi, wo))
             w = scale3(f, 1.0 / pdf) if pdf > 0.0 else ZERO3
         return wi, w, pdf, delta
-    w = lobe_weight(c, m, bit, wo, nl)
     n = _own_normal(c, m, bit, nl)
     if n[2] == 1.0:
         return _lobe_sample_local(c, m, bit, w, wo, entering, u0, u1, u3)
@@ -283,88 +282,126 @@ def lobe_sample(c, m, bit, wo, nl, entering, u0, u1, u3):
 
 
 @njit
-def _albedo_hint(c, m, bit, wo, nl):
-    """Rough reflectance of a lobe from wo, its luminance the lobe's share of the samples."""
+def _albedo_hint(c, m, bit, w, wo):
+    """Rough reflectance of a lobe of colour weight w from wo, its luminance the lobe's share of the
+    samples."""
     p = c.params
     if bit == CONDUCTOR:
-        h = conductor_albedo_hint(lobe_weight(c, m, CONDUCTOR, wo, nl), _row3(p, m, C_F0), _row3(p, m, C_F82),
-                                  p[m, C_SCHLICK], _row2(p, m, C_FILM), c.thin_film, wo)
+        h = conductor_albedo_hint(w, _row3(p, m, C_F0), _row3(p, m, C_F82), p[m, C_SCHLICK], _row2(p, m, C_FILM),
+                                  c.thin_film, wo)
     elif bit == SPECULAR:
-        h = specular_albedo_hint(lobe_weight(c, m, SPECULAR, wo, nl), p[m, S_ETA], _row3(p, m, S_TINT),
-                                 _row2(p, m, S_FILM), c.thin_film, wo)
+        h = specular_albedo_hint(w, p[m, S_ETA], _row3(p, m, S_TINT), _row2(p, m, S_FILM), c.thin_film, wo)
     elif bit == COAT:
-        h = specular_albedo_hint(lobe_weight(c, m, COAT, wo, nl), p[m, K_ETA], (1.0, 1.0, 1.0), NO_FILM, None, wo)
+        h = specular_albedo_hint(w, p[m, K_ETA], (1.0, 1.0, 1.0), NO_FILM, None, wo)
     else:
-        h = lobe_weight(c, m, bit, wo, nl)
+        h = w
     return luminance((max(h[0], 0.0), max(h[1], 0.0), max(h[2], 0.0)))
 
 
 @njit(inline="always")
-def _hint(c, m, mask, bit, wo, nl):
-    return _albedo_hint(c, m, bit, wo, nl) if mask & bit else 0.0
+def _hint(c, m, mask, bit, w, wo):
+    return _albedo_hint(c, m, bit, w, wo) if mask & bit else 0.0
 
 
 @njit
-def _selection(c, m, wo, nl):
+def _selection(c, m, mask, w, wo):
     """Probabilities of choosing each lobe (by bit position, N_LOBES of them; 0 for lobes the
     material lacks): by albedo hint, else uniform over its lobes."""
-    mask = c.lobes[m] & BSDF_LOBES
-    h = (_hint(c, m, mask, DIFFUSE, wo, nl), _hint(c, m, mask, CONDUCTOR, wo, nl),
-         _hint(c, m, mask, SPECULAR, wo, nl), _hint(c, m, mask, GLASS, wo, nl), 0.0, _hint(c, m, mask, COAT, wo, nl),
-         _hint(c, m, mask, TRANSLUCENT, wo, nl), 0.0, _hint(c, m, mask, SHEEN, wo, nl))
+    h = (_hint(c, m, mask, DIFFUSE, w[0], wo), _hint(c, m, mask, CONDUCTOR, w[1], wo),
+         _hint(c, m, mask, SPECULAR, w[2], wo), _hint(c, m, mask, GLASS, w[3], wo), 0.0,
+         _hint(c, m, mask, COAT, w[5], wo), _hint(c, m, mask, TRANSLUCENT, w[6], wo), 0.0,
+         _hint(c, m, mask, SHEEN, w[8], wo))
     total = h[0] + h[1] + h[2] + h[3] + h[5] + h[6] + h[8]
     if not total > 0.0:
-        h = ((mask & 1) * 1.0, ((mask >> 1) & 1) * 1.0, ((mask >> 2) & 1) * 1.0, ((mask >> 3) & 1) * 1.0, 0.0,
-             ((mask >> 5) & 1) * 1.0, ((mask >> 6) & 1) * 1.0, 0.0, ((mask >> 8) & 1) * 1.0)
-        total = h[0] + h[1] + h[2] + h[3] + h[5] + h[6] + h[8]
+        return _uniform(mask)
     q = 1.0 / total
     return (h[0] * q, h[1] * q, h[2] * q, h[3] * q, 0.0, h[5] * q, h[6] * q, 0.0, h[8] * q)
 
 
+@njit(inline="always")
+def _uniform(mask):
+    h = ((mask & 1) * 1.0, ((mask >> 1) & 1) * 1.0, ((mask >> 2) & 1) * 1.0, ((mask >> 3) & 1) * 1.0, 0.0,
+         ((mask >> 5) & 1) * 1.0, ((mask >> 6) & 1) * 1.0, 0.0, ((mask >> 8) & 1) * 1.0)
+    q = 1.0 / max(h[0] + h[1] + h[2] + h[3] + h[5] + h[6] + h[8], 1.0)
+    return (h[0] * q, h[1] * q, h[2] * q, h[3] * q, 0.0, h[5] * q, h[6] * q, 0.0, h[8] * q)
+
+
+@njit(inline="always")
+def _weight_if(c, m, mask, bit, wo, nl):
+    return lobe_weight(c, m, bit, wo, nl) if mask & bit else ZERO3
+
+
 @njit
-def bsdf_eval(c, m, wo, wi, entering, nl, lobes=-1):
-    """f_r |cos theta_i| summed over the material's lobes and the mixture pdf (0 and 0 for none).
-    ``lobes`` leaves out the lobes not in that bit mask from both (a light that some kinds of
-    closure do not see, as Cycles excludes them); the pdf keeps every lobe's selection share."""
+def bsdf_at(c, m, wo, nl):
+    """Material m's closure at the point, seen from wo, worked out once per shading point (as Cycles
+    sets up its closures' weights and sample weights) for bsdf_eval and bsdf_sample there: (each
+    lobe's colour weight under its layers, by bit position, N_LOBES of them and 0 for lobes the
+    material lacks; the lobe selection probabilities)."""
+    mask = c.lobes[m] & BSDF_LOBES
+    w = (_weight_if(c, m, mask, DIFFUSE, wo, nl), _weight_if(c, m, mask, CONDUCTOR, wo, nl),
+         _weight_if(c, m, mask, SPECULAR, wo, nl), _weight_if(c, m, mask, GLASS, wo, nl), ZERO3,
+         _weight_if(c, m, mask, COAT, wo, nl), _weight_if(c, m, mask, TRANSLUCENT, wo, nl), ZERO3,
+         _weight_if(c, m, mask, SHEEN, wo, nl))
+    if mask & (mask - 1) == 0:             # one lobe (or none): no selection
+        return w, _uniform(mask)
+    return w, _selection(c, m, mask, w, wo)
+
+
+@njit
+def bsdf_eval(c, m, at, wo, wi, entering, nl, lobes=-1):
+    """f_r |cos theta_i| summed over the material's lobes and the mixture pdf (0 and 0 for none);
+    ``at`` is bsdf_at's at the point. ``lobes`` leaves out the lobes not in that bit mask from both
+    (a light that some kinds of closure do not see, as Cycles excludes them); the pdf keeps every
+    lobe's selection share."""
     mask = c.lobes[m] & BSDF_LOBES
     f, pdf = ZERO3, 0.0
     if mask & lobes == 0:
         return f, pdf
+    weights, p_sel = at
     if mask & (mask - 1) == 0:
-        return lobe_eval(c, m, mask, wo, wi, nl, entering)
+        return lobe_eval(c, m, mask, weights[_bit_index(mask)], wo, wi, nl, entering)
     mask &= lobes
-    p_sel = _selection(c, m, wo, nl)
     for k in range(N_LOBES):
         if mask & (1 << k):
-            f_k, pdf_k = lobe_eval(c, m, 1 << k, wo, wi, nl, entering)
+            f_k, pdf_k = lobe_eval(c, m, 1 << k, weights[k], wo, wi, nl, entering)
             f = add3(f, f_k)
             pdf += p_sel[k] * pdf_k
     return f, pdf
 
 
+@njit(inline="always")
+def _bit_index(bit):
+    k = 0
+    while bit > 1:
+        bit >>= 1
+        k += 1
+    return k
+
+
 @njit
-def bsdf_eval_lobes(c, m, wo, wi, entering, lobes, nl):
+def bsdf_eval_lobes(c, m, at, wo, wi, entering, lobes, nl):
     """f_r |cos theta_i| of the lobes in the bit mask ``lobes`` only."""
     mask = c.lobes[m] & lobes & BSDF_LOBES
+    weights = at[0]
     f = ZERO3
     for k in range(N_LOBES):
         if mask & (1 << k):
-            f = add3(f, lobe_eval(c, m, 1 << k, wo, wi, nl, entering)[0])
+            f = add3(f, lobe_eval(c, m, 1 << k, weights[k], wo, wi, nl, entering)[0])
     return f
 
 
 @njit
-def bsdf_sample(c, m, wo, entering, u0, u1, u3, nl):
+def bsdf_sample(c, m, at, wo, entering, u0, u1, u3, nl):
     """(wi, weight f cos / pdf, pdf, delta, the lobe's bit); u0, u1 the direction (u0 also picks the
     lobe), u3 a lobe's own discrete choice. pdf 0 marks a failed sample (also where the material has
     no lobe)."""
     mask = c.lobes[m] & BSDF_LOBES
     if mask == 0:
         return ZERO3, ZERO3, 0.0, False, 0
+    weights, p_sel = at
     if mask & (mask - 1) == 0:
-        wi, w, pdf, delta = lobe_sample(c, m, mask, wo, nl, entering, u0, u1, u3)
+        wi, w, pdf, delta = lobe_sample(c, m, mask, weights[_bit_index(mask)], wo, nl, entering, u0, u1, u3)
         return wi, w, pdf, delta, mask
-    p_sel = _selection(c, m, wo, nl)
     chosen, last, cdf, lo = -1, 0, 0.0, 0.0
     for k in range(N_LOBES):
         if mask & (1 << k):
@@ -379,12 +416,12 @@ def bsdf_sample(c, m, wo, entering, u0, u1, u3, nl):
     width = p_sel[chosen]
     u0 = min(max((u0 - lo) / width, 0.0), 1.0 - 1e-16) if width > 0.0 else u0
     bit = 1 << chosen
-    wi, w, lobe_pdf, delta = lobe_sample(c, m, bit, wo, nl, entering, u0, u1, u3)
+    wi, w, lobe_pdf, delta = lobe_sample(c, m, bit, weights[chosen], wo, nl, entering, u0, u1, u3)
     if delta:
         return wi, scale3(w, 1.0 / max(width, 1e-12)), width, True, bit
     # A failed lobe sample is no sample of the mixture density: it scores 0, not the other lobes'
     # f at its direction. A valid one of weight 0 (a Fresnel term clipped to 0) still scores.
-    f, pdf = bsdf_eval(c, m, wo, wi, entering, nl)
+    f, pdf = bsdf_eval(c, m, at, wo, wi, entering, nl)
     if pdf > 0.0 and lobe_pdf > 0.0:
         return wi, scale3(f, 1.0 / pdf), pdf, False, bit
     return wi, ZERO3, pdf, False, bit
@@ -412,8 +449,9 @@ def bsdf_batch(op, c, mid, entering, wo, wi, u, lobes, out_f, out_pdf, out_wi, o
             out_f[i, 0], out_f[i, 1], out_f[i, 2] = a[0], a[1], a[2]
             continue
         wo_i = (wo[i, 0], wo[i, 1], wo[i, 2])
+        at = bsdf_at(c, m, wo_i, FLAT)
         if op == OP_SAMPLE:
-            wi_s, w, pdf, delta, _ = bsdf_sample(c, m, wo_i, entering[i], u[i, 0], u[i, 1], u[i, 2], FLAT)
+            wi_s, w, pdf, delta, _ = bsdf_sample(c, m, at, wo_i, entering[i], u[i, 0], u[i, 1], u[i, 2], FLAT)
             out_wi[i, 0], out_wi[i, 1], out_wi[i, 2] = wi_s[0], wi_s[1], wi_s[2]
             out_f[i, 0], out_f[i, 1], out_f[i, 2] = w[0], w[1], w[2]
             out_pdf[i] = pdf
@@ -424,8 +462,8 @@ def bsdf_batch(op, c, mid, entering, wo, wi, u, lobes, out_f, out_pdf, out_wi, o
         else:
             wi_i = (wi[i, 0], wi[i, 1], wi[i, 2])
             if op == OP_EVAL:
-                f, pdf = bsdf_eval(c, m, wo_i, wi_i, entering[i], FLAT)
+                f, pdf = bsdf_eval(c, m, at, wo_i, wi_i, entering[i], FLAT)
                 out_pdf[i] = pdf
             else:
-                f = bsdf_eval_lobes(c, m, wo_i, wi_i, entering[i], lobes, FLAT)
+                f = bsdf_eval_lobes(c, m, at, wo_i, wi_i, entering[i], lobes, FLAT)
             out_f[i, 0], out_f[i, 1], out_f[i, 2] = f[0], f[1], f[2]

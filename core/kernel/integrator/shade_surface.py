@@ -10,7 +10,7 @@ others give direct light only, through NEE and the BSDF ray that finds an emitte
 import math
 
 from ..closure import bump
-from ..closure.bsdf import UP, bsdf_eval, bsdf_eval_lobes, bsdf_sample, sheen_normal, under_layers
+from ..closure.bsdf import UP, bsdf_at, bsdf_eval, bsdf_eval_lobes, bsdf_sample, sheen_normal, under_layers
 from ..closure.layout import COAT, DIFFUSE, DIFFUSE_KINDS, G_ROUGHNESS, GLASS, LAYERS, SHEEN, TRANSLUCENT
 from ..jit import njit
 from ..light import pick, triangle
@@ -97,27 +97,29 @@ def _in_frame(n, t, b, ns):
 
 
 @njit
-def _bump_corrected(f, closures, mid, wo_l, wi_l, entering, lobes, bump_normals, frame, wi, sampled):
-    """f (all lobes in ``lobes``) with the bump correction (closure/bump.py)."""
+def _bump_corrected(f, closures, mid, at, wo_l, wi_l, entering, lobes, bump_normals, frame, wi, sampled):
+    """f (all lobes in ``lobes``) with the bump correction (closure/bump.py); ``at``: bsdf_at's."""
     n0, nd, nc, nl = bump_normals
     t, b, ns = frame
     zero = (0.0, 0.0, 0.0)
-    f_d = bsdf_eval_lobes(closures, mid, wo_l, wi_l, entering, DIFFUSE & lobes, nl)
+    f_d = bsdf_eval_lobes(closures, mid, at, wo_l, wi_l, entering, DIFFUSE & lobes, nl)
     has = closures.lobes[mid] & lobes
-    f_s = bsdf_eval_lobes(closures, mid, wo_l, wi_l, entering, SHEEN, nl) if has & SHEEN else zero
+    f_s = bsdf_eval_lobes(closures, mid, at, wo_l, wi_l, entering, SHEEN, nl) if has & SHEEN else zero
     n_s = to_world(sheen_normal(closures, mid, nl), t, b, ns) if has & SHEEN else nd
-    f_c = bsdf_eval_lobes(closures, mid, wo_l, wi_l, entering, COAT, nl) if has & COAT and _differs(nc, ns) else zero
+    coat = has & COAT and _differs(nc, ns)
+    f_c = bsdf_eval_lobes(closures, mid, at, wo_l, wi_l, entering, COAT, nl) if coat else zero
     return bump.corrected(f, f_d, f_s, f_c, n0, nd, n_s, ns, nc, wi, sampled)
 
 
 @njit(inline="always")
 def next_event(L, geo, closures, scene_closures, lights, shaders, world_shading, iopt, fopt, beta, p, ng, p_shadow,
-               frame, bump_normals, bumped, wo_l, entering, mid, u0, u1, bounce, bsdf_share, transparent_depth):
+               frame, bump_normals, bumped, at, wo_l, entering, mid, u0, u1, bounce, bsdf_share, transparent_depth):
     """A light sample in the area form with its shadow ray: light that scatters once more at x.
     ``closures`` row ``mid`` is the vertex's BSDF; the shadow ray looks up the surfaces it crosses in
     the scene's own table ``scene_closures`` (the vertex's may be its program's one-row scratch).
     Returns whether a shadow ray was cast. ``bump_normals``: (the shading normal before a bump, the
-    diffuse lobe's normal and the coat's (world), the lobes' normals in the frame), read where ``bumped``.
+    diffuse lobe's normal and the coat's (world), the lobes' normals in the frame), read where ``bumped``;
+    ``at``: the BSDF at the point (bsdf_at).
     ``bsdf_share``: the chance the path scatters by the BSDF here rather than pass through (transparency.py), which
     scales the BSDF strategy's density in the MIS weight."""
     wi, dist, q, nq, Le, pdf, delta, k, tri = pick.sample(lights, p, u0, u1)
@@ -129,9 +131,9 @@ def next_event(L, geo, closures, scene_closures, lights, shaders, world_shading,
     # A light's ray visibility (an emissive triangle's: its object's) leaves out the closures it is
     # invisible to (as Cycles does).
     seen = int(lights.tris[tri, TRI_LOBES_SEEN]) if tri >= 0 else int(lights.rows[k, LOBES_SEEN])
-    f, pdf_bsdf = bsdf_eval(closures, mid, wo_l, wi_l, entering, nl, seen)
+    f, pdf_bsdf = bsdf_eval(closures, mid, at, wo_l, wi_l, entering, nl, seen)
     if bumped:
-        f = _bump_corrected(f, closures, mid, wo_l, wi_l, entering, seen, bump_normals, frame, wi, False)
+        f = _bump_corrected(f, closures, mid, at, wo_l, wi_l, entering, seen, bump_normals, frame, wi, False)
     w = 1.0
     if iopt[I_USE_BSDF_EMISSION] != 0 and not delta and lights.rows[k, NO_MIS] == 0.0:
         w = radiance.power_heuristic(pdf, pdf_bsdf * bsdf_share)
@@ -209,13 +211,14 @@ def shade_surface(L, geo, closures, scene_closures, lights, shaders, world_shadi
     bumped = _differs(n0, ns) or _differs(nd, ns) or _differs(nc, ns)
     nl = (_in_frame(nd, t, b, ns), _in_frame(nc, t, b, ns), _in_frame(nc_raw, t, b, ns))
     bump_normals = (n0, nd, nc, nl)
+    at = bsdf_at(closures, mid, wo_l, nl)
     T = transparency(closures, mid)
     q = pass_probability(closures, mid, T)
 
     if iopt[I_USE_NEE] != 0 and q < 1.0:
         u0, u1 = sample_2d_pixel(kind, pixel, sample, dim + DIM_LIGHT)
         if next_event(L, geo, closures, scene_closures, lights, shaders, world_shading, iopt, fopt, beta, p, ng,
-                      p_shadow, frame, bump_normals, bumped, wo_l, entering, mid, u0, u1, bounce, 1.0 - q,
+                      p_shadow, frame, bump_normals, bumped, at, wo_l, entering, mid, u0, u1, bounce, 1.0 - q,
                       transparent_depth):
             s[SHADOW_RAYS] += 1.0
 
@@ -229,12 +232,13 @@ def shade_surface(L, geo, closures, scene_closures, lights, shaders, world_shadi
         beta = scale3(beta, 1.0 / (1.0 - q))
 
     u0, u1 = sample_2d_pixel(kind, pixel, sample, dim + DIM_BSDF)
-    wi_l, weight, pdf, delta, lobe = bsdf_sample(closures, mid, wo_l, entering, u0, u1, u3, nl)
+    wi_l, weight, pdf, delta, lobe = bsdf_sample(closures, mid, at, wo_l, entering, u0, u1, u3, nl)
     if not pdf > 0.0:
         return ENDED
     wi = to_world(wi_l, t, b, ns)
     if bumped and not delta:
-        f = _bump_corrected(scale3(weight, pdf), closures, mid, wo_l, wi_l, entering, -1, bump_normals, frame, wi, True)
+        f = _bump_corrected(scale3(weight, pdf), closures, mid, at, wo_l, wi_l, entering, -1, bump_normals, frame, wi,
+                            True)
         weight = scale3(f, 1.0 / pdf)
     recurse = iopt[I_RECURSE]
     beta_e = mul3(beta, weight)
@@ -243,7 +247,7 @@ def shade_surface(L, geo, closures, scene_closures, lights, shaders, world_shadi
     elif recurse == 0:
         beta = (0.0, 0.0, 0.0)
     else:
-        beta = mul3(beta, scale3(bsdf_eval_lobes(closures, mid, wo_l, wi_l, entering, recurse, nl), 1.0 / pdf))
+        beta = mul3(beta, scale3(bsdf_eval_lobes(closures, mid, at, wo_l, wi_l, entering, recurse, nl), 1.0 / pdf))
     if iopt[I_USE_BSDF_EMISSION] == 0:
         beta_e = beta               # emission found by a non-recursing ray would get MIS weight 0
     above = dot3(wi, ng) > 0.0
