@@ -201,13 +201,14 @@ def scaling(counts):
 
 
 def texture_memory(tmp, n):
-    """Table rows: each kind of image file at n x n, Cycles' memory for it beside ours (target: ours <= Cycles')."""
+    """Table rows: each kind of image file at n x n, Cycles' memory for it beside ours (target: ours <= Cycles').
+    Cycles reports whole MiB, so n is large enough for a one-byte grey image to show (2048: 4 MiB)."""
     from ovtigre.testkit.texture_memory import KINDS, costs
     rows = ["", f"Texture memory of one {n}x{n} image (Cycles: its peak memory's growth over a 1x1 image of the kind).",
             "", "| image file | Cycles (MiB) | ours (MiB) | ours / Cycles |", "|---|---|---|---|"]
     for kind in KINDS:
         cycles, ours = costs(tmp, kind, n)
-        rows.append(f"| {kind} | {cycles:.2f} | {ours:.2f} | {ours / cycles:.2f} |")
+        rows.append(f"| {kind} | {cycles:.0f} | {ours:.2f} | {ours / max(cycles, 1e-9):.2f} |")
     return rows
 
 
@@ -317,7 +318,7 @@ def main():
         lines += ["", "| triangles | sync (s) | embree build (s) | peak memory (MiB) |", "|---|---|---|---|"]
         for r in scaling([10_000, 100_000, 1_000_000]):
             lines.append(f"| {r['triangles']:,} | {r['sync_s']:.2f} | {r['bvh_s']:.2f} | {r['peak_mib']:.0f} |")
-    lines += texture_memory(tmp, 512 if args.quick else 2048)
+    lines += texture_memory(tmp, 2048)
     (OUT / "summary.md").write_text("\n".join(lines) + "\n")
     print("\n".join(lines))
     print(f"wrote {OUT}/results.csv, summary.md, error_vs_time.png and image strips")
