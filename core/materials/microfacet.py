@@ -112,8 +112,8 @@ class FresnelBlendTable:
     """fresnel_blend over (roughness node, z = F0^(1/4), mu), so that a programmed layer's 17 curves
     cost a lookup instead of 17 quadratures of 96^2 visible normals per mu node (about 1.1 s). Linear
     in z: the clip at 0 in the integrand puts kinks in z at low roughness, where a cubic overshoots.
-    Within IOR 1..3 it is within 3e-4 of the quadrature, below the quadrature's own error at
-    n = 96 (up to 8e-4 against n = 384 at low roughness)."""
+    Over IOR 1.1..3 it is within 3.4e-4 of the quadrature (5e-4 tested down to 1.02), below the
+    quadrature's own error at n = 96 (up to 8e-4 against n = 384 at low roughness)."""
     _table = None
 
     @classmethod
