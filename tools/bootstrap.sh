@@ -30,7 +30,10 @@ py="$(find_python)" || {
   echo "  Install it (e.g. 'pyenv install $pyver') or, for 3.13, set OVTIGRE_PYTHON=/path/to/python3.13." >&2
   exit 1
 }
-echo "ovtigre: creating $venv with $py" >&2
+free_gib() { df -Pk "$root" | awk 'NR == 2 { printf "%.1f", $4 / 1048576 }'; }
+# A full disk makes venv's ensurepip or pip fail with a message that does not say so.
+trap 'echo "ovtigre: setting up $venv failed; $(free_gib) GiB are free on its disk, and it needs about 2 GiB." >&2' ERR
+echo "ovtigre: creating $venv with $py ($(free_gib) GiB free)" >&2
 rm -rf "$venv"
 "$py" -m venv "$venv"
 "$venv/bin/python" -m pip install --quiet --upgrade pip
