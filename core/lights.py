@@ -61,6 +61,11 @@ def _f64(a, shape=None):
     return a if shape is None else a.reshape(shape)
 
 
+def _normals(normal, n):
+    """The points' orientations for the light pick as the batch kernels take them: zeros for None."""
+    return np.zeros((n, 3)) if normal is None else _f64(normal, (n, 3))
+
+
 class LightSample:
     """Direction wi and distance to the sampled point (inf for distant lights), and that point with
     its surface normal (zero for points without a surface) for the shadow ray's far end."""
@@ -137,43 +142,47 @@ class LightSet:
         return self.table.rows[np.isin(self.table.tag, (RECT, ELLIPSE)), DIR:DIR + 3]
 
     # -- next-event estimation --------------------------------------------------------
-    def sample(self, p, u):
+    def sample(self, p, u, normal=None):
         """One light sample per shading point p (camera-relative); u (N, 2) picks the light (its first
-        coordinate, rescaled after the pick) and the point on it."""
+        coordinate, rescaled after the pick) and the point on it; ``normal`` (N, 3) orients each point
+        for the pick (kernel/light/importance.py; None or rows of zeros: no orientation)."""
         n = len(p)
         s = LightSample(n)
         if self.count == 0 or n == 0:
             return s
-        _batch().sample_batch(self.kernel, _f64(p, (n, 3)), _f64(u, (n, 2)),
+        _batch().sample_batch(self.kernel, _f64(p, (n, 3)), _normals(normal, n), _f64(u, (n, 2)),
                               s.wi, s.dist, s.point, s.normal, s.radiance, s.pdf, s.delta)
         return s
 
     # -- emission found by BSDF sampling ------------------------------------------------
-    def triangle_pdf(self, prim, o, t, d, ng):
+    def triangle_pdf(self, prim, o, t, d, ng, normal=None):
         """Solid-angle NEE density, for rays (o, d), of reaching emissive triangle ``prim`` at t (the
-        light pick's probability taken at o)."""
+        light pick's probability taken at o, oriented by ``normal`` as in sample)."""
         n = len(prim)
         pdf = np.zeros(n)
         if n and self.count:
             _batch().triangle_pdf_batch(self.kernel, np.ascontiguousarray(prim, np.int64), _f64(o, (n, 3)),
-                                        _f64(t, n), _f64(d, (n, 3)), _f64(ng, (n, 3)), pdf)
+                                        _normals(normal, n), _f64(t, n), _f64(d, (n, 3)), _f64(ng, (n, 3)), pdf)
         return pdf
 
-    def escaped(self, o, d):
+    def escaped(self, o, d, normal=None):
         """Radiance and NEE pdf for rays (o, d) leaving the scene, one (radiance, pdf) term per distant
-        light seen there: the world (its constant colour; a world shader's mean), then each sun disc."""
+        light seen there: the world (its constant colour; a world shader's mean), then each sun disc.
+        ``normal``: the orientation of each ray's origin for the pick, as in sample."""
         n = len(d)
-        o, d = _f64(o, (n, 3)), _f64(d, (n, 3))
+        o, d, normal = _f64(o, (n, 3)), _f64(d, (n, 3)), _normals(normal, n)
         pdf = np.zeros(n)
         if n and self.count:
-            _batch().world_pdf_batch(self.kernel, o, d, pdf)
+            _batch().world_pdf_batch(self.kernel, o, normal, d, pdf)
         return [(np.broadcast_to(self.world, (n, 3)).copy(), pdf)] + self._terms(_batch().escaped_batch,
-                                                                                 self.escape_rows, o, d)
+                                                                                 self.escape_rows, o, normal, d)
 
-    def analytic_hits(self, o, d, tmax):
-        """Emission of sphere and rectangle lights crossed before tmax: [(radiance, pdf)]."""
+    def analytic_hits(self, o, d, tmax, normal=None):
+        """Emission of sphere and rectangle lights crossed before tmax: [(radiance, pdf)]; ``normal`` as
+        in escaped."""
         n = len(o)
-        return self._terms(_batch().hit_batch, self.hit_rows, _f64(o, (n, 3)), _f64(d, (n, 3)), _f64(tmax, n))
+        return self._terms(_batch().hit_batch, self.hit_rows, _f64(o, (n, 3)), _normals(normal, n), _f64(d, (n, 3)),
+                           _f64(tmax, n))
 
     def _terms(self, kernel, lights, *rays):
         n = len(rays[0])

@@ -6,9 +6,9 @@ from ovtigre.core.kernel.light import importance
 
 
 @jit.njit(cache=False, allocates=True)
-def light_picks(lights, p, u):
-    """The light importance.choose picks at p for each number in u."""
+def light_picks(lights, p, n, u):
+    """The light importance.choose picks at p, oriented by n, for each number in u."""
     out = np.zeros(u.shape[0], np.int64)
     for i in range(u.shape[0]):
-        out[i] = importance.choose(lights, p, u[i])[0]
+        out[i] = importance.choose(lights, p, n, u[i])[0]
     return out

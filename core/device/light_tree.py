@@ -114,4 +114,8 @@ def build(table):
         return i
 
     node(local, -1)
-    return LightTree(np.array(nodes), np.array(links, np.int64), leaf, distant)
+    nodes = np.array(nodes)
+    nodes[:, L.NODE_COS_O] = np.cos(nodes[:, L.NODE_THETA_O])
+    nodes[:, L.NODE_SIN_O] = np.sin(nodes[:, L.NODE_THETA_O])
+    nodes[:, L.NODE_COS_E] = np.cos(nodes[:, L.NODE_THETA_E])
+    return LightTree(nodes, np.array(links, np.int64), leaf, distant)

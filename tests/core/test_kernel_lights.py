@@ -8,7 +8,7 @@ from stats_util import chi2_test
 
 from ovtigre.core import AreaLight, Material, PointLight, Scene, SunLight
 from ovtigre.core.kernel import jit
-from ovtigre.core.kernel.light import importance, pick
+from ovtigre.core.kernel.light import importance, layout, pick
 from ovtigre.core.lights import LightSet
 from ovtigre.core.materials import MaterialTable
 
@@ -27,6 +27,8 @@ def _ellipse(center, size_x, size_y, mirror=False):
     light.shape = "ELLIPSE"
     return light
 
+
+ZERO = (0.0, 0.0, 0.0)            # a point without orientation (importance.py)
 
 ALL_LAMPS = [
     PointLight((0.5, 0.2, 1.0), (5, 4, 3)),                                     # delta point
@@ -65,12 +67,13 @@ def _points(rng, n):
 
 
 @jit.njit(cache=False, allocates=True)
-def _scalar_samples(lights, p, u):
+def _scalar_samples(lights, p, nrm, u):
     n = p.shape[0]
     wi, point, normal, Le = np.zeros((n, 3)), np.zeros((n, 3)), np.zeros((n, 3)), np.zeros((n, 3))
     dist, pdf, delta = np.zeros(n), np.zeros(n), np.zeros(n, np.bool_)
     for i in range(n):
-        w, d, q, ng, e, f, is_delta, _, _ = pick.sample(lights, (p[i, 0], p[i, 1], p[i, 2]), u[i, 0], u[i, 1])
+        w, d, q, ng, e, f, is_delta, _, _ = pick.sample(lights, (p[i, 0], p[i, 1], p[i, 2]),
+                                                        (nrm[i, 0], nrm[i, 1], nrm[i, 2]), u[i, 0], u[i, 1])
         for c in range(3):
             wi[i, c], point[i, c], normal[i, c], Le[i, c] = w[c], q[c], ng[c], e[c]
         dist[i], pdf[i], delta[i] = d, f, is_delta
@@ -78,21 +81,23 @@ def _scalar_samples(lights, p, u):
 
 
 @jit.njit(cache=False, allocates=True)
-def _scalar_hits(lights, k, o, d, tmax):
+def _scalar_hits(lights, k, o, nrm, d, tmax):
     n = o.shape[0]
     Le, pdf = np.zeros((n, 3)), np.zeros(n)
     for i in range(n):
-        e, pdf[i], _ = pick.hit(lights, k, (o[i, 0], o[i, 1], o[i, 2]), (d[i, 0], d[i, 1], d[i, 2]), 0.0, tmax[i])
+        e, pdf[i], _ = pick.hit(lights, k, (o[i, 0], o[i, 1], o[i, 2]), (nrm[i, 0], nrm[i, 1], nrm[i, 2]),
+                                (d[i, 0], d[i, 1], d[i, 2]), 0.0, tmax[i])
         Le[i, 0], Le[i, 1], Le[i, 2] = e
     return Le, pdf
 
 
 @jit.njit(cache=False, allocates=True)
-def _scalar_escaped(lights, k, o, d):
+def _scalar_escaped(lights, k, o, nrm, d):
     n = d.shape[0]
     Le, pdf = np.zeros((n, 3)), np.zeros(n)
     for i in range(n):
-        e, pdf[i] = pick.escaped(lights, k, (o[i, 0], o[i, 1], o[i, 2]), (d[i, 0], d[i, 1], d[i, 2]))
+        e, pdf[i] = pick.escaped(lights, k, (o[i, 0], o[i, 1], o[i, 2]), (nrm[i, 0], nrm[i, 1], nrm[i, 2]),
+                                 (d[i, 0], d[i, 1], d[i, 2]))
         Le[i, 0], Le[i, 1], Le[i, 2] = e
     return Le, pdf
 
@@ -102,12 +107,17 @@ def test_scalar_kernels_in_a_compiled_loop_match_the_batch_path():
     rng = np.random.default_rng(1)
     n = 20_000
     p, u = _points(rng, n), rng.random((n, 2))
-    s = ls.sample(p, u)
+    # Oriented points (half of them; the rest have no orientation) weigh the lights by their facing.
+    nrm = rng.normal(size=(n, 3))
+    nrm /= np.linalg.norm(nrm, axis=1, keepdims=True)
+    nrm[::2] = 0.0
+    s = ls.sample(p, u, nrm)
+    assert not np.array_equal(s.pdf, ls.sample(p, u).pdf)
     t = ls.table
-    scalar = _scalar_samples(ls.kernel, p, u)
+    scalar = _scalar_samples(ls.kernel, p, nrm, u)
     for name, value in zip(("wi", "dist", "point", "normal", "radiance", "pdf", "delta"), scalar, strict=True):
         np.testing.assert_array_equal(getattr(s, name), value, err_msg=name)
-    chosen = [importance.choose(ls.kernel, (x[0], x[1], x[2]), v)[0]
+    chosen = [importance.choose(ls.kernel, (x[0], x[1], x[2]), (0.0, 0.0, 0.0), v)[0]
               for x, v in zip(p[:4000], u[:4000, 0], strict=True)]
     assert set(t.tag[chosen]) == set(range(7))                       # every tag
 
@@ -115,14 +125,14 @@ def test_scalar_kernels_in_a_compiled_loop_match_the_batch_path():
     d /= np.linalg.norm(d, axis=1, keepdims=True)
     tmax = np.where(rng.random(n) < 0.5, np.inf, rng.uniform(0, 3, n))
     met = []
-    for (Le, pdf), k in zip(ls.analytic_hits(p, d, tmax), ls.hit_rows, strict=True):
-        Le_s, pdf_s = _scalar_hits(ls.kernel, k, p, d, tmax)
+    for (Le, pdf), k in zip(ls.analytic_hits(p, d, tmax, nrm), ls.hit_rows, strict=True):
+        Le_s, pdf_s = _scalar_hits(ls.kernel, k, p, nrm, d, tmax)
         np.testing.assert_array_equal(Le, Le_s)
         np.testing.assert_array_equal(pdf, pdf_s)
         met.append((pdf > 0).sum())
     assert len(met) == 8 and np.count_nonzero(met) >= 7, met      # the tiny rectangle may be missed
-    for (Le, pdf), k in zip(ls.escaped(p, d)[1:], ls.escape_rows, strict=True):
-        Le_s, pdf_s = _scalar_escaped(ls.kernel, k, p, d)
+    for (Le, pdf), k in zip(ls.escaped(p, d, nrm)[1:], ls.escape_rows, strict=True):
+        Le_s, pdf_s = _scalar_escaped(ls.kernel, k, p, nrm, d)
         np.testing.assert_array_equal(Le, Le_s)
         np.testing.assert_array_equal(pdf, pdf_s)
         assert (pdf > 0).any()
@@ -165,7 +175,7 @@ def test_escaping_ray_density_of_sun_and_world_is_their_sample_density():
     origin = np.zeros((N, 3))
     s = ls.sample(origin, rng.random((N, 2)))
     world_term, sun_term = ls.escaped(origin, s.wi)
-    p_world = importance.probability(ls.kernel, ls.world_row, (0.0, 0.0, 0.0))
+    p_world = importance.probability(ls.kernel, ls.world_row, (0.0, 0.0, 0.0), (0.0, 0.0, 0.0))
     from_sun = s.pdf > 1.0                               # the sun's cone pdf is far above the world's
     np.testing.assert_allclose(sun_term[1][from_sun], s.pdf[from_sun], rtol=1e-12)
     np.testing.assert_allclose(world_term[1], p_world / (4 * np.pi))
@@ -308,20 +318,50 @@ def test_degenerate_inputs_give_no_light_rather_than_an_error_or_nan():
     np.testing.assert_allclose(s.point[:, 2], 1.0)
 
 
-@pytest.mark.parametrize("where", [(0.0, 0.0, 0.0), (0.2, -0.4, 0.9), (1.5, 1.0, -0.5)])
-def test_light_pick_frequencies_match_its_probabilities(where):
+@pytest.mark.parametrize("where, normal", [((0.0, 0.0, 0.0), ZERO), ((0.2, -0.4, 0.9), ZERO), ((1.5, 1.0, -0.5), ZERO),
+                                           ((0.2, -0.4, 0.9), (0.0, 0.0, 1.0)), ((1.5, 1.0, -0.5), (-0.6, 0.0, 0.8)),
+                                           ((0.0, 0.0, 0.0), (0.0, 0.0, -1.0))])
+def test_light_pick_frequencies_match_its_probabilities(where, normal):
     """chi^2 of the picks against importance.probability, which sums to 1 and leaves every light at
-    least DEFENSIVE / n; a lamp's plane hides it from the points behind it (only the floor remains)."""
+    least DEFENSIVE / n; a lamp's plane hides it from the points behind it (only the floor remains),
+    and an oriented point's horizon the lamps below it."""
     ls = _light_set(_emissive_scene(ALL_LAMPS, world=(0.1, 0.2, 0.3)))
     t = ls.table
-    prob = np.array([importance.probability(ls.kernel, k, where) for k in range(t.count)])
+    prob = np.array([importance.probability(ls.kernel, k, where, normal) for k in range(t.count)])
     assert prob.sum() == pytest.approx(1.0, abs=1e-12)
     assert prob.min() >= importance.DEFENSIVE / t.count - 1e-15
     u = np.random.default_rng(9).random(N)
-    counts = np.bincount(light_picks(ls.kernel, where, u), minlength=t.count)
+    counts = np.bincount(light_picks(ls.kernel, where, normal, u), minlength=t.count)
     _, _, pval = chi2_test(counts, prob * N)
     assert pval > 1e-4, (counts, prob * N)
     # The rescaled number is uniform within the picked interval: (u - cdf_k) / p_k of the picks.
-    k, pk, rescaled = importance.choose(ls.kernel, where, 0.5)
+    k, pk, rescaled = importance.choose(ls.kernel, where, normal, 0.5)
     cdf = np.concatenate([[0.0], np.cumsum(prob)])
     assert cdf[k] <= 0.5 < cdf[k + 1] and rescaled == pytest.approx((0.5 - cdf[k]) / pk)
+
+
+def test_an_oriented_point_leaves_the_lights_below_its_horizon_the_defensive_share():
+    """Above a floor (normal +z) a sun from above and a sphere lamp under the floor: the lamp, wholly
+    below the horizon, keeps only its defensive share, as the sun does for a ceiling (normal -z); a point
+    without orientation weighs both by their irradiance estimates alone. A lamp that straddles the
+    horizon keeps an estimate: cos(theta_i - theta_u) of its bounding cone."""
+    sun = SunLight((0.0, 0.0, -1.0), (2.0, 2.0, 2.0), np.radians(5.0))
+    below = PointLight((0.0, 0.0, -2.0), (50, 50, 50), radius=0.1)
+    ls = _light_set(Scene(lights=[sun, below]), shift=(0, 0, 0))
+    tag, rows = ls.table.tag, ls.table.rows
+    k_sun, k_lamp = (int(np.flatnonzero(tag == layout.SUN)[0]), int(np.flatnonzero(tag == layout.POINT)[0]))
+    p = (0.0, 0.0, 0.0)
+    floor, ceiling = (0.0, 0.0, 1.0), (0.0, 0.0, -1.0)
+    alone = importance.DEFENSIVE / 2
+    assert importance.probability(ls.kernel, k_lamp, p, floor) == pytest.approx(alone, abs=1e-15)
+    assert importance.probability(ls.kernel, k_sun, p, ceiling) == pytest.approx(alone, abs=1e-15)
+    free = [importance.irradiance_estimate(tag, rows, k, p, ZERO) for k in (k_sun, k_lamp)]
+    assert min(free) > 0.0
+    assert importance.probability(ls.kernel, k_sun, p, ZERO) == pytest.approx(
+        (1 - importance.DEFENSIVE) * free[0] / sum(free) + alone, rel=1e-12)
+    # A sphere of radius 0.5 at distance 3, its centre 1 degree below the horizon: theta_u = asin(1/6).
+    side = PointLight((3.0 * np.cos(np.radians(1.0)), 0.0, -3.0 * np.sin(np.radians(1.0))), (50, 50, 50), radius=0.5)
+    ls = _light_set(Scene(lights=[side]), shift=(0, 0, 0))
+    e_free = importance.irradiance_estimate(ls.table.tag, ls.table.rows, 0, p, ZERO)
+    e_floor = importance.irradiance_estimate(ls.table.tag, ls.table.rows, 0, p, floor)
+    assert e_floor == pytest.approx(e_free * np.cos(np.radians(91.0) - np.arcsin(0.5 / 3.0)), rel=1e-9)

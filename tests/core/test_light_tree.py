@@ -17,6 +17,7 @@ from ovtigre.core.lights import LightSet
 from ovtigre.core.materials import MaterialTable
 
 N = 200_000
+ZERO = (0.0, 0.0, 0.0)            # a point without orientation (importance.py)
 
 
 def _rect(center, size=0.1, power=5.0):
@@ -88,22 +89,79 @@ def test_the_tree_bounds_its_lights_and_counts_them():
             assert (lo[i] - 1e-12 <= centre).all() and (centre <= hi[i] + 1e-12).all()
 
 
-@pytest.mark.parametrize("where", [(0.0, 0.0, 0.0), (1.2, -0.7, 1.5), (-1.5, 1.8, 0.4)])
-def test_tree_picks_follow_the_probabilities_mis_reads(where):
+def _node_importance_by_angles(node, p, n):
+    """A node's importance written with the angles themselves (tree.py's docstring), for reference."""
+    lo, hi = node[layout.NODE_MIN:layout.NODE_MIN + 3], node[layout.NODE_MAX:layout.NODE_MAX + 3]
+    v = p - 0.5 * (lo + hi)
+    d, r = np.linalg.norm(v), 0.5 * np.linalg.norm(hi - lo)
+    theta = math.acos(np.clip(v @ node[layout.NODE_AXIS:layout.NODE_AXIS + 3] / d, -1, 1))
+    theta_u = math.asin(min(r / d, 1.0))
+    theta_p = max(theta - node[layout.NODE_THETA_O] - theta_u, 0.0)
+    facing = 1.0
+    if n is not None:
+        theta_i = max(math.acos(np.clip(-v @ n / d, -1, 1)) - theta_u, 0.0)
+        facing = math.cos(theta_i) if theta_i < math.pi / 2 else 0.0
+    if theta_p >= node[layout.NODE_THETA_E] or facing == 0.0:
+        return 0.0, theta_p - node[layout.NODE_THETA_E]
+    return node[layout.NODE_ENERGY] * math.cos(theta_p) / d ** 2 * facing, theta_p - node[layout.NODE_THETA_E]
+
+
+def test_node_importance_is_its_angle_form():
+    """tree.importance, with the angle-difference identities and the builder's cosines, is the formula
+    in angles (Conty Estevez and Kulla's eq. 3, times the receiver's incidence term) at random points
+    outside each node's bounding sphere, with and without an orientation. The lamps are the bench's
+    mix and rectangles tilted up to 70 degrees, so that nodes hold cones of every width."""
+    rng = np.random.default_rng(6)
+    tilted = []
+    for _ in range(100):
+        axis = rng.normal(size=3)
+        axis /= np.linalg.norm(axis)
+        angle = rng.uniform(0, math.radians(70))
+        k = np.array([[0, -axis[2], axis[1]], [axis[2], 0, -axis[0]], [-axis[1], axis[0], 0]])
+        m = np.eye(4)
+        m[:3, :3] = np.eye(3) + math.sin(angle) * k + (1 - math.cos(angle)) * k @ k      # Rodrigues
+        m[:3, 3] = rng.uniform(-2, 2, 3) * (1, 1, 0.25) + (0, 0, 1.5)
+        tilted.append(AreaLight(m, 0.1, 0.1, (5.0, 5.0, 5.0)))
+    ls = _light_set(_floor_scene(_many_lamps(np.random.default_rng(5), 60) + tilted))
+    nodes = ls.tree.nodes
+    partial = (nodes[:, layout.NODE_THETA_O] > 0.1) & (nodes[:, layout.NODE_THETA_O] < 2.5)
+    assert partial.sum() > 20
+    checked = zeros = 0
+    for _ in range(3000):
+        i = int(rng.integers(len(nodes)))
+        p = rng.uniform(-3, 3, 3) * (1, 1, 0.6) + (0, 0, 1.5)
+        n = rng.normal(size=3)
+        n = None if rng.random() < 0.3 else n / np.linalg.norm(n)
+        lo, hi = nodes[i, layout.NODE_MIN:layout.NODE_MIN + 3], nodes[i, layout.NODE_MAX:layout.NODE_MAX + 3]
+        if np.linalg.norm(p - 0.5 * (lo + hi)) <= 0.5 * np.linalg.norm(hi - lo) * (1 + 1e-9):
+            continue
+        want, margin = _node_importance_by_angles(nodes[i], p, n)
+        if abs(margin) < 1e-7:
+            continue                       # on the edge of the emission cone: either side is right
+        got = tree.importance(nodes, i, tuple(p), ZERO if n is None else tuple(n))
+        assert got == pytest.approx(want, rel=1e-9, abs=1e-12 * nodes[i, layout.NODE_ENERGY]), (i, p, n)
+        checked += 1
+        zeros += want == 0.0
+    assert checked > 2000 and 0 < zeros < checked
+
+
+@pytest.mark.parametrize("where, normal", [((0.0, 0.0, 0.0), ZERO), ((1.2, -0.7, 1.5), ZERO), ((-1.5, 1.8, 0.4), ZERO),
+                                           ((0.0, 0.0, 0.0), (0.0, 0.0, 1.0)), ((-1.5, 1.8, 0.4), (0.6, -0.8, 0.0))])
+def test_tree_picks_follow_the_probabilities_mis_reads(where, normal):
     """chi^2 of 200,000 picks against importance.probability, walked up from each light's leaf: they sum
-    to 1 and none is 0 (the defensive share)."""
+    to 1 and none is 0 (the defensive share); likewise at a point oriented by a normal."""
     ls = _light_set(_floor_scene(_many_lamps(np.random.default_rng(2))))
     assert len(ls.tree.nodes) > 0
     n = ls.count
-    prob = np.array([importance.probability(ls.kernel, k, where) for k in range(n)])
+    prob = np.array([importance.probability(ls.kernel, k, where, normal) for k in range(n)])
     assert prob.sum() == pytest.approx(1.0, abs=1e-12)
     assert prob.min() > 0.0
-    counts = np.bincount(light_picks(ls.kernel, where, np.random.default_rng(9).random(N)), minlength=n)
+    counts = np.bincount(light_picks(ls.kernel, where, normal, np.random.default_rng(9).random(N)), minlength=n)
     _, _, pval = chi2_test(counts, prob * N)
     assert pval > 1e-4
     # The pick favours what matters: the light of the largest irradiance estimate at the point is well
     # above a uniform pick.
-    estimate = [importance.irradiance_estimate(ls.table.tag, ls.table.rows, k, where) for k in range(n)]
+    estimate = [importance.irradiance_estimate(ls.table.tag, ls.table.rows, k, where, normal) for k in range(n)]
     assert prob[int(np.argmax(estimate))] > 3.0 / n
 
 
@@ -133,13 +191,13 @@ def _crossed(lights, o, d, tmax):
     for r in range(o.shape[0]):
         oi, di = (o[r, 0], o[r, 1], o[r, 2]), (d[r, 0], d[r, 1], d[r, 2])
         for j in range(lights.hit_rows.shape[0]):
-            if pick.hit(lights, lights.hit_rows[j], oi, di, 0.0, tmax[r])[1] > 0.0:
+            if pick.hit(lights, lights.hit_rows[j], oi, (0.0, 0.0, 0.0), di, 0.0, tmax[r])[1] > 0.0:
                 out[r, 0] += 1
         inv = (1.0 / di[0], 1.0 / di[1], 1.0 / di[2])
         i = tree.next_crossed(lights.tree_nodes, lights.tree_links, 0, oi, inv, 0.0, tmax[r])
         while i >= 0:
             k = lights.tree_links[i, 3]
-            if pick.hit(lights, k, oi, di, 0.0, tmax[r])[1] > 0.0:
+            if pick.hit(lights, k, oi, (0.0, 0.0, 0.0), di, 0.0, tmax[r])[1] > 0.0:
                 out[r, 1] += 1
             i = tree.next_crossed(lights.tree_nodes, lights.tree_links, i + 1, oi, inv, 0.0, tmax[r])
     return out

@@ -29,6 +29,7 @@ from .path_state import (
     DIFFUSE_DEPTH,
     GLOSSY_DEPTH,
     PREV_DELTA,
+    PREV_NORMAL,
     PREV_PDF,
     RAY_DIRECTION,
     RAY_FLAGS,
@@ -108,4 +109,5 @@ def init_from_camera(s, cam, pixel_filter, iopt, pixel, sample, px, py):
     s[TRANSPARENT_BACKGROUND] = 1.0          # (Film > Transparent decides whether the world then hides)
     s[TRANSPARENT_DEPTH] = 0.0
     s[RAY_TMIN] = 0.0
+    set3(s, PREV_NORMAL, (0.0, 0.0, 0.0))
 

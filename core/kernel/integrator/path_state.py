@@ -22,7 +22,8 @@ TRANSMISSION_DEPTH = 20
 TRANSPARENT_BACKGROUND = 21   # 1 while the background this path finds is transparent (Film > Transparent)
 TRANSPARENT_DEPTH = 22   # transparent surfaces passed through (they are no bounce)
 RAY_TMIN = 23            # the ray starts here: past a transparent surface, the ray keeps its origin
-N_FIELDS = 24
+PREV_NORMAL = 24         # the ray origin's orientation for the light pick (light/importance.py), 0 for none
+N_FIELDS = 27
 
 
 @njit(inline="always")

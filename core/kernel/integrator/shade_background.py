@@ -11,7 +11,7 @@ from ..shader.svm import world_radiance
 from . import radiance
 from .lamp_emission import lamp_le
 from .params import F_WORLD_GROUP, I_WORLD_RAYS
-from .path_state import PREV_DELTA, PREV_PDF, THROUGHPUT_EMISSION, get3, ray_of
+from .path_state import PREV_DELTA, PREV_NORMAL, PREV_PDF, THROUGHPUT_EMISSION, get3, ray_of
 
 
 @njit
@@ -43,7 +43,7 @@ def _graph_le(lights, shaders, world_shading, k, Le, q, d, t, bounce):
 @njit(inline="always")
 def _add_crossed(L, lights, shaders, world_shading, iopt, fopt, s, beta_e, ray, k, o, d, t_min, t_surface, bounce):
     if visible(ray, int(lights.rows[k, RAYS_SEEN])):
-        Le, pdf, t = pick.hit(lights, k, o, d, t_min, t_surface, bounce == 0)
+        Le, pdf, t = pick.hit(lights, k, o, get3(s, PREV_NORMAL), d, t_min, t_surface, bounce == 0)
         Le = _graph_le(lights, shaders, world_shading, k, Le, madd3(o, d, t), d, t, bounce)
         _add_found(L, lights, iopt, fopt, s, beta_e, k, Le, pdf, bounce)
 
@@ -79,7 +79,8 @@ def shade_background(L, lights, shaders, world_shading, iopt, fopt, s, o, d, bou
     if not world_hidden and (lights.world_shader >= 0 or max3(lights.world) > 0.0) and \
             visible(ray, iopt[I_WORLD_RAYS]):
         Le = world_le(lights, shaders, world_shading, d, ray)
-        w = radiance.emission_weight(iopt, s[PREV_PDF], s[PREV_DELTA] != 0.0, pick.world_pdf(lights, o, d))
+        pdf = pick.world_pdf(lights, o, get3(s, PREV_NORMAL), d)
+        w = radiance.emission_weight(iopt, s[PREV_PDF], s[PREV_DELTA] != 0.0, pdf)
         radiance.add(L, fopt, scale3(mul3(beta_e, Le), w), bounce, int(fopt[F_WORLD_GROUP]))
     shade_suns(L, lights, shaders, world_shading, iopt, fopt, s, o, d, bounce)
 
@@ -92,6 +93,6 @@ def shade_suns(L, lights, shaders, world_shading, iopt, fopt, s, o, d, bounce):
     for j in range(lights.escape_rows.shape[0]):
         k = lights.escape_rows[j]
         if visible(ray, int(lights.rows[k, RAYS_SEEN])):
-            Le, pdf = pick.escaped(lights, k, o, d)
+            Le, pdf = pick.escaped(lights, k, o, get3(s, PREV_NORMAL), d)
             Le = _graph_le(lights, shaders, world_shading, k, Le, o, d, INF, bounce)
             _add_found(L, lights, iopt, fopt, s, beta_e, k, Le, pdf, bounce)

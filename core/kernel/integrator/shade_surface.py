@@ -48,6 +48,7 @@ from .path_state import (
     DIFFUSE_DEPTH,
     GLOSSY_DEPTH,
     PREV_DELTA,
+    PREV_NORMAL,
     PREV_PDF,
     RAY_DIRECTION,
     RAY_FLAGS,
@@ -78,8 +79,8 @@ def surface_emission(L, Le, lights, iopt, fopt, s, prim, o, t, d, ng, bounce):
     w = 1.0
     if bounce > 0:
         count = lights.tag.shape[0]
-        pdf = pick.triangle_pdf(lights, o, lights.prims[prim, PRIM_PROB], lights.prims[prim, PRIM_AREA], t, d,
-                                ng) if count else 0.0
+        pdf = pick.triangle_pdf(lights, o, get3(s, PREV_NORMAL), lights.prims[prim, PRIM_PROB],
+                                lights.prims[prim, PRIM_AREA], t, d, ng) if count else 0.0
         w = radiance.emission_weight(iopt, s[PREV_PDF], s[PREV_DELTA] != 0.0, pdf)
     group = int(lights.prims[prim, PRIM_GROUP])
     radiance.add(L, fopt, scale3(mul3(get3(s, THROUGHPUT_EMISSION), Le), w), bounce, group)
@@ -112,17 +113,19 @@ def _bump_corrected(f, closures, mid, at, wo_l, wi_l, entering, lobes, bump_norm
 
 
 @njit(inline="always")
-def next_event(L, geo, closures, scene_closures, lights, shaders, world_shading, iopt, fopt, beta, p, ng, p_shadow,
-               frame, bump_normals, bumped, at, wo_l, entering, mid, u0, u1, bounce, bsdf_share, transparent_depth):
+def next_event(L, geo, closures, scene_closures, lights, shaders, world_shading, iopt, fopt, beta, p, n_pick, ng,
+               p_shadow, frame, bump_normals, bumped, at, wo_l, entering, mid, u0, u1, bounce, bsdf_share,
+               transparent_depth):
     """A light sample in the area form with its shadow ray: light that scatters once more at x.
     ``closures`` row ``mid`` is the vertex's BSDF; the shadow ray looks up the surfaces it crosses in
     the scene's own table ``scene_closures`` (the vertex's may be its program's one-row scratch).
-    Returns whether a shadow ray was cast. ``bump_normals``: (the shading normal before a bump, the
+    Returns whether a shadow ray was cast. ``n_pick``: the point's orientation for the light pick
+    (pick_normal). ``bump_normals``: (the shading normal before a bump, the
     diffuse lobe's normal and the coat's (world), the lobes' normals in the frame), read where ``bumped``;
     ``at``: the BSDF at the point (bsdf_at).
     ``bsdf_share``: the chance the path scatters by the BSDF here rather than pass through (transparency.py), which
     scales the BSDF strategy's density in the MIS weight."""
-    wi, dist, q, nq, Le, pdf, delta, k, tri = pick.sample(lights, p, u0, u1)
+    wi, dist, q, nq, Le, pdf, delta, k, tri = pick.sample(lights, p, n_pick, u0, u1)
     if not pdf > 0.0:
         return False
     t, b, n = frame
@@ -178,6 +181,15 @@ def next_event(L, geo, closures, scene_closures, lights, shaders, world_shading,
     return True
 
 
+@njit(inline="always")
+def pick_normal(closures, mid, ns):
+    """The orientation the light pick weighs lights by at this point (light/importance.py): the shading
+    normal where the BSDF only reflects; none, (0, 0, 0), where light from behind may pass through it."""
+    if closures.lobes[mid] & (GLASS | TRANSLUCENT):
+        return (0.0, 0.0, 0.0)
+    return ns
+
+
 @njit
 def shading_axes(n, tangent):
     """(t, b) completing n to a right-handed frame: t the tangent made perpendicular to n, as Cycles
@@ -214,10 +226,11 @@ def shade_surface(L, geo, closures, scene_closures, lights, shaders, world_shadi
     at = bsdf_at(closures, mid, wo_l, nl)
     T = transparency(closures, mid)
     q = pass_probability(closures, mid, T)
+    n_pick = pick_normal(closures, mid, ns)
 
     if iopt[I_USE_NEE] != 0 and q < 1.0:
         u0, u1 = sample_2d_pixel(kind, pixel, sample, dim + DIM_LIGHT)
-        if next_event(L, geo, closures, scene_closures, lights, shaders, world_shading, iopt, fopt, beta, p, ng,
+        if next_event(L, geo, closures, scene_closures, lights, shaders, world_shading, iopt, fopt, beta, p, n_pick, ng,
                       p_shadow, frame, bump_normals, bumped, at, wo_l, entering, mid, u0, u1, bounce, 1.0 - q,
                       transparent_depth):
             s[SHADOW_RAYS] += 1.0
@@ -271,6 +284,7 @@ def shade_surface(L, geo, closures, scene_closures, lights, shaders, world_shadi
     set3(s, THROUGHPUT_EMISSION, beta_e)
     s[PREV_PDF] = pdf * (1.0 - q)
     s[PREV_DELTA] = 1.0 if delta else 0.0
+    set3(s, PREV_NORMAL, n_pick)
     if not (transmitted and lobe == GLASS and closures.params[mid, G_ROUGHNESS] <= fopt[F_TRANSPARENT_ROUGHNESS]):
         s[TRANSPARENT_BACKGROUND] = 0.0      # only smooth enough glass keeps the background transparent
     s[RAY_FLAGS] = scattered_flags(lobe & DIFFUSE_KINDS != 0, delta, transmitted)

@@ -82,7 +82,10 @@ NODE_THETA_O = 9
 NODE_THETA_E = 10
 NODE_ENERGY = 11
 NODE_COUNT = 12    # lights under the node
-NODE_WIDTH = 13
+NODE_COS_O = 13    # cos and sin of theta_o, cos of theta_e: the walk's importance takes no inverse trigonometry
+NODE_SIN_O = 14
+NODE_COS_E = 15
+NODE_WIDTH = 16
 # Columns of ``tree_links`` (M, 4) int64: the two children (-1 at a leaf), the parent (-1 at the root)
 # and, at a leaf, its light's row.
 LINK_LEFT = 0

@@ -62,14 +62,14 @@ def sample_light(lights, k, p, u0, u1):
 
 
 @njit(inline="always")
-def sample(lights, p, u0, u1):
-    """Next-event sample at p: a light picked with u0, sampled with (u0 rescaled, u1). The light's
-    row index follows (-1 for none), then the emissive triangle's row in ``tris`` (-1 for any other
-    light)."""
+def sample(lights, p, n, u0, u1):
+    """Next-event sample at p (oriented by n, importance.py): a light picked with u0, sampled with
+    (u0 rescaled, u1). The light's row index follows (-1 for none), then the emissive triangle's row
+    in ``tris`` (-1 for any other light)."""
     if lights.tag.shape[0] == 0:
         wi, dist, q, n, Le, pdf, delta = no_sample()
         return wi, dist, q, n, Le, pdf, delta, -1, -1
-    k, prob, u0 = importance.choose(lights, p, u0)
+    k, prob, u0 = importance.choose(lights, p, n, u0)
     if lights.tag[k] == TRIANGLES:
         wi, dist, q, n, Le, pdf, delta, i = triangle.sample(lights.tris, p, u0, u1)
         return wi, dist, q, n, Le, pdf * prob, delta, k, i
@@ -78,10 +78,10 @@ def sample(lights, p, u0, u1):
 
 
 @njit(inline="always")
-def hit(lights, k, o, d, tmin, tmax, camera=False):
+def hit(lights, k, o, n_o, d, tmin, tmax, camera=False):
     """(Le, pdf, t) of analytic light k (sphere, disk or rectangle) met by the ray (o, d) at t between tmin
-    and tmax; 0 for any other light, and for a lamp whose Multiple Importance is off unless ``camera``
-    (Cycles shows such a lamp to camera rays)."""
+    and tmax (n_o: the orientation of o for the pick, importance.py); 0 for any other light, and for a
+    lamp whose Multiple Importance is off unless ``camera`` (Cycles shows such a lamp to camera rays)."""
     rows = lights.rows
     kind = lights.tag[k]
     if rows[k, NO_MIS] != 0.0 and not camera:
@@ -100,35 +100,35 @@ def hit(lights, k, o, d, tmin, tmax, camera=False):
         Le, pdf, t = ZERO3, 0.0, INF
     if not pdf > 0.0:
         return Le, 0.0, t
-    return Le, pdf * importance.probability(lights, k, o), t
+    return Le, pdf * importance.probability(lights, k, o, n_o), t
 
 
 @njit
-def escaped(lights, k, o, d):
+def escaped(lights, k, o, n_o, d):
     """(Le, pdf) that sun k sends along d to a ray from o leaving the scene."""
     if lights.rows[k, NO_MIS] != 0.0:
         return ZERO3, 0.0
     Le, pdf = sun.escaped(lights.rows, k, d)
     if not pdf > 0.0:
         return Le, 0.0
-    return Le, pdf * importance.probability(lights, k, o)
+    return Le, pdf * importance.probability(lights, k, o, n_o)
 
 
 @njit(inline="always")
-def world_pdf(lights, o, d):
+def world_pdf(lights, o, n_o, d):
     """NEE density, with the pick, of direction d for a ray from o that leaves the scene (0 where the
     world is not among the lights: black, or its Multiple Importance turned off)."""
     k = lights.world_row
     if k < 0:
         return 0.0
-    return world.pdf(lights.env_marginal, lights.env_conditional, d) * importance.probability(lights, k, o)
+    return world.pdf(lights.env_marginal, lights.env_conditional, d) * importance.probability(lights, k, o, n_o)
 
 
 @njit
-def triangle_pdf(lights, o, prob, area, t, d, ng):
+def triangle_pdf(lights, o, n_o, prob, area, t, d, ng):
     """NEE density, for a ray from o, of the point at distance t along d on an emissive triangle
     (with the pick)."""
     for k in range(lights.tag.shape[0]):
         if lights.tag[k] == TRIANGLES:
-            return triangle.pdf(prob, area, t, d, ng) * importance.probability(lights, k, o)
+            return triangle.pdf(prob, area, t, d, ng) * importance.probability(lights, k, o, n_o)
     return 0.0

@@ -2,27 +2,31 @@
 a child with probability in proportion to its importance at the shading point p, mixed with the
 children's shares of the lights (DEFENSIVE), so no light has probability 0 whatever the bounds say.
 
-A node's importance at p (Conty Estevez and Kulla 2018, eq. 3, without the receiving surface's
-orientation): power x cos(theta') / d^2, where d is the distance from p to the centre of the node's box
-(at least its half diagonal), theta the angle between the cone's axis and the direction from the
-centre to p, theta_u the half angle the box subtends at p, and theta' = max(theta - theta_o -
-theta_u, 0); 0 where theta' >= theta_e, which no light of the node can send light to. The same
+A node's importance at p (Conty Estevez and Kulla 2018, eq. 3): power x cos(theta') / d^2, where d is
+the distance from p to the centre of the node's box (at least its half diagonal), theta the angle
+between the cone's axis and the direction from the centre to p, theta_u the half angle the box
+subtends at p, and theta' = max(theta - theta_o - theta_u, 0); 0 where theta' >= theta_e, which no
+light of the node can send light to. Where p has an orientation n (importance.py), that is times
+cos(max(theta_i - theta_u, 0)), theta_i the angle between n and the direction to the centre, and 0
+where the box lies wholly below p's horizon, as in Cycles. The same
 product of step probabilities, walked up from a light's leaf, is that light's probability for MIS."""
 import math
 
 from ..jit import njit
+from .horizon import incidence
 from .layout import (
     LINK_LEFT,
     LINK_LIGHT,
     LINK_PARENT,
     LINK_RIGHT,
     NODE_AXIS,
+    NODE_COS_E,
+    NODE_COS_O,
     NODE_COUNT,
     NODE_ENERGY,
     NODE_MAX,
     NODE_MIN,
-    NODE_THETA_E,
-    NODE_THETA_O,
+    NODE_SIN_O,
 )
 
 DEFENSIVE = 0.1       # of every pick, tree or not: the share spread by light count
@@ -39,7 +43,7 @@ def defensive_share(w, total_w, count, n):
 
 
 @njit
-def importance(nodes, i, p):
+def importance(nodes, i, p, n):
     cx = 0.5 * (nodes[i, NODE_MIN] + nodes[i, NODE_MAX])
     cy = 0.5 * (nodes[i, NODE_MIN + 1] + nodes[i, NODE_MAX + 1])
     cz = 0.5 * (nodes[i, NODE_MIN + 2] + nodes[i, NODE_MAX + 2])
@@ -53,30 +57,41 @@ def importance(nodes, i, p):
     if d2 <= r2:
         return energy / max(r2, 1e-30)        # p inside the bounding sphere: every direction is possible
     d = math.sqrt(d2)
-    cos_theta = (vx * nodes[i, NODE_AXIS] + vy * nodes[i, NODE_AXIS + 1] + vz * nodes[i, NODE_AXIS + 2]) / d
-    theta = math.acos(min(max(cos_theta, -1.0), 1.0))
-    theta_u = math.asin(min(math.sqrt(r2) / d, 1.0))
-    theta_p = max(theta - nodes[i, NODE_THETA_O] - theta_u, 0.0)
-    if theta_p >= nodes[i, NODE_THETA_E]:
+    sin_u = min(math.sqrt(r2) / d, 1.0)
+    facing = incidence(n, (-vx / d, -vy / d, -vz / d), sin_u)
+    if not facing > 0.0:
         return 0.0
-    return energy * math.cos(theta_p) / d2
+    # cos(theta'), by the angle-difference identities: theta - theta_u, then less theta_o.
+    cos_u = math.sqrt(max(1.0 - sin_u * sin_u, 0.0))
+    cos_t = min(max((vx * nodes[i, NODE_AXIS] + vy * nodes[i, NODE_AXIS + 1] + vz * nodes[i, NODE_AXIS + 2]) / d,
+                    -1.0), 1.0)
+    sin_t = math.sqrt(max(1.0 - cos_t * cos_t, 0.0))
+    if cos_t >= cos_u:
+        cos_a, sin_a = 1.0, 0.0
+    else:
+        cos_a, sin_a = cos_t * cos_u + sin_t * sin_u, max(sin_t * cos_u - cos_t * sin_u, 0.0)
+    cos_o = nodes[i, NODE_COS_O]
+    cos_p = 1.0 if cos_a >= cos_o else cos_a * cos_o + sin_a * nodes[i, NODE_SIN_O]
+    if cos_p <= nodes[i, NODE_COS_E]:
+        return 0.0
+    return energy * cos_p / d2 * facing
 
 
 @njit
-def left_probability(nodes, links, i, p):
-    """The probability of stepping from node i to its left child at p."""
+def left_probability(nodes, links, i, p, n):
+    """The probability of stepping from node i to its left child at p, oriented by n."""
     left, right = links[i, LINK_LEFT], links[i, LINK_RIGHT]
-    a, b = importance(nodes, left, p), importance(nodes, right, p)
+    a, b = importance(nodes, left, p, n), importance(nodes, right, p, n)
     na = nodes[left, NODE_COUNT]
     return defensive_share(a, a + b, na, na + nodes[right, NODE_COUNT])
 
 
 @njit
-def choose(nodes, links, p, u):
+def choose(nodes, links, p, n, u):
     """(light row, its probability within the tree, u rescaled) for u in [0, 1)."""
     i, prob = 0, 1.0
     while links[i, LINK_LEFT] >= 0:
-        pl = left_probability(nodes, links, i, p)
+        pl = left_probability(nodes, links, i, p, n)
         if u < pl:
             u = u / pl
             prob *= pl
@@ -89,12 +104,12 @@ def choose(nodes, links, p, u):
 
 
 @njit
-def probability(nodes, links, leaf, p):
+def probability(nodes, links, leaf, p, n):
     """The probability within the tree of the light at node ``leaf``."""
     prob, i = 1.0, leaf
     while links[i, LINK_PARENT] >= 0:
         parent = links[i, LINK_PARENT]
-        pl = left_probability(nodes, links, parent, p)
+        pl = left_probability(nodes, links, parent, p, n)
         prob *= pl if links[parent, LINK_LEFT] == i else 1.0 - pl
         i = parent
     return prob
