@@ -11,6 +11,9 @@ from .sync import SyncLog, sync_scene
 
 UPDATE_SECONDS = 1.0        # image refresh interval
 WAVE_SECONDS = 0.4          # target duration of one wave: test_break is checked after each
+# A small frame's first wave takes several samples: a one-sample wave of a few thousand paths spends
+# more on its launches than on tracing (48x48: 4 ms a sample in the first waves, 2.4 ms in later ones).
+FIRST_WAVE_PATHS = 1 << 14
 # Material, world and lamp previews (bl_use_preview): Blender's preview scenes carry no settings of
 # ours, so they render with these (adaptive at Cycles' viewport threshold), and without warnings
 # (they re-render at every edit).
@@ -55,6 +58,22 @@ def adaptive_status(renderer):
 
 _kernels_loaded = [False]      # whether this process has run (and so compiled or loaded) the kernels
 
+
+
+def first_batch(pixels, total):
+    """Samples of the first wave: the largest power of two that keeps it within FIRST_WAVE_PATHS
+    paths (at least 1), and no more than the render's."""
+    batch = 1
+    while batch * 2 * pixels <= FIRST_WAVE_PATHS:
+        batch *= 2
+    return max(min(batch, total), 1)
+
+
+def wave_samples(batch, left):
+    """Samples of the next wave: ``batch``, or all ``left`` where the wave after it would hold less
+    than half a batch (64 samples go 1, 2, 4, 8, 16, 33, not ..., 32, 1)."""
+    count = min(batch, left)
+    return left if left - count < count / 2 else count
 
 class FinalRender:
     """One final render of ``depsgraph``, driven through ``engine`` (the RenderEngine: its results,
@@ -105,7 +124,7 @@ class FinalRender:
         # Blender's result covers only the border region: its coordinates start there.
         image = self.engine.begin_result(0, 0, w, h)
         limit, total = (0.0, self.settings.samples) if self.preview else (self.props.time_limit, self.props.samples)
-        done, batch, cancelled = 0, 1, False
+        done, batch, cancelled = 0, first_batch(w * h, total), False
         t_render = last_update = time.perf_counter()
 
         def should_stop():
@@ -121,16 +140,17 @@ class FinalRender:
                     # on-disk cache): seconds, during which Esc cannot be honoured.
                     self.engine.progress(0.0, "Compiling kernels (once per version)...")
                 t0 = time.perf_counter()
-                finished = renderer.add_samples(min(batch, total - done), should_stop)
+                count = wave_samples(batch, total - done)
+                finished = renderer.add_samples(count, should_stop)
                 dt = time.perf_counter() - t0
                 if not _kernels_loaded[0]:
                     _kernels_loaded[0] = True
                     self.result.stats["first_wave_seconds"] = dt
                     dt = min(dt, WAVE_SECONDS)          # compile time says nothing about the wave size
                 if finished:
-                    done += min(batch, total - done)
+                    done += count
                 # Waves sized so one takes about WAVE_SECONDS: test_break stays responsive.
-                paths_per_s = (w * h * batch) / max(dt, 1e-6)
+                paths_per_s = (w * h * count) / max(dt, 1e-6)
                 self.settings.wave_size = int(np.clip(paths_per_s * WAVE_SECONDS, 16384, 1 << 19))
                 elapsed = time.perf_counter() - t_render
                 remaining = elapsed / max(done, 1e-9) * (total - done)

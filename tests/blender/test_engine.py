@@ -437,3 +437,22 @@ def test_the_first_render_of_a_process_says_it_compiles_the_kernels(bpy_module, 
     assert first[0] == "Compiling kernels (once per version)..." and first[-1].startswith("Sample 8/8")
     assert not any("Compiling" in s for s in stats)
     assert "first_wave_seconds" not in engine.last_result().stats
+
+
+@pytest.mark.parametrize("pixels, total", [(48 * 48, 64), (1920 * 1080, 64), (128 * 128, 32), (96 * 96, 2048),
+                                           (10, 3), (48 * 48, 1), (1920 * 1080, 1000)])
+def test_the_wave_schedule_covers_the_samples_without_small_waves(bpy_module, pixels, total):
+    """Waves double from a first one of at most FIRST_WAVE_PATHS paths (one sample at least) and add
+    up to the render's samples; the last folds in a tail under half a batch, so no wave after the first
+    is under half the one before it, and none exceeds 1.5 batches."""
+    from ovtigre.addon import final_render as fr
+    batch, done, waves = fr.first_batch(pixels, total), 0, []
+    assert batch == 1 or batch * pixels <= fr.FIRST_WAVE_PATHS < 2 * batch * pixels or batch == total
+    while done < total:
+        count = fr.wave_samples(batch, total - done)
+        assert batch <= count <= 1.5 * batch or count == total - done < batch
+        waves.append(count)
+        done += count
+        batch *= 2
+    assert sum(waves) == total
+    assert all(b >= a / 2 for a, b in zip(waves, waves[1:], strict=False))
