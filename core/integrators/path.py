@@ -32,7 +32,7 @@ from ..shader import emission
 from .methods import RECURSE_ALL, RECURSE_DELTA, hard_lamps, method_for
 
 _GOLDEN = (math.sqrt(5.0) - 1.0) / 2.0
-MIN_LAUNCH_PATHS = 4096
+MIN_LAUNCH_PATHS = 1024
 
 
 def scattered_order(n):
@@ -138,8 +138,10 @@ class PathTracer:
         n = len(pixels)
         paths = max(int(self.settings.wave_size) // self.threads, 1)
         per_launch = min(paths // count, -(-n // (4 * self.threads)))
-        # A launch costs about a millisecond beyond its paths: few pixels (adaptive sampling's last ones)
-        # go in launches of at least MIN_LAUNCH_PATHS paths, still one per thread at least.
+        # A launch costs about 0.16 ms beyond its paths (2 threads, 48x48 Cornell box: 256 pixels at 16
+        # samples in 8 launches against 2): few pixels (adaptive sampling's last ones) go in launches
+        # of at least MIN_LAUNCH_PATHS paths, still one per thread at least. Smaller launches balance
+        # the threads better where each adaptive round ends in a wait for the slowest.
         per_launch = max(per_launch, min(-(-MIN_LAUNCH_PATHS // count), -(-n // self.threads)), 1)
         return [pixels[i:i + per_launch] for i in range(0, n, per_launch)]     # row slices: contiguous
 

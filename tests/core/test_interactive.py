@@ -76,7 +76,7 @@ def test_stop_anywhere_ends_a_pass_after_the_launch_in_flight():
     launch that finishes, and the pixels it did not reach keep no sample."""
     scene = cornell_box()
     for anywhere in (False, True):
-        # 128 x 128 pixels in launches of MIN_LAUNCH_PATHS (4,096) paths: four launches a pass.
+        # 128 x 128 pixels in launches of MIN_LAUNCH_PATHS (1,024) paths: sixteen launches a pass.
         r = Renderer(scene, settings(wave_size=64, threads=1), 128, 128, stop_anywhere=anywhere)
         finished = r.add_samples(1, should_stop=lambda: True)
         count = r.film.count
