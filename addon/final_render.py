@@ -59,7 +59,6 @@ def adaptive_status(renderer):
 _kernels_loaded = [False]      # whether this process has run (and so compiled or loaded) the kernels
 
 
-
 def first_batch(pixels, total):
     """Samples of the first wave: the largest power of two that keeps it within FIRST_WAVE_PATHS
     paths (at least 1), and no more than the render's."""
@@ -74,6 +73,7 @@ def wave_samples(batch, left):
     than half a batch (64 samples go 1, 2, 4, 8, 16, 33, not ..., 32, 1)."""
     count = min(batch, left)
     return left if left - count < count / 2 else count
+
 
 class FinalRender:
     """One final render of ``depsgraph``, driven through ``engine`` (the RenderEngine: its results,
