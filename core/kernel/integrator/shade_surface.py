@@ -182,10 +182,12 @@ def next_event(L, geo, closures, scene_closures, lights, shaders, world_shading,
 
 
 @njit(inline="always")
-def pick_normal(closures, mid, ns):
+def pick_normal(closures, mid, ns, bumped):
     """The orientation the light pick weighs lights by at this point (light/importance.py): the shading
-    normal where the BSDF only reflects; none, (0, 0, 0), where light from behind may pass through it."""
-    if closures.lobes[mid] & (GLASS | TRANSLUCENT):
+    normal where the BSDF only reflects about it; none, (0, 0, 0), where light from behind may pass
+    through, or where a lobe has a normal of its own (a bump, a coat normal), which may reflect light
+    from below ns's horizon: light samples would find that light only by the pick's defensive share."""
+    if bumped or closures.lobes[mid] & (GLASS | TRANSLUCENT):
         return (0.0, 0.0, 0.0)
     return ns
 
@@ -226,7 +228,7 @@ def shade_surface(L, geo, closures, scene_closures, lights, shaders, world_shadi
     at = bsdf_at(closures, mid, wo_l, nl)
     T = transparency(closures, mid)
     q = pass_probability(closures, mid, T)
-    n_pick = pick_normal(closures, mid, ns)
+    n_pick = pick_normal(closures, mid, ns, bumped)
 
     if iopt[I_USE_NEE] != 0 and q < 1.0:
         u0, u1 = sample_2d_pixel(kind, pixel, sample, dim + DIM_LIGHT)

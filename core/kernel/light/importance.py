@@ -1,11 +1,11 @@
 """Which light next-event estimation picks at a shading point p: in proportion to an estimate of the
 irradiance each light can send to p, mixed with a uniform pick (DEFENSIVE of the probability), so a
 light the estimate undervalues is still found. The estimate ignores occlusion. Where the point has an
-orientation n (the shading normal of a surface without transmission; (0, 0, 0) for none), a lamp or
-sun is weighed, as in Cycles' light tree, by the cosine of its smallest angle of incidence,
-cos(max(theta_i - theta_u, 0)) with theta_u the half-angle that bounds it as seen from p, and by 0
-where it lies wholly below the surface's horizon; otherwise the estimate is 0 only where the light
-cannot reach p at all (behind a one-sided area lamp).
+orientation n (the shading normal of a surface that only reflects about it: shade_surface.pick_normal;
+(0, 0, 0) for none), a lamp or sun is weighed, as in Cycles' light tree, by the cosine of its smallest
+angle of incidence, cos(max(theta_i - theta_u, 0)) with theta_u the half-angle that bounds it as seen
+from p, and by 0 where it lies wholly below the surface's horizon; otherwise the estimate is 0 only
+where the light cannot reach p at all (behind a one-sided area lamp).
 From TREE_MIN_LIGHTS lights on, the light tree (tree.py) picks among the local lights, and the tree as
 a whole and each distant light (suns, the world) are picked as here, the tree's estimate being its
 root's importance (its nodes weighed by the orientation likewise); without the tree (Light Tree off)
