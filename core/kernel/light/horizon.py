@@ -1,7 +1,16 @@
-"""How much of a light an oriented receiver can see: the incidence factor of Cycles' light tree."""
+"""How much of a light an oriented receiver can see: the incidence factor of Cycles' light tree, and
+the angle arithmetic it and the tree's node importance share."""
 import math
 
 from ..jit import njit
+
+
+@njit(inline="always")
+def cos_sin_less(cos_a, sin_a, cos_b, sin_b):
+    """cos and sin of max(a - b, 0) for angles a and b in [0, pi], by the angle-difference identities."""
+    if cos_a >= cos_b:
+        return 1.0, 0.0
+    return cos_a * cos_b + sin_a * sin_b, max(sin_a * cos_b - cos_a * sin_b, 0.0)
 
 
 @njit(inline="always")
@@ -12,7 +21,5 @@ def incidence(n, w, sin_u):
     if n[0] == 0.0 and n[1] == 0.0 and n[2] == 0.0:
         return 1.0
     cos_i = min(max(n[0] * w[0] + n[1] * w[1] + n[2] * w[2], -1.0), 1.0)
-    cos_u = math.sqrt(max(1.0 - sin_u * sin_u, 0.0))
-    if cos_i >= cos_u:
-        return 1.0
-    return max(cos_i * cos_u + math.sqrt(1.0 - cos_i * cos_i) * sin_u, 0.0)
+    cos_p, _ = cos_sin_less(cos_i, math.sqrt(1.0 - cos_i * cos_i), math.sqrt(max(1.0 - sin_u * sin_u, 0.0)), sin_u)
+    return max(cos_p, 0.0)

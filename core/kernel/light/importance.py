@@ -17,7 +17,7 @@ strategies use one density."""
 import math
 
 from ..jit import njit
-from ..math import LUMINANCE
+from ..math import LUMINANCE, length3
 from . import tree
 from .horizon import incidence
 from .layout import (
@@ -48,11 +48,6 @@ def _lum(rows, k):
     return LUMINANCE[0] * rows[k, LE] + LUMINANCE[1] * rows[k, LE + 1] + LUMINANCE[2] * rows[k, LE + 2]
 
 
-@njit(inline="always")
-def _norm3(x, y, z):
-    return math.sqrt(x * x + y * y + z * z)
-
-
 @njit
 def irradiance_estimate(tag, rows, k, p, n):
     kind = tag[k]
@@ -81,8 +76,8 @@ def irradiance_estimate(tag, rows, k, p, n):
     if not front > 0.0:
         return 0.0                                            # behind the lamp's plane: no light at all
     # Half its edges' lengths bound the distance from the centre to any point of a rectangle or ellipse.
-    reach = 0.5 * (_norm3(rows[k, EDGE_U], rows[k, EDGE_U + 1], rows[k, EDGE_U + 2])
-                   + _norm3(rows[k, EDGE_V], rows[k, EDGE_V + 1], rows[k, EDGE_V + 2]))
+    reach = 0.5 * (length3((rows[k, EDGE_U], rows[k, EDGE_U + 1], rows[k, EDGE_U + 2]))
+                   + length3((rows[k, EDGE_V], rows[k, EDGE_V + 1], rows[k, EDGE_V + 2])))
     facing = incidence(n, w, min(reach / d, 1.0))
     return _lum(rows, k) * area * max(front / d, 0.05) / max(d2, area) * facing
 

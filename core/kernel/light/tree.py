@@ -13,7 +13,7 @@ product of step probabilities, walked up from a light's leaf, is that light's pr
 import math
 
 from ..jit import njit
-from .horizon import incidence
+from .horizon import cos_sin_less, incidence
 from .layout import (
     LINK_LEFT,
     LINK_LIGHT,
@@ -65,13 +65,8 @@ def importance(nodes, i, p, n):
     cos_u = math.sqrt(max(1.0 - sin_u * sin_u, 0.0))
     cos_t = min(max((vx * nodes[i, NODE_AXIS] + vy * nodes[i, NODE_AXIS + 1] + vz * nodes[i, NODE_AXIS + 2]) / d,
                     -1.0), 1.0)
-    sin_t = math.sqrt(max(1.0 - cos_t * cos_t, 0.0))
-    if cos_t >= cos_u:
-        cos_a, sin_a = 1.0, 0.0
-    else:
-        cos_a, sin_a = cos_t * cos_u + sin_t * sin_u, max(sin_t * cos_u - cos_t * sin_u, 0.0)
-    cos_o = nodes[i, NODE_COS_O]
-    cos_p = 1.0 if cos_a >= cos_o else cos_a * cos_o + sin_a * nodes[i, NODE_SIN_O]
+    cos_a, sin_a = cos_sin_less(cos_t, math.sqrt(max(1.0 - cos_t * cos_t, 0.0)), cos_u, sin_u)
+    cos_p, _ = cos_sin_less(cos_a, sin_a, nodes[i, NODE_COS_O], nodes[i, NODE_SIN_O])
     if cos_p <= nodes[i, NODE_COS_E]:
         return 0.0
     return energy * cos_p / d2 * facing
