@@ -106,6 +106,23 @@ def test_image_linear_is_bilinear_between_pixel_centres():
     assert _image_program(_PIXELS, (1.0, 0.25), "Linear", "EXTEND")[0] == pytest.approx(30.0)
 
 
+def test_clip_fades_past_the_edge_as_cycles_filters_it():
+    """Clip reads the texels outside the image as transparent black, so Linear and Cubic fade to 0
+    across the half texel beyond [0, 1] (Cycles' CPU filter, checked against a Cycles render of an
+    emissive strip); only Closest cuts off at the edge."""
+    row = np.zeros((1, 4, 4), np.float32)
+    row[0, :, 0] = 8.0
+    # u = 1 + 1/16 is x = 4.25 texels: 0.75 of the way from texel 3's centre to the black beyond.
+    assert _image_program(row, (1.0625, 0.5), "Linear", "CLIP")[0] == pytest.approx(0.25 * 8.0)
+    assert _image_program(row, (-0.0625, 0.5), "Linear", "CLIP")[0] == pytest.approx(0.25 * 8.0)
+    # Cubic at x = 4.25: the B-spline weights at t = 0.75 of texels 2, 3 (inside) and 4, 5 (black);
+    # down the one row, the rows above and below are black too, leaving its centre weight 2/3.
+    w = [(1 - 0.75) ** 3 / 6, (3 * 0.75 ** 3 - 6 * 0.75 ** 2 + 4) / 6]
+    assert _image_program(row, (1.0625, 0.5), "Cubic", "CLIP")[0] == pytest.approx(8.0 * sum(w) * 2 / 3)
+    assert _image_program(row, (1.0625, 0.5), "Closest", "CLIP")[0] == 0.0
+    assert _image_program(row, (0.999, 0.5), "Closest", "CLIP")[0] == 8.0
+
+
 def test_image_cubic_is_the_uniform_b_spline():
     """On a row that is linear in x (extend keeps it linear past the ends) a cubic B-spline reproduces
     the line; on a spike it spreads the B-spline's weights (1/6, 2/3, 1/6) at a texel centre."""

@@ -3,8 +3,9 @@
 Images are rows from the bottom (Blender's pixel order), RGBA or one grey channel, as bytes, half
 floats (byte pairs in the byte pool) or float32 (core/shader/library.py stores them). Pixel
 centres sit at (i + 0.5) / width. Interpolation is Closest, Linear or Cubic (a uniform cubic
-B-spline, Cycles' "Cubic"); extension is Repeat, Extend, Clip (transparent black outside [0, 1])
-or Mirror. Bytes of an sRGB image are filtered as stored and decoded to linear after filtering,
+B-spline, Cycles' "Cubic"); extension is Repeat, Extend, Clip (transparent black outside the image:
+Closest cuts off at [0, 1], Linear and Cubic fade into the black texels beyond, as Cycles' CPU
+filter does) or Mirror. Bytes of an sRGB image are filtered as stored and decoded to linear after filtering,
 as Cycles does for images it keeps compressed as sRGB."""
 import math
 
@@ -98,10 +99,10 @@ def image_lookup(tex_info, tex_bytes, tex_floats, tex, u, v, interpolation, exte
     w, h = tex_info[tex, TEX_WIDTH], tex_info[tex, TEX_HEIGHT]
     if not (math.isfinite(u) and math.isfinite(v)):
         return 0.0, 0.0, 0.0, 0.0
-    if extension == 2 and (u < 0.0 or u > 1.0 or v < 0.0 or v > 1.0):
-        return 0.0, 0.0, 0.0, 0.0
     r = g = b = a = 0.0
     if interpolation == 0:
+        if extension == 2 and (u < 0.0 or u > 1.0 or v < 0.0 or v > 1.0):
+            return 0.0, 0.0, 0.0, 0.0
         x, y = _wrap(int(math.floor(u * w)), w, extension), _wrap(int(math.floor(v * h)), h, extension)
         r, g, b, a = _texel(tex_bytes, tex_floats, pool, channels, offset, w, x, y if x >= 0 else -1)
     elif interpolation == 1:
