@@ -202,6 +202,26 @@ def glossy_spheres():
     return scene
 
 
+def low_poly_gloss():
+    """Coarse smooth-shaded spheres (12 x 6 faces, as an artist's low-poly prop), a glossy chrome and a
+    varnished Principled one, on the studio floor under a bright overcast world (no lamp, so no sharp
+    caustics): near their rims the shading normal's mirror direction of the view falls below the
+    facet, where Cycles turns the glossy lobes' normal towards the facet's (ensure_valid_specular_reflection)."""
+    scene = _empty()
+    _studio(scene, world_color=(0.6, 0.65, 0.7))
+    bpy.data.objects.remove(scene.objects["Key"])
+    materials = [node_material("Chrome", "ShaderNodeBsdfGlossy", Color=(0.9, 0.9, 0.9, 1), Roughness=0.15),
+                 node_material("Varnish", "ShaderNodeBsdfPrincipled",
+                               **{"Base Color": (0.5, 0.1, 0.05, 1), "Roughness": 0.15})]
+    for i, mat in enumerate(materials):
+        bpy.ops.mesh.primitive_uv_sphere_add(segments=12, ring_count=6, radius=0.6,
+                                             location=(1.3 * (i - 0.5), 0.3, 0.6))
+        obj = bpy.context.active_object
+        bpy.ops.object.shade_smooth()
+        obj.data.materials.append(mat)
+    return scene
+
+
 def principled_spheres():
     scene = _empty()
     _studio(scene)
@@ -736,7 +756,8 @@ def _mirror_world_x(scene):
 
 
 SCENES = {f.__name__: f for f in (cornell, cornell_emissive, sun_plane, uniform_world, depth_of_field,
-                                  orthographic, instances, glossy_spheres, principled_spheres, glass_spheres,
+                                  orthographic, instances, glossy_spheres, low_poly_gloss, principled_spheres,
+                                  glass_spheres,
                                   cornell_clamped, point_lights, spot_lights, cornell_direct,
                                   emissive_sphere_wall, ceiling_panel, mirrored_glass_cylinder, principled_cube,
                                   transparent_film, disk_lamps, window_room, lamp_room, lamp_options,

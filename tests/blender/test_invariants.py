@@ -15,7 +15,7 @@ pytestmark = pytest.mark.blender
 
 SAMPLES = 64
 SCENE_NAMES = ["cornell", "cornell_emissive", "sun_plane", "uniform_world", "depth_of_field", "orthographic",
-               "instances", "glossy_spheres", "principled_spheres", "glass_spheres", "point_lights",
+               "instances", "glossy_spheres", "low_poly_gloss", "principled_spheres", "glass_spheres", "point_lights",
                "spot_lights", "emissive_sphere_wall", "ceiling_panel", "mirrored_glass_cylinder",
                "principled_cube", "transparent_film", "disk_lamps", "image_textures", "procedural_textures",
                "bumped_spheres", "node_zoo", "rough_diffuse", "hdri_spheres", "camera_backdrop",

@@ -27,7 +27,7 @@ CAUSTICS = {"glossy_spheres", "mirrored_glass_cylinder", "transparent_film", "co
             "coat_normals", "filmed_glass", "beckmann_glass", "specular_tints"}
 
 
-def _render_ours(bpy_module, name, tmp_path, seed, tweak=None):
+def _render_ours(bpy_module, name, tmp_path, seed, tweak=None, samples=None):
     """The written EXR's Combined image and the film's per-pixel variance of the mean."""
     from ovtigre.addon import engine
     from ovtigre.core import read_exr_rgb
@@ -35,20 +35,20 @@ def _render_ours(bpy_module, name, tmp_path, seed, tweak=None):
     scene = bs.SCENES[name]()
     if tweak:
         tweak(scene)
-    bs.configure_ovtigre(scene, CAUSTIC_SAMPLES if name in CAUSTICS else SAMPLES, seed)
+    bs.configure_ovtigre(scene, samples or (CAUSTIC_SAMPLES if name in CAUSTICS else SAMPLES), seed)
     img = read_exr_rgb(bs.render_exr(scene, tmp_path / f"{name}_{seed}.exr"))
     return img, engine.last_result().film.variance_of_mean()
 
 
-def compare(bpy_module, name, tmp_path, tweak=None):
+def compare(bpy_module, name, tmp_path, tweak=None, samples=None, block=4):
     """Two seeds of ours (variance from each film's sum of squares, 128 dof per pixel)
-    against the two Cycles halves (variance from their difference)."""
+    against the two Cycles halves (variance from their difference), in block x block means."""
     from ovtigre.core import read_exr_rgb
     from ovtigre.core.metrics import block_ztest, two_seed_variance
-    a, va = _render_ours(bpy_module, name, tmp_path, 1, tweak)
-    b, vb = _render_ours(bpy_module, name, tmp_path, 2, tweak)
+    a, va = _render_ours(bpy_module, name, tmp_path, 1, tweak, samples)
+    b, vb = _render_ours(bpy_module, name, tmp_path, 2, tweak, samples)
     ra, rb = read_exr_rgb(REFS / f"{name}_a.exr"), read_exr_rgb(REFS / f"{name}_b.exr")
-    return block_ztest(0.5 * (a + b), 0.25 * (va + vb), 0.5 * (ra + rb), two_seed_variance(ra, rb))
+    return block_ztest(0.5 * (a + b), 0.25 * (va + vb), 0.5 * (ra + rb), two_seed_variance(ra, rb), b=block)
 
 
 def test_references_are_recorded():
@@ -61,7 +61,7 @@ def test_references_are_recorded():
 
 
 COMPARED = ["cornell", "cornell_emissive", "sun_plane", "uniform_world", "depth_of_field", "orthographic",
-            "instances", "glossy_spheres", "principled_spheres", "point_lights", "spot_lights",
+            "instances", "glossy_spheres", "low_poly_gloss", "principled_spheres", "point_lights", "spot_lights",
             "emissive_sphere_wall", "ceiling_panel", "mirrored_glass_cylinder", "principled_cube",
             "transparent_film", "disk_lamps", "image_textures", "procedural_textures", "bumped_spheres", "node_zoo",
             "rough_diffuse", "hdri_spheres", "camera_backdrop",
@@ -79,6 +79,16 @@ COMPARED = ["cornell", "cornell_emissive", "sun_plane", "uniform_world", "depth_
 def test_matches_cycles(bpy_module, name, tmp_path):
     t = compare(bpy_module, name, tmp_path)
     assert t.passed(min_fraction=0.98, mean_tolerance=0.015), f"{name}: {t}"
+
+
+def test_glossy_rims_of_coarse_smooth_meshes_match_cycles(bpy_module, tmp_path):
+    """Where a coarse mesh's smooth normal would mirror the view below the facet (the low-poly spheres'
+    rims), the glossy lobes shade on a normal lifted just enough, as Cycles' do. The rims are a pixel
+    or two wide, so this compares 2 x 2 blocks at 1024 spp (a world-lit scene: no caustics, no heavy
+    tails), and every block must lie within 5 sigma (under the null, all 1,728 channel-blocks do so
+    with probability 0.999). Without the lift the rims came out dark, up to 14 sigma."""
+    t = compare(bpy_module, "low_poly_gloss", tmp_path, samples=1024, block=2)
+    assert np.abs(t.z).max() <= 5.0, f"low_poly_gloss: {t}"
 
 
 def test_light_group_passes_match_cycles(bpy_module, tmp_path):

@@ -21,6 +21,9 @@ import math
 
 from ..jit import njit
 from ..math import add3, dot3, madd3, normalize3, scale3, sub3
+from .layout import COAT, CONDUCTOR, GLASS, SPECULAR
+
+GLOSSY_LOBES = CONDUCTOR | SPECULAR | GLASS | COAT      # the microfacet lobes Cycles shades on a lifted normal
 
 
 @njit
@@ -46,6 +49,21 @@ def lift_for_reflection(ng, wo, n):
     nz2 = 0.25 * (b + root) / a if cx < 0.0 else 0.25 * (b - root) / a
     nz2 = min(max(nz2, 0.0), 1.0)
     return madd3(scale3(x, math.sqrt(1.0 - nz2)), ng, math.sqrt(nz2))
+
+
+@njit(inline="always")
+def glossy_normal(ng, d, n):
+    """The glossy lobes' normal at a point shaded with n and seen along d: n lifted for reflection,
+    or n where lifting would turn it away from the viewer."""
+    lifted = lift_for_reflection(ng, scale3(d, -1.0), n)
+    return lifted if dot3(lifted, d) < 0.0 else n
+
+
+@njit(inline="always")
+def needs_lift(lobes, ns, ng):
+    """Whether a point with these lobes and no normal of the shader's own has a glossy lobe on a
+    smooth normal that is not the facet's: Cycles lifts there too, not only under bumps."""
+    return lobes & GLOSSY_LOBES != 0 and (ns[0] != ng[0] or ns[1] != ng[1] or ns[2] != ng[2])
 
 
 @njit

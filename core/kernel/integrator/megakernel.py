@@ -22,6 +22,7 @@ ran 1.7x slower.
 import numpy as np
 
 from ..closure.bsdf import material_albedo, under_layers
+from ..closure.bump import glossy_normal, needs_lift
 from ..closure.layout import H_WEIGHT, HOLDOUT, LAYERS
 from ..jit import njit
 from ..math import dot3, max3, mul3, zero_rows
@@ -140,6 +141,8 @@ def trace_path(L, terms, s, shading, world_shading, scene, cam, pixel_filter, io
             c, m = shading.closures, 0
             st = shading.state
             tangent = (st[ST_TANGENT], st[ST_TANGENT + 1], st[ST_TANGENT + 2])
+        elif needs_lift(closures.lobes[mid], ns, ng):
+            ns = nc = glossy_normal(ng, d, n0)
         if c.lobes[m] & HOLDOUT and s[TRANSPARENT_BACKGROUND] != 0.0:
             # Cycles' holdout: this share of the path's throughput shows as transparent; all of it ends the path.
             h = (c.params[m, H_WEIGHT], c.params[m, H_WEIGHT + 1], c.params[m, H_WEIGHT + 2])

@@ -5,7 +5,7 @@ row. Each instruction is one node (or one step of a node) of the material's grap
 host by core/shader/program.py."""
 import math
 
-from ..closure.bump import lift_for_reflection
+from ..closure.bump import glossy_normal, lift_for_reflection, needs_lift
 from ..closure.layout import (
     COAT,
     DIFFUSE,
@@ -563,10 +563,11 @@ def layer_curve(sh, sc, m, layer, roughness):
 @njit
 def shade_point(shading, sh, geo, m, prim, u, v, p, ng, ns, d, back, t, spread_base, spread_angle, ray):
     """Evaluate material m's program at a hit into ``shading.closures`` row 0; returns the shading
-    frame's normal, the diffuse lobe's, the coat's and the coat's before lifting: where the program set
-    a normal n, n lifted so that the viewer's mirror direction clears the facet (the glossy lobes'
-    normal, closure/bump.py) and n, else ns for both; the coat's likewise where the program set one,
-    else the first two (the sheen lies between the diffuse normal and the unlifted coat's, as in Cycles)."""
+    frame's normal, the diffuse lobe's, the coat's and the coat's before lifting: the program's normal n
+    where it set one, else the smooth normal ns, lifted so that the viewer's mirror direction clears the
+    facet (the glossy lobes' normal, closure/bump.py; Cycles lifts wherever N differs from Ng), and n;
+    the coat's likewise where the program set one, else the first two (the sheen lies between the
+    diffuse normal and the unlifted coat's, as in Cycles)."""
     ctx, sc = shading.ctx, shading.closures
     fill_context(ctx, geo, prim, u, v, p, ng, ns, d, back, t, spread_base, spread_angle, sh.space, ray)
     mask = evaluate(sh, m, ctx, shading.reg, shading.state, sc.params)
@@ -583,6 +584,8 @@ def shade_point(shading, sh, geo, m, prim, u, v, p, ng, ns, d, back, t, spread_b
         lifted = lift_for_reflection(ng, scale3(d, -1.0), nb)
         if dot3(lifted, d) < 0.0:
             n_lobes, n = lifted, nb
+    elif needs_lift(mask, ns, ng):
+        n_lobes = glossy_normal(ng, d, ns)
     nc, nc_raw = n_lobes, n
     if mask & COAT and state[ST_HAS_COAT_NORMAL] != 0.0:
         nb = (state[ST_COAT_NORMAL], state[ST_COAT_NORMAL + 1], state[ST_COAT_NORMAL + 2])
