@@ -19,7 +19,7 @@ _TABLE_N = 32
 _TABLE_FILE = Path(__file__).with_name("ggx_albedo.npy")      # written by tools/make_tables.py
 _GLASS_N = 16
 _GLASS_FILE = Path(__file__).with_name("ggx_glass_albedo.npz")   # written by tools/make_tables.py
-_BLEND_R, _BLEND_Z, _BLEND_MU, _BLEND_MAX_IOR = 17, 65, 64, 3.0
+BLEND_ROUGHNESS_NODES, _BLEND_Z, _BLEND_MU, _BLEND_MAX_IOR = 17, 65, 64, 3.0
 _BLEND_FILE = Path(__file__).with_name("fresnel_blend.npy")   # written by tools/make_tables.py
 
 
@@ -98,7 +98,7 @@ def blend_mu_nodes(n_mu=_BLEND_MU):
 def blend_table_grid():
     """The (roughness, z = F0^(1/4)) nodes of the Fresnel-blend table: the roughness nodes of the
     programmed layers' curves (i / 16, core/shader/tables.py), and 65 z from IOR 1 to IOR 3."""
-    return np.linspace(0.0, 1.0, _BLEND_R), np.linspace(0.0, f0_from_ior(_BLEND_MAX_IOR) ** 0.25, _BLEND_Z)
+    return np.linspace(0.0, 1.0, BLEND_ROUGHNESS_NODES), np.linspace(0.0, f0_from_ior(_BLEND_MAX_IOR) ** 0.25, _BLEND_Z)
 
 
 def compute_fresnel_blend_table(n=96):
@@ -120,7 +120,7 @@ class FresnelBlendTable:
     def table(cls):
         if cls._table is None:
             t = np.load(_BLEND_FILE) if _BLEND_FILE.exists() else None
-            cls._table = t if t is not None and t.shape == (_BLEND_R, _BLEND_Z, _BLEND_MU) else None
+            cls._table = t if t is not None and t.shape == (BLEND_ROUGHNESS_NODES, _BLEND_Z, _BLEND_MU) else None
         return cls._table
 
     @classmethod

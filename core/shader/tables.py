@@ -22,8 +22,6 @@ from ..kernel.shader import ops as O
 from ..kernel.shader.layout import SPACE_CAMERA, Shaders, Shading
 from .library import ShaderLibrary
 
-LAYER_ROUGHNESS_NODES = 17          # the layer's blend curves at roughness i / 16 (materials.microfacet)
-
 
 def defaults_row():
     row = np.zeros(N_COLUMNS)
@@ -94,8 +92,8 @@ def scratch(shaders, closures=None):
 def _layer_blend(programs):
     """Per programmed material that can have a specular layer or a coat, each one's Fresnel-blend
     curve at each roughness node, for its IOR where nothing varies."""
-    from ..materials.microfacet import blend_mu_nodes, fresnel_blend_curves
-    out = np.zeros((len(programs), 2, LAYER_ROUGHNESS_NODES if any(programs) else 1, len(blend_mu_nodes())))
+    from ..materials.microfacet import BLEND_ROUGHNESS_NODES, blend_mu_nodes, fresnel_blend_curves
+    out = np.zeros((len(programs), 2, BLEND_ROUGHNESS_NODES if any(programs) else 1, len(blend_mu_nodes())))
     for i, p in enumerate(programs):
         layers = [] if p is None else [(lay, col) for lay, bit, col in ((LAYER_SPECULAR, SPECULAR, S_ETA),
                                                                       (LAYER_COAT, COAT, K_ETA)) if p.may_add(bit)]

@@ -359,7 +359,7 @@ def bsdf_eval(c, m, at, wo, wi, entering, nl, lobes=-1):
         return f, pdf
     weights, p_sel = at
     if mask & (mask - 1) == 0:
-        return lobe_eval(c, m, mask, weights[_bit_index(mask)], wo, wi, nl, entering)
+        return lobe_eval(c, m, mask, weights[bit_index(mask)], wo, wi, nl, entering)
     mask &= lobes
     for k in range(N_LOBES):
         if mask & (1 << k):
@@ -370,7 +370,7 @@ def bsdf_eval(c, m, at, wo, wi, entering, nl, lobes=-1):
 
 
 @njit(inline="always")
-def _bit_index(bit):
+def bit_index(bit):
     k = 0
     while bit > 1:
         bit >>= 1
@@ -400,7 +400,7 @@ def bsdf_sample(c, m, at, wo, entering, u0, u1, u3, nl):
         return ZERO3, ZERO3, 0.0, False, 0
     weights, p_sel = at
     if mask & (mask - 1) == 0:
-        wi, w, pdf, delta = lobe_sample(c, m, mask, weights[_bit_index(mask)], wo, nl, entering, u0, u1, u3)
+        wi, w, pdf, delta = lobe_sample(c, m, mask, weights[bit_index(mask)], wo, nl, entering, u0, u1, u3)
         return wi, w, pdf, delta, mask
     chosen, last, cdf, lo = -1, 0, 0.0, 0.0
     for k in range(N_LOBES):

@@ -5,6 +5,7 @@ row. Each instruction is one node (or one step of a node) of the material's grap
 host by core/shader/program.py."""
 import math
 
+from ..closure.bsdf import bit_index
 from ..closure.bump import glossy_normal, lift_for_reflection, needs_lift
 from ..closure.layout import (
     COAT,
@@ -343,9 +344,7 @@ def _lobe(row, state, bit, col, reg, block, ncols, w):
     """Add a lobe: weight block[0:3] x w to the row's weight, and its parameters averaged into the
     row's by weight (a lobe's first parameters replace the defaults, even at weight 0: what reads a
     row evaluated where the lobe is absent, such as a layer's IOR for its blend curves, sees them)."""
-    k = 0
-    while (1 << k) != bit:
-        k += 1
+    k = bit_index(bit)
     weight = (max(reg[block] * w, 0.0), max(reg[block + 1] * w, 0.0), max(reg[block + 2] * w, 0.0))
     wb = weight[0] + weight[1] + weight[2]
     wa = state[ST_LOBE_WEIGHT + k]
