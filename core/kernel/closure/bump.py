@@ -53,10 +53,10 @@ def lift_for_reflection(ng, wo, n):
 
 @njit(inline="always")
 def glossy_normal(ng, d, n):
-    """The glossy lobes' normal at a point shaded with n and seen along d: n lifted for reflection,
-    or n where lifting would turn it away from the viewer."""
+    """(the glossy lobes' normal at a point shaded with n and seen along d: n lifted for reflection,
+    whether that normal faces the viewer; where it does not, the caller keeps its unlifted normals)."""
     lifted = lift_for_reflection(ng, scale3(d, -1.0), n)
-    return lifted if dot3(lifted, d) < 0.0 else n
+    return lifted, dot3(lifted, d) < 0.0
 
 
 @njit(inline="always")

@@ -142,7 +142,9 @@ def trace_path(L, terms, s, shading, world_shading, scene, cam, pixel_filter, io
             st = shading.state
             tangent = (st[ST_TANGENT], st[ST_TANGENT + 1], st[ST_TANGENT + 2])
         elif needs_lift(closures.lobes[mid], ns, ng):
-            ns = nc = glossy_normal(ng, d, n0)
+            lifted, facing = glossy_normal(ng, d, n0)
+            if facing:
+                ns = nc = lifted
         if c.lobes[m] & HOLDOUT and s[TRANSPARENT_BACKGROUND] != 0.0:
             # Cycles' holdout: this share of the path's throughput shows as transparent; all of it ends the path.
             h = (c.params[m, H_WEIGHT], c.params[m, H_WEIGHT + 1], c.params[m, H_WEIGHT + 2])

@@ -6,7 +6,7 @@ host by core/shader/program.py."""
 import math
 
 from ..closure.bsdf import bit_index
-from ..closure.bump import glossy_normal, lift_for_reflection, needs_lift
+from ..closure.bump import glossy_normal, needs_lift
 from ..closure.layout import (
     COAT,
     DIFFUSE,
@@ -580,16 +580,18 @@ def shade_point(shading, sh, geo, m, prim, u, v, p, ng, ns, d, back, t, spread_b
     n_lobes, n = ns, ns
     if state[ST_HAS_NORMAL] != 0.0:
         nb = (state[ST_NORMAL], state[ST_NORMAL + 1], state[ST_NORMAL + 2])
-        lifted = lift_for_reflection(ng, scale3(d, -1.0), nb)
-        if dot3(lifted, d) < 0.0:
+        lifted, facing = glossy_normal(ng, d, nb)
+        if facing:
             n_lobes, n = lifted, nb
     elif needs_lift(mask, ns, ng):
-        n_lobes = glossy_normal(ng, d, ns)
+        lifted, facing = glossy_normal(ng, d, ns)
+        if facing:
+            n_lobes = lifted
     nc, nc_raw = n_lobes, n
     if mask & COAT and state[ST_HAS_COAT_NORMAL] != 0.0:
         nb = (state[ST_COAT_NORMAL], state[ST_COAT_NORMAL + 1], state[ST_COAT_NORMAL + 2])
-        lifted = lift_for_reflection(ng, scale3(d, -1.0), nb)
-        if dot3(lifted, d) < 0.0:
+        lifted, facing = glossy_normal(ng, d, nb)
+        if facing:
             nc, nc_raw = lifted, nb
     return n_lobes, n, nc, nc_raw
 
