@@ -6,16 +6,20 @@ solution methods (methods.py) are parameters of it: the depth, the lobes a path 
 through, the lamps NEE sees, and a radiance cache read beyond the last vertex.
 
 Launches: the kernel releases the GIL, and ``threads`` host threads each run one launch, a batch of
-pixels, at a time. The window's pixels are visited in a scattered order (a stride coprime with the
-pixel count), so every batch spreads over the whole image: the batches cost alike and the image
-fills in evenly. A launch traces all the samples of its batch, about ``wave_size / threads`` paths;
-``should_stop`` is asked as each one ends, once every pixel has a sample. Each pixel's samples are
+pixels, at a time, from one pool of threads kept for the process (a pool a call cost about 1 ms,
+and adaptive sampling makes a call per round). The window's pixels are visited in a scattered order
+(a stride coprime with the pixel count), so every batch spreads over the whole image: the batches
+cost alike and the image fills in evenly. A launch traces all the samples of its batch, at most
+about ``wave_size / threads`` paths, and the batches shrink towards the end of a call, so the threads
+finish it together; two launches a thread wait in the pool's queue, so no thread waits for the host
+to hand it the next. ``should_stop`` is asked as each one ends, once every pixel has a sample. Each pixel's samples are
 summed in sample order by one thread and added to the film once a call, so the image does not
 depend on the launch size or the thread count, and films of consecutive sample ranges merge to the
 same numbers.
 """
 import math
 import os
+import threading
 from concurrent.futures import FIRST_COMPLETED, ThreadPoolExecutor, wait
 
 import numpy as np
@@ -33,6 +37,27 @@ from .methods import RECURSE_ALL, RECURSE_DELTA, hard_lamps, method_for
 
 _GOLDEN = (math.sqrt(5.0) - 1.0) / 2.0
 MIN_LAUNCH_PATHS = 1024
+_POOLS, _POOLS_LOCK = {}, threading.Lock()
+
+
+def launch_pool(threads):
+    """The process's pool of ``threads`` launch threads (made at its first use)."""
+    with _POOLS_LOCK:
+        pool = _POOLS.get(threads)
+        if pool is None:
+            pool = _POOLS[threads] = ThreadPoolExecutor(threads, thread_name_prefix="ovtigre-launch")
+        return pool
+
+
+def guided_sizes(n, threads, cap, floor):
+    """Batch sizes that cover n pixels: each a 2 * threads-th of the pixels left, at most cap and at
+    least floor (floor wins), so the last batches of a call are small and the threads end it together."""
+    sizes, left = [], n
+    while left > 0:
+        size = min(max(min(-(-left // (2 * threads)), cap), floor), left)
+        sizes.append(size)
+        left -= size
+    return sizes
 
 
 def scattered_order(n):
@@ -125,7 +150,7 @@ class PathTracer:
 
     def launches(self, window, count, mask=None):
         """Pixel batches (P, 3): film index, x and y; each launch traces all ``count`` samples of its
-        batch, about wave_size / threads paths, and there are at least four batches per thread.
+        batch, at most about wave_size / threads paths, and the batches shrink as the call goes on.
         The batches are views of the window's pixels in scattered order, made once per window;
         ``mask`` (flat, by film index) keeps only the pixels still sampling."""
         x0, y0, w, h = window
@@ -136,14 +161,13 @@ class PathTracer:
             self._pixels = (tuple(window), np.stack([local, local % w + x0, local // w + y0], axis=1))
         pixels = self._pixels[1] if mask is None else self._pixels[1][mask[self._pixels[1][:, 0]]]
         n = len(pixels)
-        paths = max(int(self.settings.wave_size) // self.threads, 1)
-        per_launch = min(paths // count, -(-n // (4 * self.threads)))
+        cap = max(int(self.settings.wave_size) // self.threads // count, 1)
         # A launch costs about 0.16 ms beyond its paths (2 threads, 48x48 Cornell box: 256 pixels at 16
-        # samples in 8 launches against 2): few pixels (adaptive sampling's last ones) go in launches
-        # of at least MIN_LAUNCH_PATHS paths, still one per thread at least. Smaller launches balance
-        # the threads better where each adaptive round ends in a wait for the slowest.
-        per_launch = max(per_launch, min(-(-MIN_LAUNCH_PATHS // count), -(-n // self.threads)), 1)
-        return [pixels[i:i + per_launch] for i in range(0, n, per_launch)]     # row slices: contiguous
+        # samples in 8 launches against 2): launches hold MIN_LAUNCH_PATHS paths at least, and
+        # a thread's share of a few pixels (adaptive sampling's last ones) at most.
+        floor = max(min(-(-MIN_LAUNCH_PATHS // count), -(-n // self.threads)), 1)
+        bounds = np.cumsum([0] + guided_sizes(n, self.threads, cap, floor))
+        return [pixels[a:b] for a, b in zip(bounds[:-1], bounds[1:], strict=True)]     # row slices: contiguous
 
     def trace(self, window, width, height, first_sample, count, film, should_stop=None, mask=None,
               stop_anywhere=False):
@@ -180,18 +204,21 @@ class PathTracer:
         # only once all of it is done.
         may_stop = should_stop is not None and (stop_anywhere or film.count.min() > 0)
         stopped = False
+        pool, pending = launch_pool(self.threads), set()
         try:
-            with ThreadPoolExecutor(self.threads) as pool:
-                pending, queue = set(), self.launches(window, count, mask)
-                while (queue or pending) and not stopped:
-                    while queue and len(pending) < self.threads:
-                        pending.add(pool.submit(launch, queue.pop(0)))
-                    done, pending = wait(pending, return_when=FIRST_COMPLETED)
-                    for f in done:
-                        f.result()
-                    stopped = may_stop and bool(queue or pending) and should_stop()
-                wait(pending)
+            queue = self.launches(window, count, mask)
+            queue.reverse()                              # popped from the end: the largest first
+            while (queue or pending) and not stopped:
+                while queue and len(pending) < 2 * self.threads:
+                    pending.add(pool.submit(launch, queue.pop()))
+                done, pending = wait(pending, return_when=FIRST_COMPLETED)
+                for f in done:
+                    f.result()
+                stopped = may_stop and bool(queue or pending) and should_stop()
         finally:
+            for f in pending:
+                f.cancel()                               # queued, not started: a stop skips them
+            wait(pending)
             film.nonfinite_samples += int(nonfinite.sum())
             film.negative_samples += int(negative.sum())
             self.rays_cast += int(rays.sum())
