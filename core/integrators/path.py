@@ -160,13 +160,13 @@ class PathTracer:
             local = scattered_order(w * h)
             self._pixels = (tuple(window), np.stack([local, local % w + x0, local // w + y0], axis=1))
         pixels = self._pixels[1] if mask is None else self._pixels[1][mask[self._pixels[1][:, 0]]]
-        n = len(pixels)
-        cap = max(int(self.settings.wave_size) // self.threads // count, 1)
+        n, threads = len(pixels), self.threads
+        cap = max(int(self.settings.wave_size) // threads // count, 1)
         # A launch costs about 0.16 ms beyond its paths (2 threads, 48x48 Cornell box: 256 pixels at 16
         # samples in 8 launches against 2): launches hold MIN_LAUNCH_PATHS paths at least, and
         # a thread's share of a few pixels (adaptive sampling's last ones) at most.
-        floor = max(min(-(-MIN_LAUNCH_PATHS // count), -(-n // self.threads)), 1)
-        bounds = np.cumsum([0] + guided_sizes(n, self.threads, cap, floor))
+        floor = max(min(-(-MIN_LAUNCH_PATHS // count), -(-n // threads)), 1)
+        bounds = np.cumsum([0] + guided_sizes(n, threads, cap, floor))
         return [pixels[a:b] for a, b in zip(bounds[:-1], bounds[1:], strict=True)]     # row slices: contiguous
 
     def trace(self, window, width, height, first_sample, count, film, should_stop=None, mask=None,
@@ -193,23 +193,30 @@ class PathTracer:
         rays = np.zeros((film.pixel_count, 2), np.int64)
         target = tables.film_target(film, nonfinite, negative, rays)
 
+        scratch = {}          # per thread: a thread runs one launch at a time, each path sets what it reads
+
         def launch(pixels):
-            render_pixels(self.tables, cam, self.filter.table, iopt, fopt, pixels, first_sample,
-                          count, target, *scratch_rows(film.bounce_passes, len(film.light_groups)),
-                          shader_tables.scratch(self.shaders, self.materials.closures),
-                          shader_tables.scratch(self.shaders, self.materials.closures))
+            rows = scratch.get(threading.get_ident())
+            if rows is None:
+                rows = scratch[threading.get_ident()] = (
+                    *scratch_rows(film.bounce_passes, len(film.light_groups)),
+                    shader_tables.scratch(self.shaders, self.materials.closures),
+                    shader_tables.scratch(self.shaders, self.materials.closures))
+            render_pixels(self.tables, cam, self.filter.table, iopt, fopt, pixels, first_sample, count, target,
+                          *rows)
 
         # Every pixel gets a sample before a stop is honoured: a cancelled image has no holes. Launches
         # cover disjoint pixels with all their samples, so that holds from the start of this call or
         # only once all of it is done.
         may_stop = should_stop is not None and (stop_anywhere or film.count.min() > 0)
         stopped = False
-        pool, pending = launch_pool(self.threads), set()
+        threads = self.threads
+        pool, pending = launch_pool(threads), set()
         try:
             queue = self.launches(window, count, mask)
             queue.reverse()                              # popped from the end: the largest first
             while (queue or pending) and not stopped:
-                while queue and len(pending) < 2 * self.threads:
+                while queue and len(pending) < 2 * threads:
                     pending.add(pool.submit(launch, queue.pop()))
                 done, pending = wait(pending, return_when=FIRST_COMPLETED)
                 for f in done:
