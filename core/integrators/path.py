@@ -40,6 +40,16 @@ MIN_LAUNCH_PATHS = 1024
 _POOLS, _POOLS_LOCK = {}, threading.Lock()
 
 
+def _forget_pools():
+    """A forked child has none of its parent's threads: its pools start afresh."""
+    global _POOLS_LOCK
+    _POOLS.clear()
+    _POOLS_LOCK = threading.Lock()
+
+
+os.register_at_fork(after_in_child=_forget_pools)
+
+
 def launch_pool(threads):
     """The process's pool of ``threads`` launch threads (made at its first use)."""
     with _POOLS_LOCK:
