@@ -10,9 +10,11 @@ pixels, at a time, from one pool of threads kept for the process (a pool a call 
 and adaptive sampling makes a call per round). The window's pixels are visited in a scattered order
 (a stride coprime with the pixel count), so every batch spreads over the whole image: the batches
 cost alike and the image fills in evenly. A launch traces all the samples of its batch, at most
-about ``wave_size / threads`` paths, and the batches shrink towards the end of a call, so the threads
-finish it together; two launches a thread wait in the pool's queue, so no thread waits for the host
-to hand it the next. ``should_stop`` is asked as each one ends, once every pixel has a sample. Each pixel's samples are
+about ``wave_size / (2 threads)`` paths, and the batches shrink towards the end of a call, so the
+threads finish it together; two launches a thread wait in the pool's queue, so no thread waits for
+the host to hand it the next. ``should_stop`` is asked as each one ends, once every pixel has a
+sample; a stop cancels the queued launches, but a thread may have taken its next one already, so a
+launch holds half a wave at most and a stop still waits no longer than a wave. Each pixel's samples are
 summed in sample order by one thread and added to the film once a call, so the image does not
 depend on the launch size or the thread count, and films of consecutive sample ranges merge to the
 same numbers.
@@ -160,7 +162,7 @@ class PathTracer:
 
     def launches(self, window, count, mask=None):
         """Pixel batches (P, 3): film index, x and y; each launch traces all ``count`` samples of its
-        batch, at most about wave_size / threads paths, and the batches shrink as the call goes on.
+        batch, at most about wave_size / (2 threads) paths, and the batches shrink as the call goes on.
         The batches are views of the window's pixels in scattered order, made once per window;
         ``mask`` (flat, by film index) keeps only the pixels still sampling."""
         x0, y0, w, h = window
@@ -171,7 +173,7 @@ class PathTracer:
             self._pixels = (tuple(window), np.stack([local, local % w + x0, local // w + y0], axis=1))
         pixels = self._pixels[1] if mask is None else self._pixels[1][mask[self._pixels[1][:, 0]]]
         n, threads = len(pixels), self.threads
-        cap = max(int(self.settings.wave_size) // threads // count, 1)
+        cap = max(int(self.settings.wave_size) // (2 * threads) // count, 1)
         # A launch costs about 0.16 ms beyond its paths (2 threads, 48x48 Cornell box: 256 pixels at 16
         # samples in 8 launches against 2): launches hold MIN_LAUNCH_PATHS paths at least, and
         # a thread's share of a few pixels (adaptive sampling's last ones) at most.

@@ -89,7 +89,7 @@ def test_stop_anywhere_ends_a_pass_after_the_launch_in_flight():
 
 def test_a_calls_batches_cover_its_pixels_once_and_shrink_towards_its_end():
     """So that the threads end a call together: each batch a 2 * threads-th of the pixels left, at
-    least MIN_LAUNCH_PATHS paths, at most wave_size / threads."""
+    least MIN_LAUNCH_PATHS paths, at most wave_size / (2 threads)."""
     from ovtigre.core.integrators.path import MIN_LAUNCH_PATHS, launch_pool
     r = Renderer(cornell_box(), settings(threads=2, wave_size=1 << 16), 48, 48)
     try:
@@ -98,7 +98,7 @@ def test_a_calls_batches_cover_its_pixels_once_and_shrink_towards_its_end():
             batches = tracer.launches((0, 0, 48, 48), count)
             sizes = np.array([len(b) for b in batches])
             assert np.array_equal(np.sort(np.concatenate([b[:, 0] for b in batches])), np.arange(48 * 48))
-            floor, cap = -(-MIN_LAUNCH_PATHS // count), (1 << 16) // 2 // count
+            floor, cap = -(-MIN_LAUNCH_PATHS // count), (1 << 16) // 4 // count
             assert (sizes[:-1] >= floor).all() and (sizes <= max(cap, floor)).all()
             assert (np.diff(sizes[:-1]) <= 0).all()
             assert sizes[-1] <= max(floor, -(-48 * 48 // 4))
