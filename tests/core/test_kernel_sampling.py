@@ -13,7 +13,7 @@ from ovtigre.core.kernel.jit import njit
 from ovtigre.core.kernel.math import orthonormal_basis, to_world
 from ovtigre.core.kernel.sample import warp as kw
 from ovtigre.core.kernel.sample.filter import filter_offset
-from ovtigre.core.kernel.sample.sampler import KINDS, sample_2d
+from ovtigre.core.kernel.sample.sampler import KEPT_PAIRS, KINDS, begin_pixel, pixel_keys, sample_2d, sample_2d_pixel
 from ovtigre.core.rng import Sampler
 
 # (kind, seed, pixel key, sample index, dimension pair, (u0, u1)) from the numpy sampler before the port.
@@ -35,6 +35,40 @@ def _samples_scalar(kind, seed, dimension, pixel_key, sample_index):
     for i in range(len(pixel_key)):
         out[i, 0], out[i, 1] = sample_2d(kind, seed, pixel_key[i], sample_index[i], dimension)
     return out
+
+
+@njit(cache=False, allocates=True)
+def _samples_by_pixel_row(kind, seed, pixel_keys_, samples, dims, keys):
+    """What the megakernel draws: pixel after pixel, each pixel's samples, each sample's pairs in ``dims``."""
+    out = np.empty((len(pixel_keys_), len(samples), len(dims), 2))
+    for i in range(len(pixel_keys_)):
+        begin_pixel(keys, seed, pixel_keys_[i])
+        for j in range(len(samples)):
+            for k in range(len(dims)):
+                out[i, j, k, 0], out[i, j, k, 1] = sample_2d_pixel(kind, keys, samples[j], dims[k])
+    return out
+
+
+@njit(cache=False, allocates=True)
+def _samples_hashed(kind, seed, pixel_keys_, samples, dims):
+    out = np.empty((len(pixel_keys_), len(samples), len(dims), 2))
+    for i in range(len(pixel_keys_)):
+        for j in range(len(samples)):
+            for k in range(len(dims)):
+                out[i, j, k, 0], out[i, j, k, 1] = sample_2d(kind, seed, pixel_keys_[i], samples[j], dims[k])
+    return out
+
+
+@pytest.mark.parametrize("kind", list(KINDS))
+def test_a_pixels_kept_keys_give_the_numbers_of_the_hash(kind):
+    """The keys a pixel's row keeps (begin_pixel, sample_2d_pixel) give the bits of sample_2d, for pairs
+    drawn first, again and in any order, beyond KEPT_PAIRS, and from a row a pixel before had filled."""
+    rng = np.random.default_rng(7)
+    pixels = np.array([5, 5, 6, 1 << 33, 0])                  # a pixel again, after another
+    samples = np.array([0, 1, 17, 3, 1 << 31])
+    dims = np.array([4, 0, 4, KEPT_PAIRS - 1, KEPT_PAIRS, KEPT_PAIRS + 9, 1, *rng.integers(0, KEPT_PAIRS, 8)])
+    kept = _samples_by_pixel_row(KINDS[kind], 0x5EED, pixels, samples, dims, pixel_keys())
+    assert np.array_equal(kept, _samples_hashed(KINDS[kind], 0x5EED, pixels, samples, dims))
 
 
 @pytest.mark.parametrize("kind,seed,pixel,sample,dim,expected", GOLDEN)

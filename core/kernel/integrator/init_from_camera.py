@@ -89,7 +89,7 @@ def camera_ray(cam, width, height, x, y, u_lens0, u_lens1):
 
 @njit
 def init_from_camera(s, cam, pixel_filter, iopt, pixel, sample, px, py):
-    """Start the path of sample ``sample`` in pixel (px, py) (sampler hash ``pixel``) in state row s."""
+    """Start the path of sample ``sample`` in pixel (px, py) (its sampler row ``pixel``) in state row s."""
     kind = iopt[I_SAMPLER]
     f0, f1 = sample_2d_pixel(kind, pixel, sample, DIM_FILTER)
     x = px + 0.5 + filter_offset(f0, pixel_filter)

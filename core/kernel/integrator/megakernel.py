@@ -29,7 +29,7 @@ from ..math import dot3, max3, mul3, zero_rows
 from ..offset import past
 from ..ray_flags import CAMERA
 from ..ray_kind import camera_ray
-from ..sample.sampler import pixel_hash
+from ..sample.sampler import begin_pixel, pixel_keys
 from ..shader.svm import ST_EMISSION, ST_TANGENT, shade_point
 from .film import add_aovs, add_sample, pixel_block, write_pixel
 from .init_from_camera import init_from_camera
@@ -84,16 +84,18 @@ NO_TANGENT = (0.0, 0.0, 0.0)
 
 
 def scratch_rows(bounce_passes, light_groups=0):
-    """The path state row, the radiance rows and a radiance-cache row for one launch."""
+    """The path state row, the radiance rows, a radiance-cache row, the pixel's film block and its
+    sampler row for one launch."""
     k = bounce_passes
     rows = 1 + (k + 2 if k >= 0 else 0) + light_groups
-    return np.zeros(N_FIELDS), np.zeros((rows, 3)), np.zeros(3 * (k + 2) if k >= 0 else 3), pixel_block(rows)
+    return (np.zeros(N_FIELDS), np.zeros((rows, 3)), np.zeros(3 * (k + 2) if k >= 0 else 3), pixel_block(rows),
+            pixel_keys())
 
 
 @njit(inline="always")
 def trace_path(L, terms, s, shading, world_shading, scene, cam, pixel_filter, iopt, fopt, block, pixel, sample, px,
                py):
-    """One path of sample ``sample`` in pixel (px, py), added to the pixel's block."""
+    """One path of sample ``sample`` in pixel (px, py) (its sampler row ``pixel``), added to the pixel's block."""
     geo, closures, emission, lights, cache, shaders = scene
     zero_rows(L)
     init_from_camera(s, cam, pixel_filter, iopt, pixel, sample, px, py)
@@ -190,15 +192,15 @@ def trace_path(L, terms, s, shading, world_shading, scene, cam, pixel_filter, io
 
 @njit(nogil=True)
 def render_pixels(scene, cam, pixel_filter, iopt, fopt, pixels, first_sample, count, film, s, L, terms,
-                  block, shading, world_shading):
+                  block, pixel, shading, world_shading):
     """Samples first_sample .. first_sample + count - 1 of each pixel of ``pixels`` (P, 3): film
-    index, x and y in the full frame. s, L, terms and block are the launch's scratch (scratch_rows),
+    index, x and y in the full frame. s, L, terms, block and pixel are the launch's scratch (scratch_rows),
     shading and world_shading the shader programs' at surfaces and for the world
     (core/shader/tables.scratch)."""
     width = iopt[I_WIDTH]
     for j in range(pixels.shape[0]):
         i, px, py = pixels[j, 0], pixels[j, 1], pixels[j, 2]
-        pixel = pixel_hash(iopt[I_SEED], py * width + px)
+        begin_pixel(pixel, iopt[I_SEED], py * width + px)
         zero_rows(block)
         for n in range(count):
             trace_path(L, terms, s, shading, world_shading, scene, cam, pixel_filter, iopt, fopt, block, pixel,

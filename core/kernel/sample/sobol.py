@@ -82,10 +82,24 @@ def sobol_dim1(index):
 
 
 @njit
+def sobol_keys(pixel_hash, dimension):
+    """The three scramble keys of pair ``dimension`` in the pixel of hash ``pixel_hash``: of the index
+    shuffle and of each coordinate. They do not depend on the sample, so a pixel may keep them."""
+    key = hash_step(pixel_hash, dimension)
+    return hash_u32(key ^ _SHUFFLE_KEY), hash_u32(key ^ _X_KEY), hash_u32(key ^ _Y_KEY)
+
+
+@njit
+def sobol_2d_keyed(sample_index, shuffle, x_key, y_key):
+    """The point of the shuffled, scrambled (0,2)-sequence at ``sample_index``, keyed by sobol_keys."""
+    index = owen_scramble(u32(sample_index), shuffle)
+    x = reverse_bits(_scramble_reversed(index, x_key))      # owen_scramble(reverse_bits(index))
+    y = owen_scramble(sobol_dim1(index), y_key)
+    return to_unit(x), to_unit(y)
+
+
+@njit
 def sobol_2d_pixel(pixel_hash, sample_index, dimension):
     """sobol_2d with the hash of (seed, pixel key) computed once per pixel (sampler.pixel_hash)."""
-    key = hash_step(pixel_hash, dimension)
-    index = owen_scramble(u32(sample_index), hash_u32(key ^ _SHUFFLE_KEY))
-    x = reverse_bits(_scramble_reversed(index, hash_u32(key ^ _X_KEY)))      # owen_scramble(reverse_bits(index))
-    y = owen_scramble(sobol_dim1(index), hash_u32(key ^ _Y_KEY))
-    return to_unit(x), to_unit(y)
+    shuffle, x_key, y_key = sobol_keys(pixel_hash, dimension)
+    return sobol_2d_keyed(sample_index, shuffle, x_key, y_key)
