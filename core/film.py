@@ -69,7 +69,7 @@ class PixelFilter:
     from the 1D filter by inverting its closed-form CDF, tabulated finely. Kernels take ``table``,
     ``cdf`` at the offsets ``x`` with its search guide, to ``kernel.sample.filter.filter_offset``."""
 
-    def __init__(self, filter_type, width, table_size=4097, guide_size=256):
+    def __init__(self, filter_type, width, table_size=4097, guide_size=4096):
         if filter_type not in FILTER_TYPES:
             raise ValueError(f"filter_type must be one of {FILTER_TYPES}, not {filter_type!r}")
         if not width > 0:

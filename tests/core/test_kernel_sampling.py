@@ -156,14 +156,17 @@ def _filter_scalar(u, table):
     return out
 
 
+@pytest.mark.parametrize("guide_size", [256, None])
 @pytest.mark.parametrize("filter_type,width", [("BOX", 1.0), ("GAUSSIAN", 1.5), ("BLACKMAN_HARRIS", 2.0)])
-def test_scalar_filter_in_a_loop_is_the_batch_and_inverts_the_table(filter_type, width):
-    """The offsets are np.interp's inverse of the tabulated CDF to the bit, table entries and ends included."""
-    f = PixelFilter(filter_type, width)
+def test_scalar_filter_in_a_loop_is_the_batch_and_inverts_the_table(filter_type, width, guide_size):
+    """The offsets are np.interp's inverse of the tabulated CDF to the bit, table entries and ends
+    included, whatever the guide's size (None: the default)."""
+    f = PixelFilter(filter_type, width, **({} if guide_size is None else {"guide_size": guide_size}))
+    g = len(f.table[2]) - 1
     rng = np.random.default_rng(1)
     u = rng.random((20000, 2))
-    u[:5] = [(0.0, f.cdf[1]), (f.cdf[2048], f.cdf[-2]), (np.nextafter(1.0, 0.0), 0.5), (1 / 256, 255 / 256),
-             (np.nextafter(1 / 256, 0.0), np.nextafter(0.5, 1.0))]      # the guide's step boundaries
+    u[:5] = [(0.0, f.cdf[1]), (f.cdf[2048], f.cdf[-2]), (np.nextafter(1.0, 0.0), 0.5), (1 / g, (g - 1) / g),
+             (np.nextafter(1 / g, 0.0), np.nextafter(0.5, 1.0))]      # the guide's step boundaries
     scalar = _filter_scalar(u, f.table)
     assert np.array_equal(scalar, f.sample(u))
     assert np.array_equal(scalar, np.interp(u, f.cdf, f.x))
