@@ -87,7 +87,7 @@ def camera_ray(cam, width, height, x, y, u_lens0, u_lens1):
     return o, d, cam[CAM_CLIP] * inv_cos, cam[CAM_CLIP + 1] * inv_cos
 
 
-@njit
+@njit(inline="always")
 def init_from_camera(s, cam, pixel_filter, iopt, pixel, sample, px, py):
     """Start the path of sample ``sample`` in pixel (px, py) (its sampler row ``pixel``) in state row s."""
     kind = iopt[I_SAMPLER]

@@ -6,7 +6,8 @@ in (uint64 mixed with a plain int literal is typed int64, whose >> is arithmetic
 
 The samplers' helpers are plain @njit, not inline="always": numba's IR inlining redoes typing at
 every call site (the sampler's batch kernel took 1.7-2.9 s of CPU to compile inlined, 1.0-1.3 s
-not), while LLVM inlines the calls anyway (the same ns per sample).
+not), while LLVM inlines these small calls anyway (the same ns per sample). The megakernel's entry,
+sampler.sample_2d_pixel, is the exception: LLVM left it out of line.
 """
 import numpy as np
 

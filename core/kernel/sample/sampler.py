@@ -48,7 +48,7 @@ def _sample_2d_hashed(kind, pixel, sample_index, dimension):
     return sobol_2d_pixel(pixel, sample_index, dimension)
 
 
-@njit
+@njit(inline="always")      # out of line, the call cost more than the keys it kept (16 of 43 ns a pair)
 def sample_2d_pixel(kind, keys, sample_index, dimension):
     """(u0, u1) in [0, 1)^2 of dimension pair ``dimension`` in the pixel whose row is ``keys`` (begin_pixel)."""
     if kind == RANDOM or dimension >= KEPT_PAIRS:
