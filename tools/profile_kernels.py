@@ -6,8 +6,8 @@ starts under `perf record` keeps each cached library's object code as numba load
 render writes /tmp/perf-<pid>.map (runtime address, size and name of every function, located by
 one symbol's address from the JIT) and the object files; the parent then reads `perf script` and
 prints each function's share of the samples in compiled code, Embree and libm, and how many of the
-compiled code's samples land on stack traffic (pushes of arguments, spills), which is what passing
-the kernels' named tuples to an out-of-line call costs.
+compiled code's samples land on stack traffic (pushes of arguments, spills), in all and in each
+function, which is what passing the kernels' named tuples to an out-of-line call costs.
 
   tools/profile_kernels.py                        the Cornell box, 256x256 at 16 spp, one thread
   tools/profile_kernels.py --scene textured --res 96 --spp 64   a bench scene (bench_vs_cycles.SCENES)
@@ -126,6 +126,7 @@ def main():
         samples = subprocess.run(["perf", "script", "-i", data, "-F", "ip,dso"], capture_output=True,
                                  text=True).stdout.splitlines()
     by_function, by_kind, other = collections.Counter(), collections.Counter(), collections.Counter()
+    stack_by_function = collections.Counter()
     for line in samples:
         f = line.split(None, 1)
         if len(f) < 2:
@@ -133,8 +134,11 @@ def main():
         ip = int(f[0], 16)
         i = bisect.bisect_right(starts, ip) - 1
         if i >= 0 and ip < ranges[i][0] + ranges[i][1]:
-            by_function[short(ranges[i][2])] += 1
-            by_kind[kind(*code[addresses[bisect.bisect_right(addresses, ip) - 1]])] += 1
+            name, k = short(ranges[i][2]), kind(*code[addresses[bisect.bisect_right(addresses, ip) - 1]])
+            by_function[name] += 1
+            by_kind[k] += 1
+            if k in ("stack load", "stack store", "push"):
+                stack_by_function[name] += 1
         elif "embree" in f[1] or "libm." in f[1]:
             other["Embree" if "embree" in f[1] else "libm"] += 1
     jit = sum(by_function.values())
@@ -144,8 +148,9 @@ def main():
     print("  " + ", ".join(f"{name} {100 * n / total:.1f}%" for name, n in [("compiled", jit), *other.most_common()]))
     print("  compiled code's samples by instruction: " + ", ".join(f"{k} {100 * n / jit:.1f}%"
                                                                    for k, n in by_kind.most_common()))
+    print("  share of all samples, then the share of the function's own on stack traffic (loads, stores, pushes):")
     for name, n in by_function.most_common(args.top):
-        print(f"  {100 * n / total:5.1f}%  {name}")
+        print(f"  {100 * n / total:5.1f}%  stack {100 * stack_by_function[name] / n:3.0f}%  {name}")
 
 
 if __name__ == "__main__":
