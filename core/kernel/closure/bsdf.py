@@ -331,7 +331,9 @@ def _weight_if(c, m, mask, bit, wo, nl):
     return lobe_weight(c, m, bit, wo, nl) if mask & bit else ZERO3
 
 
-@njit
+# bsdf_at, bsdf_eval and bsdf_sample are inlined where the megakernel calls them: out of line, passing
+# the closure table and ``at`` (36 floats) went through the stack, 78-87% of those calls' time.
+@njit(inline="always")
 def bsdf_at(c, m, wo, nl):
     """Material m's closure at the point, seen from wo, worked out once per shading point (as Cycles
     sets up its closures' weights and sample weights) for bsdf_eval and bsdf_sample there: (each
@@ -347,7 +349,7 @@ def bsdf_at(c, m, wo, nl):
     return w, _selection(c, m, mask, w, wo)
 
 
-@njit
+@njit(inline="always")
 def bsdf_eval(c, m, at, wo, wi, entering, nl, lobes=-1):
     """f_r |cos theta_i| summed over the material's lobes and the mixture pdf (0 and 0 for none);
     ``at`` is bsdf_at's at the point. ``lobes`` leaves out the lobes not in that bit mask from both
@@ -390,7 +392,7 @@ def bsdf_eval_lobes(c, m, at, wo, wi, entering, lobes, nl):
     return f
 
 
-@njit
+@njit(inline="always")
 def bsdf_sample(c, m, at, wo, entering, u0, u1, u3, nl):
     """(wi, weight f cos / pdf, pdf, delta, the lobe's bit); u0, u1 the direction (u0 also picks the
     lobe), u3 a lobe's own discrete choice. pdf 0 marks a failed sample (also where the material has
