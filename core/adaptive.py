@@ -77,8 +77,12 @@ class AdaptiveSampling:
         return sample_count % STEP == 0 and sample_count - 1 > self.min_samples
 
     def next_boundary(self, sample):
-        """The first sample count after ``sample`` at which a check may change what is sampled."""
-        return (sample // STEP + 1) * STEP
+        """The first sample count after ``sample`` at which a check may change what is sampled: before
+        the first check every pixel samples, so up to that check (80 samples at Cycles' default)."""
+        boundary = (sample // STEP + 1) * STEP
+        while self.active is None and not self.is_check(boundary):
+            boundary += STEP
+        return boundary
 
     def check(self, film):
         """Re-test every pixel of ``film``: ``active`` becomes the pixels still sampling."""

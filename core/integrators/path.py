@@ -63,12 +63,17 @@ def launch_pool(threads):
 
 def guided_sizes(n, threads, cap, floor):
     """Batch sizes that cover n pixels: each a 2 * threads-th of the pixels left, at most cap and at
-    least floor (floor wins), so the last batches of a call are small and the threads end it together."""
+    least floor (floor wins), so the last batches of a call are small and the threads end it together.
+    The last ``threads`` batches share their pixels equally: a remainder left by the floor would
+    otherwise keep one thread busy while the others wait for the call to end."""
     sizes, left = [], n
     while left > 0:
         size = min(max(min(-(-left // (2 * threads)), cap), floor), left)
         sizes.append(size)
         left -= size
+    k = min(threads, len(sizes))
+    tail = sum(sizes[len(sizes) - k:])
+    sizes[len(sizes) - k:] = [tail // k + (i < tail % k) for i in range(k)]
     return sizes
 
 
@@ -147,6 +152,7 @@ class PathTracer:
         self.rays_cast = 0
         self.shadow_rays_cast = 0
         self._pixels = (None, None)      # (window, its pixels in scattered order): made once
+        self._scratch = {}               # (thread, film rows): the launches' scratch (scratch_rows)
         self.features = (["geometry"] if scene.triangle_count else []) + self.materials.features + self.lights.features
         if world is not None:
             self.features.append("world shader ({}x{} map)".format(*scene.background.resolution)
@@ -205,15 +211,17 @@ class PathTracer:
         rays = np.zeros((film.pixel_count, 2), np.int64)
         target = tables.film_target(film, nonfinite, negative, rays)
 
-        scratch = {}          # per thread: a thread runs one launch at a time, each path sets what it reads
+        shape = (film.bounce_passes, len(film.light_groups))
 
         def launch(pixels):
-            rows = scratch.get(threading.get_ident())
+            # Per thread and kept between calls: a thread runs one launch at a time, and each path
+            # sets what it reads.
+            key = (threading.get_ident(), shape)
+            rows = self._scratch.get(key)
             if rows is None:
-                rows = scratch[threading.get_ident()] = (
-                    *scratch_rows(film.bounce_passes, len(film.light_groups)),
-                    shader_tables.scratch(self.shaders, self.materials.closures),
-                    shader_tables.scratch(self.shaders, self.materials.closures))
+                rows = self._scratch[key] = (*scratch_rows(*shape),
+                                             shader_tables.scratch(self.shaders, self.materials.closures),
+                                             shader_tables.scratch(self.shaders, self.materials.closures))
             render_pixels(self.tables, cam, self.filter.table, iopt, fopt, pixels, first_sample, count, target,
                           *rows)
 

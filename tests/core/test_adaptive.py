@@ -31,6 +31,15 @@ def test_cycles_automatic_settings():
     assert [n for n in range(1, 129) if a.is_check(n)] == [80, 96, 112, 128]
 
 
+def test_every_pixel_samples_up_to_the_first_check_in_one_call():
+    """Before the first check no pixel can stop, so the renderer traces up to it at once (one call,
+    not five of 16 samples, each ending with threads waiting); after it, a call per 16 samples."""
+    a = adaptive.AdaptiveSampling(0.01, 0, 1024)
+    assert [a.next_boundary(s) for s in (0, 16, 79)] == [80, 80, 80]
+    a.active = np.ones(4, bool)
+    assert [a.next_boundary(s) for s in (80, 95, 96)] == [96, 96, 112]
+
+
 def test_noise_measure_is_cycles_half_buffer_measure_in_expectation():
     """Cycles reads sum_c |I_c - A_c| from a second buffer holding twice every other sample. Over many
     pixels of iid samples, the mean of that measure equals the mean of ours within 4 standard errors."""

@@ -89,8 +89,9 @@ def test_stop_anywhere_ends_a_pass_after_the_launch_in_flight():
 
 def test_a_calls_batches_cover_its_pixels_once_and_shrink_towards_its_end():
     """So that the threads end a call together: each batch a 2 * threads-th of the pixels left, at
-    least MIN_LAUNCH_PATHS paths, at most wave_size / (2 threads)."""
-    from ovtigre.core.integrators.path import MIN_LAUNCH_PATHS, launch_pool
+    least MIN_LAUNCH_PATHS paths, at most wave_size / (2 threads), and the last batch of each thread
+    an equal share of what is left."""
+    from ovtigre.core.integrators.path import MIN_LAUNCH_PATHS, guided_sizes, launch_pool
     r = Renderer(cornell_box(), settings(threads=2, wave_size=1 << 16), 48, 48)
     try:
         tracer = r.integrator
@@ -99,14 +100,18 @@ def test_a_calls_batches_cover_its_pixels_once_and_shrink_towards_its_end():
             sizes = np.array([len(b) for b in batches])
             assert np.array_equal(np.sort(np.concatenate([b[:, 0] for b in batches])), np.arange(48 * 48))
             floor, cap = -(-MIN_LAUNCH_PATHS // count), (1 << 16) // 4 // count
-            assert (sizes[:-1] >= floor).all() and (sizes <= max(cap, floor)).all()
-            assert (np.diff(sizes[:-1]) <= 0).all()
-            assert sizes[-1] <= max(floor, -(-48 * 48 // 4))
+            head, tail = sizes[:-2], sizes[-2:]
+            assert (head >= floor).all() and (sizes <= max(cap, floor)).all()
+            assert (np.diff(sizes) <= 0).all() and tail[0] - tail[1] <= 1
             if count == 64:                      # a floor of 16 pixels: the batches shrink to it
-                assert sizes[0] == min(48 * 48 // 4, cap) and sizes[-2] == floor
+                assert sizes[0] == min(48 * 48 // 4, cap) and head[-1] == floor
         mask = np.zeros(48 * 48, bool)
         mask[::97] = True                        # adaptive sampling's last few pixels: one batch a thread
         assert [len(b) for b in tracer.launches((0, 0, 48, 48), 16, mask)] == [12, 12]
         assert launch_pool(2) is launch_pool(2)  # one pool for every call
+        # 200 pixels above a floor of 64: not 64, 64, 64 and 8, which keeps one thread busy for
+        # 56 pixels while the other waits.
+        assert guided_sizes(200, 2, 1 << 20, 64) == [64, 64, 36, 36]
+        assert guided_sizes(1, 2, 8, 1) == [1]
     finally:
         r.close()
