@@ -101,8 +101,12 @@ def main():
     p.add_argument("--res", type=int, default=256)
     p.add_argument("--spp", type=int, default=16)
     p.add_argument("--top", type=int, default=30)
+    p.add_argument("--keep", help="a folder to keep the object files and perf data in, with samples.tsv: each "
+                                  "compiled sample's function, offset in it and instruction")
     args = p.parse_args()
-    with tempfile.TemporaryDirectory() as out:
+    with tempfile.TemporaryDirectory() as scratch:
+        out = args.keep or scratch
+        os.makedirs(out, exist_ok=True)
         child = _CHILD.format(tools=str(ROOT / "tools"), bench=str(ROOT / "bench"), scene=args.scene, res=args.res,
                               spp=args.spp, out=out)
         data = os.path.join(out, "perf.data")
@@ -127,6 +131,7 @@ def main():
                                  text=True).stdout.splitlines()
     by_function, by_kind, other = collections.Counter(), collections.Counter(), collections.Counter()
     stack_by_function = collections.Counter()
+    dump = open(os.path.join(args.keep, "samples.tsv"), "w") if args.keep else None
     for line in samples:
         f = line.split(None, 1)
         if len(f) < 2:
@@ -137,6 +142,9 @@ def main():
             name, k = short(ranges[i][2]), kind(*code[addresses[bisect.bisect_right(addresses, ip) - 1]])
             by_function[name] += 1
             by_kind[k] += 1
+            if dump:
+                at = addresses[bisect.bisect_right(addresses, ip) - 1]
+                dump.write(f"{name}\t{at - ranges[i][0]:x}\t{code[at][0]} {code[at][1]}\n")
             if k in ("stack load", "stack store", "push"):
                 stack_by_function[name] += 1
         elif "embree" in f[1] or "libm." in f[1]:
