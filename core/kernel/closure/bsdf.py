@@ -103,7 +103,7 @@ def _row2(p, m, col):
     return (p[m, col], p[m, col + 1])
 
 
-@njit
+@njit(inline="always")
 def _blend(c, m, layer, mu):
     """The layer's Fresnel blend s at mu, from its curve."""
     curve = c.layer_blend[m, layer]
@@ -114,7 +114,7 @@ def _blend(c, m, layer, mu):
     return curve[i] * (1 - f) + curve[i + 1] * f
 
 
-@njit
+@njit(inline="always")
 def layer_albedo(c, m, mu):
     """The specular layer's albedo from mu as Cycles estimates it, 0 without a layer."""
     if not c.lobes[m] & SPECULAR:
@@ -145,11 +145,38 @@ def under_layers(c, m, mu_coat, mu_sheen, w):
     return _under_sheen(c, m, mu_sheen, w)
 
 
-@njit
+@njit(inline="always")
+def _own_weight(p, m, bit):
+    """The lobe's colour weight as the closure table holds it, before any layer above it."""
+    if bit == DIFFUSE:
+        return _row3(p, m, D_WEIGHT)
+    if bit == CONDUCTOR:
+        return _row3(p, m, C_WEIGHT)
+    if bit == SPECULAR:
+        return _row3(p, m, S_WEIGHT)
+    if bit == TRANSLUCENT:
+        return _row3(p, m, L_WEIGHT)
+    return _row3(p, m, G_WEIGHT)
+
+
+# lobe_weight, lobe_eval and lobe_sample are inlined where they are called, with the lobes of most
+# materials (a material without coat or sheen, the diffuse and the Principled specular) worked out
+# there: out of line, each call passed the closure table (about 90 words) through the stack.
+@njit(inline="always")
 def lobe_weight(c, m, bit, wo, nl):
     """The colour weight of one lobe at the point (under its layers: the diffuse's under the
     specular layer, all but the coat under the coat, all but the sheen under the sheen); the
     sheen's includes its albedo from wo."""
+    if c.lobes[m] & (COAT | SHEEN) == 0:
+        if bit == DIFFUSE:
+            return scale3(_row3(c.params, m, D_WEIGHT), 1.0 - layer_albedo(c, m, wo[2]))
+        return _own_weight(c.params, m, bit)
+    return _layered_weight(c, m, bit, wo, nl)
+
+
+@njit
+def _layered_weight(c, m, bit, wo, nl):
+    """lobe_weight's of a material with a coat or a sheen."""
     p = c.params
     mu_s = dot3(wo, sheen_normal(c, m, nl)) if c.lobes[m] & SHEEN else wo[2]
     if bit == SHEEN:
@@ -158,14 +185,8 @@ def lobe_weight(c, m, bit, wo, nl):
         return _under_sheen(c, m, mu_s, _row3(p, m, K_WEIGHT))
     if bit == DIFFUSE:
         w = scale3(_row3(p, m, D_WEIGHT), 1.0 - layer_albedo(c, m, wo[2]))
-    elif bit == CONDUCTOR:
-        w = _row3(p, m, C_WEIGHT)
-    elif bit == SPECULAR:
-        w = _row3(p, m, S_WEIGHT)
-    elif bit == TRANSLUCENT:
-        w = _row3(p, m, L_WEIGHT)
     else:
-        w = _row3(p, m, G_WEIGHT)
+        w = _own_weight(p, m, bit)
     return under_layers(c, m, dot3(wo, nl[1]), mu_s, w)
 
 
@@ -199,7 +220,7 @@ def _own_normal(c, m, bit, nl):
     return sheen_normal(c, m, nl) if bit == SHEEN else (nl[1] if bit == COAT else UP)
 
 
-@njit
+@njit(inline="always")
 def lobe_eval(c, m, bit, w, wo, wi, nl, entering):
     """(f_r |cos theta_i|, pdf) of one lobe of material m, of colour weight w (lobe_weight's);
     ``nl``: the lobes' own normals."""
@@ -207,6 +228,16 @@ def lobe_eval(c, m, bit, w, wo, wi, nl, entering):
     if bit == DIFFUSE:
         nd = nl[0]
         return diffuse_eval(w, p[m, D_ROUGHNESS], _row3(p, m, D_COLOR), dot3(wi, nd), dot3(wo, nd), dot3(wi, wo))
+    if bit == SPECULAR:                    # in the frame's own normal
+        return specular_eval(w, p[m, S_ROUGHNESS], p[m, S_ASPECT], p[m, S_ETA], _row3(p, m, S_TINT),
+                             p[m, S_MULTISCATTER], _row2(p, m, S_FILM), c.ggx_e, c.ggx_e_avg, c.thin_film, wo, wi)
+    return _framed_lobe_eval(c, m, bit, w, wo, wi, nl, entering)
+
+
+@njit
+def _framed_lobe_eval(c, m, bit, w, wo, wi, nl, entering):
+    """lobe_eval's of the lobes other than the diffuse and the specular."""
+    p = c.params
     n = _own_normal(c, m, bit, nl)
     if n[2] != 1.0:
         t, b = orthonormal_basis(n)
@@ -256,11 +287,15 @@ def _lobe_sample_local(c, m, bit, w, wo, entering, u0, u1, u3):
                         c.glass_e_avg, c.thin_film, wo, u0, u1, u3)
 
 
-@njit
+@njit(inline="always")
 def lobe_sample(c, m, bit, w, wo, nl, entering, u0, u1, u3):
     """(wi, f cos / pdf, pdf, delta) of one lobe of colour weight w; u3 is the lobe's own discrete
     choice."""
     p = c.params
+    if bit == SPECULAR:                    # in the frame's own normal
+        return specular_sample(w, p[m, S_ROUGHNESS], p[m, S_ASPECT], p[m, S_ETA], _row3(p, m, S_TINT),
+                               p[m, S_MULTISCATTER], _row2(p, m, S_FILM), c.ggx_e, c.ggx_e_avg, c.thin_film, wo, u0,
+                               u1)
     if bit == DIFFUSE:
         nd = nl[0]
         weight = w
@@ -273,6 +308,12 @@ def lobe_sample(c, m, bit, w, wo, nl, entering, u0, u1, u3):
                                   dot3(wi, wo))
             w = scale3(f, 1.0 / pdf) if pdf > 0.0 else ZERO3
         return wi, w, pdf, delta
+    return _framed_lobe_sample(c, m, bit, w, wo, nl, entering, u0, u1, u3)
+
+
+@njit
+def _framed_lobe_sample(c, m, bit, w, wo, nl, entering, u0, u1, u3):
+    """lobe_sample's of the lobes other than the diffuse and the specular."""
     n = _own_normal(c, m, bit, nl)
     if n[2] == 1.0:
         return _lobe_sample_local(c, m, bit, w, wo, entering, u0, u1, u3)
@@ -281,7 +322,7 @@ def lobe_sample(c, m, bit, w, wo, nl, entering, u0, u1, u3):
     return to_world(wi, t, b, n), w, pdf, delta
 
 
-@njit
+@njit(inline="always")
 def _albedo_hint(c, m, bit, w, wo):
     """Rough reflectance of a lobe of colour weight w from wo, its luminance the lobe's share of the
     samples."""
@@ -303,7 +344,7 @@ def _hint(c, m, mask, bit, w, wo):
     return _albedo_hint(c, m, bit, w, wo) if mask & bit else 0.0
 
 
-@njit
+@njit(inline="always")
 def _selection(c, m, mask, w, wo):
     """Probabilities of choosing each lobe (by bit position, N_LOBES of them; 0 for lobes the
     material lacks): by albedo hint, else uniform over its lobes."""
@@ -445,27 +486,34 @@ def bsdf_batch(op, c, mid, entering, wo, wi, u, lobes, out_f, out_pdf, out_wi, o
     OP_SAMPLE wi, weight (in out_f), pdf, delta from u (N, 3: the direction, a lobe's own choice);
     OP_LOBE_WEIGHT the weight of lobe ``lobes``; OP_ALBEDO the albedo."""
     for i in prange(mid.shape[0]):
-        m = mid[i]
-        if op == OP_ALBEDO:
-            a = material_albedo(c, m)
-            out_f[i, 0], out_f[i, 1], out_f[i, 2] = a[0], a[1], a[2]
-            continue
-        wo_i = (wo[i, 0], wo[i, 1], wo[i, 2])
-        at = bsdf_at(c, m, wo_i, FLAT)
-        if op == OP_SAMPLE:
-            wi_s, w, pdf, delta, _ = bsdf_sample(c, m, at, wo_i, entering[i], u[i, 0], u[i, 1], u[i, 2], FLAT)
-            out_wi[i, 0], out_wi[i, 1], out_wi[i, 2] = wi_s[0], wi_s[1], wi_s[2]
-            out_f[i, 0], out_f[i, 1], out_f[i, 2] = w[0], w[1], w[2]
+        _batch_point(op, c, mid, entering, wo, wi, u, lobes, out_f, out_pdf, out_wi, out_delta, i)
+
+
+@njit
+def _batch_point(op, c, mid, entering, wo, wi, u, lobes, out_f, out_pdf, out_wi, out_delta, i):
+    """bsdf_batch's point i, out of line: numba's parallel array analysis fails on the scalar
+    kernels inlined into the prange loop (it takes their tuples for array shapes)."""
+    m = mid[i]
+    if op == OP_ALBEDO:
+        a = material_albedo(c, m)
+        out_f[i, 0], out_f[i, 1], out_f[i, 2] = a[0], a[1], a[2]
+        return
+    wo_i = (wo[i, 0], wo[i, 1], wo[i, 2])
+    at = bsdf_at(c, m, wo_i, FLAT)
+    if op == OP_SAMPLE:
+        wi_s, w, pdf, delta, _ = bsdf_sample(c, m, at, wo_i, entering[i], u[i, 0], u[i, 1], u[i, 2], FLAT)
+        out_wi[i, 0], out_wi[i, 1], out_wi[i, 2] = wi_s[0], wi_s[1], wi_s[2]
+        out_f[i, 0], out_f[i, 1], out_f[i, 2] = w[0], w[1], w[2]
+        out_pdf[i] = pdf
+        out_delta[i] = delta
+    elif op == OP_LOBE_WEIGHT:
+        w = lobe_weight(c, m, lobes, wo_i, FLAT) if c.lobes[m] & lobes & BSDF_LOBES else ZERO3
+        out_f[i, 0], out_f[i, 1], out_f[i, 2] = w[0], w[1], w[2]
+    else:
+        wi_i = (wi[i, 0], wi[i, 1], wi[i, 2])
+        if op == OP_EVAL:
+            f, pdf = bsdf_eval(c, m, at, wo_i, wi_i, entering[i], FLAT)
             out_pdf[i] = pdf
-            out_delta[i] = delta
-        elif op == OP_LOBE_WEIGHT:
-            w = lobe_weight(c, m, lobes, wo_i, FLAT) if c.lobes[m] & lobes & BSDF_LOBES else ZERO3
-            out_f[i, 0], out_f[i, 1], out_f[i, 2] = w[0], w[1], w[2]
         else:
-            wi_i = (wi[i, 0], wi[i, 1], wi[i, 2])
-            if op == OP_EVAL:
-                f, pdf = bsdf_eval(c, m, at, wo_i, wi_i, entering[i], FLAT)
-                out_pdf[i] = pdf
-            else:
-                f = bsdf_eval_lobes(c, m, at, wo_i, wi_i, entering[i], lobes, FLAT)
-            out_f[i, 0], out_f[i, 1], out_f[i, 2] = f[0], f[1], f[2]
+            f = bsdf_eval_lobes(c, m, at, wo_i, wi_i, entering[i], lobes, FLAT)
+        out_f[i, 0], out_f[i, 1], out_f[i, 2] = f[0], f[1], f[2]

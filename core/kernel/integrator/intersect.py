@@ -33,23 +33,32 @@ def hit_point(corners, prim, u, v):
                       w * c0[2] + u * c1[2] + v * c2[2]))
 
 
-@njit
+@njit(inline="always")
 def intersect(geo, o, d, tmin, tmax, ray):
     """(prim or -1, t, u, v) of the closest hit along (o, d) between tmin and tmax that ``ray``
     (kernel/ray_flags.py) sees: it passes through triangles whose object's ray visibility hides
-    them from its kind (Blender's Object > Visibility, by Cycles' rule), up to 64 of them."""
+    them from its kind (Blender's Object > Visibility, by Cycles' rule), up to 64 of them.
+
+    Inlined where it is called, and the walk past hidden triangles is not: out of line, each ray
+    passed the geometry table (90 words) through the stack."""
     prim, t32, u32, v32, _ = intersect1(geo.scene, o, d, tmin, tmax)
     t, u, v = np.float64(t32), np.float64(u32), np.float64(v32)
-    if geo.visibility.shape[0] == 0:
+    if geo.visibility.shape[0] == 0 or prim < 0 or visible(ray, int(geo.visibility[prim])):
         return prim, t, u, v
+    return _past_hidden(geo.scene, geo.visibility, geo.ng, geo.corners, d, tmax, ray, prim, t, u, v)
+
+
+@njit
+def _past_hidden(scene, visibility, ng_table, corners, d, tmax, ray, prim, t, u, v):
+    """intersect's walk on from the hidden triangle prim, hit at t."""
     travelled = 0.0
     for _ in range(_MAX_SKIPS):
-        if prim < 0 or visible(ray, int(geo.visibility[prim])):
+        if prim < 0 or visible(ray, int(visibility[prim])):
             break
-        ng, back = _facing(geo.ng, prim, d)
-        start = offset_origin(hit_point(geo.corners, prim, u, v), scale3(ng, -1.0))   # the far side
+        ng, back = _facing(ng_table, prim, d)
+        start = offset_origin(hit_point(corners, prim, u, v), scale3(ng, -1.0))   # the far side
         travelled += t
-        prim, t32, u32, v32, _ = intersect1(geo.scene, start, d, 0.0, max(tmax - travelled, 0.0))
+        prim, t32, u32, v32, _ = intersect1(scene, start, d, 0.0, max(tmax - travelled, 0.0))
         t, u, v = np.float64(t32), np.float64(u32), np.float64(v32)
     return prim, t + travelled, u, v
 

@@ -91,7 +91,7 @@ def _light_path(ctx, ray, length):
     ctx[CTX_TRANSPARENT_DEPTH] = ray[rk.TRANSPARENT_DEPTH]
 
 
-@njit
+@njit(inline="always")
 def fill_context(ctx, geo, prim, u, v, p, ng, ns, d, back, t, spread_base, spread_angle, space, ray):
     """``space``: Shaders.space, whose first three entries are the origin shift p is relative to."""
     _light_path(ctx, ray, t)

@@ -548,7 +548,7 @@ def evaluate(sh, m, ctx, reg, state, row):
     return mask
 
 
-@njit
+@njit(inline="always")
 def layer_curve(sh, sc, m, layer, roughness):
     """The layer's Fresnel-blend curve of material m at this roughness, into the scratch row."""
     curves = sh.layer_blend[m, layer]
@@ -559,14 +559,17 @@ def layer_curve(sh, sc, m, layer, roughness):
         sc.layer_blend[0, layer, k] = (1.0 - f) * curves[i, k] + f * curves[i + 1, k]
 
 
-@njit
+@njit(inline="always")
 def shade_point(shading, sh, geo, m, prim, u, v, p, ng, ns, d, back, t, spread_base, spread_angle, ray):
     """Evaluate material m's program at a hit into ``shading.closures`` row 0; returns the shading
     frame's normal, the diffuse lobe's, the coat's and the coat's before lifting: the program's normal n
     where it set one, else the smooth normal ns, lifted so that the viewer's mirror direction clears the
     facet (the glossy lobes' normal, closure/bump.py; Cycles lifts wherever N differs from Ng), and n;
     the coat's likewise where the program set one, else the first two (the sheen lies between the
-    diffuse normal and the unlifted coat's, as in Cycles)."""
+    diffuse normal and the unlifted coat's, as in Cycles).
+
+    Inlined where it is called (with fill_context and layer_curve), so that the shading, shader and
+    geometry tables (about 270 words) do not go through the stack at every hit; evaluate is not."""
     ctx, sc = shading.ctx, shading.closures
     fill_context(ctx, geo, prim, u, v, p, ng, ns, d, back, t, spread_base, spread_angle, sh.space, ray)
     mask = evaluate(sh, m, ctx, shading.reg, shading.state, sc.params)
