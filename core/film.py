@@ -66,10 +66,11 @@ def filter_cdf(filter_type, x, width):
 
 class PixelFilter:
     """Cycles' pixel filter, separable as Cycles' table: x and y offsets are drawn independently
-    from the 1D filter by inverting its closed-form CDF, tabulated finely. Kernels take ``table``,
-    ``cdf`` at the offsets ``x`` with its search guide, to ``kernel.sample.filter.filter_offset``."""
+    from the 1D filter by inverting its closed-form CDF, tabulated finely. Kernels take ``table``:
+    the inverse CDF at equal steps of u, and ``cdf`` at the offsets ``x`` with its search guide for
+    the inverse's two end cells, to ``kernel.sample.filter.filter_offset``."""
 
-    def __init__(self, filter_type, width, table_size=4097, guide_size=4096):
+    def __init__(self, filter_type, width, table_size=4097, guide_size=4096, inverse_size=2049):
         if filter_type not in FILTER_TYPES:
             raise ValueError(f"filter_type must be one of {FILTER_TYPES}, not {filter_type!r}")
         if not width > 0:
@@ -80,7 +81,8 @@ class PixelFilter:
         self.cdf = filter_cdf(filter_type, self.x, width)
         steps = np.arange(guide_size + 1) / guide_size
         guide = np.clip(np.searchsorted(self.cdf, steps, side="right") - 1, 0, table_size - 2)
-        self.table = (self.cdf, self.x, guide.astype(np.int64))
+        self.inverse = np.interp(np.linspace(0.0, 1.0, inverse_size), self.cdf, self.x)
+        self.table = (self.inverse, self.cdf, self.x, guide.astype(np.int64))
 
     def sample(self, u):
         """Offsets from the pixel centre, shape (N, 2), for u of shape (N, 2) (any shape, elementwise)."""

@@ -159,15 +159,26 @@ def _filter_scalar(u, table):
 @pytest.mark.parametrize("guide_size", [256, None])
 @pytest.mark.parametrize("filter_type,width", [("BOX", 1.0), ("GAUSSIAN", 1.5), ("BLACKMAN_HARRIS", 2.0)])
 def test_scalar_filter_in_a_loop_is_the_batch_and_inverts_the_table(filter_type, width, guide_size):
-    """The offsets are np.interp's inverse of the tabulated CDF to the bit, table entries and ends
-    included, whatever the guide's size (None: the default)."""
+    """Between the inverse table's end cells the offsets are its linear interpolation in u; in the end
+    cells, np.interp's inverse of the tabulated CDF to the bit, whatever the guide's size (None: the
+    default); either way the CDF at the offset is u within the tables' resolution."""
     f = PixelFilter(filter_type, width, **({} if guide_size is None else {"guide_size": guide_size}))
-    g = len(f.table[2]) - 1
+    g, n = len(f.table[3]) - 1, len(f.inverse) - 1
     rng = np.random.default_rng(1)
-    u = rng.random((20000, 2))
-    u[:5] = [(0.0, f.cdf[1]), (f.cdf[2048], f.cdf[-2]), (np.nextafter(1.0, 0.0), 0.5), (1 / g, (g - 1) / g),
-             (np.nextafter(1 / g, 0.0), np.nextafter(0.5, 1.0))]      # the guide's step boundaries
+    u = rng.random((40000, 2))
+    u[:6] = [(0.0, f.cdf[1]), (f.cdf[2048], f.cdf[-2]), (np.nextafter(1.0, 0.0), 0.5), (1 / g, (g - 1) / g),
+             (np.nextafter(1 / g, 0.0), np.nextafter(0.5, 1.0)),         # the guide's step boundaries
+             (1 / n, np.nextafter((n - 1) / n, 0.0))]                   # the inverse table's inner edges
+    u[6:2006] = rng.random((2000, 2)) / n                                # its first cell
     scalar = _filter_scalar(u, f.table)
     assert np.array_equal(scalar, f.sample(u))
-    assert np.array_equal(scalar, np.interp(u, f.cdf, f.x))
+    t = u * n
+    inner = (t >= 1.0) & (t < n - 1)
+    i = np.floor(t[inner]).astype(np.int64)
+    assert np.array_equal(scalar[inner], f.inverse[i] + (t[inner] - i) * (f.inverse[i + 1] - f.inverse[i]))
+    assert np.array_equal(scalar[~inner], np.interp(u[~inner], f.cdf, f.x))
+    assert (~inner).sum() > 2000 and inner.sum() > 70000
     assert np.abs(scalar).max() <= f.x[-1]
+    # The inner cells' straight lines in u stay within a step of the CDF table's own inverse: the
+    # density it tabulates changes little over one cell.
+    assert np.abs(np.interp(scalar[inner], f.x, f.cdf) - u[inner]).max() < 1.0 / n
