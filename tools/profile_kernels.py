@@ -11,6 +11,7 @@ function, which is what passing the kernels' named tuples to an out-of-line call
 
   tools/profile_kernels.py                        the Cornell box, 256x256 at 16 spp, one thread
   tools/profile_kernels.py --scene textured --res 96 --spp 64   a bench scene (bench_vs_cycles.SCENES)
+  tools/profile_kernels.py --keep DIR             keep the object files (objdump -dr them) and samples.tsv
 
 Needs `perf` and kernels in the cache (a first run compiles them, inside the profile).
 """
