@@ -140,16 +140,18 @@ def main():
         ip = int(f[0], 16)
         i = bisect.bisect_right(starts, ip) - 1
         if i >= 0 and ip < ranges[i][0] + ranges[i][1]:
-            name, k = short(ranges[i][2]), kind(*code[addresses[bisect.bisect_right(addresses, ip) - 1]])
+            at = addresses[bisect.bisect_right(addresses, ip) - 1]
+            name, k = short(ranges[i][2]), kind(*code[at])
             by_function[name] += 1
             by_kind[k] += 1
             if dump:
-                at = addresses[bisect.bisect_right(addresses, ip) - 1]
                 dump.write(f"{name}\t{at - ranges[i][0]:x}\t{code[at][0]} {code[at][1]}\n")
             if k in ("stack load", "stack store", "push"):
                 stack_by_function[name] += 1
         elif "embree" in f[1] or "libm." in f[1]:
             other["Embree" if "embree" in f[1] else "libm"] += 1
+    if dump:
+        dump.close()
     jit = sum(by_function.values())
     total = jit + sum(other.values())
     print(f"{args.scene} {args.res}x{args.res} @ {args.spp} spp, one thread: {total} samples in compiled code, "
