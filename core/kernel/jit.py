@@ -1,4 +1,5 @@
-"""numba's set-up in one place: the on-disk kernel cache, the threading layer, and launches.
+"""numba's set-up in one place: the on-disk kernel cache, the threading layer, the inliner
+(inliner.py, installed with the threading layer), and launches.
 
 - ``configure(cache_dir)`` points numba's cache at ``<dir>/<tag>``, where the tag hashes the kernel
   sources (numba keys a cache on the decorated function's own file only, so an edit to a callee in
@@ -148,6 +149,8 @@ def numba_module():
     import numba
     if _state["layer"] is None:
         _state["layer"] = choose_threading_layer(numba)
+        from . import inliner
+        inliner.install(numba)
     return numba
 
 

@@ -24,10 +24,10 @@ def test_bpy42_renders_cornell_like_cycles(bpy42_python, tmp_path):
     from ovtigre.core.metrics import block_ztest, two_seed_variance
     out = tmp_path / "cornell.npz"
     script = ROOT / "tests" / "blender" / "compat_render.py"
-    # The first render in .venv-bpy42 compiles the kernels cold (about 18 minutes of one core since
-    # stop 39): the timeout only guards against a hang.
+    # The first render in .venv-bpy42 compiles the kernels cold (about 7 minutes of one core): the
+    # timeout only guards against a hang.
     r = subprocess.run([str(bpy42_python), str(script), "cornell", str(out), "128"],
-                       capture_output=True, text=True, timeout=3000)
+                       capture_output=True, text=True, timeout=1500)
     assert r.returncode == 0, r.stderr[-3000:]
     d = np.load(out)
     assert str(d["version"]).startswith("4.2")

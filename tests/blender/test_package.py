@@ -222,10 +222,10 @@ def test_package_installs_renders_and_runs_a_kernel(zips, py, tmp_path):
     script.write_text(INSTALL_AND_RENDER)
     exr, result = tmp_path / "render.exr", tmp_path / "result.json"
     refused = [str(zips[other]) for other in PYTHONS if other != py]    # the other Blender range's zip
-    # A hang guard, not a speed claim: a fresh user directory compiles every kernel cold (about 18
-    # minutes of one core since stop 39's inlining).
+    # A hang guard, not a speed claim: a fresh user directory compiles every kernel cold (about 7
+    # minutes of one core with core/kernel/inliner.py).
     r = subprocess.run([str(python), str(script), str(zips[py]), str(exr), str(result), *refused],
-                       cwd=tmp_path, env=env, capture_output=True, text=True, timeout=3000)
+                       cwd=tmp_path, env=env, capture_output=True, text=True, timeout=1500)
     log = r.stdout + r.stderr
     assert r.returncode == 0 and result.is_file(), log
 
