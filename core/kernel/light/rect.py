@@ -4,6 +4,9 @@ Sampled uniformly in the solid angle the rectangle subtends (Urena, Fajardo & Ki
 area-preserving parametrization for spherical rectangles"), density 1 / S; by area where S is tiny
 or the point lies almost in the rectangle's plane (relative to its size), where those formulas lose
 precision and area sampling is as good, and for sheared rectangles (edges not orthogonal).
+
+Inlined into the lamp pick (light/pick.py): out of line, the spherical rectangle (18 floats) and
+each sample (15) went back through the stack, a sixth to two fifths of these functions' samples.
 """
 import math
 
@@ -23,7 +26,7 @@ def _angle(a, b):
     return math.acos(min(max(-dot3(a, b), -1.0), 1.0))
 
 
-@njit
+@njit(inline="always")
 def spherical_rectangle(o, corner, ex, ey):
     """The rectangle (corner, orthogonal edges ex, ey) seen from o, in its own frame (x, y, z) with
     o at the origin and the rectangle at z = z0 <= 0 spanning [x0, x1] x [y0, y1]; with the
@@ -49,7 +52,7 @@ def spherical_rectangle(o, corner, ex, ey):
     return (x, y, z, z0, x0, y0, x1, y1, n0[2], n2[2], k, S)
 
 
-@njit
+@njit(inline="always")
 def sample_spherical_rectangle(o, sph, u0, u1):
     """A point on the rectangle, uniform in the solid angle it subtends from o."""
     x, y, z, z0, x0, y0, x1, y1, b0, b1, k, S = sph
@@ -84,7 +87,7 @@ def _seen_from(rows, k, p):
     return sph, S, use
 
 
-@njit
+@njit(inline="always")
 def sample(rows, k, p, u0, u1):
     c, n = col3(rows, k, POS), col3(rows, k, DIR)
     if not dot3(sub3(p, c), n) > 0.0:
@@ -100,7 +103,7 @@ def sample(rows, k, p, u0, u1):
     return (scale3(to, 1.0 / max(d, 1e-300)), d, q, n, Le, 1.0 / S, False)
 
 
-@njit
+@njit(inline="always")
 def hit(rows, k, o, d, tmin, tmax):
     """(Le, pdf, t) of the rectangle's front met by the ray (o, d) at t between tmin and tmax; pdf 0 on a
     miss."""
