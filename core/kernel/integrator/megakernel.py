@@ -14,7 +14,9 @@ batches. The scene comes as named tuples of flat arrays (core/device/tables.py).
 The stages run once per path, bounce or light sample are inlined into this kernel
 (``inline="always"``: trace_path, init_from_camera, the sampler's draws, shade_surface, next_event,
 the lamps crossed, the background and sun discs, shadow_transmittance, the light pick, its
-probability and the picked light's sample, the hit's geometry). numba passes a named tuple as all
+probability and the picked light's sample, the hit's geometry and intersect, the shader program's
+shade_point, the BSDF and its lobes' weights, evaluations and samples; their rare branches stay out
+of line). numba passes a named tuple as all
 its arrays' fields, so an out-of-line call of a stage that takes the light or shader table pushes
 100-740 words onto the stack; before inlining, those calls were about 40% of the Cornell box's time
 (perf: pushes and stack loads) and the kernel ran 1.7x slower.
