@@ -18,10 +18,11 @@ is the same.
 ``install()`` keeps the first translation of each of this package's kernels and hands it out
 again: the untyped pipeline depends only on the function (its bytecode and globals, frozen at
 compile time) and the pipeline's flags, and numba copies the callee's IR before changing it, so the
-kept IR is never changed. The kept IR's scope copies its variable table by reference (the splice
-reads the names and locations, and adds the renamed variables to a table of its own). numba's own
-inlined overloads are left alone (their IR is typed in place). OVTIGRE_PLAIN_INLINER=1 turns this
-off, to rule it out when a kernel fails to compile.
+kept IR is never changed; the kept translations are dropped when the outermost compile ends. The
+kept IR's scope copies its variable table by reference (the splice reads the names and locations,
+and adds the renamed variables to a table of its own). numba's own inlined overloads are left
+alone (their IR is typed in place). OVTIGRE_PLAIN_INLINER=1 turns this off, to rule it out when a
+kernel fails to compile.
 """
 import os
 from collections import Counter, defaultdict
@@ -39,11 +40,12 @@ def install(numba):
     if (_state["installed"] or not numba.__version__.startswith(_TESTED_NUMBA)
             or os.environ.get("OVTIGRE_PLAIN_INLINER") == "1"):
         return
-    from numba.core import ir
+    from numba.core import event, ir
     from numba.core.inline_closurecall import InlineWorker
     _state["installed"] = True
     translate = InlineWorker.run_untyped_passes
     kept_scope = _kept_scope_class(ir)
+    event.register("numba:compile", _forget_after_compiling(event)())
 
     def run_untyped_passes(self, func, enable_ssa=False):
         if func.__closure__ is not None or not func.__module__.startswith(_KERNELS):
@@ -62,6 +64,22 @@ def install(numba):
         return found
 
     InlineWorker.run_untyped_passes = run_untyped_passes
+
+
+def _forget_after_compiling(event):
+    class ForgetAfterCompiling(event.Listener):
+        """Drops the kept translations when the outermost compile ends (they held 114 MB after
+        trace_path's); numba broadcasts compiles inside its compiler lock, so they nest."""
+        depth = 0
+
+        def on_start(self, _event):
+            self.depth += 1
+
+        def on_end(self, _event):
+            self.depth -= 1
+            if self.depth == 0:
+                _kept.clear()
+    return ForgetAfterCompiling
 
 
 def _kept_scope_class(ir):

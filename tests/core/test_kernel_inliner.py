@@ -1,6 +1,7 @@
 """core/kernel/inliner.py: numba's inline="always" with each kernel translated once.
 
-The claims: a kept translation is handed out again and never changed by the splices that copy it;
+The claims: a kept translation is handed out again and never changed by the splices that copy it,
+and dropped once the outermost compile ends;
 kernels compiled through it are numba's own (the same machine code and the same results as with
 OVTIGRE_PLAIN_INLINER=1, each compiled cold in a fresh process, up to the translation counters in
 symbol names); and it stays out of the way of a
@@ -81,7 +82,7 @@ for kernel in (warp.warp_batch, warp.frame_batch):
     asm += [kernel.inspect_asm(sig) for sig in kernel.signatures]
 # numba numbers each translation in the mangled names of what it compiles (B2v9): the count differs
 asm = [re.sub(r"B[0-9]+v[0-9]+(?=B)", "Bv", a) for a in asm]
-print(json.dumps(dict(installed=inliner._state["installed"], counts=dict(inliner.counts),
+print(json.dumps(dict(installed=inliner._state["installed"], counts=dict(inliner.counts), kept=len(inliner._kept),
                       results=digest.hexdigest(), asm=hashlib.sha1("".join(asm).encode()).hexdigest())))
 """
 
@@ -96,6 +97,7 @@ def test_kernels_compiled_through_kept_translations_are_numbas_own(tmp_path):
     plain, kept = run(True), run(False)
     assert not plain["installed"] and plain["counts"] == {}
     assert kept["installed"] and kept["counts"]["reused"] > 0 and kept["counts"]["translated"] > 0
+    assert kept["kept"] == 0                    # dropped once the compiles ended
     assert kept["results"] == plain["results"]
     assert kept["asm"] == plain["asm"]
 
