@@ -48,7 +48,7 @@ def install(numba):
     event.register("numba:compile", _forget_after_compiling(event)())
 
     def run_untyped_passes(self, func, enable_ssa=False):
-        if func.__closure__ is not None or not func.__module__.startswith(_KERNELS):
+        if func.__closure__ is not None or not (func.__module__ or "").startswith(_KERNELS):
             return translate(self, func, enable_ssa)
         key = (func, enable_ssa, bool(self.flags.no_rewrites), self._compiler_pipeline)
         found = _kept.get(key)

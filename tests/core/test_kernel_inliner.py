@@ -1,11 +1,10 @@
 """core/kernel/inliner.py: numba's inline="always" with each kernel translated once.
 
-The claims: a kept translation is handed out again and never changed by the splices that copy it,
-and dropped once the outermost compile ends;
-kernels compiled through it are numba's own (the same machine code and the same results as with
-OVTIGRE_PLAIN_INLINER=1, each compiled cold in a fresh process, up to the translation counters in
-symbol names); and it stays out of the way of a
-numba it was not checked against."""
+The claims: a kept translation is handed out again, never changed by the splices that copy it,
+and dropped once the outermost compile ends; kernels compiled through it are numba's own (the same
+machine code and the same results as with OVTIGRE_PLAIN_INLINER=1, each compiled cold in a fresh
+process, up to the translation counters in symbol names); and it stays out of the way of a numba it
+was not checked against."""
 import json
 import os
 import subprocess
