@@ -212,8 +212,11 @@ SETTINGS = (
     Setting("film_transparent_roughness", 0.1, description="Glass up to this roughness is transparent glass",
             min=0.0, max=1.0, blender=False,
             from_blender=lambda props: float(_cycles(props, "film_transparent_roughness", 0.1))),
-    Setting("rr_min_bounces", 1, description="Russian roulette from this path vertex on (Cycles: after the "
-                                             "first hit)", min=0, blender=False),
+    # Cycles' Light Paths > Min Light Bounces, as the first vertex (0: the camera ray's hit) at
+    # which Russian roulette may end a path.
+    Setting("rr_min_bounces", 2, description="Russian roulette at the surface hits from this path vertex on "
+                                             "(Cycles: Min Light Bounces + 2)", min=0, blender=False,
+            from_blender=lambda props: int(_cycles(props, "min_light_bounces", 0)) + 2),
     Setting("wave_size", 1 << 17, description="Paths in flight; bounds memory", min=1, blender=False),
 )
 

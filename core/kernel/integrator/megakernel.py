@@ -1,8 +1,8 @@
 """The path tracer, L = Le + T L, as one kernel: each thread traces whole paths, all the samples of
 one pixel after another, through the stages
 
-  init_from_camera -> [intersect -> lamps crossed -> shade_background | surface emission -> AOVs
-                       -> (radiance cache at the end) -> shade_surface] -> film
+  init_from_camera -> [intersect -> lamps crossed -> shade_background | Russian roulette -> surface
+                       emission -> AOVs -> (radiance cache at the end) -> shade_surface] -> film
 
 where shade_surface scatters (the next bounce) or passes through a transparent surface (the same
 bounce, transparency.py).
@@ -27,11 +27,12 @@ from ..closure.bsdf import material_albedo, under_layers
 from ..closure.bump import glossy_normal, needs_lift
 from ..closure.layout import H_WEIGHT, HOLDOUT, LAYERS
 from ..jit import njit
-from ..math import dot3, max3, mul3, zero_rows
+from ..math import dot3, max3, mul3, scale3, zero_rows
 from ..offset import past
 from ..ray_flags import CAMERA
 from ..ray_kind import camera_ray
-from ..sample.sampler import begin_pixel, pixel_keys
+from ..sample.dimensions import DIM_BOUNCE0, DIM_RR_CHOICE, DIMS_PER_BOUNCE
+from ..sample.sampler import begin_pixel, pixel_keys, sample_2d_pixel
 from ..shader.svm import ST_EMISSION, ST_TANGENT, shade_point
 from .film import add_aovs, add_sample, pixel_block, write_pixel
 from .init_from_camera import init_from_camera
@@ -47,6 +48,7 @@ from .params import (
     I_MAX_BOUNCES,
     I_MAX_TRANSPARENT,
     I_RECURSE,
+    I_SAMPLER,
     I_SEED,
     I_TERMINAL,
     I_USE_BSDF_EMISSION,
@@ -71,9 +73,11 @@ from .path_state import (
     TRANSPARENT_DEPTH,
     get3,
     ray_of,
+    set3,
 )
 from .radiance import add, add_terms
 from .radiance_cache import lookup
+from .roulette import continuation_probability
 from .shade_background import shade_background, shade_lights_crossed, shade_suns, world_le
 from .shade_surface import PASSED, SCATTERED, shade_surface, surface_emission
 from .transparency import transparency
@@ -107,6 +111,7 @@ def trace_path(L, terms, s, shading, world_shading, scene, cam, pixel_filter, io
     alpha = 1.0
     aovs_pending = True
     bounce = 0
+    passed = False
     while True:
         o, d, tmin = get3(s, RAY_ORIGIN), get3(s, RAY_DIRECTION), s[RAY_TMIN]
         prim, t, u, v = intersect(geo, o, d, tmin, s[RAY_TMAX], ray_of(s, bounce))
@@ -136,6 +141,12 @@ def trace_path(L, terms, s, shading, world_shading, scene, cam, pixel_filter, io
             elif collect:
                 shade_background(L, lights, shaders, world_shading, iopt, fopt, s, o, d, bounce, hidden)
             break
+        dim = DIM_BOUNCE0 + DIMS_PER_BOUNCE * (bounce + int(s[TRANSPARENT_DEPTH]))    # each vertex its own numbers
+        u_rr, u3 = sample_2d_pixel(iopt[I_SAMPLER], pixel, sample, dim + DIM_RR_CHOICE)
+        survive = continuation_probability(s, iopt, bounce, passed)
+        ended = not u_rr < survive
+        if ended and not ((has_emission and collect) or s[TRANSPARENT_BACKGROUND] != 0.0 or bounce == 0):
+            break                                # nothing this hit shows counts: no need to shade it
         p, ng, ns, p_shadow, entering = surface(geo, prim, u, v, d)
         mid = geo.material_ids[prim]
         c, m, n0, nd, nc, nc_raw, tangent = closures, mid, ns, ns, ns, ns, NO_TANGENT
@@ -171,6 +182,12 @@ def trace_path(L, terms, s, shading, world_shading, scene, cam, pixel_filter, io
                 aovs_pending = False
                 add_aovs(block, dot3(p, (cam[CAM_FORWARD], cam[CAM_FORWARD + 1], cam[CAM_FORWARD + 2])), ns,
                          material_albedo(c, m))
+        if ended:
+            break
+        if survive < 1.0:
+            u_rr /= survive
+            set3(s, THROUGHPUT, scale3(get3(s, THROUGHPUT), 1.0 / survive))
+            set3(s, THROUGHPUT_EMISSION, scale3(get3(s, THROUGHPUT_EMISSION), 1.0 / survive))
         if bounce > max_bounces:
             if iopt[I_TERMINAL] != TERMINAL_NONE:
                 lookup(cache, iopt[I_TERMINAL], prim, u, v, not entering, terms)
@@ -182,8 +199,9 @@ def trace_path(L, terms, s, shading, world_shading, scene, cam, pixel_filter, io
             if not max3(get3(s, THROUGHPUT)) > 0.0:
                 break
         step = shade_surface(L, geo, c, closures, lights, shaders, world_shading, iopt, fopt, s, p, ng, ns,
-                             (nd, nc, nc_raw), n0, tangent, p_shadow, entering, m, pixel, sample, bounce)
-        if step == PASSED:
+                             (nd, nc, nc_raw), n0, tangent, p_shadow, entering, m, pixel, sample, bounce, u_rr, u3)
+        passed = step == PASSED
+        if passed:
             s[RAY_TMIN] = past(t)
         elif step == SCATTERED:
             bounce += 1

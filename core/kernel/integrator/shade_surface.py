@@ -1,13 +1,12 @@
 """The surface stage at a path vertex x: the emission Le(x) that the ray found, then
 next-event estimation (a light sample, its BSDF value and a shadow ray), then a BSDF sample that
-continues the path, with Russian roulette, or a pass through the surface's transparency
-(transparency.py).
+continues the path, or a pass through the surface's transparency (transparency.py). Russian
+roulette has been played before, at the hit (roulette.py).
 
 Cycles' convention for depth: max_bounces = N does NEE at vertices 0..N and only collects emission
 at vertex N+1. The solution methods restrict which lobes a path continues through (I_RECURSE); the
 others give direct light only, through NEE and the BSDF ray that finds an emitter and stops there.
 """
-import math
 
 from ..closure import bump
 from ..closure.bsdf import UP, bsdf_at, bsdf_eval, bsdf_eval_lobes, bsdf_sample, sheen_normal, under_layers
@@ -35,7 +34,6 @@ from ..sample.dimensions import (
     DIM_BOUNCE0,
     DIM_BSDF,
     DIM_LIGHT,
-    DIM_RR_CHOICE,
     DIMS_PER_BOUNCE,
 )
 from ..sample.sampler import sample_2d_pixel
@@ -43,7 +41,7 @@ from ..shader.svm import world_radiance
 from . import radiance
 from .emission import emission_at
 from .lamp_emission import lamp_le
-from .params import F_TRANSPARENT_ROUGHNESS, I_RECURSE, I_RR_MIN, I_SAMPLER, I_USE_BSDF_EMISSION, I_USE_NEE, RECURSE_ALL
+from .params import F_TRANSPARENT_ROUGHNESS, I_RECURSE, I_SAMPLER, I_USE_BSDF_EMISSION, I_USE_NEE, RECURSE_ALL
 from .path_state import (
     DIFFUSE_DEPTH,
     GLOSSY_DEPTH,
@@ -204,17 +202,17 @@ def shading_axes(n, tangent):
 
 @njit(inline="always")
 def shade_surface(L, geo, closures, scene_closures, lights, shaders, world_shading, iopt, fopt, s, p, ng, ns,
-                  lobe_normals, n0, tangent, p_shadow, entering, mid, pixel, sample, bounce):
+                  lobe_normals, n0, tangent, p_shadow, entering, mid, pixel, sample, bounce, u_rr, u3):
     """NEE, then the BSDF sample that continues the path or the pass through the surface (written to
     s): ENDED, SCATTERED or PASSED. ``ns`` is the shading frame's normal, ``lobe_normals`` the lobes' own
     (svm.shade_point: the diffuse lobe's, the coat's and the coat's before lifting) and ``n0`` the shading
     normal before a shader's bump or normal map (all ns where it has none);
     ``tangent`` the program's tangent, the frame's first axis (made perpendicular to ns) for the
-    anisotropic lobes, or 0."""
+    anisotropic lobes, or 0; (u_rr, u3) the vertex's pair DIM_RR_CHOICE, u_rr rescaled past the
+    roulette: u_rr picks a pass through the surface, u3 the lobe."""
     kind = iopt[I_SAMPLER]
     transparent_depth = s[TRANSPARENT_DEPTH]
     dim = DIM_BOUNCE0 + DIMS_PER_BOUNCE * (bounce + int(transparent_depth))     # each vertex its own numbers
-    u_rr, u3 = sample_2d_pixel(kind, pixel, sample, dim + DIM_RR_CHOICE)
     d = get3(s, RAY_DIRECTION)
     t, b = shading_axes(ns, tangent)
     frame = (t, b, ns)
@@ -243,7 +241,6 @@ def shade_surface(L, geo, closures, scene_closures, lights, shaders, world_shadi
             set3(s, THROUGHPUT_EMISSION, mul3(get3(s, THROUGHPUT_EMISSION), scale3(T, 1.0 / q)))
             s[TRANSPARENT_DEPTH] = transparent_depth + 1.0
             return PASSED
-        u_rr = (u_rr - q) / (1.0 - q)            # the pick's number, rescaled, for Russian roulette
         beta = scale3(beta, 1.0 / (1.0 - q))
 
     u0, u1 = sample_2d_pixel(kind, pixel, sample, dim + DIM_BSDF)
@@ -272,12 +269,6 @@ def shade_surface(L, geo, closures, scene_closures, lights, shaders, world_shadi
     transmitted = wi_l[2] < 0.0 and lobe & (GLASS | TRANSLUCENT) != 0
     if not (above or transmitted) or (above and lobe == TRANSLUCENT) or not max3(beta_e) > 0.0:
         return ENDED
-    if bounce >= iopt[I_RR_MIN]:
-        # Cycles' rule: survive with sqrt of the throughput (terminates a bit later on average).
-        survive = min(math.sqrt(max3(beta_e)), 1.0)
-        if not u_rr < survive:
-            return ENDED
-        beta, beta_e = scale3(beta, 1.0 / survive), scale3(beta_e, 1.0 / survive)
     set3(s, RAY_ORIGIN, spawn(p, p, ng, above))
     set3(s, RAY_DIRECTION, normalize3(wi))
     s[RAY_TMIN] = 0.0
