@@ -107,3 +107,15 @@ def test_new_scenes_sample_adaptively_as_in_cycles_and_the_core_does_not_by_defa
         assert core_settings(scene.ovtigre).use_adaptive_sampling is True
     finally:
         bpy_module.data.scenes.remove(scene)
+
+
+def test_russian_roulette_starts_where_cycles_min_light_bounces_puts_it(bpy_module):
+    """Cycles plays from the hit after Min Light Bounces + 1 scatterings: vertex Min Light Bounces + 2."""
+    from ovtigre.addon.properties import core_settings
+    scene = bpy_module.data.scenes.new("RouletteStart")
+    try:
+        assert core_settings(scene.ovtigre).rr_min_bounces == st.RenderSettings().rr_min_bounces == 2
+        scene.cycles.min_light_bounces = 3
+        assert core_settings(scene.ovtigre).rr_min_bounces == 5
+    finally:
+        bpy_module.data.scenes.remove(scene)
