@@ -80,6 +80,12 @@ class _Walker(ValueCompiler):
         return self.b.math(name, a, c)
 
     def mul(self, a, c):
+        for x, y in ((a, c), (c, a)):
+            k = self.b.constant_value(x)
+            if k == 0.0:
+                return x                     # a weight of 0 stays a constant whatever it scales
+            if k == 1.0:
+                return y
         return self._fold("MULTIPLY", lambda x, y: x * y, a, c)
 
     def one_minus(self, a):

@@ -34,7 +34,7 @@ class ProgramBuilder:
     def __init__(self, library):
         self.library = library
         self._values, self._varying, self._written = [], [], set()
-        self._code = []
+        self._code, self._reads, self._writes = [], [], []
         self.needs = set()
         self.varying = False
         self.emission_varying = False
@@ -68,6 +68,8 @@ class ProgramBuilder:
         if len(args) > O.WIDTH - 1:
             raise ValueError("too many instruction arguments")
         self._code.append([op] + args + [0] * (O.WIDTH - 1 - len(args)))
+        self._reads.append({k for r, w in ins for k in range(r, r + w)})
+        self._writes.append({k for r, w in outs for k in range(r, r + w)})
         vary = reads_context or any(self.is_varying(r, w) for r, w in ins)
         for r, w in outs:
             for k in range(r, r + w):
@@ -89,7 +91,9 @@ class ProgramBuilder:
 
     def block(self, parts):
         """Consecutive registers holding ``parts``, (register, width) each: constants are placed,
-        computed values copied in."""
+        computed values copied in; parts that already lie one after another are themselves the block."""
+        if all(r == parts[0][0] + sum(w for _, w in parts[:k]) for k, (r, _) in enumerate(parts)):
+            return parts[0][0]
         start = len(self._values)
         copies = []
         for reg, width in parts:
@@ -134,6 +138,10 @@ class ProgramBuilder:
     def lobe(self, bit, first_column, params, weight):
         """Add a lobe: ``params`` the (register, width) of each of its columns in layout order,
         weight first; ``weight`` the mix weight (a float register)."""
+        weight_reg, weight_width = params[0]
+        fixed = self.constant_value(weight_reg, weight_width)
+        if fixed is not None and max(np.atleast_1d(fixed)) <= 0.0:
+            return                           # never present: the kernel adds max(weight, 0)
         block = self.block(params)
         ncols = sum(w for _, w in params)
         vary = self.emit(O.OP_LOBE, (bit, first_column, block, ncols, weight),
@@ -160,6 +168,13 @@ class ProgramBuilder:
         self.varying = True
 
     def build(self):
-        code = np.array(self._code, np.int64).reshape(-1, O.WIDTH)
+        """The program, less the instructions whose outputs nothing kept reads (instructions without
+        outputs act on the closure row, the emission, the normal or the bump tap, and stay)."""
+        live, kept = set(), []
+        for i in reversed(range(len(self._code))):
+            if not self._writes[i] or self._writes[i] & live:
+                kept.append(self._code[i])
+                live |= self._reads[i]
+        code = np.array(kept[::-1], np.int64).reshape(-1, O.WIDTH)
         return ShaderProgram(code, np.array(self._values, np.float64), self.library, self.varying,
                              self.emission_varying, frozenset(self.needs))

@@ -32,6 +32,14 @@ def test_texture_scene_exports_bytes_floats_and_the_attributes_it_reads(bpy_modu
     renderer = Renderer(scene, RenderSettings(samples=1), 8, 8)
     assert "textures: 4 (0.00 MiB)" in renderer.features and "shader programs: 4" in renderer.features
     renderer.close()
+    # A textured Principled BSDF at Metallic 0 and Transmission 0 runs only what it shows: the texture,
+    # its mapping, the specular layer and the diffuse lobe (no metal or glass lobe, no tint math).
+    from ovtigre.core.kernel.closure.layout import CONDUCTOR, GLASS
+    from ovtigre.core.kernel.shader import ops as O
+    for m in textured:
+        ops = [int(op) for op in m.program.code[:, 0]]
+        assert O.OP_MATH not in ops and not m.program.may_add(CONDUCTOR) and not m.program.may_add(GLASS), ops
+        assert ops.count(O.OP_LOBE) == 2 and len(ops) <= 8, ops
 
 
 def test_a_scene_without_textures_has_no_program(bpy_module):

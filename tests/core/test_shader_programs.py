@@ -259,6 +259,41 @@ def test_a_texture_makes_the_program_per_hit():
     assert m.program is program and not m.is_lambertian
 
 
+def test_a_lobe_whose_weight_is_constant_zero_and_what_only_it_reads_are_left_out():
+    """A Principled BSDF's glass lobe at Transmission 0 is never present: the program keeps neither
+    its instruction nor the texture math feeding only its tint, so no point pays for them, and the
+    closure row it leaves is the one the whole program leaves."""
+    from ovtigre.core.kernel.closure.layout import COLUMNS, GLASS
+
+    def program(dead_lobe):
+        b = ProgramBuilder(ShaderLibrary())
+        uv = b.context(O.CTX_UV, 3)
+        tint = b.math("SQRT", uv)                               # feeds the dead lobe only
+        if dead_lobe:
+            b.lobe(GLASS, COLUMNS["glass"]["weight"], [(b.const(0.0, 0.0, 0.0), 3), (tint, 1)], b.const(1.0))
+        b.lobe(DIFFUSE, D_WEIGHT, [(uv, 3)], b.const(1.0))
+        return b.build()
+
+    pruned, plain = program(True), program(False)
+    assert [int(op) for op in pruned.code[:, 0]] == [O.OP_CONTEXT, O.OP_LOBE]
+    assert not pruned.may_add(GLASS)
+    ctx = _ctx(uv=(0.3, 0.6))
+    row, mask, _ = evaluate(pruned, ctx)
+    row0, mask0, _ = evaluate(plain, ctx)
+    assert mask == mask0 == DIFFUSE and np.array_equal(row, row0)
+
+
+def test_parts_that_already_lie_in_order_are_their_own_block():
+    """Channels read in order need no copy; read out of order they are copied into a new block."""
+    for order, copies in (((0, 1, 2), 0), ((1, 0, 2), 3)):
+        b = ProgramBuilder(ShaderLibrary())
+        uv = b.context(O.CTX_UV, 3)
+        block = b.block([(uv + k, 1) for k in order])
+        assert (block == uv) == (copies == 0)
+        b.lobe(DIFFUSE, D_WEIGHT, [(block, 3)], b.const(1.0))
+        assert sum(int(op) == O.OP_COPY for op in b.build().code[:, 0]) == copies
+
+
 @pytest.mark.parametrize("space", ["TANGENT", "WORLD"])
 def test_a_flat_normal_map_colour_leaves_the_normal(space):
     """(0.5, 0.5, 1) is 'no change': the shading normal in tangent space, +z in world space (2 c - 1
