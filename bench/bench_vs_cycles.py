@@ -6,7 +6,9 @@ relMSE = mean((x - ref)^2 / (ref^2 + 0.01)) against a converged Cycles
 reference (cached under build/bench_refs/, made by this script). Reported:
 wall time split into sync and render, samples/s, Mrays/s and the share of
 time inside embreex (with the raw embreex ray rate measured in this run),
-efficiency 1/(relMSE x time) ours/Cycles at 128 spp and at equal time, the bias
+efficiency 1/(relMSE x time) ours/Cycles at 128 spp (the relMSE's mean and the
+time's median over three seeds; the engines alternate at every step, so a change
+in the machine's speed falls on both) and at equal time, the bias
 floor (relMSE at the top of the ladder, both engines), and scaling of export
 time and memory with triangle count. Writes out/bench/{results.csv,summary.md,
 *.png}.
@@ -156,7 +158,15 @@ def render(name, engine_name, spp, res, seed, tmp, time_limit=0.0, adaptive_thre
     return img, wall, sync, extra
 
 
+# Efficiency is scored at one spp over 1 + EXTRA_SEEDS seeds per engine (the engines alternating).
+EXTRA_SEEDS = 2
+
 REFERENCE_OF = {"lamps_no_tree": "lamps"}      # one picture, one reference: Cycles' with its light tree
+
+
+def _cost(scored):
+    """relMSE x time of one engine's (relMSE, wall) renders: the mean relMSE times the median time."""
+    return np.mean([e for e, _ in scored]) * np.median([t for _, t in scored])
 
 
 def reference(name, res, spp, tmp):
@@ -256,22 +266,32 @@ def main():
         core_scene, _ = sync_scene(bpy.context.evaluated_depsgraph_get(), res, res)
         raw = raw_rates(core_scene, 0, n=1 << 18) if core_scene.triangle_count else (float("nan"),) * 2
         rows = {"OVTIGRE": [], "CYCLES": []}
-        for eng in rows:
-            for spp in ladder:
+        at = 128 if 128 in ladder else ladder[-1]
+        scored = {eng: [] for eng in rows}          # (relMSE, wall) of the renders at `at`
+        # The engines alternate at each step, so a change in the machine's speed during the run
+        # (other guests on the host) falls on both.
+        for spp in ladder:
+            for eng in rows:
                 img, wall, sync, extra = render(name, eng, spp, res, 1, tmp)
                 row = {"scene": name, "engine": eng, "spp": spp, "seconds": wall, "sync_seconds": sync,
                        "render_seconds": wall - sync, "relmse": relmse(img, ref),
                        "samples_per_s": res * res * spp / max(wall - sync, 1e-9), **extra}
                 rows[eng].append(row)
                 results.append(row)
+                if spp == at:
+                    scored[eng].append((row["relmse"], wall))
                 if spp == ladder[-1]:
                     write_png(OUT / f"{name}_{eng.lower()}_{spp}spp.png", img)
+        for seed in range(2, 2 + EXTRA_SEEDS):
+            for eng in rows:
+                img, wall, _, _ = render(name, eng, at, res, seed, tmp)
+                scored[eng].append((relmse(img, ref), wall))
+        for eng in rows:
             print(f"  {name:10s} {eng:8s} " + " ".join(f"{r['spp']}:{r['relmse']:.2e}/{r['seconds']:.2f}s"
                                                       for r in rows[eng]), flush=True)
         o = {r["spp"]: r for r in rows["OVTIGRE"]}
         c = {r["spp"]: r for r in rows["CYCLES"]}
-        at = 128 if 128 in o else ladder[-1]
-        eff = (1 / (o[at]["relmse"] * o[at]["seconds"])) / (1 / (c[at]["relmse"] * c[at]["seconds"]))
+        eff = _cost(scored["CYCLES"]) / _cost(scored["OVTIGRE"])
         # Equal time: Cycles gets our wall time at that spp (its time limit), then both are scored.
         img, wall, _, _ = render(name, "CYCLES", 1 << 20, res, 2, tmp, time_limit=o[at]["render_seconds"])
         eq = relmse(img, ref) / o[at]["relmse"]
@@ -296,7 +316,8 @@ def main():
         w.writerows(results)
     plot(results, OUT / "error_vs_time.png")
     lines = [f"Machine: {machine}. {res}x{res}, references: Cycles {ref_spp} spp. Ratios compare only within "
-             "this run.", "",
+             f"this run. Efficiency: 1 / (relMSE x wall time), the relMSE's mean and the time's median over "
+             f"{1 + EXTRA_SEEDS} seeds, the engines alternating.", "",
              "| scene | triangles | efficiency ours/Cycles (spp) | relMSE Cycles/ours at our time "
              "| relMSE at top spp ours / Cycles | samples/s ours / Cycles | Mrays/s ours | overhead (total / Embree) "
              "| raw Embree Mrays/s | sync s ours / Cycles | Cycles memory (MiB) |",
